@@ -1,0 +1,53 @@
+//! # structura
+//!
+//! Structure-aware simplification of dense, noisy building meshes into
+//! compact, piecewise-planar, watertight, 2-manifold polygonal models
+//! (LOD2-like), after Bouzas, *Structure-aware Building Mesh
+//! Simplification* (TU Delft, 2019).
+//!
+//! The pipeline is a one-way flow of plain data between stages; see
+//! `docs/ARCHITECTURE.md` for the module map. What exists today:
+//!
+//! | stage | module | input → output |
+//! |---|---|---|
+//! | mesh | [`mesh`] | file → indexed triangle mesh, hygiene counts, adjacency ([`mesh::Topology`]), validity report ([`mesh::MeshReport`]) |
+//!
+//! # Example
+//!
+//! ```
+//! use structura::mesh::{PolygonMesh, clean, MeshReport, VertexId};
+//!
+//! // A unit cube with quad faces, as a reader would return it.
+//! let mut cube = PolygonMesh::default();
+//! for z in [0.0, 1.0] {
+//!     for (x, y) in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
+//!         cube.positions.push([x, y, z]);
+//!     }
+//! }
+//! for quad in [[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7]] {
+//!     cube.push_face(quad.map(VertexId));
+//! }
+//! let cleaned = clean(&cube).unwrap();
+//! assert_eq!(cleaned.counts.polygons_triangulated, 6);
+//! let report = MeshReport::new(&cleaned.mesh, &cleaned.counts);
+//! assert!(report.watertight && report.manifold && report.consistently_oriented);
+//! assert_eq!(report.euler_characteristic, 2);
+//! assert!((report.volume.unwrap() - 1.0).abs() < 1e-12);
+//! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs, rustdoc::broken_intra_doc_links)]
+
+pub mod mesh;
+
+pub use mesh::error::{ReadError, WriteError};
+
+/// Any error of the library, by the stage that raised it.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A mesh file could not be read; the error names the file and the place.
+    #[error(transparent)]
+    Read(#[from] ReadError),
+    /// A mesh file could not be written; nothing was left at the destination.
+    #[error(transparent)]
+    Write(#[from] WriteError),
+}

@@ -1,0 +1,80 @@
+//! The `structura` command-line tool.
+//!
+//! Exit codes: 0 success, 2 usage error, 3 bad input (the file cannot be
+//! read as a mesh), 1 any other failure.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use structura::mesh::{self, Format, MeshReport};
+
+#[derive(Parser)]
+#[command(
+    name = "structura",
+    version,
+    about = "Structure-aware simplification of building meshes"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Report a mesh's topology, validity and size (and what input hygiene changed).
+    Info {
+        /// Mesh file: .off, .obj, .ply or .stl.
+        file: PathBuf,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// What `structura info --json` prints.
+#[derive(serde::Serialize)]
+struct Info<'a> {
+    file: String,
+    format: Format,
+    #[serde(flatten)]
+    report: &'a MeshReport,
+}
+
+const EXIT_BAD_INPUT: u8 = 3;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Info { file, json } => info(file, json),
+    }
+}
+
+fn info(file: PathBuf, json: bool) -> ExitCode {
+    let loaded = match mesh::load(&file) {
+        Ok(loaded) => loaded,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    let report = MeshReport::new(&loaded.cleaned.mesh, &loaded.cleaned.counts);
+    if json {
+        let info = Info {
+            file: file.display().to_string(),
+            format: loaded.format,
+            report: &report,
+        };
+        match serde_json::to_string_pretty(&info) {
+            Ok(text) => println!("{text}"),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
+    } else {
+        println!("{} ({})", file.display(), loaded.format);
+        println!("{report}");
+    }
+    ExitCode::SUCCESS
+}

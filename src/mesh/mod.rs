@@ -1,0 +1,219 @@
+//! Stage 1: mesh input, hygiene, adjacency and the validity report.
+//!
+//! Data flow: a file is read by a format reader into a [`PolygonMesh`]
+//! exactly as stored; [`clean`] triangulates its polygons and applies the
+//! input hygiene, returning a new [`TriangleMesh`] plus the counts of what
+//! it changed (the input is never modified); [`Topology`] holds the
+//! adjacency of a triangle mesh, non-manifold configurations included; and
+//! [`MeshReport`] summarises it (`structura info`). [`load`] runs read and
+//! clean in one call.
+//!
+//! **Invariant.** A [`TriangleMesh`] returned by [`clean`] has no two
+//! vertices at the same position, no triangle with a repeated vertex or
+//! exactly collinear corners, no two triangles on the same vertex set, and
+//! no vertex that no triangle uses.
+
+pub mod error;
+mod format;
+mod hygiene;
+mod obj;
+mod off;
+mod ply;
+mod report;
+mod stl;
+mod text;
+mod topology;
+mod triangulate;
+mod write;
+
+use std::path::Path;
+
+pub use error::{Location, ReadError, ReadErrorKind, WriteError, WriteErrorKind};
+pub use format::{Format, PlyEncoding};
+pub use hygiene::{Cleaned, HygieneCounts, clean};
+pub use report::{BoundingBox, ComponentReport, MeshReport};
+pub use topology::{RingWalker, Topology};
+pub use write::{WriteOptions, write_mesh, write_mesh_with};
+
+/// Index of a vertex in a mesh's position array.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[repr(transparent)]
+pub struct VertexId(pub u32);
+
+/// Index of a triangle of a [`TriangleMesh`] (or a face of a [`PolygonMesh`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[repr(transparent)]
+pub struct FaceId(pub u32);
+
+/// Index of an undirected edge of a [`Topology`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[repr(transparent)]
+pub struct EdgeId(pub u32);
+
+macro_rules! id_index {
+    ($($t:ty),*) => {$(
+        impl $t {
+            /// The id as an index into the arrays it refers to.
+            #[inline]
+            pub fn index(self) -> usize {
+                self.0 as usize
+            }
+        }
+    )*};
+}
+id_index!(VertexId, FaceId, EdgeId);
+
+/// A point in model coordinates.
+pub type Point3 = [f64; 3];
+
+/// An indexed triangle mesh: the representation every later stage reads.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TriangleMesh {
+    /// Vertex positions, all finite.
+    pub positions: Vec<Point3>,
+    /// Triangles as counter-clockwise (as stored) vertex triples.
+    pub triangles: Vec<[VertexId; 3]>,
+}
+
+impl TriangleMesh {
+    /// The three corner positions of triangle `f`.
+    #[inline]
+    pub fn corners(&self, f: FaceId) -> [Point3; 3] {
+        self.triangles[f.index()].map(|v| self.positions[v.index()])
+    }
+
+    /// Number of vertices.
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// Number of triangles.
+    pub fn face_count(&self) -> usize {
+        self.triangles.len()
+    }
+}
+
+/// A mesh with polygonal faces, as stored in a file or as written out.
+///
+/// Faces are kept in one flat index array: face `f` is
+/// `indices[offsets[f]..offsets[f + 1]]`. Nothing here is validated:
+/// readers guarantee indices in range and at least three per face, and
+/// writers check it again.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PolygonMesh {
+    /// Vertex positions.
+    pub positions: Vec<Point3>,
+    /// Concatenated vertex indices of all faces.
+    pub indices: Vec<VertexId>,
+    /// Start of each face in `indices`, plus a final entry equal to `indices.len()`.
+    pub offsets: Vec<usize>,
+}
+
+impl Default for PolygonMesh {
+    fn default() -> Self {
+        Self {
+            positions: Vec::new(),
+            indices: Vec::new(),
+            offsets: vec![0],
+        }
+    }
+}
+
+impl PolygonMesh {
+    /// Appends a face given by its vertex indices.
+    pub fn push_face(&mut self, face: impl IntoIterator<Item = VertexId>) {
+        self.indices.extend(face);
+        self.offsets.push(self.indices.len());
+    }
+
+    /// Number of faces.
+    pub fn face_count(&self) -> usize {
+        self.offsets.len() - 1
+    }
+
+    /// The vertex indices of face `f`.
+    pub fn face(&self, f: usize) -> &[VertexId] {
+        &self.indices[self.offsets[f]..self.offsets[f + 1]]
+    }
+
+    /// All faces in order.
+    pub fn faces(&self) -> impl ExactSizeIterator<Item = &[VertexId]> + '_ {
+        self.offsets.windows(2).map(|w| &self.indices[w[0]..w[1]])
+    }
+
+    /// A polygon mesh holding the triangles of `mesh`.
+    pub fn from_triangles(mesh: &TriangleMesh) -> Self {
+        let mut out = Self {
+            positions: mesh.positions.clone(),
+            ..Self::default()
+        };
+        out.indices.reserve(mesh.triangles.len() * 3);
+        out.offsets.reserve(mesh.triangles.len());
+        for t in &mesh.triangles {
+            out.push_face(*t);
+        }
+        out
+    }
+}
+
+/// A mesh read from a file and cleaned: what [`load`] returns.
+#[derive(Clone, Debug)]
+pub struct LoadedMesh {
+    /// The format the file was read as.
+    pub format: Format,
+    /// The cleaned triangle mesh and the record of what cleaning changed.
+    pub cleaned: Cleaned,
+}
+
+/// Reads a mesh file in any supported format (see [`Format`]) as stored.
+///
+/// The format is chosen by the file's extension and confirmed by its
+/// content.
+///
+/// # Errors
+/// A [`ReadError`] naming the file and, where it applies, the line (text
+/// formats) or byte offset (binary formats) and what is wrong there.
+pub fn read_mesh(path: &Path) -> Result<(Format, PolygonMesh), ReadError> {
+    let format = Format::from_path(path)?;
+    let bytes = std::fs::read(path).map_err(|e| ReadError::io(path, e))?;
+    let mesh = read_mesh_bytes(path, format, &bytes)?;
+    Ok((format, mesh))
+}
+
+/// Parses `bytes` as `format`; `path` is only used to name the file in errors.
+///
+/// # Errors
+/// As [`read_mesh`], except for I/O errors.
+pub fn read_mesh_bytes(
+    path: &Path,
+    format: Format,
+    bytes: &[u8],
+) -> Result<PolygonMesh, ReadError> {
+    format::confirm(path, format, bytes)?;
+    let mesh = match format {
+        Format::Off => off::read(bytes),
+        Format::Obj => obj::read(bytes),
+        Format::Ply => ply::read(bytes),
+        Format::Stl => stl::read(bytes),
+    }
+    .map_err(|e| e.in_file(path))?;
+    if mesh.positions.is_empty() || mesh.face_count() == 0 {
+        let kind = ReadErrorKind::Empty {
+            vertices: mesh.positions.len(),
+            faces: mesh.face_count(),
+        };
+        return Err(ReadError::new(path, None, kind));
+    }
+    Ok(mesh)
+}
+
+/// Reads a mesh file and cleans it: [`read_mesh`] followed by [`clean`].
+///
+/// # Errors
+/// Any [`ReadError`] of [`read_mesh`], and [`ReadErrorKind::NoValidFaces`]
+/// when hygiene leaves no triangle.
+pub fn load(path: &Path) -> Result<LoadedMesh, ReadError> {
+    let (format, polygons) = read_mesh(path)?;
+    let cleaned = clean(&polygons).map_err(|kind| ReadError::new(path, None, kind))?;
+    Ok(LoadedMesh { format, cleaned })
+}

@@ -1,0 +1,167 @@
+//! Triangulation of the polygonal faces of input meshes.
+//!
+//! A polygon is projected onto the coordinate plane that drops the largest
+//! component of its Newell normal and cut into triangles by earcut, which
+//! handles non-convex polygons. Each triangle is then turned to agree with
+//! the Newell normal, so the polygon's orientation is kept. Polygons with a
+//! zero Newell normal (fully degenerate) fall back to a fan; hygiene then
+//! drops the degenerate triangles it yields.
+
+use super::{Point3, VertexId};
+
+/// Reusable buffers for triangulating many polygons.
+#[derive(Default)]
+pub struct Triangulator {
+    earcut: earcut::Earcut<f64>,
+    projected: Vec<[f64; 2]>,
+    out: Vec<u32>,
+}
+
+impl Triangulator {
+    /// Appends the triangles of polygon `face` to `triangles`.
+    pub fn triangulate(
+        &mut self,
+        positions: &[Point3],
+        face: &[VertexId],
+        triangles: &mut Vec<[VertexId; 3]>,
+    ) {
+        if let [a, b, c] = *face {
+            triangles.push([a, b, c]);
+            return;
+        }
+        let normal = newell_normal(positions, face);
+        let Some(axis) = dominant_axis(normal) else {
+            fan(face, triangles);
+            return;
+        };
+        let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+        self.projected.clear();
+        self.projected.extend(
+            face.iter()
+                .map(|p| positions[p.index()])
+                .map(|p| [p[u], p[v]]),
+        );
+        self.earcut
+            .earcut(self.projected.iter().copied(), &[] as &[u32], &mut self.out);
+        if self.out.is_empty() {
+            fan(face, triangles);
+            return;
+        }
+        for t in self.out.chunks_exact(3) {
+            let [a, b, c] = [t[0], t[1], t[2]].map(|i| face[i as usize]);
+            let turn = cross_dot(positions, [a, b, c], normal);
+            triangles.push(if turn < 0.0 { [a, c, b] } else { [a, b, c] });
+        }
+    }
+}
+
+fn fan(face: &[VertexId], triangles: &mut Vec<[VertexId; 3]>) {
+    for i in 1..face.len() - 1 {
+        triangles.push([face[0], face[i], face[i + 1]]);
+    }
+}
+
+/// Newell's normal of a polygon: twice its vector area.
+fn newell_normal(positions: &[Point3], face: &[VertexId]) -> [f64; 3] {
+    let mut n = [0.0; 3];
+    let origin = positions[face[0].index()];
+    for (i, a) in face.iter().enumerate() {
+        let b = face[(i + 1) % face.len()];
+        let (p, q) = (
+            sub(positions[a.index()], origin),
+            sub(positions[b.index()], origin),
+        );
+        n[0] += (p[1] - q[1]) * (p[2] + q[2]);
+        n[1] += (p[2] - q[2]) * (p[0] + q[0]);
+        n[2] += (p[0] - q[0]) * (p[1] + q[1]);
+    }
+    n
+}
+
+fn dominant_axis(n: [f64; 3]) -> Option<usize> {
+    let abs = n.map(f64::abs);
+    let axis = (0..3).max_by(|&i, &j| abs[i].total_cmp(&abs[j]))?;
+    (abs[axis] > 0.0 && abs[axis].is_finite()).then_some(axis)
+}
+
+fn sub(a: Point3, b: Point3) -> Point3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// `(b − a) × (c − a) · n`: positive when the triangle turns like `n`.
+fn cross_dot(positions: &[Point3], [a, b, c]: [VertexId; 3], n: [f64; 3]) -> f64 {
+    let p = positions[a.index()];
+    let (u, v) = (sub(positions[b.index()], p), sub(positions[c.index()], p));
+    let x = [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ];
+    x[0] * n[0] + x[1] * n[1] + x[2] * n[2]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ids(v: &[u32]) -> Vec<VertexId> {
+        v.iter().copied().map(VertexId).collect()
+    }
+
+    #[test]
+    fn non_convex_polygon_keeps_area_and_orientation() {
+        // An L-shaped hexagon in the plane x = 2, counter-clockwise seen from +x.
+        let positions = [
+            [2.0, 0.0, 0.0],
+            [2.0, 2.0, 0.0],
+            [2.0, 2.0, 1.0],
+            [2.0, 1.0, 1.0],
+            [2.0, 1.0, 2.0],
+            [2.0, 0.0, 2.0],
+        ];
+        let mut triangles = Vec::new();
+        Triangulator::default().triangulate(&positions, &ids(&[0, 1, 2, 3, 4, 5]), &mut triangles);
+        assert_eq!(triangles.len(), 4);
+        let area: f64 = triangles
+            .iter()
+            .map(|&t| 0.5 * cross_dot(&positions, t, [1.0, 0.0, 0.0]))
+            .sum();
+        assert_eq!(area, 3.0);
+        assert!(
+            triangles
+                .iter()
+                .all(|&t| cross_dot(&positions, t, [1.0, 0.0, 0.0]) > 0.0)
+        );
+    }
+
+    #[test]
+    fn clockwise_polygons_stay_clockwise() {
+        let positions = [
+            [0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0],
+        ];
+        let mut triangles = Vec::new();
+        Triangulator::default().triangulate(&positions, &ids(&[0, 1, 2, 3]), &mut triangles);
+        assert_eq!(triangles.len(), 2);
+        assert!(
+            triangles
+                .iter()
+                .all(|&t| cross_dot(&positions, t, [0.0, 0.0, 1.0]) < 0.0)
+        );
+    }
+
+    #[test]
+    fn degenerate_polygon_falls_back_to_a_fan() {
+        let positions = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [3.0, 0.0, 0.0],
+        ];
+        let mut triangles = Vec::new();
+        Triangulator::default().triangulate(&positions, &ids(&[0, 1, 2, 3]), &mut triangles);
+        assert_eq!(triangles.len(), 2);
+    }
+}
