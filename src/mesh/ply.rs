@@ -97,7 +97,10 @@ pub(crate) fn read(bytes: &[u8]) -> Result<PolygonMesh, ParseError> {
     let body = &bytes[header.body_start..];
     check_capacity(&header, body.len())?;
     match header.encoding {
-        PlyEncoding::Ascii => read_body(&header, AsciiSource::new(body, header.end_line)),
+        PlyEncoding::Ascii => read_body(
+            &header,
+            AsciiSource(text::TokenStream::new(body, header.end_line)),
+        ),
         encoding => read_body(
             &header,
             BinarySource {
@@ -273,42 +276,15 @@ trait Source {
     fn error(&self, kind: ReadErrorKind) -> ParseError;
 }
 
-struct AsciiSource<'a> {
-    lines: Lines<'a>,
-    current: std::vec::IntoIter<&'a [u8]>,
-    line: usize,
-    first_line: usize,
-}
-
-impl<'a> AsciiSource<'a> {
-    fn new(body: &'a [u8], end_line: usize) -> Self {
-        Self {
-            lines: Lines::new(body),
-            current: Vec::new().into_iter(),
-            line: end_line,
-            first_line: end_line,
-        }
-    }
-
-    fn token(&mut self, what: &str) -> Result<&'a [u8], ParseError> {
-        loop {
-            if let Some(t) = self.current.next() {
-                return Ok(t);
-            }
-            let (n, content) = self
-                .lines
-                .next()
-                .ok_or_else(|| self.error(ReadErrorKind::Truncated(what.to_string())))?;
-            self.line = self.first_line + n;
-            self.current = text::tokens(content).collect::<Vec<_>>().into_iter();
-        }
-    }
-}
+struct AsciiSource<'a>(text::TokenStream<'a>);
 
 impl Source for AsciiSource<'_> {
     fn scalar(&mut self, _ty: Scalar, what: &str) -> Result<f64, ParseError> {
-        let token = self.token(what)?;
-        text::parse(token, self.line)
+        let token = self
+            .0
+            .next_token()
+            .ok_or_else(|| self.error(ReadErrorKind::Truncated(what.to_string())))?;
+        text::parse(token, self.0.line())
     }
 
     fn skip(&mut self, ty: Scalar, n: usize, what: &str) -> Result<(), ParseError> {
@@ -316,7 +292,7 @@ impl Source for AsciiSource<'_> {
     }
 
     fn error(&self, kind: ReadErrorKind) -> ParseError {
-        ParseError::at_line(self.line, kind)
+        ParseError::at_line(self.0.line(), kind)
     }
 }
 
@@ -372,46 +348,99 @@ impl Source for BinarySource<'_> {
     }
 }
 
-/// Which properties of an element structura reads.
-struct Roles {
-    xyz: [Option<usize>; 3],
+/// How to read the instances of one element: which properties structura keeps.
+struct Plan<'h> {
+    element: &'h Element,
+    /// Property indices of x, y, z, for the (first) vertex element.
+    xyz: Option<[usize; 3]>,
+    /// Property index of the vertex list, for the (first) face element.
     indices: Option<usize>,
+    vertex_count: usize,
+    /// How the element is named in errors.
+    what: String,
 }
 
-fn roles(element: &Element) -> Result<Roles, ReadErrorKind> {
-    match element.name.as_slice() {
-        b"vertex" => {
-            let xyz = [b"x", b"y", b"z"].map(|n| element.find(&[n]));
-            for i in xyz.iter().flatten() {
-                if matches!(element.properties[*i].1, Property::List { .. }) {
-                    return Err(ReadErrorKind::Syntax(
-                        "vertex coordinate declared as a list".into(),
-                    ));
+impl<'h> Plan<'h> {
+    fn new(
+        element: &'h Element,
+        vertex_count: usize,
+        read_as: Option<&[u8]>,
+    ) -> Result<Self, ReadErrorKind> {
+        let what = format!("a '{}' element", String::from_utf8_lossy(&element.name));
+        let mut plan = Plan {
+            element,
+            xyz: None,
+            indices: None,
+            vertex_count,
+            what,
+        };
+        match read_as {
+            Some(b"vertex") => plan.xyz = Some(coordinates(element)?),
+            Some(b"face") => plan.indices = Some(vertex_list(element)?),
+            _ => {}
+        }
+        Ok(plan)
+    }
+
+    fn read(&self, source: &mut impl Source, mesh: &mut PolygonMesh) -> Result<(), ParseError> {
+        let mut values = [0.0f64; 3];
+        for (i, (_, property)) in self.element.properties.iter().enumerate() {
+            match *property {
+                Property::Scalar(ty) => {
+                    let value = source.scalar(ty, &self.what)?;
+                    if let Some(axis) = self.xyz.and_then(|xyz| xyz.iter().position(|&j| j == i)) {
+                        values[axis] = value;
+                    }
+                }
+                Property::List { count, item } => {
+                    let n = source.scalar(count, &self.what)?;
+                    if !(n >= 0.0 && n.fract() == 0.0) {
+                        return Err(
+                            source.error(ReadErrorKind::Syntax(format!("invalid list length {n}")))
+                        );
+                    }
+                    if self.indices == Some(i) {
+                        read_indices(n as usize, item, self.vertex_count, source, mesh)?;
+                    } else {
+                        source.skip(item, n as usize, &self.what)?;
+                    }
                 }
             }
-            if xyz.iter().any(Option::is_none) {
-                return Err(ReadErrorKind::Syntax(
-                    "the vertex element lacks an x, y or z property".into(),
-                ));
-            }
-            Ok(Roles { xyz, indices: None })
         }
-        b"face" => {
-            let i = element.find(&[b"vertex_indices", b"vertex_index"]);
-            match i.map(|i| &element.properties[i].1) {
-                Some(Property::List { .. }) => Ok(Roles {
-                    xyz: [None; 3],
-                    indices: i,
-                }),
-                _ => Err(ReadErrorKind::Syntax(
-                    "the face element lacks a vertex_indices list".into(),
-                )),
+        if self.xyz.is_some() {
+            if !values.iter().all(|c| c.is_finite()) {
+                return Err(source.error(ReadErrorKind::NonFinite {
+                    vertex: mesh.positions.len(),
+                }));
             }
+            mesh.positions.push(values);
         }
-        _ => Ok(Roles {
-            xyz: [None; 3],
-            indices: None,
-        }),
+        Ok(())
+    }
+}
+
+fn coordinates(element: &Element) -> Result<[usize; 3], ReadErrorKind> {
+    let mut xyz = [0; 3];
+    for (slot, name) in xyz.iter_mut().zip([b"x", b"y", b"z"]) {
+        *slot = element.find(&[name]).ok_or_else(|| {
+            ReadErrorKind::Syntax("the vertex element lacks an x, y or z property".into())
+        })?;
+        if matches!(element.properties[*slot].1, Property::List { .. }) {
+            return Err(ReadErrorKind::Syntax(
+                "vertex coordinate declared as a list".into(),
+            ));
+        }
+    }
+    Ok(xyz)
+}
+
+fn vertex_list(element: &Element) -> Result<usize, ReadErrorKind> {
+    let i = element.find(&[b"vertex_indices", b"vertex_index"]);
+    match i.map(|i| (i, &element.properties[i].1)) {
+        Some((i, Property::List { .. })) => Ok(i),
+        _ => Err(ReadErrorKind::Syntax(
+            "the face element lacks a vertex_indices list".into(),
+        )),
     }
 }
 
@@ -421,76 +450,27 @@ fn read_body(header: &Header, mut source: impl Source) -> Result<PolygonMesh, Pa
         .elements
         .iter()
         .find(|e| e.name == b"vertex")
-        .map(|e| e.count);
+        .map(|e| e.count as usize);
     let vertex_count = vertex_count
         .ok_or_else(|| ParseError::syntax_at_line(header.end_line, "no vertex element"))?;
     let mut seen = (false, false);
     for element in &header.elements {
-        let roles = roles(element).map_err(|k| ParseError::at_line(header.end_line, k))?;
-        let is_vertex = element.name == b"vertex" && !std::mem::replace(&mut seen.0, true);
-        let is_face = element.name == b"face" && !std::mem::replace(&mut seen.1, true);
-        if is_vertex {
+        let first_vertex = element.name == b"vertex" && !std::mem::replace(&mut seen.0, true);
+        let first_face = element.name == b"face" && !std::mem::replace(&mut seen.1, true);
+        let read_as = (first_vertex || first_face).then_some(element.name.as_slice());
+        let plan = Plan::new(element, vertex_count, read_as)
+            .map_err(|k| ParseError::at_line(header.end_line, k))?;
+        if first_vertex {
             mesh.positions.reserve(element.count as usize);
         }
-        if is_face {
+        if first_face {
             mesh.offsets.reserve(element.count as usize);
         }
         for _ in 0..element.count {
-            read_instance(
-                element,
-                &roles,
-                (is_vertex, is_face),
-                vertex_count as usize,
-                &mut source,
-                &mut mesh,
-            )?;
+            plan.read(&mut source, &mut mesh)?;
         }
     }
     Ok(mesh)
-}
-
-fn read_instance(
-    element: &Element,
-    roles: &Roles,
-    (is_vertex, is_face): (bool, bool),
-    vertex_count: usize,
-    source: &mut impl Source,
-    mesh: &mut PolygonMesh,
-) -> Result<(), ParseError> {
-    let what = format!("a '{}' element", String::from_utf8_lossy(&element.name));
-    let mut p = [0.0f64; 3];
-    for (i, (_, property)) in element.properties.iter().enumerate() {
-        match *property {
-            Property::Scalar(ty) => {
-                let value = source.scalar(ty, &what)?;
-                if let Some(axis) = roles.xyz.iter().position(|&r| r == Some(i)) {
-                    p[axis] = value;
-                }
-            }
-            Property::List { count, item } => {
-                let n = source.scalar(count, &what)?;
-                if !(n >= 0.0 && n.fract() == 0.0) {
-                    return Err(
-                        source.error(ReadErrorKind::Syntax(format!("invalid list length {n}")))
-                    );
-                }
-                if is_face && roles.indices == Some(i) {
-                    read_indices(n as usize, item, vertex_count, source, mesh)?;
-                } else {
-                    source.skip(item, n as usize, &what)?;
-                }
-            }
-        }
-    }
-    if is_vertex {
-        if !p.iter().all(|c| c.is_finite()) {
-            return Err(source.error(ReadErrorKind::NonFinite {
-                vertex: mesh.positions.len(),
-            }));
-        }
-        mesh.positions.push(p);
-    }
-    Ok(())
 }
 
 fn read_indices(

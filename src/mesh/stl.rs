@@ -9,7 +9,7 @@
 
 use super::error::{ParseError, ReadErrorKind};
 use super::format::is_binary_stl;
-use super::text::{self, Lines};
+use super::text::{self, TokenStream};
 use super::{PolygonMesh, VertexId};
 
 const HEADER: usize = 84;
@@ -80,27 +80,19 @@ fn read_binary(bytes: &[u8]) -> Result<PolygonMesh, ParseError> {
 }
 
 /// Tokens of an ASCII STL, with their line numbers.
-struct Tokens<'a> {
-    lines: Lines<'a>,
-    line: Vec<&'a [u8]>,
-    next: usize,
-    number: usize,
-}
+struct Tokens<'a>(TokenStream<'a>);
 
 impl<'a> Tokens<'a> {
     fn next(&mut self) -> Option<&'a [u8]> {
-        while self.next == self.line.len() {
-            let (n, content) = self.lines.next()?;
-            self.number = n;
-            self.line = text::tokens(content).collect();
-            self.next = 0;
-        }
-        self.next += 1;
-        Some(self.line[self.next - 1])
+        self.0.next_token()
     }
 
     fn skip_line(&mut self) {
-        self.next = self.line.len();
+        self.0.skip_line();
+    }
+
+    fn line(&self) -> usize {
+        self.0.line()
     }
 
     fn expect(&mut self, word: &str) -> Result<(), ParseError> {
@@ -112,7 +104,7 @@ impl<'a> Tokens<'a> {
                     .take(40)
                     .collect::<String>();
                 Err(ParseError::syntax_at_line(
-                    self.number,
+                    self.line(),
                     format!("expected '{word}', found '{found}'"),
                 ))
             }
@@ -120,14 +112,14 @@ impl<'a> Tokens<'a> {
         }
     }
 
-    fn number(&mut self) -> Result<f64, ParseError> {
+    fn coordinate(&mut self) -> Result<f64, ParseError> {
         let token = self.next().ok_or_else(|| self.truncated())?;
-        text::parse(token, self.number)
+        text::parse(token, self.line())
     }
 
     fn truncated(&self) -> ParseError {
         ParseError::at_line(
-            self.number,
+            self.line(),
             ReadErrorKind::Truncated("an ASCII STL solid".into()),
         )
     }
@@ -135,12 +127,7 @@ impl<'a> Tokens<'a> {
 
 fn read_ascii(bytes: &[u8]) -> Result<PolygonMesh, ParseError> {
     let mut mesh = PolygonMesh::default();
-    let mut tokens = Tokens {
-        lines: Lines::new(bytes),
-        line: Vec::new(),
-        next: 0,
-        number: 0,
-    };
+    let mut tokens = Tokens(TokenStream::new(bytes, 0));
     while let Some(first) = tokens.next() {
         if first != b"solid" {
             let found = String::from_utf8_lossy(first)
@@ -148,7 +135,7 @@ fn read_ascii(bytes: &[u8]) -> Result<PolygonMesh, ParseError> {
                 .take(40)
                 .collect::<String>();
             return Err(ParseError::syntax_at_line(
-                tokens.number,
+                tokens.line(),
                 format!("expected 'solid', found '{found}'"),
             ));
         }
@@ -172,7 +159,7 @@ fn read_solid(tokens: &mut Tokens, mesh: &mut PolygonMesh) -> Result<(), ParseEr
                     .take(40)
                     .collect::<String>();
                 let message = format!("expected 'facet' or 'endsolid', found '{found}'");
-                return Err(ParseError::syntax_at_line(tokens.number, message));
+                return Err(ParseError::syntax_at_line(tokens.line(), message));
             }
             None => return Err(tokens.truncated()),
         }
@@ -182,7 +169,7 @@ fn read_solid(tokens: &mut Tokens, mesh: &mut PolygonMesh) -> Result<(), ParseEr
 fn read_facet(tokens: &mut Tokens, mesh: &mut PolygonMesh) -> Result<(), ParseError> {
     tokens.expect("normal")?;
     for _ in 0..3 {
-        tokens.number()?;
+        tokens.coordinate()?;
     }
     tokens.expect("outer")?;
     tokens.expect("loop")?;
@@ -191,17 +178,21 @@ fn read_facet(tokens: &mut Tokens, mesh: &mut PolygonMesh) -> Result<(), ParseEr
     loop {
         match tokens.next() {
             Some(b"vertex") => {
-                let p = [tokens.number()?, tokens.number()?, tokens.number()?];
+                let p = [
+                    tokens.coordinate()?,
+                    tokens.coordinate()?,
+                    tokens.coordinate()?,
+                ];
                 let vertex = mesh.positions.len();
                 if !p.iter().all(|c| c.is_finite()) {
                     return Err(ParseError::at_line(
-                        tokens.number,
+                        tokens.line(),
                         ReadErrorKind::NonFinite { vertex },
                     ));
                 }
                 if vertex >= u32::MAX as usize {
                     return Err(ParseError::at_line(
-                        tokens.number,
+                        tokens.line(),
                         ReadErrorKind::TooLarge("vertices"),
                     ));
                 }
@@ -212,7 +203,7 @@ fn read_facet(tokens: &mut Tokens, mesh: &mut PolygonMesh) -> Result<(), ParseEr
             Some(b"endloop") => break,
             Some(_) => {
                 return Err(ParseError::syntax_at_line(
-                    tokens.number,
+                    tokens.line(),
                     "expected 'vertex' or 'endloop'",
                 ));
             }
@@ -221,7 +212,7 @@ fn read_facet(tokens: &mut Tokens, mesh: &mut PolygonMesh) -> Result<(), ParseEr
     }
     if count < 3 {
         return Err(ParseError::at_line(
-            tokens.number,
+            tokens.line(),
             ReadErrorKind::FaceTooSmall { face, count },
         ));
     }

@@ -57,6 +57,53 @@ impl<'a> Iterator for Lines<'a> {
     }
 }
 
+/// Whitespace-separated tokens across lines, with the line of each.
+pub struct TokenStream<'a> {
+    lines: Lines<'a>,
+    rest: &'a [u8],
+    line: usize,
+}
+
+impl<'a> TokenStream<'a> {
+    /// Tokens of `bytes`, whose first line is line `first_line + 1` of the file.
+    pub fn new(bytes: &'a [u8], first_line: usize) -> Self {
+        Self {
+            lines: Lines::new(bytes),
+            rest: &[],
+            line: first_line,
+        }
+    }
+
+    /// The next token, or None at the end.
+    pub fn next_token(&mut self) -> Option<&'a [u8]> {
+        loop {
+            let start = self.rest.iter().position(|b| !b.is_ascii_whitespace());
+            if let Some(start) = start {
+                let rest = &self.rest[start..];
+                let end = rest
+                    .iter()
+                    .position(|b| b.is_ascii_whitespace())
+                    .unwrap_or(rest.len());
+                self.rest = &rest[end..];
+                return Some(&rest[..end]);
+            }
+            let (_, content) = self.lines.next()?;
+            self.line += 1;
+            self.rest = content;
+        }
+    }
+
+    /// Drops the rest of the current line.
+    pub fn skip_line(&mut self) {
+        self.rest = &[];
+    }
+
+    /// The line of the last token returned.
+    pub fn line(&self) -> usize {
+        self.line
+    }
+}
+
 /// The line up to a `#` comment.
 pub fn strip_comment(line: &[u8]) -> &[u8] {
     line.iter()
@@ -115,6 +162,17 @@ mod tests {
         assert_eq!(lines.next_statement(), Some((1, &b"a"[..])));
         assert_eq!(lines.next_statement(), Some((4, &b"b "[..])));
         assert_eq!(lines.next_statement(), None);
+    }
+
+    #[test]
+    fn token_streams_cross_lines_and_count_them() {
+        let mut s = TokenStream::new(b"a b\r\n\n c\nd e\n", 10);
+        assert_eq!((s.next_token(), s.line()), (Some(&b"a"[..]), 11));
+        assert_eq!((s.next_token(), s.line()), (Some(&b"b"[..]), 11));
+        assert_eq!((s.next_token(), s.line()), (Some(&b"c"[..]), 13));
+        s.next_token();
+        s.skip_line();
+        assert_eq!(s.next_token(), None);
     }
 
     #[test]

@@ -111,6 +111,13 @@ pub(crate) fn atomic_write(
         .prefix(".structura-")
         .suffix(".tmp")
         .tempfile_in(dir)?;
+    // Temporary files are private (0600); the result is an ordinary file.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        file.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(0o644))?;
+    }
     {
         let mut out = BufWriter::new(file.as_file_mut());
         body(&mut out)?;

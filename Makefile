@@ -1,0 +1,38 @@
+# structura: set-up, demo and tests on a fresh Debian machine.
+#   make demo   # runs the main job on a bundled fixture
+#   make test   # runs every test
+# Both install the missing system packages first (with sudo when not root).
+
+SHELL := /bin/bash
+CARGO ?= cargo
+# System packages the build and the tests need: Cbc for face selection,
+# pkg-config to find it, m4 for building GMP (gmp-mpfr-sys).
+APT_PACKAGES := coinor-libcbc-dev pkg-config m4
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+DEMO_INPUT := fixtures/gable-house.obj
+
+.PHONY: deps demo test fixtures bench clean
+
+deps:
+	@command -v $(CARGO) >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs) first" >&2; exit 1; }
+	@missing=""; for p in $(APT_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	fi
+
+demo: deps
+	$(CARGO) run --release --quiet -- info $(DEMO_INPUT)
+
+test: deps
+	$(CARGO) test --all-targets
+	$(CARGO) test --doc
+
+# Regenerates fixtures/ from the code that builds them (tests/fixtures.rs).
+fixtures:
+	STRUCTURA_BLESS=1 $(CARGO) test --test fixtures
+
+clean:
+	$(CARGO) clean
