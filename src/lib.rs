@@ -41,6 +41,11 @@ pub mod mesh;
 
 pub use mesh::error::{ReadError, WriteError};
 
+/// The README's examples, compiled and run as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
+
 /// Any error of the library, by the stage that raised it.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
