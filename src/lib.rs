@@ -11,6 +11,7 @@
 //! | stage | module | input → output |
 //! |---|---|---|
 //! | mesh | [`mesh`] | file → indexed triangle mesh, hygiene counts, adjacency ([`mesh::Topology`]), validity report ([`mesh::MeshReport`]) |
+//! | exact kernel | [`exact`] | f64 planes → exact planes, plane-triple points, lines, exact sign predicates (two backends) |
 //!
 //! # Example
 //!
@@ -37,6 +38,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs, rustdoc::broken_intra_doc_links)]
 
+pub mod exact;
 pub mod mesh;
 
 pub use mesh::error::{ReadError, WriteError};

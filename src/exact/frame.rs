@@ -1,0 +1,90 @@
+//! The 2D frame of a plane and the predicates inside it.
+
+use std::cmp::Ordering;
+
+use super::number::{Number, Sign};
+use super::plane::ExactPlane;
+use super::point::ExactPoint;
+
+/// A plane's 2D frame: drop the coordinate of the normal's largest
+/// component (in absolute value; the first such axis on ties).
+///
+/// The projection is exact but not isometric. It keeps orientation as seen
+/// from the side the normal points to: when the dropped component is
+/// negative, the two kept coordinates are swapped. So a polygon that is
+/// counter-clockwise seen from the normal side has positive 2D area, and
+/// true 3D areas are 2D areas times [`Frame::area_factor`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    /// The dropped axis.
+    pub dropped: usize,
+    /// The two kept axes, in 2D order (x of the frame, then y).
+    pub kept: [usize; 2],
+    area_factor: f64,
+}
+
+impl Frame {
+    /// The frame of `plane`.
+    pub fn of<N: Number>(plane: &ExactPlane<N>) -> Frame {
+        let n = plane.normal();
+        let magnitude = |c: &N| {
+            if c.sign() == Sign::Negative {
+                c.neg()
+            } else {
+                c.clone()
+            }
+        };
+        let abs = [0, 1, 2].map(|i| magnitude(&n[i]));
+        let dropped = (0..3).fold(0, |best, i| if abs[i] > abs[best] { i } else { best });
+        let (u, v) = ((dropped + 1) % 3, (dropped + 2) % 3);
+        let kept = if n[dropped].sign() == Sign::Negative {
+            [v, u]
+        } else {
+            [u, v]
+        };
+        let f = n.map(|c| c.to_f64());
+        let area_factor = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt() / f[dropped].abs();
+        Frame {
+            dropped,
+            kept,
+            area_factor,
+        }
+    }
+
+    /// The 2D coordinates of a point (or a direction) of the plane.
+    pub fn project<N: Number>(&self, p: &[N; 3]) -> [N; 2] {
+        [p[self.kept[0]].clone(), p[self.kept[1]].clone()]
+    }
+
+    /// The 2D coordinates of a point.
+    pub fn project_point<N: Number>(&self, p: &ExactPoint<N>) -> [N; 2] {
+        self.project(&p.coords)
+    }
+
+    /// `|n| / |n_dropped|`: a 2D area in this frame times this factor is the
+    /// true 3D area (in f64: areas are scores, not topology).
+    pub fn area_factor(&self) -> f64 {
+        self.area_factor
+    }
+}
+
+/// The orientation of the 2D triangle `(a, b, c)`: positive when counter-clockwise.
+pub fn orient2d<N: Number>(a: &[N; 2], b: &[N; 2], c: &[N; 2]) -> Sign {
+    let (ux, uy) = (b[0].sub(&a[0]), b[1].sub(&a[1]));
+    let (vx, vy) = (c[0].sub(&a[0]), c[1].sub(&a[1]));
+    Sign::of(ux.mul(&vy).cmp(&uy.mul(&vx)))
+}
+
+/// The counter-clockwise angular order of two non-zero 2D directions,
+/// measuring angles in `[0, 2π)` from the +x axis. Equal directions (same
+/// sense, any length) compare `Equal`.
+pub fn cmp_angle<N: Number>(a: &[N; 2], b: &[N; 2]) -> Ordering {
+    let half = |d: &[N; 2]| match (d[1].sign(), d[0].sign()) {
+        (Sign::Positive, _) | (Sign::Zero, Sign::Positive) => 0,
+        _ => 1,
+    };
+    half(a).cmp(&half(b)).then_with(|| {
+        let turn = a[0].mul(&b[1]).cmp(&a[1].mul(&b[0]));
+        turn.reverse()
+    })
+}

@@ -1,0 +1,95 @@
+//! The line of two planes, and order along it.
+
+use std::cmp::Ordering;
+
+use super::number::Number;
+use super::plane::ExactPlane;
+use super::point::{ExactPoint, triple_point};
+
+/// The line where two non-parallel planes meet.
+///
+/// Its direction is exactly the cross product of the two normals, and its
+/// point the foot of the perpendicular from the origin (the point of the two
+/// planes and the plane through the origin normal to the direction). Points
+/// on it are not constructed here: the crossing of `line(a, b)` with a plane
+/// `c` is [`triple_point`]`(a, b, c)`.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Line<N> {
+    planes: [ExactPlane<N>; 2],
+    direction: [N; 3],
+    point: ExactPoint<N>,
+}
+
+/// `u × v`.
+pub(crate) fn cross<N: Number>(u: &[N; 3], v: &[N; 3]) -> [N; 3] {
+    let c = |i: usize, j: usize| u[i].mul(&v[j]).sub(&u[j].mul(&v[i]));
+    [c(1, 2), c(2, 0), c(0, 1)]
+}
+
+/// `u · v`.
+pub(crate) fn dot<N: Number>(u: &[N; 3], v: &[N; 3]) -> N {
+    u[0].mul(&v[0]).add(&u[1].mul(&v[1])).add(&u[2].mul(&v[2]))
+}
+
+impl<N: Number> Line<N> {
+    /// The line of planes `p` and `q`; None when they are parallel or coincide.
+    pub fn of(p: &ExactPlane<N>, q: &ExactPlane<N>) -> Option<Self> {
+        let direction = cross(&p.normal(), &q.normal());
+        if direction.iter().all(Number::is_zero) {
+            return None;
+        }
+        let through_origin = ExactPlane::from_coefficients([
+            direction[0].clone(),
+            direction[1].clone(),
+            direction[2].clone(),
+            N::zero(),
+        ])?;
+        let point = triple_point(p, q, &through_origin)?;
+        Some(Line {
+            planes: [p.clone(), q.clone()],
+            direction,
+            point,
+        })
+    }
+
+    /// The two planes, in the order given.
+    pub fn planes(&self) -> &[ExactPlane<N>; 2] {
+        &self.planes
+    }
+
+    /// The direction `n_p × n_q`.
+    pub fn direction(&self) -> &[N; 3] {
+        &self.direction
+    }
+
+    /// A point on the line.
+    pub fn point(&self) -> &ExactPoint<N> {
+        &self.point
+    }
+
+    /// Whether `p` lies exactly on the line.
+    pub fn contains(&self, p: &ExactPoint<N>) -> bool {
+        self.planes.iter().all(|plane| plane.contains(p))
+    }
+
+    /// The order of two points of the line along its direction: `Less` when
+    /// `a` comes before `b`. A total order on the line's points (the
+    /// projection onto the direction is injective there); for points off the
+    /// line it orders their projections.
+    pub fn cmp_along(&self, a: &ExactPoint<N>, b: &ExactPoint<N>) -> Ordering {
+        debug_assert!(
+            self.contains(a) && self.contains(b),
+            "cmp_along needs points on the line"
+        );
+        dot(&self.direction, &a.coords).cmp(&dot(&self.direction, &b.coords))
+    }
+
+    /// Whether two lines are the same set of points (directions parallel,
+    /// in either sense, and a common point).
+    pub fn coincides(&self, other: &Line<N>) -> bool {
+        cross(&self.direction, &other.direction)
+            .iter()
+            .all(Number::is_zero)
+            && other.contains(&self.point)
+    }
+}

@@ -1,0 +1,145 @@
+//! Exact planes `a·x + b·y + c·z + d = 0`, kept as coprime integers.
+
+use super::number::{Number, Sign};
+use super::point::ExactPoint;
+
+/// An oriented plane `a·x + b·y + c·z + d = 0` with exact coefficients.
+///
+/// **Invariant:** the coefficients are coprime integers and `(a, b, c) ≠ 0`.
+/// This is the canonical form of the oriented plane (scaling by a positive
+/// factor changes nothing), so two `ExactPlane`s are equal exactly when they
+/// are the same oriented plane. The positive side is where the expression is
+/// positive, the side the normal `(a, b, c)` points to.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ExactPlane<N> {
+    coefficients: [N; 4],
+}
+
+/// Quantisation of fitted planes to a grid, so exact numbers stay small.
+///
+/// The plane is scaled to a unit normal; each normal component is rounded
+/// to a multiple of `2^-normal_bits` and the offset to a multiple of
+/// `2^-offset_bits` (model units). What it changes: with
+/// `η = 0.87 · 2^-normal_bits` (half a grid cell's diagonal, bounding the
+/// change of the normal vector) and `ε = 2^-(offset_bits + 1)`, every point
+/// of the original plane within distance `R` of the origin lies within
+/// `(η·R + ε) / (1 − η)` of the quantised plane. With the defaults
+/// (`normal_bits = 24`, `offset_bits = 20`): 4.8e-7 units near the origin,
+/// 5.2e-5 units at 1 km. Keep coordinates near the origin (translate the
+/// model first) to keep this small. The coefficients then fit in about
+/// `normal_bits + log2(|offset|) + offset_bits` bits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Quantisation {
+    /// Bits after the binary point kept in each unit-normal component.
+    pub normal_bits: u32,
+    /// Bits after the binary point kept in the offset.
+    pub offset_bits: u32,
+}
+
+impl Default for Quantisation {
+    fn default() -> Self {
+        Quantisation {
+            normal_bits: 24,
+            offset_bits: 20,
+        }
+    }
+}
+
+impl<N: Number> ExactPlane<N> {
+    /// The plane with these coefficients, brought to canonical form; None
+    /// when `(a, b, c) = 0`.
+    pub fn from_coefficients(coefficients: [N; 4]) -> Option<Self> {
+        if coefficients[..3].iter().all(Number::is_zero) {
+            return None;
+        }
+        let lcm = coefficients
+            .iter()
+            .fold(N::from_i64(1), |l, c| l.lcm(&c.denom()));
+        let integers = coefficients.map(|c| c.mul(&lcm));
+        let gcd = integers.iter().fold(N::zero(), |g, c| g.gcd(c));
+        Some(ExactPlane {
+            coefficients: integers.map(|c| c.div(&gcd)),
+        })
+    }
+
+    /// The plane `normal · x + offset = 0`, converted exactly: every finite
+    /// f64 is a rational, so nothing is rounded. None for a zero or
+    /// non-finite normal or a non-finite offset.
+    ///
+    /// This is one of the two places where f64 becomes exact (with
+    /// [`ExactPoint::from_f64`]).
+    pub fn from_f64(normal: [f64; 3], offset: f64) -> Option<Self> {
+        let [a, b, c] = normal;
+        let coefficients = [a, b, c, offset].map(N::from_f64);
+        if coefficients.iter().any(Option::is_none) {
+            return None;
+        }
+        Self::from_coefficients(coefficients.map(|c| c.expect("checked")))
+    }
+
+    /// The plane `normal · x + offset = 0` after [`Quantisation`]: the
+    /// normal is scaled to unit length and both are rounded to the grid.
+    /// None when the normal is zero or anything is not finite.
+    pub fn from_f64_quantised(normal: [f64; 3], offset: f64, grid: Quantisation) -> Option<Self> {
+        let length = normal.iter().map(|c| c * c).sum::<f64>().sqrt();
+        if !(length.is_finite() && length > 0.0 && offset.is_finite()) {
+            return None;
+        }
+        let round = |x: f64, bits: u32| {
+            (x * f64::powi(2.0, bits as i32)).round() / f64::powi(2.0, bits as i32)
+        };
+        let unit = normal.map(|c| round(c / length, grid.normal_bits));
+        Self::from_f64(unit, round(offset / length, grid.offset_bits))
+    }
+
+    /// The axis-aligned plane `x[axis] = value`, normal `+e_axis`.
+    ///
+    /// # Panics
+    /// When `axis > 2` or `value` is not finite.
+    pub fn axis_aligned(axis: usize, value: f64) -> Self {
+        let mut normal = [0.0; 3];
+        normal[axis] = 1.0;
+        Self::from_f64(normal, -value).expect("finite axis-aligned plane")
+    }
+
+    /// `(a, b, c, d)`.
+    pub fn coefficients(&self) -> &[N; 4] {
+        &self.coefficients
+    }
+
+    /// The normal `(a, b, c)`.
+    pub fn normal(&self) -> [N; 3] {
+        [0, 1, 2].map(|i| self.coefficients[i].clone())
+    }
+
+    /// The plane with the opposite orientation.
+    pub fn flipped(&self) -> Self {
+        ExactPlane {
+            coefficients: self.coefficients.clone().map(|c| c.neg()),
+        }
+    }
+
+    /// `a·x + b·y + c·z + d` at `p`.
+    pub fn eval(&self, p: &ExactPoint<N>) -> N {
+        let [a, b, c, d] = &self.coefficients;
+        let [x, y, z] = &p.coords;
+        a.mul(x).add(&b.mul(y)).add(&c.mul(z)).add(d)
+    }
+
+    /// Which side of the plane `p` lies on (exact).
+    pub fn side(&self, p: &ExactPoint<N>) -> Sign {
+        self.eval(p).sign()
+    }
+
+    /// Whether `p` lies exactly on the plane.
+    pub fn contains(&self, p: &ExactPoint<N>) -> bool {
+        self.eval(p).is_zero()
+    }
+
+    /// The coefficients rounded to f64, scaled so that the normal has unit length.
+    pub fn to_f64(&self) -> ([f64; 3], f64) {
+        let [a, b, c, d] = self.coefficients.clone().map(|x| x.to_f64());
+        let length = (a * a + b * b + c * c).sqrt();
+        ([a / length, b / length, c / length], d / length)
+    }
+}
