@@ -6,8 +6,9 @@
 SHELL := /bin/bash
 CARGO ?= cargo
 # System packages the build and the tests need: Cbc for face selection,
-# pkg-config to find it, m4 for building GMP (gmp-mpfr-sys).
-APT_PACKAGES := coinor-libcbc-dev pkg-config m4
+# pkg-config to find it, m4 for building GMP (gmp-mpfr-sys), and CGAL with
+# g++ for the cross-check tests (tests/cgal/).
+APT_PACKAGES := coinor-libcbc-dev pkg-config m4 g++ libcgal-dev libgmp-dev libmpfr-dev
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 DEMO_INPUT := fixtures/gable-house.obj
 
@@ -26,9 +27,12 @@ deps:
 demo: deps
 	$(CARGO) run --release --quiet -- info $(DEMO_INPUT)
 
+# --all-features runs the kernel's tests on both exact backends (rug and
+# num-rational) and compares them; the last line checks the pure-Rust build.
 test: deps
-	$(CARGO) test --all-targets
-	$(CARGO) test --doc
+	$(CARGO) test --all-targets --all-features
+	$(CARGO) test --doc --all-features
+	$(CARGO) test --lib --no-default-features --features num-rational exact::
 
 # Regenerates fixtures/ from the code that builds them (tests/fixtures.rs).
 fixtures:
