@@ -27,7 +27,7 @@ demo: deps
 	$(CARGO) run --release --quiet -- info $(DEMO_INPUT)
 
 test: deps
-	$(CARGO) test --all-targets
+	$(CARGO) test --all-targets --features testing
 	$(CARGO) test --doc
 
 # Regenerates fixtures/ from the code that builds them (tests/fixtures.rs).

@@ -38,6 +38,7 @@
 #![warn(missing_docs, rustdoc::broken_intra_doc_links)]
 
 pub mod mesh;
+pub mod synth;
 
 pub use mesh::error::{ReadError, WriteError};
 

@@ -33,6 +33,7 @@ pub use format::{Format, PlyEncoding};
 pub use hygiene::{Cleaned, HygieneCounts, clean};
 pub use report::{BoundingBox, ComponentReport, MeshReport};
 pub use topology::{RingWalker, Topology};
+pub(crate) use write::atomic_write;
 pub use write::{WriteOptions, write_mesh, write_mesh_with};
 
 /// Index of a vertex in a mesh's position array.

@@ -1,0 +1,111 @@
+//! The ground-truth JSON of a synthetic building.
+//!
+//! Format (`"format": "structura-synth-truth"`, `"version": 1`):
+//! `source` (procedural kind and dimensions, or CityJSON file and id),
+//! `params` (every [`SynthParams`] field), `rotation_degrees`, `size`
+//! (bounding-box diagonal of the model), `area` and `volume` of the model,
+//! `planes` (`id`, outward unit `normal`, `offset` with `normal · x =
+//! offset`, `area`, `semantic` roof / wall / ground, `max_deviation` of the
+//! model's corners, `in_mesh`: whether the mesh has triangles on it), the
+//! true `model` (`vertices`, `faces` with `outer`, `holes` and `plane`), and
+//! `triangle_planes`: the true plane of each triangle of the mesh, in order.
+
+use std::io::Write;
+use std::path::Path;
+
+use serde::Serialize;
+
+use super::{Plane, PlaneId, PolygonalModel, Source, SynthParams, Synthetic};
+use crate::mesh::{WriteError, WriteErrorKind, atomic_write};
+
+/// A plane of the truth file.
+#[derive(Clone, Debug, Serialize)]
+pub struct TruthPlane<'a> {
+    /// Its id (index in `planes`).
+    pub id: PlaneId,
+    /// The plane.
+    #[serde(flatten)]
+    pub plane: &'a Plane,
+    /// Whether any triangle of the mesh lies on it.
+    pub in_mesh: bool,
+}
+
+/// The ground truth of a [`Synthetic`], as written to JSON.
+#[derive(Clone, Debug, Serialize)]
+pub struct Truth<'a> {
+    /// Always `"structura-synth-truth"`.
+    pub format: &'static str,
+    /// Format version (1).
+    pub version: u32,
+    /// Where the model came from.
+    pub source: &'a Source,
+    /// The parameters used.
+    pub params: &'a SynthParams,
+    /// The rotation applied, in degrees.
+    pub rotation_degrees: f64,
+    /// Bounding-box diagonal of the model.
+    pub size: f64,
+    /// Surface area of the model.
+    pub area: f64,
+    /// Volume of the model.
+    pub volume: f64,
+    /// The true planes.
+    pub planes: Vec<TruthPlane<'a>>,
+    /// The true polygonal model.
+    pub model: &'a PolygonalModel,
+    /// The true plane of each mesh triangle.
+    pub triangle_planes: &'a [PlaneId],
+}
+
+impl<'a> Truth<'a> {
+    /// The truth of `synthetic`.
+    pub fn new(synthetic: &'a Synthetic) -> Self {
+        let model = &synthetic.model;
+        let mut in_mesh = vec![false; model.planes.len()];
+        for p in &synthetic.triangle_planes {
+            in_mesh[p.index()] = true;
+        }
+        Truth {
+            format: "structura-synth-truth",
+            version: 1,
+            source: &synthetic.source,
+            params: &synthetic.params,
+            rotation_degrees: synthetic.rotation_degrees,
+            size: model.size(),
+            area: model.area(),
+            volume: model.volume(),
+            planes: model
+                .planes
+                .iter()
+                .enumerate()
+                .map(|(i, plane)| TruthPlane {
+                    id: PlaneId(i as u32),
+                    plane,
+                    in_mesh: in_mesh[i],
+                })
+                .collect(),
+            model,
+            triangle_planes: &synthetic.triangle_planes,
+        }
+    }
+}
+
+/// Writes the truth of `synthetic` to `path` as JSON, atomically.
+///
+/// # Errors
+/// [`WriteError`] when the file cannot be written (nothing is left behind).
+pub fn write_truth(path: &Path, synthetic: &Synthetic) -> Result<(), WriteError> {
+    write_json(path, &Truth::new(synthetic))
+}
+
+/// Writes any serialisable value as pretty JSON, atomically.
+pub(crate) fn write_json(path: &Path, value: &impl Serialize) -> Result<(), WriteError> {
+    atomic_write(path, |out| {
+        serde_json::to_writer_pretty(&mut *out, value).map_err(std::io::Error::other)?;
+        out.write_all(b"\n")
+    })
+    .map_err(|e| WriteError {
+        path: path.to_path_buf(),
+        kind: WriteErrorKind::Io(e),
+    })
+}
