@@ -24,7 +24,7 @@
 //! assert!((report.surface_area - house.model.area()).abs() < 1e-9 * house.model.area());
 //! ```
 
-// mod cityjson;
+mod cityjson;
 mod densify;
 mod error;
 mod geometry;
@@ -38,7 +38,7 @@ mod truth;
 
 use serde::{Deserialize, Serialize};
 
-// pub use cityjson::{CityBuilding, read_cityjson};
+pub use cityjson::{CityBuilding, Unusable, read_cityjson};
 pub use error::{ModelError, SynthError};
 pub use model::{ModelFace, Plane, PlaneId, Polygon3, PolygonalModel, Semantic};
 pub use procedural::{Dimensions, Kind, build};

@@ -439,13 +439,16 @@ fn orient(vertices: &[Point3], faces: &mut [Vec<Vec<VertexId>>]) -> Result<(), M
     }
     let directed = directed_edges(faces);
     let mut flip: Vec<Option<bool>> = vec![None; faces.len()];
+    let mut components: Vec<Vec<usize>> = Vec::new();
     for start in 0..faces.len() {
         if flip[start].is_some() {
             continue;
         }
         flip[start] = Some(false);
         let mut stack = vec![start];
+        let mut component = Vec::new();
         while let Some(f) = stack.pop() {
+            component.push(f);
             let flipped = flip[f] == Some(true);
             for ring in &faces[f] {
                 for (a, b) in ring_edges(ring) {
@@ -469,15 +472,21 @@ fn orient(vertices: &[Point3], faces: &mut [Vec<Vec<VertexId>>]) -> Result<(), M
                 }
             }
         }
+        components.push(component);
     }
     for (rings, flip) in faces.iter_mut().zip(flip) {
         if flip == Some(true) {
             rings.iter_mut().for_each(|r| r.reverse());
         }
     }
-    let volume = signed_volume(vertices, faces);
-    if volume < 0.0 {
-        faces.iter_mut().flatten().for_each(|r| r.reverse());
+    // Each connected shell is turned outward on its own.
+    for component in components {
+        let shell: Vec<Vec<Vec<VertexId>>> = component.iter().map(|&f| faces[f].clone()).collect();
+        if signed_volume(vertices, &shell) < 0.0 {
+            for f in component {
+                faces[f].iter_mut().for_each(|r| r.reverse());
+            }
+        }
     }
     Ok(())
 }

@@ -1,0 +1,457 @@
+//! Buildings of CityJSON 1.x / 2.0 files (and CityJSONSeq `.jsonl`) as true models.
+//!
+//! - Vertices are decoded with the file's `transform` (`v · scale + translate`).
+//! - A building's geometry is its own when it has one of LoD ≥ 2, otherwise
+//!   that of its `BuildingPart` children, each part taking its own highest
+//!   LoD ≥ 2. Of the building's own geometries the highest LoD is used.
+//! - `Solid` (outer shell; inner shells, i.e. cavities, are ignored),
+//!   `MultiSolid` / `CompositeSolid` (outer shells), `MultiSurface` and
+//!   `CompositeSurface` are read; template instances are not.
+//! - Semantic surfaces give roof / wall / ground; other surface types and
+//!   surfaces without semantics are classified by their normal.
+//! - Faces that appear twice with the same corners (walls shared by two
+//!   parts) cancel, so touching parts become one closed surface.
+//! - Each face's true plane is fitted (Newell normal, mean offset); a face
+//!   whose corners lie farther than the modelling tolerance
+//!   (`SynthParams::planarity_tolerance`, 1 cm by default) from it makes the
+//!   building unusable. Within it, the dense mesh's boundary points keep the
+//!   file's corners (the deviation is reported per plane); interior points
+//!   lie on the fitted plane.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use serde_json::Value;
+
+use super::model::{Polygon3, PolygonalModel, Semantic};
+use super::{ModelError, SynthError};
+use crate::mesh::Point3;
+
+/// Why a building of a city model cannot be used.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Unusable {
+    /// Neither the building nor its parts have a geometry of LoD 2 or more.
+    #[error("no LoD >= 2 geometry (LoDs present: {lods})")]
+    NoLod2 {
+        /// The LoDs found, comma-separated, or "none".
+        lods: String,
+    },
+    /// The geometry's structure is broken (the message says where); fix the file.
+    #[error("malformed geometry: {0}")]
+    Malformed(String),
+    /// The surfaces do not make a closed planar model (see [`ModelError`]).
+    #[error(transparent)]
+    Model(#[from] ModelError),
+}
+
+/// One building of a CityJSON file.
+#[derive(Clone, Debug)]
+pub struct CityBuilding {
+    /// The building's id.
+    pub id: String,
+    /// The LoD used (the highest ≥ 2 present), when there is one.
+    pub lod: Option<String>,
+    /// The true model, or why there is none.
+    pub model: Result<PolygonalModel, Unusable>,
+}
+
+/// Reads every building (`Building` city objects) of a CityJSON file, in id order
+/// (CityJSONSeq: in file order, then id order within a feature).
+///
+/// # Errors
+/// [`SynthError::CityJson`] naming the file when it cannot be read, is not
+/// JSON (with line and column), or is not CityJSON. Problems of single
+/// buildings are not errors: they are in [`CityBuilding::model`].
+pub fn read_cityjson(
+    path: &Path,
+    planarity_tolerance: f64,
+) -> Result<Vec<CityBuilding>, SynthError> {
+    let fail = |message: String| SynthError::CityJson {
+        path: path.to_path_buf(),
+        message,
+    };
+    let text =
+        std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read the file: {e}")))?;
+    let is_seq = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("jsonl"));
+    let mut documents = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        if is_seq && line.trim().is_empty() {
+            continue;
+        }
+        if !is_seq {
+            documents.push(parse(&text).map_err(|e| fail(e))?);
+            break;
+        }
+        documents.push(parse(line).map_err(|e| fail(format!("line {}: {e}", n + 1)))?);
+    }
+    let header = documents
+        .first()
+        .ok_or_else(|| fail("the file is empty".into()))?;
+    if header.get("type").and_then(Value::as_str) != Some("CityJSON") {
+        return Err(fail(
+            "not a CityJSON file (no \"type\": \"CityJSON\")".into(),
+        ));
+    }
+    let transform = Transform::of(header).map_err(fail)?;
+    let mut buildings = Vec::new();
+    for (k, doc) in documents.iter().enumerate() {
+        let where_ = if is_seq {
+            format!("line {}: ", k + 1)
+        } else {
+            String::new()
+        };
+        let vertices =
+            decode_vertices(doc, &transform).map_err(|e| fail(format!("{where_}{e}")))?;
+        let objects = match doc.get("CityObjects") {
+            Some(Value::Object(map)) => map,
+            _ => return Err(fail(format!("{where_}no \"CityObjects\" object"))),
+        };
+        for (id, object) in objects {
+            if object.get("type").and_then(Value::as_str) == Some("Building") {
+                buildings.push(building(
+                    id,
+                    object,
+                    objects,
+                    &vertices,
+                    planarity_tolerance,
+                ));
+            }
+        }
+    }
+    Ok(buildings)
+}
+
+fn parse(text: &str) -> Result<Value, String> {
+    serde_json::from_str(text).map_err(|e| format!("invalid JSON: {e}"))
+}
+
+struct Transform {
+    scale: Point3,
+    translate: Point3,
+}
+
+impl Transform {
+    fn of(doc: &Value) -> Result<Self, String> {
+        let Some(t) = doc.get("transform") else {
+            return Ok(Transform {
+                scale: [1.0; 3],
+                translate: [0.0; 3],
+            });
+        };
+        let triple = |key: &str| {
+            let v = t
+                .get(key)
+                .ok_or_else(|| format!("transform has no \"{key}\""))?;
+            triple(v).ok_or_else(|| format!("transform \"{key}\" is not three numbers"))
+        };
+        Ok(Transform {
+            scale: triple("scale")?,
+            translate: triple("translate")?,
+        })
+    }
+}
+
+fn triple(v: &Value) -> Option<Point3> {
+    let a = v.as_array()?;
+    if a.len() != 3 {
+        return None;
+    }
+    let mut out = [0.0; 3];
+    for (o, x) in out.iter_mut().zip(a) {
+        *o = x.as_f64().filter(|f| f.is_finite())?;
+    }
+    Some(out)
+}
+
+fn decode_vertices(doc: &Value, t: &Transform) -> Result<Vec<Point3>, String> {
+    let Some(list) = doc.get("vertices").and_then(Value::as_array) else {
+        return Err("no \"vertices\" array".into());
+    };
+    list.iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let p = triple(v).ok_or_else(|| format!("vertex {i} is not three finite numbers"))?;
+            Ok([0, 1, 2].map(|k| p[k] * t.scale[k] + t.translate[k]))
+        })
+        .collect()
+}
+
+/// The LoD of a geometry as text and as a number for comparison.
+fn lod_of(geometry: &Value) -> Option<(String, f64)> {
+    match geometry.get("lod")? {
+        Value::String(s) => Some((s.clone(), s.parse().ok()?)),
+        Value::Number(n) => Some((n.to_string(), n.as_f64()?)),
+        _ => None,
+    }
+}
+
+/// The geometry of highest LoD ≥ 2 of a city object, with its LoD.
+fn best_geometry(object: &Value) -> Option<(&Value, String)> {
+    let geometries = object.get("geometry")?.as_array()?;
+    geometries
+        .iter()
+        .filter_map(|g| lod_of(g).filter(|(_, l)| *l >= 2.0).map(|(s, l)| (g, s, l)))
+        .max_by(|a, b| a.2.total_cmp(&b.2))
+        .map(|(g, s, _)| (g, s))
+}
+
+fn all_lods(objects: &[&Value]) -> String {
+    let mut lods: Vec<String> = objects
+        .iter()
+        .filter_map(|o| o.get("geometry")?.as_array())
+        .flatten()
+        .filter_map(|g| lod_of(g).map(|(s, _)| s))
+        .collect();
+    lods.sort();
+    lods.dedup();
+    if lods.is_empty() {
+        "none".into()
+    } else {
+        lods.join(", ")
+    }
+}
+
+fn building(
+    id: &str,
+    object: &Value,
+    objects: &serde_json::Map<String, Value>,
+    vertices: &[Point3],
+    tolerance: f64,
+) -> CityBuilding {
+    let parts: Vec<&Value> = object
+        .get("children")
+        .and_then(Value::as_array)
+        .into_iter()
+        .flatten()
+        .filter_map(|c| objects.get(c.as_str()?))
+        .filter(|o| o.get("type").and_then(Value::as_str) == Some("BuildingPart"))
+        .collect();
+    let sources: Vec<(&Value, String)> = match best_geometry(object) {
+        Some(g) => vec![g],
+        None => parts.iter().filter_map(|p| best_geometry(p)).collect(),
+    };
+    let mut all = vec![object];
+    all.extend(&parts);
+    let lod = sources.iter().map(|(_, l)| l.clone()).max();
+    let model = if sources.is_empty() {
+        Err(Unusable::NoLod2 {
+            lods: all_lods(&all),
+        })
+    } else {
+        convert(&sources, vertices, tolerance)
+    };
+    CityBuilding {
+        id: id.to_string(),
+        lod,
+        model,
+    }
+}
+
+fn convert(
+    sources: &[(&Value, String)],
+    vertices: &[Point3],
+    tolerance: f64,
+) -> Result<PolygonalModel, Unusable> {
+    let mut polygons = Vec::new();
+    for (geometry, _) in sources {
+        polygons.extend(surfaces(geometry, vertices)?);
+    }
+    let polygons = cancel_shared_faces(polygons);
+    Ok(PolygonalModel::from_polygons(&polygons, tolerance)?)
+}
+
+/// The surfaces of one geometry with their semantics.
+fn surfaces(geometry: &Value, vertices: &[Point3]) -> Result<Vec<Polygon3>, Unusable> {
+    let kind = geometry.get("type").and_then(Value::as_str).unwrap_or("");
+    let boundaries = geometry.get("boundaries").unwrap_or(&Value::Null);
+    let values = geometry.get("semantics").and_then(|s| s.get("values"));
+    let types: Vec<Option<Semantic>> = geometry
+        .get("semantics")
+        .and_then(|s| s.get("surfaces"))
+        .and_then(Value::as_array)
+        .into_iter()
+        .flatten()
+        .map(|s| semantic(s.get("type").and_then(Value::as_str)))
+        .collect();
+    // (surface list, matching semantic values) per shell used.
+    let shells: Vec<(&Value, Option<&Value>)> = match kind {
+        "MultiSurface" | "CompositeSurface" => vec![(boundaries, values)],
+        "Solid" => vec![(at(boundaries, 0)?, values.and_then(|v| v.get(0)))],
+        "MultiSolid" | "CompositeSolid" => array(boundaries)?
+            .iter()
+            .enumerate()
+            .map(|(i, solid)| Ok((at(solid, 0)?, values.and_then(|v| v.get(i)?.get(0)))))
+            .collect::<Result<_, Unusable>>()?,
+        other => {
+            return Err(Unusable::Malformed(format!(
+                "geometry type '{other}' is not supported"
+            )));
+        }
+    };
+    let mut out = Vec::new();
+    for (list, values) in shells {
+        for (i, surface) in array(list)?.iter().enumerate() {
+            let rings = array(surface)?
+                .iter()
+                .map(|ring| ring_points(ring, vertices))
+                .collect::<Result<Vec<_>, _>>()?;
+            let mut rings = rings.into_iter();
+            let outer = rings
+                .next()
+                .ok_or_else(|| Unusable::Malformed("a surface has no ring".into()))?;
+            let sem = values
+                .and_then(|v| v.get(i))
+                .and_then(Value::as_u64)
+                .and_then(|k| types.get(k as usize).copied().flatten());
+            out.push(Polygon3 {
+                outer,
+                holes: rings.collect(),
+                semantic: sem,
+            });
+        }
+    }
+    Ok(out)
+}
+
+fn semantic(name: Option<&str>) -> Option<Semantic> {
+    match name? {
+        "RoofSurface" => Some(Semantic::Roof),
+        "WallSurface" => Some(Semantic::Wall),
+        "GroundSurface" => Some(Semantic::Ground),
+        _ => None,
+    }
+}
+
+fn array(v: &Value) -> Result<&Vec<Value>, Unusable> {
+    v.as_array().ok_or_else(|| {
+        Unusable::Malformed(format!(
+            "expected an array of boundaries, found {}",
+            short(v)
+        ))
+    })
+}
+
+fn at(v: &Value, i: usize) -> Result<&Value, Unusable> {
+    array(v)?
+        .get(i)
+        .ok_or_else(|| Unusable::Malformed("a solid has no shell".into()))
+}
+
+fn short(v: &Value) -> String {
+    let s = v.to_string();
+    if s.len() > 40 {
+        format!("{}…", &s[..40])
+    } else {
+        s
+    }
+}
+
+fn ring_points(ring: &Value, vertices: &[Point3]) -> Result<Vec<Point3>, Unusable> {
+    array(ring)?
+        .iter()
+        .map(|i| {
+            let k = i.as_u64().ok_or_else(|| {
+                Unusable::Malformed(format!("vertex index {} is not an integer", short(i)))
+            })?;
+            vertices.get(k as usize).copied().ok_or_else(|| {
+                Unusable::Malformed(format!(
+                    "vertex index {k} out of range ({} vertices)",
+                    vertices.len()
+                ))
+            })
+        })
+        .collect()
+}
+
+/// Removes pairs of hole-free faces with the same corner set (a wall two
+/// parts share), keeping the order of the rest.
+fn cancel_shared_faces(polygons: Vec<Polygon3>) -> Vec<Polygon3> {
+    let key = |p: &Polygon3| {
+        let mut k: Vec<[u64; 3]> = p.outer.iter().map(|q| q.map(f64::to_bits)).collect();
+        k.sort();
+        k.dedup();
+        k
+    };
+    let mut count: HashMap<Vec<[u64; 3]>, usize> = HashMap::new();
+    for p in polygons.iter().filter(|p| p.holes.is_empty()) {
+        *count.entry(key(p)).or_default() += 1;
+    }
+    polygons
+        .into_iter()
+        .filter(|p| !p.holes.is_empty() || count[&key(p)] != 2)
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn write(dir: &tempfile::TempDir, name: &str, text: &str) -> std::path::PathBuf {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+
+    const CUBE: &str = r#"{"type":"CityJSON","version":"2.0",
+      "transform":{"scale":[0.001,0.001,0.001],"translate":[100000,400000,0]},
+      "vertices":[[0,0,0],[1000,0,0],[1000,1000,0],[0,1000,0],[0,0,1000],[1000,0,1000],[1000,1000,1000],[0,1000,1000]],
+      "CityObjects":{
+        "a":{"type":"Building","geometry":[{"type":"Solid","lod":"2.2","boundaries":[[
+          [[0,3,2,1]],[[4,5,6,7]],[[0,1,5,4]],[[1,2,6,5]],[[2,3,7,6]],[[3,0,4,7]]]],
+          "semantics":{"surfaces":[{"type":"GroundSurface"},{"type":"RoofSurface"},{"type":"WallSurface"}],
+                       "values":[[0,1,2,2,2,2]]}}]},
+        "b":{"type":"Building","geometry":[{"type":"MultiSurface","lod":2,"boundaries":[[[0,3,2,1]],[[4,5,6,7]]]}]},
+        "c":{"type":"Building","geometry":[{"type":"Solid","lod":"1.2","boundaries":[]}]}}}"#;
+
+    #[test]
+    fn a_cube_converts_and_broken_buildings_say_why() {
+        let dir = tempfile::tempdir().unwrap();
+        let buildings = read_cityjson(&write(&dir, "cube.city.json", CUBE), 0.01).unwrap();
+        let ids: Vec<&str> = buildings.iter().map(|b| b.id.as_str()).collect();
+        assert_eq!(ids, ["a", "b", "c"]);
+        let a = buildings[0].model.as_ref().unwrap();
+        assert!((a.volume() - 1.0).abs() < 1e-9);
+        assert_eq!(
+            a.planes
+                .iter()
+                .filter(|p| p.semantic == Semantic::Wall)
+                .count(),
+            4
+        );
+        assert!(
+            a.vertices
+                .iter()
+                .all(|p| p[0] >= 100000.0 && p[1] >= 400000.0)
+        );
+        assert!(matches!(
+            buildings[1].model,
+            Err(Unusable::Model(ModelError::NotClosed { open: 8, .. }))
+        ));
+        assert_eq!(
+            buildings[2].model,
+            Err(Unusable::NoLod2 { lods: "1.2".into() })
+        );
+    }
+
+    #[test]
+    fn bad_files_are_errors_naming_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        for (name, text, expected) in [
+            ("x.city.json", "{\"type\":\"CityJSON\",", "invalid JSON"),
+            ("y.city.json", "[1,2]", "not a CityJSON file"),
+            (
+                "z.city.json",
+                "{\"type\":\"CityJSON\",\"vertices\":[[0,0]],\"CityObjects\":{}}",
+                "vertex 0",
+            ),
+            ("w.city.jsonl", "", "empty"),
+        ] {
+            let path = write(&dir, name, text);
+            let err = read_cityjson(&path, 0.01).unwrap_err().to_string();
+            assert!(err.contains(name) && err.contains(expected), "{err}");
+        }
+    }
+}
