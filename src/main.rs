@@ -7,6 +7,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+
+mod cli;
 use structura::mesh::{self, Format, MeshReport};
 
 #[derive(Parser)]
@@ -30,6 +32,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Generate a synthetic building (procedural or from CityJSON) with its ground truth.
+    Synth(Box<cli::synth::SynthArgs>),
 }
 
 /// What `structura info --json` prints.
@@ -47,6 +51,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Info { file, json } => info(file, json),
+        Command::Synth(args) => cli::synth::run(*args),
     }
 }
 

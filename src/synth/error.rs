@@ -101,7 +101,7 @@ pub enum SynthError {
         /// The building's id.
         id: String,
         /// Why.
-        reason: ModelError,
+        reason: super::Unusable,
     },
     /// An output file could not be written; nothing was left at the destination.
     #[error(transparent)]

@@ -263,6 +263,17 @@ pub fn synthesize(
     })
 }
 
+/// The true model as a coarse triangle mesh (its faces triangulated on
+/// their own corners, holes respected): what `structura synth --model` writes.
+///
+/// # Errors
+/// As [`synthesize`]: a face whose rings cross in its plane.
+pub fn triangulate(model: &PolygonalModel) -> Result<TriangleMesh, SynthError> {
+    // A spacing beyond the model's size samples no edge and fills no lattice.
+    let coarse = 2.0 * model.size() + 1.0;
+    Ok(densify::densify(model, coarse)?.mesh)
+}
+
 /// Centre of the bounding box's bottom face: the fixed point of rotation and scale.
 fn bottom_centre(model: &PolygonalModel) -> Point3 {
     let mut lo = [f64::INFINITY; 3];

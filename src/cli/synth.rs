@@ -1,0 +1,293 @@
+//! `structura synth`: synthetic buildings with ground truth.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::Args;
+use structura::mesh::{PolygonMesh, TriangleMesh, write_mesh};
+use structura::synth::{
+    self, CityBuilding, Dimensions, Kind, Source, SynthError, SynthParams, Synthetic,
+};
+
+const EXIT_USAGE: u8 = 2;
+const EXIT_BAD_INPUT: u8 = 3;
+
+/// Arguments of `structura synth`.
+#[derive(Args)]
+pub struct SynthArgs {
+    /// Procedural building kind.
+    #[arg(long, default_value = "gable", value_parser = parse_kind, conflicts_with = "cityjson")]
+    kind: Kind,
+    /// Take the true shape from a CityJSON file (.json, or CityJSONSeq .jsonl).
+    #[arg(long, value_name = "FILE")]
+    cityjson: Option<PathBuf>,
+    /// The CityJSON building to use (default: the first usable one).
+    #[arg(long, requires = "cityjson", conflicts_with = "all")]
+    id: Option<String>,
+    /// Convert every building: -o is then a directory receiving ID.EXT and ID.truth.json.
+    #[arg(long, requires = "cityjson", conflicts_with_all = ["truth", "model"])]
+    all: bool,
+    /// Mesh format for --all (off, obj, ply).
+    #[arg(long, default_value = "off", requires = "all")]
+    format: String,
+    /// Seed of every random choice.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Footprint length, width, eave and ridge heights (default: drawn from the seed).
+    #[arg(long, value_name = "L,W,EAVE,RIDGE", value_parser = parse_numbers::<4>)]
+    dimensions: Option<[f64; 4]>,
+    /// Gaussian noise, standard deviation per axis (model units).
+    #[arg(long, default_value_t = 0.0)]
+    noise: f64,
+    /// Target edge length of the dense mesh (model units).
+    #[arg(long, default_value_t = 0.5)]
+    edge_length: f64,
+    /// Leave out the ground faces.
+    #[arg(long)]
+    open_bottom: bool,
+    /// Share of the area removed as holes, in [0, 1).
+    #[arg(long, default_value_t = 0.0, value_name = "SHARE")]
+    holes: f64,
+    /// Number of small bumps.
+    #[arg(long, default_value_t = 0)]
+    bumps: usize,
+    /// Rotate about z by a random angle drawn from the seed.
+    #[arg(long, conflicts_with = "rotate_deg")]
+    rotate: bool,
+    /// Rotate about z by this angle (degrees).
+    #[arg(long, value_name = "DEGREES")]
+    rotate_deg: Option<f64>,
+    /// Translation (model units), e.g. 85000,446000,0.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_numbers::<3>, allow_hyphen_values = true)]
+    translate: Option<[f64; 3]>,
+    /// Uniform scale.
+    #[arg(long, default_value_t = 1.0)]
+    scale: f64,
+    /// Modelling tolerance for CityJSON faces: largest corner distance from the fitted plane.
+    #[arg(long, default_value_t = 0.01)]
+    planarity_tolerance: f64,
+    /// Output mesh (.off, .obj, .ply), or a directory with --all.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Write the ground truth (planes, model, per-triangle planes) as JSON.
+    #[arg(long, value_name = "TRUTH.json")]
+    truth: Option<PathBuf>,
+    /// Write the clean true model as a triangle mesh.
+    #[arg(long, value_name = "MODEL.obj")]
+    model: Option<PathBuf>,
+}
+
+fn parse_kind(s: &str) -> Result<Kind, String> {
+    s.parse::<Kind>().map_err(|e| {
+        let names: Vec<&str> = Kind::ALL.iter().map(|k| k.name()).collect();
+        format!("{e} (one of: {})", names.join(", "))
+    })
+}
+
+fn parse_numbers<const N: usize>(s: &str) -> Result<[f64; N], String> {
+    let values: Vec<f64> = s
+        .split(',')
+        .map(|v| {
+            v.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("'{v}' is not a number"))
+        })
+        .collect::<Result<_, _>>()?;
+    values
+        .try_into()
+        .map_err(|_| format!("expected {N} comma-separated numbers"))
+}
+
+impl SynthArgs {
+    fn params(&self) -> SynthParams {
+        SynthParams {
+            kind: self.kind,
+            dimensions: self
+                .dimensions
+                .map(|[length, width, eave, ridge]| Dimensions {
+                    length,
+                    width,
+                    eave,
+                    ridge,
+                }),
+            seed: self.seed,
+            edge_length: self.edge_length,
+            noise: self.noise,
+            open_bottom: self.open_bottom,
+            holes: self.holes,
+            bumps: self.bumps,
+            rotation_degrees: self.rotate_deg.unwrap_or(0.0),
+            random_rotation: self.rotate,
+            scale: self.scale,
+            translate: self.translate.unwrap_or([0.0; 3]),
+            planarity_tolerance: self.planarity_tolerance,
+            ..SynthParams::default()
+        }
+    }
+}
+
+/// Runs `structura synth`.
+pub fn run(args: SynthArgs) -> ExitCode {
+    let params = args.params();
+    if let Err(e) = params.validate() {
+        return fail(EXIT_USAGE, &e);
+    }
+    let result = match &args.cityjson {
+        None => synth::generate(&params).map_err(|e| (exit_code(&e), e)),
+        Some(file) if args.all => return all_buildings(file, &params, &args.output, &args.format),
+        Some(file) => one_building(file, args.id.as_deref(), &params),
+    };
+    match result.and_then(|s| write_outputs(&s, &args).map_err(|e| (ExitCode::FAILURE, e))) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err((code, e)) => {
+            eprintln!("error: {e}");
+            code
+        }
+    }
+}
+
+fn exit_code(e: &SynthError) -> ExitCode {
+    match e {
+        SynthError::InvalidParams(_) => ExitCode::from(EXIT_USAGE),
+        SynthError::Write(_) => ExitCode::FAILURE,
+        _ => ExitCode::from(EXIT_BAD_INPUT),
+    }
+}
+
+fn fail(code: u8, e: &SynthError) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(code)
+}
+
+fn read(file: &Path, params: &SynthParams) -> Result<Vec<CityBuilding>, (ExitCode, SynthError)> {
+    synth::read_cityjson(file, params.planarity_tolerance).map_err(|e| (exit_code(&e), e))
+}
+
+fn from_city(
+    file: &Path,
+    building: CityBuilding,
+    params: &SynthParams,
+) -> Result<Synthetic, SynthError> {
+    let unusable = |reason: synth::Unusable| SynthError::Unusable {
+        path: file.to_path_buf(),
+        id: building.id.clone(),
+        reason,
+    };
+    let model = building.model.clone().map_err(unusable)?;
+    let source = Source::CityJson {
+        file: file.display().to_string(),
+        id: building.id.clone(),
+    };
+    synth::synthesize(&model, source, params).map_err(|e| match e {
+        SynthError::Model(m) => unusable(m.into()),
+        other => other,
+    })
+}
+
+fn one_building(
+    file: &Path,
+    id: Option<&str>,
+    params: &SynthParams,
+) -> Result<Synthetic, (ExitCode, SynthError)> {
+    let buildings = read(file, params)?;
+    let count = buildings.len();
+    let bad = |e: SynthError| (exit_code(&e), e);
+    match id {
+        Some(id) => {
+            let b = buildings.into_iter().find(|b| b.id == id).ok_or_else(|| {
+                bad(SynthError::UnknownBuilding {
+                    path: file.to_path_buf(),
+                    id: id.to_string(),
+                    count,
+                })
+            })?;
+            from_city(file, b, params).map_err(bad)
+        }
+        None => {
+            let mut last = None;
+            for b in buildings {
+                match from_city(file, b, params) {
+                    Ok(s) => return Ok(s),
+                    Err(e) => last = Some(e),
+                }
+            }
+            Err(bad(last.unwrap_or(SynthError::CityJson {
+                path: file.to_path_buf(),
+                message: "the file has no building".into(),
+            })))
+        }
+    }
+}
+
+/// File-name-safe form of a building id.
+fn file_stem(id: &str) -> String {
+    id.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "-_.".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+fn all_buildings(file: &Path, params: &SynthParams, dir: &Path, ext: &str) -> ExitCode {
+    let buildings = match read(file, params) {
+        Ok(b) => b,
+        Err((code, e)) => {
+            eprintln!("error: {e}");
+            return code;
+        }
+    };
+    if let Err(e) = std::fs::create_dir_all(dir) {
+        eprintln!("error: {}: cannot create the directory: {e}", dir.display());
+        return ExitCode::FAILURE;
+    }
+    let (mut converted, total) = (0, buildings.len());
+    for b in buildings {
+        let stem = file_stem(&b.id);
+        let written = from_city(file, b, params).and_then(|s| {
+            write_mesh_file(&dir.join(format!("{stem}.{ext}")), &s.mesh)?;
+            synth::write_truth(&dir.join(format!("{stem}.truth.json")), &s)?;
+            Ok(())
+        });
+        match written {
+            Ok(()) => converted += 1,
+            Err(e @ SynthError::Write(_)) => return fail(1, &e),
+            Err(e) => eprintln!("skipped: {e}"),
+        }
+    }
+    println!(
+        "{converted} of {total} buildings written to {}",
+        dir.display()
+    );
+    ExitCode::SUCCESS
+}
+
+fn write_mesh_file(path: &Path, mesh: &TriangleMesh) -> Result<(), SynthError> {
+    Ok(write_mesh(path, &PolygonMesh::from_triangles(mesh))?)
+}
+
+fn write_outputs(s: &Synthetic, args: &SynthArgs) -> Result<(), SynthError> {
+    write_mesh_file(&args.output, &s.mesh)?;
+    println!(
+        "{}: {} vertices, {} triangles",
+        args.output.display(),
+        s.mesh.vertex_count(),
+        s.mesh.face_count()
+    );
+    if let Some(path) = &args.truth {
+        synth::write_truth(path, s)?;
+        println!("{}: {} true planes", path.display(), s.model.planes.len());
+    }
+    if let Some(path) = &args.model {
+        write_mesh_file(path, &synth::triangulate(&s.model)?)?;
+        println!(
+            "{}: the true model ({} faces)",
+            path.display(),
+            s.model.faces.len()
+        );
+    }
+    Ok(())
+}
