@@ -100,3 +100,107 @@ fn easy3d_building_figures_from_the_command_line() {
     assert_eq!(json["boundary_edges"], 469);
     assert_eq!(json["non_manifold_edges"], 0);
 }
+
+#[test]
+fn synth_writes_a_noisy_hip_house_and_its_truth() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mesh, truth) = (dir.path().join("house.off"), dir.path().join("house.json"));
+    let out = structura(&[
+        "synth",
+        "--kind",
+        "hip",
+        "--noise",
+        "0.05",
+        "--seed",
+        "7",
+        "-o",
+        mesh.to_str().unwrap(),
+        "--truth",
+        truth.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&truth).unwrap()).unwrap();
+    assert_eq!(json["format"], "structura-synth-truth");
+    assert_eq!(json["source"]["kind"], "hip");
+    let planes = json["planes"].as_array().unwrap();
+    assert_eq!(planes.len(), 9); // 4 roof slopes, 4 walls, ground
+    assert_eq!(planes.iter().filter(|p| p["semantic"] == "roof").count(), 4);
+    let info = structura(&["info", "--json", mesh.to_str().unwrap()]);
+    let report: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    assert_eq!(report["watertight"], true);
+    assert_eq!(report["manifold"], true);
+    assert_eq!(
+        json["triangle_planes"].as_array().unwrap().len(),
+        report["faces"].as_u64().unwrap() as usize
+    );
+}
+
+#[test]
+fn synth_errors_exit_with_usage_or_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("x.off");
+    let out = out_path.to_str().unwrap();
+    assert_eq!(
+        structura(&["synth", "--kind", "igloo", "-o", out])
+            .status
+            .code(),
+        Some(2)
+    );
+    assert_eq!(
+        structura(&["synth", "--holes", "1.5", "-o", out])
+            .status
+            .code(),
+        Some(2)
+    );
+    let bad = dir.path().join("bad.city.json");
+    std::fs::write(&bad, "{\"type\": \"CityJSON\"").unwrap();
+    let r = structura(&["synth", "--cityjson", bad.to_str().unwrap(), "-o", out]);
+    assert_eq!(r.status.code(), Some(3));
+    assert!(
+        String::from_utf8(r.stderr)
+            .unwrap()
+            .contains("bad.city.json: invalid JSON")
+    );
+    assert!(!out_path.exists());
+}
+
+#[test]
+fn synth_all_writes_one_mesh_and_truth_per_usable_building() {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/lod2/val3dity-3dbag_b2.city.jsonl");
+    if !file.exists() {
+        eprintln!("notice: {} is absent; skipping", file.display());
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = structura(&[
+        "synth",
+        "--cityjson",
+        file.to_str().unwrap(),
+        "--all",
+        "-o",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    assert!(
+        String::from_utf8(out.stderr)
+            .unwrap()
+            .contains("'NL.IMBAG.Pand.0503100000031927' cannot be used: not closed")
+    );
+    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "NL.IMBAG.Pand.0503100000028341.off",
+            "NL.IMBAG.Pand.0503100000028341.truth.json"
+        ]
+    );
+}

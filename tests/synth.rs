@@ -103,3 +103,172 @@ fn triangles_are_well_shaped_and_near_the_target_length() {
         );
     }
 }
+
+#[test]
+fn same_seed_gives_identical_bytes_and_other_seeds_differ() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |seed: u64, name: &str| {
+        let p = SynthParams {
+            noise: 0.05,
+            bumps: 3,
+            holes: 0.05,
+            random_rotation: true,
+            ..params(Kind::THip, seed)
+        };
+        let s = generate(&p).unwrap();
+        let path = dir.path().join(name);
+        structura::mesh::write_mesh(
+            &path,
+            &structura::mesh::PolygonMesh::from_triangles(&s.mesh),
+        )
+        .unwrap();
+        let truth = dir.path().join(format!("{name}.json"));
+        structura::synth::write_truth(&truth, &s).unwrap();
+        (std::fs::read(path).unwrap(), std::fs::read(truth).unwrap())
+    };
+    let (a, b, c) = (write(11, "a.off"), write(11, "b.off"), write(12, "c.off"));
+    assert_eq!(a, b);
+    assert_ne!(a.0, c.0);
+    assert_ne!(a.1, c.1);
+    // In parallel threads too.
+    let threaded: Vec<Vec<u8>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..2)
+            .map(|_| {
+                scope.spawn(|| {
+                    generate(&SynthParams {
+                        noise: 0.05,
+                        ..params(Kind::THip, 11)
+                    })
+                    .unwrap()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| format!("{:?}", h.join().unwrap().mesh.positions).into_bytes())
+            .collect()
+    });
+    assert_eq!(threaded[0], threaded[1]);
+}
+
+#[test]
+fn noise_has_the_requested_deviation_along_the_normal() {
+    let sigma = 0.05;
+    let clean = generate(&params(Kind::Box, 9)).unwrap();
+    let noisy = generate(&SynthParams {
+        noise: sigma,
+        ..params(Kind::Box, 9)
+    })
+    .unwrap();
+    assert_eq!(clean.mesh.triangles, noisy.mesh.triangles);
+    let mut sum2 = [0.0; 3];
+    for (p, q) in clean.mesh.positions.iter().zip(&noisy.mesh.positions) {
+        for k in 0..3 {
+            sum2[k] += (q[k] - p[k]).powi(2);
+        }
+    }
+    let n = clean.mesh.positions.len() as f64;
+    // A box's normals are the axes: each axis is a normal direction for some faces, tangential for others.
+    for s in sum2 {
+        let measured = (s / n).sqrt();
+        assert!((measured - sigma).abs() < 0.1 * sigma, "{measured}");
+    }
+    let err = plane_error(&noisy) * noisy.model.size();
+    assert!(err > 2.0 * sigma && err < 6.0 * sigma, "{err}");
+}
+
+#[test]
+fn open_bottom_leaves_a_boundary_and_no_ground_triangles() {
+    for kind in [Kind::Gable, Kind::LHip, Kind::Pair] {
+        let s = generate(&SynthParams {
+            open_bottom: true,
+            ..params(kind, 2)
+        })
+        .unwrap();
+        let r = report(&s.mesh);
+        assert!(
+            !r.watertight && r.manifold && r.boundary_edges > 0,
+            "{kind}"
+        );
+        assert_eq!(
+            r.boundary_loops,
+            if kind == Kind::Pair { 2 } else { 1 },
+            "{kind}"
+        );
+        assert!(
+            s.triangle_planes
+                .iter()
+                .all(|p| s.model.planes[p.index()].semantic != Semantic::Ground)
+        );
+        let ground: f64 = s
+            .model
+            .planes
+            .iter()
+            .filter(|p| p.semantic == Semantic::Ground)
+            .map(|p| p.area)
+            .sum();
+        assert!((r.surface_area - (s.model.area() - ground)).abs() < 1e-9 * s.model.area());
+    }
+}
+
+#[test]
+fn holes_remove_about_the_requested_share_and_bumps_leave_the_boundary() {
+    let clean = generate(&params(Kind::Hip, 4)).unwrap();
+    let holed = generate(&SynthParams {
+        holes: 0.1,
+        ..params(Kind::Hip, 4)
+    })
+    .unwrap();
+    let (a, b) = (
+        report(&clean.mesh).surface_area,
+        report(&holed.mesh).surface_area,
+    );
+    let share = 1.0 - b / a;
+    assert!(share >= 0.1 && share < 0.12, "{share}");
+    assert!(report(&holed.mesh).boundary_loops >= 1);
+    let bumped = generate(&SynthParams {
+        bumps: 4,
+        bump_height: 0.2,
+        ..params(Kind::Hip, 4)
+    })
+    .unwrap();
+    let r = report(&bumped.mesh);
+    assert!(r.watertight && r.manifold);
+    let err = plane_error(&bumped) * bumped.model.size();
+    assert!(err > 0.05 && err <= 0.2 + 1e-9, "{err}");
+}
+
+#[test]
+fn large_translations_rotation_and_scale_keep_the_relative_accuracy() {
+    for kind in [Kind::ChimneyDormer, Kind::Twin] {
+        let base = generate(&params(kind, 6)).unwrap();
+        let moved = SynthParams {
+            translate: [853_210.25, 4_462_000.5, 12.0],
+            rotation_degrees: 37.0,
+            scale: 1.5,
+            ..params(kind, 6)
+        };
+        let s = generate(&moved).unwrap();
+        assert!(plane_error(&s) < 1e-9, "{kind}: {}", plane_error(&s));
+        let r = report(&s.mesh);
+        assert!(r.watertight && r.manifold && r.consistently_oriented);
+        assert!((s.model.area() - 2.25 * base.model.area()).abs() < 1e-9 * s.model.area());
+        assert!((r.surface_area - s.model.area()).abs() < 1e-9 * s.model.area());
+        assert!(r.bounding_box.min[0] > 8e5 && r.bounding_box.min[1] > 4e6);
+    }
+}
+
+#[test]
+fn the_true_model_triangulates_into_the_same_closed_shape() {
+    for kind in Kind::ALL {
+        let s = generate(&params(kind, 8)).unwrap();
+        let coarse = structura::synth::triangulate(&s.model).unwrap();
+        let r = report(&coarse);
+        assert!(r.watertight && r.manifold, "{kind}");
+        assert!(
+            (r.volume.unwrap() - s.model.volume()).abs() < 1e-9 * s.model.volume(),
+            "{kind}"
+        );
+        assert_eq!(coarse.positions.len(), s.model.vertices.len());
+    }
+}
