@@ -11,6 +11,7 @@
 //! | stage | module | input → output |
 //! |---|---|---|
 //! | mesh | [`mesh`] | file → indexed triangle mesh, hygiene counts, adjacency ([`mesh::Topology`]), validity report ([`mesh::MeshReport`]) |
+//! | (test data) | [`synth`] | procedural kind or CityJSON building → dense, perturbed mesh + ground truth ([`synth::Synthetic`]) |
 //!
 //! # Example
 //!
@@ -56,4 +57,7 @@ pub enum Error {
     /// A mesh file could not be written; nothing was left at the destination.
     #[error(transparent)]
     Write(#[from] WriteError),
+    /// A synthetic building could not be generated (see [`synth::SynthError`]).
+    #[error(transparent)]
+    Synth(#[from] synth::SynthError),
 }

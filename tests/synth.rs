@@ -224,7 +224,7 @@ fn holes_remove_about_the_requested_share_and_bumps_leave_the_boundary() {
         report(&holed.mesh).surface_area,
     );
     let share = 1.0 - b / a;
-    assert!(share >= 0.1 && share < 0.12, "{share}");
+    assert!((0.1..0.12).contains(&share), "{share}");
     assert!(report(&holed.mesh).boundary_loops >= 1);
     let bumped = generate(&SynthParams {
         bumps: 4,

@@ -82,7 +82,7 @@ pub fn read_cityjson(
             continue;
         }
         if !is_seq {
-            documents.push(parse(&text).map_err(|e| fail(e))?);
+            documents.push(parse(&text).map_err(fail)?);
             break;
         }
         documents.push(parse(line).map_err(|e| fail(format!("line {}: {e}", n + 1)))?);

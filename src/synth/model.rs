@@ -146,6 +146,9 @@ pub(crate) fn ring_area_vector(points: &[Point3]) -> Point3 {
 
 type Edge = (VertexId, VertexId);
 
+/// Faces as rings of vertex ids (outer first).
+type Rings = Vec<Vec<VertexId>>;
+
 impl PolygonalModel {
     /// Builds a closed model from loose polygons.
     ///
@@ -259,8 +262,8 @@ impl PolygonalModel {
     ) -> Result<(), ModelError> {
         let same = 1e-9 * self.size();
         self.planes.clear();
-        for f in 0..self.faces.len() {
-            let plane = self.fit_face(f, semantics[f])?;
+        for (f, &semantic) in semantics.iter().enumerate().take(self.faces.len()) {
+            let plane = self.fit_face(f, semantic)?;
             if plane.max_deviation > tolerance {
                 return Err(ModelError::NonPlanar {
                     face: f,
@@ -302,7 +305,8 @@ impl PolygonalModel {
             .iter()
             .map(|p| norm(sub(*p, corners[0])))
             .fold(0.0, f64::max);
-        if !(twice_area > 1e-12 * extent * extent) {
+        // Also refuses a NaN area.
+        if twice_area.is_nan() || twice_area <= 1e-12 * extent * extent {
             return Err(ModelError::Degenerate { face: f });
         }
         let normal = scale(s, 1.0 / twice_area);
@@ -356,9 +360,7 @@ impl PolygonalModel {
 }
 
 /// Merges bit-identical corners and drops repeated consecutive corners.
-fn index_polygons(
-    polygons: &[Polygon3],
-) -> Result<(Vec<Point3>, Vec<Vec<Vec<VertexId>>>), ModelError> {
+fn index_polygons(polygons: &[Polygon3]) -> Result<(Vec<Point3>, Vec<Rings>), ModelError> {
     let mut ids: HashMap<[u64; 3], VertexId> = HashMap::new();
     let mut vertices = Vec::new();
     let mut faces = Vec::with_capacity(polygons.len());

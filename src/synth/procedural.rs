@@ -365,7 +365,7 @@ pub fn build(kind: Kind, d: &Dimensions) -> Result<PolygonalModel, SynthError> {
         Kind::Twin => twin(&main(Roof::GableX)),
         Kind::Pair => pair(&main(Roof::GableX)),
     };
-    Ok(PolygonalModel::from_polygons(&polygons, 1e-9 * d.length).map_err(bug)?)
+    PolygonalModel::from_polygons(&polygons, 1e-9 * d.length).map_err(bug)
 }
 
 fn bug(e: ModelError) -> SynthError {
