@@ -276,13 +276,6 @@ pub fn triangulate(model: &PolygonalModel) -> Result<TriangleMesh, SynthError> {
 
 /// Centre of the bounding box's bottom face: the fixed point of rotation and scale.
 fn bottom_centre(model: &PolygonalModel) -> Point3 {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in &model.vertices {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let (lo, hi) = model.bounds();
     [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0, lo[2]]
 }

@@ -188,8 +188,8 @@ impl PolygonalModel {
         Ok(model)
     }
 
-    /// Diagonal of the bounding box of the vertices.
-    pub fn size(&self) -> f64 {
+    /// Smallest and largest coordinates of the vertices (infinite when there are none).
+    pub fn bounds(&self) -> (Point3, Point3) {
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
         for p in &self.vertices {
@@ -198,6 +198,12 @@ impl PolygonalModel {
                 hi[k] = hi[k].max(p[k]);
             }
         }
+        (lo, hi)
+    }
+
+    /// Diagonal of the bounding box of the vertices.
+    pub fn size(&self) -> f64 {
+        let (lo, hi) = self.bounds();
         if self.vertices.is_empty() {
             0.0
         } else {
