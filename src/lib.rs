@@ -12,6 +12,7 @@
 //! |---|---|---|
 //! | mesh | [`mesh`] | file → indexed triangle mesh, hygiene counts, adjacency ([`mesh::Topology`]), validity report ([`mesh::MeshReport`]) |
 //! | exact kernel | [`exact`] | f64 planes → exact planes, plane-triple points, lines, exact sign predicates (two backends) |
+//! | (test data) | [`synth`] | procedural kind or CityJSON building → dense, perturbed mesh + ground truth ([`synth::Synthetic`]) |
 //!
 //! # Example
 //!
@@ -40,6 +41,7 @@
 
 pub mod exact;
 pub mod mesh;
+pub mod synth;
 
 pub use mesh::error::{ReadError, WriteError};
 
@@ -57,4 +59,7 @@ pub enum Error {
     /// A mesh file could not be written; nothing was left at the destination.
     #[error(transparent)]
     Write(#[from] WriteError),
+    /// A synthetic building could not be generated (see [`synth::SynthError`]).
+    #[error(transparent)]
+    Synth(#[from] synth::SynthError),
 }
