@@ -39,8 +39,10 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs, rustdoc::broken_intra_doc_links)]
 
+pub mod arrangement;
 pub mod exact;
 pub mod mesh;
+pub mod scaffold;
 pub mod synth;
 
 pub use mesh::error::{ReadError, WriteError};

@@ -1,0 +1,121 @@
+//! Stage: per-plane arrangements and candidate faces (`../shared/DESIGN.md`).
+//!
+//! The arrangement on a region plane `a` is the planar subdivision of `a`
+//! by the scaffold edges lying in it, built only from exact predicates in
+//! the plane's 2D [`Frame`](crate::exact::Frame): the angular order of the
+//! edges around each vertex ([`cmp_angle`](crate::exact::cmp_angle)) gives
+//! the next edge of every face boundary, and exact signed areas tell
+//! bounded faces (counter-clockwise) from the boundaries of connected
+//! pieces. Dangling edges and bridges (an edge with the same face on both
+//! sides) are not part of any candidate's boundary; a piece lying inside a
+//! bounded face becomes a hole of the innermost face containing it (exact
+//! point-in-polygon). Each bounded face is a [`CandidateFace`]; the fan of a
+//! scaffold edge is every candidate, on any plane, that has the edge on its
+//! boundary.
+
+mod trace;
+
+use serde::Serialize;
+
+use crate::exact::Number;
+use crate::scaffold::{EdgeId, PlaneId, PlaneKind, PointId, Scaffold};
+
+/// Index of a candidate face.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct CandidateId(pub u32);
+
+impl CandidateId {
+    /// The id as an array index.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// A bounded face of one plane's arrangement.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CandidateFace {
+    /// Its plane.
+    pub plane: PlaneId,
+    /// Its outer boundary, counter-clockwise seen from the plane's normal side.
+    pub outer: Vec<PointId>,
+    /// Its holes, each clockwise seen from the normal side.
+    pub holes: Vec<Vec<PointId>>,
+    /// Its true 3D area (f64: a score computed from exact vertices).
+    pub area: f64,
+}
+
+/// The figures of one plane's arrangement, dangling edges included.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct PlaneArrangement {
+    /// The plane.
+    pub plane: PlaneId,
+    /// Vertices with at least one edge.
+    pub vertices: usize,
+    /// Edges.
+    pub edges: usize,
+    /// Faces, the unbounded one included.
+    pub faces: usize,
+    /// Connected pieces of the edges.
+    pub components: usize,
+}
+
+impl PlaneArrangement {
+    /// Whether Euler's relation `V − E + F = 1 + C` holds.
+    pub fn euler_holds(&self) -> bool {
+        self.vertices as i64 - self.edges as i64 + self.faces as i64 == 1 + self.components as i64
+    }
+}
+
+/// Candidate faces of every region plane, and the fan of every scaffold edge.
+#[derive(Clone, Debug, Serialize)]
+pub struct Candidates {
+    /// The candidates, plane by plane.
+    pub faces: Vec<CandidateFace>,
+    /// For each scaffold edge, the candidates with it on their boundary (in increasing id).
+    pub fans: Vec<Vec<CandidateId>>,
+    /// The figures of each region plane's arrangement.
+    pub arrangements: Vec<PlaneArrangement>,
+}
+
+/// Builds the arrangement of every region plane of `scaffold` and returns
+/// the candidate faces and edge fans.
+pub fn arrange<N: Number>(scaffold: &Scaffold<N>) -> Candidates {
+    let edges_by_line = edges_by_line(scaffold);
+    let mut candidates = Candidates {
+        faces: Vec::new(),
+        fans: vec![Vec::new(); scaffold.edges.len()],
+        arrangements: Vec::new(),
+    };
+    for (p, kind) in scaffold.kinds.iter().enumerate() {
+        if !matches!(kind, PlaneKind::Region(_)) {
+            continue;
+        }
+        let plane = PlaneId(p as u32);
+        let edges: Vec<EdgeId> = scaffold.lines_of_plane[p]
+            .iter()
+            .flat_map(|l| edges_by_line[l.index()].iter().copied())
+            .collect();
+        let traced = trace::PlaneGraph::new(scaffold, plane, &edges).faces();
+        candidates.arrangements.push(traced.figures);
+        for face in traced.faces {
+            let id = CandidateId(candidates.faces.len() as u32);
+            for e in face.edges {
+                candidates.fans[e.index()].push(id);
+            }
+            candidates.faces.push(face.candidate);
+        }
+    }
+    for fan in &mut candidates.fans {
+        fan.sort_unstable();
+        fan.dedup();
+    }
+    candidates
+}
+
+fn edges_by_line<N: Number>(scaffold: &Scaffold<N>) -> Vec<Vec<EdgeId>> {
+    let mut by_line = vec![Vec::new(); scaffold.lines.len()];
+    for (i, e) in scaffold.edges.iter().enumerate() {
+        by_line[e.line.index()].push(EdgeId(i as u32));
+    }
+    by_line
+}

@@ -1,0 +1,286 @@
+//! Face tracing in one plane's arrangement, with exact predicates only.
+
+use super::{CandidateFace, PlaneArrangement};
+use crate::exact::{Frame, Number, Sign, cmp_angle};
+use crate::scaffold::{EdgeId, PlaneId, PointId, Scaffold};
+
+/// One plane's edges as a half-edge graph: half-edge `2k` runs along local
+/// edge `k` from its first end to its second, `2k + 1` back.
+pub(super) struct PlaneGraph<N> {
+    plane: PlaneId,
+    area_factor: f64,
+    /// Local vertex → scaffold vertex, and its 2D coordinates.
+    points: Vec<PointId>,
+    coords: Vec<[N; 2]>,
+    /// Local edge → scaffold edge, and its local ends.
+    edges: Vec<EdgeId>,
+    ends: Vec<[usize; 2]>,
+    /// Outgoing half-edges of each local vertex, counter-clockwise.
+    around: Vec<Vec<usize>>,
+    /// Position of each half-edge in its origin's `around` list.
+    slot: Vec<usize>,
+}
+
+/// A candidate with the scaffold edges on its boundary.
+pub(super) struct TracedFace {
+    pub candidate: CandidateFace,
+    pub edges: Vec<EdgeId>,
+}
+
+/// Everything traced on one plane.
+pub(super) struct Traced {
+    pub figures: PlaneArrangement,
+    pub faces: Vec<TracedFace>,
+}
+
+impl<N: Number> PlaneGraph<N> {
+    pub fn new(scaffold: &Scaffold<N>, plane: PlaneId, edges: &[EdgeId]) -> Self {
+        let frame = Frame::of(&scaffold.planes[plane.index()]);
+        let mut local = std::collections::HashMap::new();
+        let mut points = Vec::new();
+        let mut ends = Vec::with_capacity(edges.len());
+        for e in edges {
+            let pair = scaffold.edges[e.index()].ends.map(|v| {
+                *local.entry(v).or_insert_with(|| {
+                    points.push(v);
+                    points.len() - 1
+                })
+            });
+            ends.push(pair);
+        }
+        let coords: Vec<[N; 2]> = points
+            .iter()
+            .map(|v| frame.project_point(&scaffold.vertices[v.index()].point))
+            .collect();
+        let mut graph = PlaneGraph {
+            plane,
+            area_factor: frame.area_factor(),
+            points,
+            coords,
+            edges: edges.to_vec(),
+            ends,
+            around: Vec::new(),
+            slot: Vec::new(),
+        };
+        graph.sort_around();
+        graph
+    }
+
+    fn origin(&self, h: usize) -> usize {
+        self.ends[h / 2][h % 2]
+    }
+
+    fn dest(&self, h: usize) -> usize {
+        self.ends[h / 2][1 - h % 2]
+    }
+
+    fn direction(&self, h: usize) -> [N; 2] {
+        let (o, d) = (&self.coords[self.origin(h)], &self.coords[self.dest(h)]);
+        [d[0].sub(&o[0]), d[1].sub(&o[1])]
+    }
+
+    fn sort_around(&mut self) {
+        let mut around = vec![Vec::new(); self.points.len()];
+        for h in 0..2 * self.edges.len() {
+            around[self.origin(h)].push(h);
+        }
+        for list in &mut around {
+            let mut keyed: Vec<(usize, [N; 2])> =
+                list.iter().map(|&h| (h, self.direction(h))).collect();
+            keyed.sort_by(|a, b| cmp_angle(&a.1, &b.1).then(a.0.cmp(&b.0)));
+            *list = keyed.into_iter().map(|(h, _)| h).collect();
+        }
+        let mut slot = vec![0; 2 * self.edges.len()];
+        for list in &around {
+            for (i, &h) in list.iter().enumerate() {
+                slot[h] = i;
+            }
+        }
+        self.around = around;
+        self.slot = slot;
+    }
+
+    /// The next half-edge of the face on the left of `h`: at `h`'s end, the
+    /// edge just clockwise of the way back.
+    fn next(&self, h: usize) -> usize {
+        let twin = h ^ 1;
+        let list = &self.around[self.origin(twin)];
+        list[(self.slot[twin] + list.len() - 1) % list.len()]
+    }
+
+    fn cycles(&self) -> Vec<Vec<usize>> {
+        let mut seen = vec![false; 2 * self.edges.len()];
+        let mut cycles = Vec::new();
+        for start in 0..seen.len() {
+            if seen[start] {
+                continue;
+            }
+            let mut cycle = Vec::new();
+            let mut h = start;
+            while !seen[h] {
+                seen[h] = true;
+                cycle.push(h);
+                h = self.next(h);
+            }
+            cycles.push(cycle);
+        }
+        cycles
+    }
+
+    /// Twice the signed area enclosed by a closed walk of half-edges.
+    fn twice_area(&self, walk: &[usize]) -> N {
+        walk.iter().fold(N::zero(), |acc, &h| {
+            let (p, q) = (&self.coords[self.origin(h)], &self.coords[self.dest(h)]);
+            acc.add(&p[0].mul(&q[1]).sub(&p[1].mul(&q[0])))
+        })
+    }
+
+    /// The connected piece of every local vertex (a representative vertex).
+    fn component_of(&self) -> Vec<usize> {
+        let mut parent: Vec<usize> = (0..self.points.len()).collect();
+        fn find(parent: &mut [usize], mut x: usize) -> usize {
+            while parent[x] != x {
+                parent[x] = parent[parent[x]];
+                x = parent[x];
+            }
+            x
+        }
+        for [a, b] in &self.ends {
+            let (ra, rb) = (find(&mut parent, *a), find(&mut parent, *b));
+            parent[ra] = rb;
+        }
+        (0..self.points.len())
+            .map(|v| find(&mut parent, v))
+            .collect()
+    }
+
+    /// Traces every face and turns the bounded ones into candidates.
+    pub fn faces(&self) -> Traced {
+        let cycles = self.cycles();
+        let areas: Vec<N> = cycles.iter().map(|c| self.twice_area(c)).collect();
+        let bounded = areas.iter().filter(|a| a.sign() == Sign::Positive).count();
+        let component = self.component_of();
+        let figures = PlaneArrangement {
+            plane: self.plane,
+            vertices: self.points.len(),
+            edges: self.edges.len(),
+            faces: bounded + 1,
+            components: (0..self.points.len())
+                .filter(|&v| component[v] == v)
+                .count(),
+        };
+        let mut outers: Vec<(Vec<usize>, N)> = Vec::new();
+        let mut holes: Vec<Vec<Vec<usize>>> = Vec::new();
+        let mut islands = Vec::new();
+        for (cycle, area) in cycles.iter().zip(&areas) {
+            let pieces = split_at_twins(cycle.clone());
+            if area.sign() == Sign::Positive {
+                let (outer, inner): (Vec<_>, Vec<_>) = pieces
+                    .into_iter()
+                    .partition(|p| self.twice_area(p).sign() == Sign::Positive);
+                debug_assert_eq!(outer.len(), 1, "a bounded face has one outer boundary");
+                let outer = outer.into_iter().next().expect("outer boundary");
+                let twice = self.twice_area(&outer);
+                outers.push((outer, twice));
+                holes.push(inner);
+            } else {
+                islands.extend(
+                    pieces
+                        .into_iter()
+                        .filter(|p| self.twice_area(p).sign() == Sign::Negative),
+                );
+            }
+        }
+        // A piece of the edges lying inside a face of another piece is a hole
+        // of the innermost such face.
+        for island in islands {
+            let v = self.origin(island[0]);
+            let others = |walk: &[usize]| component[self.origin(walk[0])] != component[v];
+            if let Some(face) = self.innermost_face_containing(v, &outers, others) {
+                holes[face].push(island);
+            }
+        }
+        let faces = outers
+            .into_iter()
+            .zip(holes)
+            .map(|((outer, twice), holes)| self.candidate(outer, twice, holes))
+            .collect();
+        Traced { figures, faces }
+    }
+
+    fn innermost_face_containing(
+        &self,
+        v: usize,
+        outers: &[(Vec<usize>, N)],
+        eligible: impl Fn(&[usize]) -> bool,
+    ) -> Option<usize> {
+        let containing = outers
+            .iter()
+            .enumerate()
+            .filter(|(_, (walk, _))| eligible(walk) && self.contains(walk, &self.coords[v]));
+        containing.min_by(|a, b| a.1.1.cmp(&b.1.1)).map(|(i, _)| i)
+    }
+
+    /// Whether `q` (not on the walk) lies inside the closed walk: exact crossing number.
+    fn contains(&self, walk: &[usize], q: &[N; 2]) -> bool {
+        let mut inside = false;
+        for &h in walk {
+            let (p, r) = (&self.coords[self.origin(h)], &self.coords[self.dest(h)]);
+            let (p_above, r_above) = (p[1] > q[1], r[1] > q[1]);
+            if p_above == r_above {
+                continue;
+            }
+            let turn = crate::exact::orient2d(p, r, q);
+            if (r_above && turn == Sign::Positive) || (!r_above && turn == Sign::Negative) {
+                inside = !inside;
+            }
+        }
+        inside
+    }
+
+    fn candidate(&self, outer: Vec<usize>, twice: N, holes: Vec<Vec<usize>>) -> TracedFace {
+        let hole_area: f64 = holes.iter().map(|h| self.twice_area(h).to_f64()).sum();
+        let area = 0.5 * (twice.to_f64() + hole_area) * self.area_factor;
+        let ring = |walk: &[usize]| {
+            walk.iter()
+                .map(|&h| self.points[self.origin(h)])
+                .collect::<Vec<PointId>>()
+        };
+        let edges = outer
+            .iter()
+            .chain(holes.iter().flatten())
+            .map(|&h| self.edges[h / 2])
+            .collect();
+        let candidate = CandidateFace {
+            plane: self.plane,
+            outer: ring(&outer),
+            holes: holes.iter().map(|h| ring(h)).collect(),
+            area,
+        };
+        TracedFace { candidate, edges }
+    }
+}
+
+/// Splits a closed walk wherever it runs along an edge both ways (an
+/// antenna or a bridge), dropping those edges: what is left are the walk's
+/// simple boundary pieces.
+fn split_at_twins(walk: Vec<usize>) -> Vec<Vec<usize>> {
+    let mut pieces = Vec::new();
+    let mut work = vec![walk];
+    while let Some(walk) = work.pop() {
+        let mut position = std::collections::HashMap::new();
+        let split = walk.iter().enumerate().find_map(|(j, &h)| {
+            position.insert(h, j);
+            position.get(&(h ^ 1)).map(|&i| (i, j))
+        });
+        match split {
+            Some((i, j)) => {
+                let inner = walk[i + 1..j].to_vec();
+                let outer: Vec<usize> = walk[..i].iter().chain(&walk[j + 1..]).copied().collect();
+                work.extend([inner, outer].into_iter().filter(|w| !w.is_empty()));
+            }
+            None => pieces.push(walk),
+        }
+    }
+    pieces
+}

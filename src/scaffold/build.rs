@@ -1,0 +1,391 @@
+//! Construction of the scaffold, in numbered steps (see the module docs).
+
+use std::collections::{BTreeSet, HashMap};
+
+use super::*;
+use crate::exact::{BoxSide, ExactBox, Sign, triple_point};
+
+/// Builds the scaffold of `input`.
+///
+/// # Errors
+/// [`ScaffoldError`] for a degenerate box, a bad margin or an adjacency
+/// pair naming a missing plane.
+pub fn build_scaffold<N: Number>(
+    input: &ScaffoldInput<N>,
+    params: &ScaffoldParams,
+) -> Result<Scaffold<N>, ScaffoldError> {
+    validate(input, params)?;
+    // 1. The enlarged box and all planes.
+    let bounding_box = enlarged_box(input.bounding_box, params.box_margin);
+    let exact_box = ExactBox::from_f64(bounding_box[0], bounding_box[1])
+        .ok_or(ScaffoldError::BadBox(bounding_box))?;
+    let mut builder = Builder::new(input, bounding_box, exact_box);
+    // 2. Lines of the chosen plane pairs, coincident lines merged.
+    for [a, b] in plane_pairs(input, params) {
+        builder.add_line(a, b);
+    }
+    builder.complete_line_planes();
+    // 3. The 3-clique vertices inside the box, and every line's extent.
+    let cliques = builder.clique_vertices(&input.adjacency);
+    match params.extent {
+        Extent::Box => builder.box_extents(),
+        Extent::Vertices => builder.vertex_extents(&cliques),
+    }
+    // 4. Cross-splits, one pass over each region plane.
+    for a in 0..input.planes.len() {
+        builder.cross_split(PlaneId(a as u32));
+    }
+    // 5. Edges between consecutive vertices of each line.
+    Ok(builder.finish())
+}
+
+fn validate<N: Number>(
+    input: &ScaffoldInput<N>,
+    params: &ScaffoldParams,
+) -> Result<(), ScaffoldError> {
+    if !(params.box_margin.is_finite() && params.box_margin > 0.0) {
+        return Err(ScaffoldError::BadMargin(params.box_margin));
+    }
+    let [min, max] = input.bounding_box;
+    if !(0..3).all(|i| min[i].is_finite() && max[i].is_finite() && min[i] <= max[i]) || min == max {
+        return Err(ScaffoldError::BadBox(input.bounding_box));
+    }
+    let n = input.planes.len();
+    match input.adjacency.iter().flatten().find(|p| p.index() >= n) {
+        Some(p) => Err(ScaffoldError::UnknownPlane(p.0, n)),
+        None => Ok(()),
+    }
+}
+
+/// The box enlarged by `margin × diagonal` on every side, rounded outwards
+/// to multiples of the largest power of two not above that distance.
+pub(crate) fn enlarged_box([min, max]: [[f64; 3]; 2], margin: f64) -> [[f64; 3]; 2] {
+    let diagonal = (0..3)
+        .map(|i| (max[i] - min[i]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let pad = margin * diagonal;
+    let grid = f64::powi(2.0, pad.log2().floor() as i32);
+    let lower = min.map(|c| ((c - pad) / grid).floor() * grid);
+    let upper = max.map(|c| ((c + pad) / grid).ceil() * grid);
+    [lower, upper]
+}
+
+fn plane_pairs<N: Number>(input: &ScaffoldInput<N>, params: &ScaffoldParams) -> Vec<[PlaneId; 2]> {
+    let n = input.planes.len() as u32;
+    let mut pairs: BTreeSet<[PlaneId; 2]> = match params.lines {
+        LineSet::Graph => input
+            .adjacency
+            .iter()
+            .filter(|[a, b]| a != b)
+            .map(|&[a, b]| [a.min(b), a.max(b)])
+            .collect(),
+        LineSet::All => (0..n)
+            .flat_map(|a| (a + 1..n).map(move |b| [PlaneId(a), PlaneId(b)]))
+            .collect(),
+    };
+    if params.extent == Extent::Box {
+        // The box's trace on every region plane bounds its faces.
+        pairs.extend((0..n).flat_map(|a| (n..n + 6).map(move |f| [PlaneId(a), PlaneId(f)])));
+    }
+    pairs.into_iter().collect()
+}
+
+/// A line's identity: its direction as coprime integers with the first
+/// non-zero component positive, and its point nearest the origin.
+type LineKey<N> = ([N; 3], ExactPoint<N>);
+
+struct Builder<N> {
+    planes: Vec<ExactPlane<N>>,
+    kinds: Vec<PlaneKind>,
+    regions: usize,
+    bounding_box: [[f64; 3]; 2],
+    exact_box: ExactBox<N>,
+    vertices: Vec<ScaffoldVertex<N>>,
+    vertex_ids: HashMap<ExactPoint<N>, PointId>,
+    lines: Vec<ScaffoldLine<N>>,
+    line_ids: HashMap<LineKey<N>, LineId>,
+    lines_of_plane: Vec<Vec<LineId>>,
+}
+
+impl<N: Number> Builder<N> {
+    fn new(input: &ScaffoldInput<N>, bounding_box: [[f64; 3]; 2], exact_box: ExactBox<N>) -> Self {
+        let mut planes = input.planes.clone();
+        planes.extend(exact_box.planes());
+        let mut kinds: Vec<PlaneKind> = (0..input.planes.len() as u32)
+            .map(PlaneKind::Region)
+            .collect();
+        kinds.extend((0..6u8).map(|f| PlaneKind::Box {
+            axis: f / 2,
+            upper: f % 2 == 1,
+        }));
+        let lines_of_plane = vec![Vec::new(); planes.len()];
+        Builder {
+            planes,
+            kinds,
+            regions: input.planes.len(),
+            bounding_box,
+            exact_box,
+            vertices: Vec::new(),
+            vertex_ids: HashMap::new(),
+            lines: Vec::new(),
+            line_ids: HashMap::new(),
+            lines_of_plane,
+        }
+    }
+
+    fn add_line(&mut self, a: PlaneId, b: PlaneId) {
+        let Some(line) = Line::of(&self.planes[a.index()], &self.planes[b.index()]) else {
+            return;
+        };
+        let key = (canonical_direction(line.direction()), line.point().clone());
+        let id = *self.line_ids.entry(key).or_insert_with(|| {
+            self.lines.push(ScaffoldLine {
+                line,
+                planes: Vec::new(),
+                extent: None,
+            });
+            LineId(self.lines.len() as u32 - 1)
+        });
+        let planes = &mut self.lines[id.index()].planes;
+        for p in [a, b] {
+            if !planes.contains(&p) {
+                planes.push(p);
+            }
+        }
+    }
+
+    /// Records on every line each plane that contains it, beyond the pairs that made it.
+    fn complete_line_planes(&mut self) {
+        for (l, line) in self.lines.iter_mut().enumerate() {
+            let beyond = line
+                .line
+                .point()
+                .coords
+                .iter()
+                .zip(line.line.direction())
+                .map(|(p, d)| p.add(d))
+                .collect::<Vec<_>>();
+            let second = ExactPoint {
+                coords: [beyond[0].clone(), beyond[1].clone(), beyond[2].clone()],
+            };
+            line.planes = (0..self.planes.len() as u32)
+                .map(PlaneId)
+                .filter(|p| {
+                    let plane = &self.planes[p.index()];
+                    plane.contains(line.line.point()) && plane.contains(&second)
+                })
+                .collect();
+            for p in &line.planes {
+                self.lines_of_plane[p.index()].push(LineId(l as u32));
+            }
+        }
+    }
+
+    fn vertex(&mut self, point: ExactPoint<N>) -> PointId {
+        if let Some(&id) = self.vertex_ids.get(&point) {
+            return id;
+        }
+        let planes = (0..self.planes.len() as u32)
+            .map(PlaneId)
+            .filter(|p| self.planes[p.index()].contains(&point))
+            .collect();
+        let id = PointId(self.vertices.len() as u32);
+        self.vertex_ids.insert(point.clone(), id);
+        self.vertices.push(ScaffoldVertex { point, planes });
+        id
+    }
+
+    /// The lines through vertex `v`: those whose planes all contain it.
+    fn lines_through(&self, v: PointId) -> Vec<LineId> {
+        let planes = &self.vertices[v.index()].planes;
+        let mut lines: Vec<LineId> = planes
+            .iter()
+            .flat_map(|p| self.lines_of_plane[p.index()].iter().copied())
+            .filter(|l| {
+                self.lines[l.index()]
+                    .planes
+                    .iter()
+                    .all(|q| planes.contains(q))
+            })
+            .collect();
+        lines.sort_unstable();
+        lines.dedup();
+        lines
+    }
+
+    fn inside_box(&self, p: &ExactPoint<N>) -> bool {
+        self.exact_box.classify(p) != BoxSide::Outside
+    }
+
+    /// The points of the graph's 3-cliques that lie inside or on the box.
+    fn clique_vertices(&mut self, adjacency: &[[PlaneId; 2]]) -> Vec<PointId> {
+        let mut neighbours = vec![BTreeSet::new(); self.regions];
+        for &[a, b] in adjacency {
+            if a != b {
+                neighbours[a.index()].insert(b);
+                neighbours[b.index()].insert(a);
+            }
+        }
+        let mut found = Vec::new();
+        for a in 0..self.regions {
+            for &b in neighbours[a].range(PlaneId(a as u32 + 1)..) {
+                for &c in neighbours[b.index()].range(PlaneId(b.0 + 1)..) {
+                    if !neighbours[a].contains(&c) {
+                        continue;
+                    }
+                    let [p, q, r] = [a, b.index(), c.index()].map(|i| &self.planes[i]);
+                    if let Some(point) = triple_point(p, q, r).filter(|x| self.inside_box(x)) {
+                        found.push(self.vertex(point));
+                    }
+                }
+            }
+        }
+        found
+    }
+
+    /// Box extent: every line between its first and last box crossing.
+    fn box_extents(&mut self) {
+        for l in 0..self.lines.len() {
+            let line = self.lines[l].line.clone();
+            let [a, b] = line.planes();
+            let crossings: Vec<ExactPoint<N>> = (self.regions..self.planes.len())
+                .filter_map(|f| triple_point(a, b, &self.planes[f]))
+                .filter(|p| self.inside_box(p))
+                .collect();
+            let first = crossings
+                .iter()
+                .min_by(|p, q| line.cmp_along(p, q))
+                .cloned();
+            let last = crossings
+                .iter()
+                .max_by(|p, q| line.cmp_along(p, q))
+                .cloned();
+            if let (Some(first), Some(last)) = (first, last) {
+                if first != last {
+                    self.lines[l].extent = Some([self.vertex(first), self.vertex(last)]);
+                }
+            }
+        }
+    }
+
+    /// Vertices extent: every line between its first and last clique vertex.
+    fn vertex_extents(&mut self, cliques: &[PointId]) {
+        let mut on_line: Vec<Vec<PointId>> = vec![Vec::new(); self.lines.len()];
+        for &v in cliques {
+            for l in self.lines_through(v) {
+                on_line[l.index()].push(v);
+            }
+        }
+        for (l, points) in on_line.into_iter().enumerate() {
+            let line = &self.lines[l].line;
+            let at = |v: &PointId| &self.vertices[v.index()].point;
+            let first = points
+                .iter()
+                .min_by(|p, q| line.cmp_along(at(p), at(q)))
+                .copied();
+            let last = points
+                .iter()
+                .max_by(|p, q| line.cmp_along(at(p), at(q)))
+                .copied();
+            if let (Some(first), Some(last)) = (first, last) {
+                if first != last {
+                    self.lines[l].extent = Some([first, last]);
+                }
+            }
+        }
+    }
+
+    /// Whether `p` (on the line) lies within the line's extent, ends included.
+    fn within(&self, l: LineId, p: &ExactPoint<N>) -> bool {
+        let line = &self.lines[l.index()];
+        let Some([s, e]) = line.extent else {
+            return false;
+        };
+        let [s, e] = [s, e].map(|v| &self.vertices[v.index()].point);
+        line.line.cmp_along(s, p).is_le() && line.line.cmp_along(p, e).is_le()
+    }
+
+    /// Adds every crossing of two lines of plane `a` within both extents.
+    fn cross_split(&mut self, a: PlaneId) {
+        let lines: Vec<LineId> = self.lines_of_plane[a.index()]
+            .iter()
+            .copied()
+            .filter(|l| self.lines[l.index()].extent.is_some())
+            .collect();
+        let other = |line: &ScaffoldLine<N>| {
+            *line
+                .planes
+                .iter()
+                .find(|&&p| p != a)
+                .expect("a line has two planes")
+        };
+        for (i, &l1) in lines.iter().enumerate() {
+            for &l2 in &lines[i + 1..] {
+                let (b, c) = (
+                    other(&self.lines[l1.index()]),
+                    other(&self.lines[l2.index()]),
+                );
+                let [pa, pb, pc] = [a, b, c].map(|p| &self.planes[p.index()]);
+                let Some(point) = triple_point(pa, pb, pc) else {
+                    continue;
+                };
+                if self.within(l1, &point) && self.within(l2, &point) {
+                    self.vertex(point);
+                }
+            }
+        }
+    }
+
+    fn finish(self) -> Scaffold<N> {
+        let mut on_line: Vec<Vec<PointId>> = vec![Vec::new(); self.lines.len()];
+        for v in 0..self.vertices.len() {
+            for l in self.lines_through(PointId(v as u32)) {
+                if self.within(l, &self.vertices[v].point) {
+                    on_line[l.index()].push(PointId(v as u32));
+                }
+            }
+        }
+        let mut edges = Vec::new();
+        for (l, mut points) in on_line.into_iter().enumerate() {
+            let line = &self.lines[l].line;
+            let key = |v: &PointId| {
+                let p = &self.vertices[v.index()].point.coords;
+                let d = line.direction();
+                d[0].mul(&p[0]).add(&d[1].mul(&p[1])).add(&d[2].mul(&p[2]))
+            };
+            points.sort_by_cached_key(key);
+            edges.extend(points.windows(2).map(|w| ScaffoldEdge {
+                ends: [w[0], w[1]],
+                line: LineId(l as u32),
+            }));
+        }
+        Scaffold {
+            planes: self.planes,
+            kinds: self.kinds,
+            bounding_box: self.bounding_box,
+            vertices: self.vertices,
+            lines: self.lines,
+            edges,
+            lines_of_plane: self.lines_of_plane,
+        }
+    }
+}
+
+/// A direction as coprime integers with its first non-zero component positive.
+fn canonical_direction<N: Number>(d: &[N; 3]) -> [N; 3] {
+    let lcm = d.iter().fold(N::from_i64(1), |l, c| l.lcm(&c.denom()));
+    let integers = d.clone().map(|c| c.mul(&lcm));
+    let gcd = integers.iter().fold(N::zero(), |g, c| g.gcd(c));
+    let negative = integers
+        .iter()
+        .find(|c| !c.is_zero())
+        .is_some_and(|c| c.sign() == Sign::Negative);
+    integers.map(|c| {
+        if negative {
+            c.div(&gcd).neg()
+        } else {
+            c.div(&gcd)
+        }
+    })
+}

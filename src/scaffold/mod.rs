@@ -1,0 +1,257 @@
+//! Stage: the exact scaffold — plane-triple vertices, and edges on lines of
+//! plane pairs split at every vertex on them (`../shared/DESIGN.md`).
+//!
+//! The planes are the supporting planes of the important regions plus the
+//! six planes of the enlarged bounding box. Lines come from plane pairs
+//! ([`LineSet`]); coincident lines from different pairs are one line that
+//! records every plane containing it. Each line gets an extent
+//! ([`Extent`]); its scaffold vertices are the graph's 3-clique points
+//! (`vertices` extent), its box crossings (`box` extent), and every crossing
+//! with another line on a common plane that lies within both extents (the
+//! cross-splits, found in one pass over each plane). Every vertex is a plane
+//! triple, and identical exact points from different triples are one vertex
+//! that records all its planes: corners of four or more planes merge by
+//! exact equality. No tolerance is used anywhere.
+
+mod build;
+
+use serde::{Deserialize, Serialize};
+
+use crate::exact::{ExactPlane, ExactPoint, Line, Number};
+
+pub use build::build_scaffold;
+
+/// Index of a plane of the scaffold: region planes first, then the six box planes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct PlaneId(pub u32);
+
+/// Index of a scaffold vertex.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct PointId(pub u32);
+
+/// Index of a scaffold line (a distinct geometric line).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct LineId(pub u32);
+
+/// Index of a scaffold edge (a segment of a line between consecutive vertices).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct EdgeId(pub u32);
+
+macro_rules! index {
+    ($($t:ty),*) => {$(
+        impl $t {
+            /// The id as an array index.
+            #[inline]
+            pub fn index(self) -> usize {
+                self.0 as usize
+            }
+        }
+    )*};
+}
+index!(PlaneId, PointId, LineId, EdgeId);
+
+/// How far each line reaches.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Extent {
+    /// Between the first and last 3-clique vertex on the line, as the
+    /// original implementation did (thesis §3.3). A region that lacks a
+    /// neighbour on some side gets no closed face there.
+    Vertices,
+    /// The whole line clipped to the box, with the box's traces on every
+    /// region plane: every region plane is cut into closed faces (the
+    /// default, so a missing neighbour does not leave a hole).
+    #[default]
+    Box,
+}
+
+/// Which plane pairs make lines.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LineSet {
+    /// The structure graph's edges (thesis §3.3; the default).
+    #[default]
+    Graph,
+    /// Every pair of region planes whose line crosses the box, as PolyFit does.
+    All,
+}
+
+/// Parameters of the scaffold.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ScaffoldParams {
+    /// How far the mesh's bounding box is enlarged on every side, relative to
+    /// its diagonal (default 0.05). The box bounds are then rounded outwards
+    /// to a power-of-two grid no coarser than the margin, so the box planes
+    /// have small exact coefficients.
+    pub box_margin: f64,
+    /// How far lines reach (default [`Extent::Box`]).
+    pub extent: Extent,
+    /// Which plane pairs make lines (default [`LineSet::Graph`]).
+    pub lines: LineSet,
+}
+
+impl Default for ScaffoldParams {
+    fn default() -> Self {
+        Self {
+            box_margin: 0.05,
+            extent: Extent::Box,
+            lines: LineSet::Graph,
+        }
+    }
+}
+
+/// What the scaffold is built from: exact supporting planes, their
+/// adjacency (the structure graph's edges) and the mesh's bounding box.
+#[derive(Clone, Debug)]
+pub struct ScaffoldInput<N> {
+    /// The region planes; `PlaneId(i)` is `planes[i]`.
+    pub planes: Vec<ExactPlane<N>>,
+    /// Pairs of adjacent region planes.
+    pub adjacency: Vec<[PlaneId; 2]>,
+    /// The mesh's bounding box, `[min, max]`.
+    pub bounding_box: [[f64; 3]; 2],
+}
+
+/// What a scaffold plane is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum PlaneKind {
+    /// The supporting plane of region (input plane) `i`.
+    Region(u32),
+    /// A face of the box: `axis` and whether it is the upper bound.
+    Box {
+        /// 0, 1 or 2.
+        axis: u8,
+        /// The face at the box's maximum on that axis.
+        upper: bool,
+    },
+}
+
+/// A scaffold vertex: an exact point and every scaffold plane through it.
+#[derive(Clone, Debug)]
+pub struct ScaffoldVertex<N> {
+    /// The point.
+    pub point: ExactPoint<N>,
+    /// Every scaffold plane containing the point, in increasing order (at least three).
+    pub planes: Vec<PlaneId>,
+}
+
+/// A distinct geometric line of the scaffold.
+#[derive(Clone, Debug)]
+pub struct ScaffoldLine<N> {
+    /// The line (defined by its two smallest planes).
+    pub line: Line<N>,
+    /// Every scaffold plane containing the line, in increasing order (at least two).
+    pub planes: Vec<PlaneId>,
+    /// The first and last vertex of its extent, if it has one.
+    pub extent: Option<[PointId; 2]>,
+}
+
+/// A scaffold edge: a segment between consecutive vertices of one line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ScaffoldEdge {
+    /// Its endpoints, in the order along the line.
+    pub ends: [PointId; 2],
+    /// Its line.
+    pub line: LineId,
+}
+
+/// The scaffold: what the arrangements are built from.
+#[derive(Clone, Debug)]
+pub struct Scaffold<N> {
+    /// All planes: the input's region planes, then the six box planes.
+    pub planes: Vec<ExactPlane<N>>,
+    /// What each plane is.
+    pub kinds: Vec<PlaneKind>,
+    /// The enlarged, rounded box, `[min, max]`.
+    pub bounding_box: [[f64; 3]; 2],
+    /// The vertices.
+    pub vertices: Vec<ScaffoldVertex<N>>,
+    /// The lines.
+    pub lines: Vec<ScaffoldLine<N>>,
+    /// The edges, grouped by line and in order along each line.
+    pub edges: Vec<ScaffoldEdge>,
+    /// For each plane, the lines lying in it.
+    pub lines_of_plane: Vec<Vec<LineId>>,
+}
+
+/// A scaffold input that cannot be used; each variant says what to do.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
+pub enum ScaffoldError {
+    /// The bounding box is empty or not finite: the mesh has no extent.
+    #[error("the bounding box {0:?} is degenerate or not finite")]
+    BadBox([[f64; 3]; 2]),
+    /// The box margin must be positive and finite.
+    #[error("box margin {0} must be positive and finite")]
+    BadMargin(f64),
+    /// An adjacency pair names a plane that does not exist.
+    #[error("adjacency names plane {0}, but there are {1} planes")]
+    UnknownPlane(u32, usize),
+}
+
+impl<N: Number> Scaffold<N> {
+    /// Number of region planes (the first planes).
+    pub fn region_count(&self) -> usize {
+        self.kinds
+            .iter()
+            .filter(|k| matches!(k, PlaneKind::Region(_)))
+            .count()
+    }
+
+    /// The edges of one line, in order along it.
+    pub fn edges_of_line(&self, line: LineId) -> impl Iterator<Item = (EdgeId, &ScaffoldEdge)> {
+        self.edges
+            .iter()
+            .enumerate()
+            .filter(move |(_, e)| e.line == line)
+            .map(|(i, e)| (EdgeId(i as u32), e))
+    }
+
+    /// Checks the scaffold's invariants; panics with a message when one is broken.
+    ///
+    /// Every vertex lies exactly on each plane it records (at least three,
+    /// independent), and on no other; every line on each plane it records;
+    /// every edge joins two distinct vertices of its line, and no two
+    /// vertices are equal.
+    pub fn sanity_check(&self) {
+        let mut seen = std::collections::HashSet::new();
+        for (i, v) in self.vertices.iter().enumerate() {
+            assert!(seen.insert(&v.point), "vertex {i} repeats an earlier point");
+            for (p, plane) in self.planes.iter().enumerate() {
+                let recorded = v.planes.contains(&PlaneId(p as u32));
+                assert_eq!(
+                    plane.contains(&v.point),
+                    recorded,
+                    "vertex {i} and plane {p}"
+                );
+            }
+            assert!(
+                v.planes.len() >= 3,
+                "vertex {i} has fewer than three planes"
+            );
+        }
+        for (l, line) in self.lines.iter().enumerate() {
+            for p in &line.planes {
+                assert!(
+                    self.planes[p.index()].contains(line.line.point()),
+                    "line {l} off plane {}",
+                    p.0
+                );
+            }
+        }
+        for (k, e) in self.edges.iter().enumerate() {
+            let line = &self.lines[e.line.index()].line;
+            let [a, b] = e.ends.map(|v| &self.vertices[v.index()].point);
+            assert!(
+                line.contains(a) && line.contains(b),
+                "edge {k} off its line"
+            );
+            assert_eq!(
+                line.cmp_along(a, b),
+                std::cmp::Ordering::Less,
+                "edge {k} not in line order"
+            );
+        }
+    }
+}
