@@ -1,0 +1,219 @@
+//! Coverage of candidate faces by their regions' triangles.
+
+use structura::arrangement::arrange;
+use structura::coverage::{CoverageError, coverage};
+use structura::exact::{ExactPlane, Rational};
+use structura::mesh::Point3;
+use structura::scaffold::{Extent, PlaneId, ScaffoldInput, ScaffoldParams, build_scaffold};
+
+fn roof_with_chimney() -> ScaffoldInput<Rational> {
+    let planes = [
+        ([0.0, 0.0, 1.0], -3.0),
+        ([-1.0, 0.0, 0.0], 0.0),
+        ([1.0, 0.0, 0.0], -10.0),
+        ([0.0, -1.0, 0.0], 0.0),
+        ([0.0, 1.0, 0.0], -6.0),
+        ([-1.0, 0.0, 0.0], 4.0),
+        ([1.0, 0.0, 0.0], -5.0),
+        ([0.0, -1.0, 0.0], 2.0),
+        ([0.0, 1.0, 0.0], -3.0),
+        ([0.0, 0.0, 1.0], -4.0),
+    ];
+    let mut adjacency = vec![
+        [1, 3],
+        [1, 4],
+        [2, 3],
+        [2, 4],
+        [5, 7],
+        [5, 8],
+        [6, 7],
+        [6, 8],
+    ];
+    adjacency.extend((1..=8).map(|w| [0, w]));
+    adjacency.extend((5..=8).map(|w| [9, w]));
+    ScaffoldInput {
+        planes: planes
+            .iter()
+            .map(|(n, d)| ExactPlane::from_f64(*n, *d).unwrap())
+            .collect(),
+        adjacency: adjacency.iter().map(|p| p.map(PlaneId)).collect(),
+        bounding_box: [[0.0; 3], [10.0, 6.0, 4.0]],
+    }
+}
+
+/// A grid of `n × n` squares (two triangles each) over [x0, x1] × [y0, y1] at height z.
+fn grid(n: usize, [x0, x1]: [f64; 2], [y0, y1]: [f64; 2], z: f64) -> Vec<[Point3; 3]> {
+    let at = |i: usize, j: usize| {
+        [
+            x0 + (x1 - x0) * i as f64 / n as f64,
+            y0 + (y1 - y0) * j as f64 / n as f64,
+            z,
+        ]
+    };
+    (0..n)
+        .flat_map(|i| {
+            (0..n).flat_map(move |j| {
+                [
+                    [at(i, j), at(i + 1, j), at(i + 1, j + 1)],
+                    [at(i, j), at(i + 1, j + 1), at(i, j + 1)],
+                ]
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn a_holed_candidate_is_covered_except_its_hole() {
+    let input = roof_with_chimney();
+    let scaffold = build_scaffold(
+        &input,
+        &ScaffoldParams {
+            extent: Extent::Vertices,
+            ..ScaffoldParams::default()
+        },
+    )
+    .unwrap();
+    let candidates = arrange(&scaffold);
+    let mut triangles = vec![Vec::new(); input.planes.len()];
+    // The roof region: two triangles over the whole roof, chimney footprint included.
+    triangles[0] = grid(1, [0.0, 10.0], [0.0, 6.0], 3.0);
+    let cover = coverage(&scaffold, &candidates, &triangles).unwrap();
+    let roof: Vec<usize> = (0..candidates.faces.len())
+        .filter(|&i| candidates.faces[i].plane == PlaneId(0))
+        .collect();
+    let holed = *roof
+        .iter()
+        .find(|&&i| !candidates.faces[i].holes.is_empty())
+        .unwrap();
+    let inner = *roof
+        .iter()
+        .find(|&&i| candidates.faces[i].holes.is_empty())
+        .unwrap();
+    assert!(
+        (cover[holed].covered_area - 59.0).abs() < 1e-9,
+        "{:?}",
+        cover[holed]
+    );
+    assert!(
+        (cover[inner].covered_area - 1.0).abs() < 1e-9,
+        "{:?}",
+        cover[inner]
+    );
+    // The centroids (10/3, 2) and (20/3, 4) both lie in the holed face.
+    assert_eq!((cover[holed].support, cover[inner].support), (2, 0));
+    // No other plane has triangles.
+    assert!(
+        (0..candidates.faces.len())
+            .filter(|i| !roof.contains(i))
+            .all(|i| cover[i].covered_area == 0.0 && cover[i].support == 0)
+    );
+}
+
+#[test]
+fn coverage_is_proportional_to_the_triangles_given() {
+    let input = roof_with_chimney();
+    let scaffold = build_scaffold(
+        &input,
+        &ScaffoldParams {
+            extent: Extent::Vertices,
+            ..ScaffoldParams::default()
+        },
+    )
+    .unwrap();
+    let candidates = arrange(&scaffold);
+    let mut triangles = vec![Vec::new(); input.planes.len()];
+    // A dense grid over the left half of the roof only: x ∈ [0, 5].
+    triangles[0] = grid(20, [0.0, 5.0], [0.0, 6.0], 3.0);
+    let cover = coverage(&scaffold, &candidates, &triangles).unwrap();
+    let holed = (0..candidates.faces.len())
+        .find(|&i| candidates.faces[i].plane == PlaneId(0) && !candidates.faces[i].holes.is_empty())
+        .unwrap();
+    // Left half of the roof (30) minus the chimney's left part ([4, 5] × [2, 3]: 1).
+    assert!(
+        (cover[holed].covered_area - 29.0).abs() < 1e-9,
+        "{:?}",
+        cover[holed]
+    );
+    // 800 triangles; those whose centroid falls in the chimney square are not support.
+    assert!(
+        cover[holed].support < 800 && cover[holed].support > 750,
+        "{:?}",
+        cover[holed]
+    );
+}
+
+#[test]
+fn tilted_planes_report_true_areas() {
+    // The gable house's south roof (area 10·√13) covered by its own two triangles.
+    let planes = [
+        ([0.0, 0.0, -1.0], 0.0),
+        ([0.0, -1.0, 0.0], 0.0),
+        ([0.0, 1.0, 0.0], -6.0),
+        ([-1.0, 0.0, 0.0], 0.0),
+        ([1.0, 0.0, 0.0], -10.0),
+        ([0.0, -2.0, 3.0], -9.0),
+        ([0.0, 2.0, 3.0], -21.0),
+    ];
+    let adjacency = [
+        [0, 1],
+        [0, 2],
+        [0, 3],
+        [0, 4],
+        [1, 3],
+        [1, 4],
+        [2, 3],
+        [2, 4],
+        [1, 5],
+        [2, 6],
+        [3, 5],
+        [3, 6],
+        [4, 5],
+        [4, 6],
+        [5, 6],
+    ];
+    let input = ScaffoldInput::<Rational> {
+        planes: planes
+            .iter()
+            .map(|(n, d)| ExactPlane::from_f64(*n, *d).unwrap())
+            .collect(),
+        adjacency: adjacency.iter().map(|p| p.map(PlaneId)).collect(),
+        bounding_box: [[0.0; 3], [10.0, 6.0, 5.0]],
+    };
+    let scaffold = build_scaffold(
+        &input,
+        &ScaffoldParams {
+            extent: Extent::Vertices,
+            ..ScaffoldParams::default()
+        },
+    )
+    .unwrap();
+    let candidates = arrange(&scaffold);
+    let mut triangles = vec![Vec::new(); 7];
+    let (a, b, c, d) = (
+        [0.0, 0.0, 3.0],
+        [10.0, 0.0, 3.0],
+        [10.0, 3.0, 5.0],
+        [0.0, 3.0, 5.0],
+    );
+    triangles[5] = vec![[a, b, c], [a, c, d]];
+    let cover = coverage(&scaffold, &candidates, &triangles).unwrap();
+    let south = candidates
+        .faces
+        .iter()
+        .position(|f| f.plane == PlaneId(5))
+        .unwrap();
+    assert!(
+        (cover[south].covered_area - 10.0 * 13f64.sqrt()).abs() < 1e-9,
+        "{:?}",
+        cover[south]
+    );
+    assert!((candidates.faces[south].area - cover[south].covered_area).abs() < 1e-9);
+    assert_eq!(cover[south].support, 2);
+    assert_eq!(
+        coverage(&scaffold, &candidates, &triangles[..3]),
+        Err(CoverageError {
+            given: 3,
+            regions: 7
+        })
+    );
+}
