@@ -1,30 +1,40 @@
-//! Cross-check against CGAL: `tests/cgal/kernel_check.cpp`, built once with
+//! Cross-checks against CGAL. `tests/cgal/kernel_check.cpp`, built once with
 //! g++ against Debian's libcgal-dev (which `make test` installs), computes
 //! triple points and side tests with CGAL's
 //! Exact_predicates_exact_constructions_kernel on the same planes, written
 //! as exact rationals; the answers must be identical to ours.
+//! `tests/cgal/arrangement_check.cpp` builds CGAL's Arrangement_2 from the
+//! same segments as each plane's arrangement; the numbers of vertices, edges
+//! and faces must be ours.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::sync::OnceLock;
+use std::sync::Mutex;
 
-use structura::exact::{ExactPlane, ExactPoint, Number, Sign, triple_point};
+use std::collections::HashMap;
 
-/// Builds the checker once per test process (atomically, as several
-/// processes may race), or reuses a build newer than its source.
-fn checker() -> &'static Path {
-    static BUILT: OnceLock<PathBuf> = OnceLock::new();
-    BUILT.get_or_init(|| {
-        let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cgal/kernel_check.cpp");
-        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cgal");
-        std::fs::create_dir_all(&dir).unwrap();
-        let binary = dir.join("kernel_check");
-        let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
-        if modified(&binary).is_some() && modified(&binary) >= modified(&source) {
-            return binary;
-        }
-        let partial = dir.join(format!("kernel_check.{}.tmp", std::process::id()));
+use structura::arrangement::arrange;
+use structura::exact::{ExactPlane, ExactPoint, Frame, Number, Sign, triple_point};
+use structura::scaffold::{
+    Extent, LineSet, PlaneId, PointId, ScaffoldInput, ScaffoldParams, build_scaffold,
+};
+
+/// Builds `tests/cgal/NAME.cpp` once per test process (atomically, as
+/// several processes may race), or reuses a build newer than its source.
+fn program(name: &str) -> PathBuf {
+    static BUILT: Mutex<Vec<(String, PathBuf)>> = Mutex::new(Vec::new());
+    let mut built = BUILT.lock().unwrap();
+    if let Some((_, path)) = built.iter().find(|(n, _)| n == name) {
+        return path.clone();
+    }
+    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/cgal/{name}.cpp"));
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cgal");
+    std::fs::create_dir_all(&dir).unwrap();
+    let binary = dir.join(name);
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    if modified(&binary).is_none() || modified(&binary) < modified(&source) {
+        let partial = dir.join(format!("{name}.{}.tmp", std::process::id()));
         let status = Command::new("g++")
             .args(["-std=c++17", "-O1"])
             .arg(&source)
@@ -39,13 +49,14 @@ fn checker() -> &'static Path {
             source.display()
         );
         std::fs::rename(&partial, &binary).unwrap();
-        binary
-    })
+    }
+    built.push((name.to_string(), binary.clone()));
+    binary
 }
 
-/// Runs the checker on a script and returns its answers, one per line.
-fn run_cgal(script: &str) -> Vec<String> {
-    let mut child = Command::new(checker())
+/// Runs a CGAL program on a script and returns its answers, one per line.
+fn run(name: &str, script: &str) -> Vec<String> {
+    let mut child = Command::new(program(name))
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .spawn()
@@ -56,7 +67,7 @@ fn run_cgal(script: &str) -> Vec<String> {
     let feeder = std::thread::spawn(move || stdin.write_all(script.as_bytes()));
     let output = child.wait_with_output().unwrap();
     feeder.join().unwrap().unwrap();
-    assert!(output.status.success(), "kernel_check failed");
+    assert!(output.status.success(), "{name} failed");
     String::from_utf8(output.stdout)
         .unwrap()
         .lines()
@@ -211,7 +222,7 @@ fn canonical<N: Number>(lines: Vec<String>) -> Vec<String> {
 fn cross_check<N: Number>() {
     for (name, planes) in plane_sets() {
         let (script, ours) = script_and_ours::<N>(&planes);
-        let theirs = canonical::<N>(run_cgal(&script));
+        let theirs = canonical::<N>(run("kernel_check", &script));
         assert_eq!(theirs.len(), ours.len(), "{name}: answer count");
         for (k, (a, b)) in ours.iter().zip(&theirs).enumerate() {
             assert_eq!(a, b, "{name}, query {k} ({}): ours vs CGAL", N::NAME);
@@ -235,4 +246,143 @@ fn rug_backend_agrees_with_cgal() {
 #[test]
 fn num_rational_backend_agrees_with_cgal() {
     cross_check::<structura::exact::BigRational>();
+}
+
+/// The segments of every region plane (each line's extent, unsplit) in the
+/// plane's frame, for CGAL; and our figures with the vertices that only
+/// other planes put on a line of this plane (straight-through vertices of
+/// degree 2, which CGAL cannot see) taken out.
+fn arrangement_script<N: Number>(
+    planes: &[Plane64],
+    params: ScaffoldParams,
+    adjacency: &[[u32; 2]],
+) -> (String, Vec<String>) {
+    let input = ScaffoldInput::<N> {
+        planes: planes
+            .iter()
+            .map(|(n, d)| ExactPlane::from_f64(*n, *d).unwrap())
+            .collect(),
+        adjacency: adjacency.iter().map(|p| p.map(PlaneId)).collect(),
+        bounding_box: [[-10.0; 3], [10.0; 3]],
+    };
+    let scaffold = build_scaffold(&input, &params).unwrap();
+    let candidates = arrange(&scaffold);
+    let mut script = String::new();
+    let mut ours = Vec::new();
+    for figures in &candidates.arrangements {
+        let p = figures.plane.index();
+        let frame = Frame::of(&scaffold.planes[p]);
+        let segments: Vec<[[N; 2]; 2]> = scaffold.lines_of_plane[p]
+            .iter()
+            .filter_map(|l| scaffold.lines[l.index()].extent)
+            .map(|ends| ends.map(|v| frame.project_point(&scaffold.vertices[v.index()].point)))
+            .collect();
+        script += &format!("plane {}\n", segments.len());
+        for [a, b] in &segments {
+            script += &format!("{} {} {} {}\n", a[0], a[1], b[0], b[1]);
+        }
+        let mut degree: HashMap<PointId, Vec<usize>> = HashMap::new();
+        for l in &scaffold.lines_of_plane[p] {
+            for e in scaffold.edges.iter().filter(|e| e.line == *l) {
+                for v in e.ends {
+                    degree.entry(v).or_default().push(l.index());
+                }
+            }
+        }
+        let through = degree
+            .values()
+            .filter(|lines| lines.len() == 2 && lines[0] == lines[1])
+            .count();
+        ours.push(format!(
+            "{} {} {}",
+            figures.vertices - through,
+            figures.edges - through,
+            figures.faces
+        ));
+    }
+    (script, ours)
+}
+
+fn arrangement_cases() -> Vec<(&'static str, Vec<Plane64>, ScaffoldParams, Vec<[u32; 2]>)> {
+    let all = ScaffoldParams {
+        extent: Extent::Box,
+        lines: LineSet::All,
+        ..ScaffoldParams::default()
+    };
+    let vertices = ScaffoldParams {
+        extent: Extent::Vertices,
+        lines: LineSet::Graph,
+        ..ScaffoldParams::default()
+    };
+    let mut rng = Rng(0xa77a);
+    let mut integer_planes = |n: usize| -> Vec<Plane64> {
+        (0..n)
+            .map(|_| {
+                let mut c = || (rng.next() % 9) as f64 - 4.0;
+                let normal = [c(), c(), c()];
+                let normal = if normal == [0.0; 3] {
+                    [0.0, 0.0, 1.0]
+                } else {
+                    normal
+                };
+                (normal, c() * 2.0)
+            })
+            .collect()
+    };
+    let random_a = integer_planes(6);
+    let random_b = integer_planes(8);
+    let everything: Vec<[u32; 2]> = (0..8u32)
+        .flat_map(|a| (a + 1..8).map(move |b| [a, b]))
+        .collect();
+    let house = plane_sets()
+        .into_iter()
+        .find(|(n, _)| *n == "house")
+        .unwrap()
+        .1;
+    let house_adjacency: Vec<[u32; 2]> = (0..7u32)
+        .flat_map(|a| (a + 1..7).map(move |b| [a, b]))
+        .collect();
+    vec![
+        ("random 6, box, all pairs", random_a.clone(), all, vec![]),
+        ("random 8, box, all pairs", random_b.clone(), all, vec![]),
+        (
+            "random 8, vertices, complete graph",
+            random_b,
+            vertices,
+            everything,
+        ),
+        ("house, box, all pairs", house.clone(), all, vec![]),
+        (
+            "house, vertices, complete graph",
+            house,
+            vertices,
+            house_adjacency,
+        ),
+    ]
+}
+
+fn arrangement_cross_check<N: Number>() {
+    for (name, planes, params, adjacency) in arrangement_cases() {
+        let (script, ours) = arrangement_script::<N>(&planes, params, &adjacency);
+        let theirs = run("arrangement_check", &script);
+        assert_eq!(
+            ours,
+            theirs,
+            "{name} ({}): ours vs CGAL, per plane 'V E F'",
+            N::NAME
+        );
+        eprintln!("{name}: {} planes, V E F identical to CGAL", ours.len());
+    }
+}
+
+#[cfg(feature = "rug")]
+#[test]
+fn rug_arrangements_agree_with_cgal() {
+    arrangement_cross_check::<structura::exact::RugRational>();
+}
+
+#[cfg(feature = "num-rational")]
+#[test]
+fn num_rational_arrangements_agree_with_cgal() {
+    arrangement_cross_check::<structura::exact::BigRational>();
 }
