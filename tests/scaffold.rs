@@ -386,3 +386,51 @@ proptest! {
         random_planes_tile_their_clipped_regions::<structura::exact::BigRational>(&planes)?;
     }
 }
+
+/// Everything the scaffold and the arrangements computed, as text.
+#[cfg(all(feature = "rug", feature = "num-rational"))]
+fn transcript<N: Number>(planes: &[Plane64], params: ScaffoldParams) -> Vec<String> {
+    let adjacency: Vec<[u32; 2]> = (0..planes.len() as u32)
+        .flat_map(|a| (a + 1..planes.len() as u32).map(move |b| [a, b]))
+        .collect();
+    let (s, c) = build(
+        &input::<N>(planes, &adjacency, [[-10.0; 3], [10.0; 3]]),
+        params,
+    );
+    let mut out: Vec<String> = s
+        .vertices
+        .iter()
+        .map(|v| {
+            format!(
+                "{:?} {:?}",
+                v.point
+                    .coords
+                    .iter()
+                    .map(|c| c.to_string())
+                    .collect::<Vec<_>>(),
+                v.planes
+            )
+        })
+        .collect();
+    out.extend(s.edges.iter().map(|e| format!("{e:?}")));
+    out.extend(c.faces.iter().map(|f| format!("{f:?}")));
+    out.extend(c.fans.iter().map(|f| format!("{f:?}")));
+    out
+}
+
+#[cfg(all(feature = "rug", feature = "num-rational"))]
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 32,
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct("proptest-regressions/scaffold.txt"))),
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn both_backends_build_identical_scaffolds(planes in prop::collection::vec(plane(), 1..6), vertices in any::<bool>()) {
+        use structura::exact::{BigRational, RugRational};
+        let extent = if vertices { Extent::Vertices } else { Extent::Box };
+        let params = ScaffoldParams { extent, lines: LineSet::Graph, ..ScaffoldParams::default() };
+        prop_assert_eq!(transcript::<RugRational>(&planes, params), transcript::<BigRational>(&planes, params));
+    }
+}
