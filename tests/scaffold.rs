@@ -434,3 +434,44 @@ proptest! {
         prop_assert_eq!(transcript::<RugRational>(&planes, params), transcript::<BigRational>(&planes, params));
     }
 }
+
+#[test]
+fn debug_files_show_the_scaffold_and_the_candidates() {
+    use structura::scaffold::debug::write_debug_files;
+    let (planes, adjacency) = gable();
+    let (s, c) = build(
+        &input::<structura::exact::Rational>(&planes, &adjacency, [[0.0; 3], [10.0, 6.0, 5.0]]),
+        ScaffoldParams::default(),
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("debug");
+    let summary = write_debug_files(&out, &s, &c, None).unwrap();
+    assert_eq!(
+        (summary.vertices, summary.edges, summary.candidates),
+        (s.vertices.len(), s.edges.len(), c.faces.len())
+    );
+    let obj = std::fs::read_to_string(out.join("scaffold.obj")).unwrap();
+    assert_eq!(
+        obj.lines().filter(|l| l.starts_with("v ")).count(),
+        s.vertices.len()
+    );
+    assert_eq!(
+        obj.lines().filter(|l| l.starts_with("l ")).count(),
+        s.edges.len()
+    );
+    let (_, ply) = structura::mesh::read_mesh(&out.join("candidates.ply")).unwrap();
+    // Every candidate (without holes here) of n corners gives n − 2 triangles.
+    let expected: usize = c.faces.iter().map(|f| f.outer.len() - 2).sum();
+    assert_eq!(ply.face_count(), expected);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("scaffold.json")).unwrap()).unwrap();
+    assert_eq!(json["candidates"], c.faces.len());
+    assert_eq!(json["region_planes"], 7);
+    let fan_total: u64 = json["fan_sizes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .sum();
+    assert_eq!(fan_total as usize, s.edges.len());
+}

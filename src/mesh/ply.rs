@@ -503,9 +503,13 @@ fn read_indices(
 }
 
 /// Writes `mesh` as PLY with double coordinates and int indices.
+///
+/// With `colours` (one RGB triple per face), the face element also gets
+/// `uchar red, green, blue` properties, as MeshLab and CloudCompare read them.
 pub(crate) fn write(
     mesh: &PolygonMesh,
     encoding: PlyEncoding,
+    colours: Option<&[[u8; 3]]>,
     out: &mut impl Write,
 ) -> io::Result<()> {
     let long_faces = mesh.faces().any(|f| f.len() > u8::MAX as usize);
@@ -517,30 +521,43 @@ pub(crate) fn write(
     };
     write!(
         out,
-        "ply\nformat {format} 1.0\ncomment written by structura {}\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nelement face {}\nproperty list {count_type} int vertex_indices\nend_header\n",
+        "ply\nformat {format} 1.0\ncomment written by structura {}\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nelement face {}\nproperty list {count_type} int vertex_indices\n{}end_header\n",
         env!("CARGO_PKG_VERSION"),
         mesh.positions.len(),
-        mesh.face_count()
+        mesh.face_count(),
+        if colours.is_some() {
+            "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+        } else {
+            ""
+        }
     )?;
     match encoding {
-        PlyEncoding::Ascii => write_ascii_body(mesh, out),
+        PlyEncoding::Ascii => write_ascii_body(mesh, colours, out),
         _ => write_binary_body(
             mesh,
             encoding == PlyEncoding::BinaryBigEndian,
             long_faces,
+            colours,
             out,
         ),
     }
 }
 
-fn write_ascii_body(mesh: &PolygonMesh, out: &mut impl Write) -> io::Result<()> {
+fn write_ascii_body(
+    mesh: &PolygonMesh,
+    colours: Option<&[[u8; 3]]>,
+    out: &mut impl Write,
+) -> io::Result<()> {
     for [x, y, z] in &mesh.positions {
         writeln!(out, "{x:?} {y:?} {z:?}")?;
     }
-    for face in mesh.faces() {
+    for (f, face) in mesh.faces().enumerate() {
         write!(out, "{}", face.len())?;
         for v in face {
             write!(out, " {}", v.0)?;
+        }
+        if let Some([r, g, b]) = colours.map(|c| c[f]) {
+            write!(out, " {r} {g} {b}")?;
         }
         writeln!(out)?;
     }
@@ -551,6 +568,7 @@ fn write_binary_body(
     mesh: &PolygonMesh,
     big: bool,
     long_faces: bool,
+    colours: Option<&[[u8; 3]]>,
     out: &mut impl Write,
 ) -> io::Result<()> {
     let put = |out: &mut dyn Write, mut bytes: [u8; 8], len: usize| {
@@ -565,7 +583,7 @@ fn write_binary_body(
             put(out, c.to_le_bytes(), 8)?;
         }
     }
-    for face in mesh.faces() {
+    for (f, face) in mesh.faces().enumerate() {
         if long_faces {
             put(out, widen((face.len() as u32).to_le_bytes()), 4)?;
         } else {
@@ -573,6 +591,9 @@ fn write_binary_body(
         }
         for v in face {
             put(out, widen((v.0 as i32).to_le_bytes()), 4)?;
+        }
+        if let Some(c) = colours {
+            out.write_all(&c[f])?;
         }
     }
     Ok(())
@@ -606,7 +627,7 @@ mod tests {
             PlyEncoding::BinaryBigEndian,
         ] {
             let mut out = Vec::new();
-            write(&quad(), encoding, &mut out).unwrap();
+            write(&quad(), encoding, None, &mut out).unwrap();
             assert_eq!(read(&out).unwrap(), quad(), "{encoding:?}");
         }
     }
@@ -635,7 +656,7 @@ mod tests {
     #[test]
     fn truncated_binary_names_the_byte() {
         let mut out = Vec::new();
-        write(&quad(), PlyEncoding::BinaryLittleEndian, &mut out).unwrap();
+        write(&quad(), PlyEncoding::BinaryLittleEndian, None, &mut out).unwrap();
         let header_len = out.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
         let cut = &out[..header_len + 4 * 24 + 3];
         let e = read(cut).unwrap_err();

@@ -61,10 +61,35 @@ pub fn write_mesh_with(
     atomic_write(path, |out| match format {
         Format::Off => off::write(mesh, out),
         Format::Obj => obj::write(mesh, out),
-        Format::Ply => ply::write(mesh, options.ply_encoding, out),
+        Format::Ply => ply::write(mesh, options.ply_encoding, None, out),
         Format::Stl => unreachable!("refused above"),
     })
     .map_err(|e| fail(WriteErrorKind::Io(e)))
+}
+
+/// Writes `mesh` as PLY with one RGB colour per face (for debug views in
+/// MeshLab or CloudCompare).
+///
+/// # Errors
+/// As [`write_mesh`], and [`WriteErrorKind::InvalidMesh`] when there is not
+/// one colour per face.
+pub fn write_ply_with_face_colours(
+    path: &Path,
+    mesh: &PolygonMesh,
+    colours: &[[u8; 3]],
+    encoding: PlyEncoding,
+) -> Result<(), WriteError> {
+    let fail = |kind| WriteError {
+        path: path.to_path_buf(),
+        kind,
+    };
+    if colours.len() != mesh.face_count() {
+        let message = format!("{} colours for {} faces", colours.len(), mesh.face_count());
+        return Err(fail(WriteErrorKind::InvalidMesh(message)));
+    }
+    validate(mesh).map_err(|m| fail(WriteErrorKind::InvalidMesh(m)))?;
+    atomic_write(path, |out| ply::write(mesh, encoding, Some(colours), out))
+        .map_err(|e| fail(WriteErrorKind::Io(e)))
 }
 
 fn validate(mesh: &PolygonMesh) -> Result<(), String> {
@@ -171,6 +196,30 @@ mod tests {
             .unwrap();
             assert_eq!(read_mesh(&path).unwrap().1, square());
         }
+    }
+
+    #[test]
+    fn face_colours_are_written_and_ignored_on_read() {
+        let dir = tempfile::tempdir().unwrap();
+        for encoding in [
+            PlyEncoding::Ascii,
+            PlyEncoding::BinaryLittleEndian,
+            PlyEncoding::BinaryBigEndian,
+        ] {
+            let path = dir.path().join("c.ply");
+            write_ply_with_face_colours(&path, &square(), &[[255, 0, 10]], encoding).unwrap();
+            let text = std::fs::read(&path).unwrap();
+            assert!(text.windows(18).any(|w| w == b"property uchar red"));
+            assert_eq!(read_mesh(&path).unwrap().1, square());
+        }
+        let err = write_ply_with_face_colours(
+            &dir.path().join("d.ply"),
+            &square(),
+            &[],
+            PlyEncoding::Ascii,
+        )
+        .unwrap_err();
+        assert!(matches!(err.kind, WriteErrorKind::InvalidMesh(_)));
     }
 
     #[test]

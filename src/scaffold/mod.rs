@@ -14,6 +14,7 @@
 //! exact equality. No tolerance is used anywhere.
 
 mod build;
+pub mod debug;
 
 use serde::{Deserialize, Serialize};
 
