@@ -5,14 +5,16 @@
 //! Run: `cargo bench --bench scaffold --all-features`; figures are recorded
 //! in docs/benchmarks.md.
 
-use std::collections::{BTreeSet, HashMap};
+#[path = "../tests/common/mod.rs"]
+mod common;
 
+use common::{Planes, scaffold_input, triangles_by_plane};
 use divan::Bencher;
 use structura::arrangement::arrange;
 use structura::coverage::coverage;
-use structura::exact::{ExactPlane, Rational};
+use structura::exact::Rational;
 use structura::mesh::Point3;
-use structura::scaffold::{PlaneId, ScaffoldInput, ScaffoldParams, build_scaffold};
+use structura::scaffold::{ScaffoldInput, ScaffoldParams, build_scaffold};
 use structura::synth::{Kind, SynthParams, Synthetic, generate};
 
 fn main() {
@@ -35,40 +37,9 @@ fn case(kind: &str) -> Case {
         ..SynthParams::default()
     })
     .unwrap();
-    let model = &house.model;
-    // synth's planes are `normal · x = offset`; the kernel's `normal · x + offset = 0`.
-    let planes = model
-        .planes
-        .iter()
-        .map(|p| ExactPlane::from_f64(p.normal, -p.offset).unwrap())
-        .collect();
-    let mut vertex_planes: HashMap<u32, BTreeSet<u32>> = HashMap::new();
-    for f in &model.faces {
-        for v in f.rings().flatten() {
-            vertex_planes.entry(v.0).or_default().insert(f.plane.0);
-        }
-    }
-    let mut adjacency = BTreeSet::new();
-    for ps in vertex_planes.values() {
-        let ps: Vec<u32> = ps.iter().copied().collect();
-        for i in 0..ps.len() {
-            for j in i + 1..ps.len() {
-                adjacency.insert([PlaneId(ps[i]), PlaneId(ps[j])]);
-            }
-        }
-    }
-    let mut triangles = vec![Vec::new(); model.planes.len()];
-    for (t, plane) in house.mesh.triangles.iter().zip(&house.triangle_planes) {
-        triangles[plane.index()].push(t.map(|v| house.mesh.positions[v.index()]));
-    }
-    let (min, max) = model.bounds();
     Case {
-        input: ScaffoldInput {
-            planes,
-            adjacency: adjacency.into_iter().collect(),
-            bounding_box: [min, max],
-        },
-        triangles,
+        input: scaffold_input(&house.model, Planes::Fitted),
+        triangles: triangles_by_plane(&house),
     }
 }
 

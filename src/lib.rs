@@ -44,6 +44,7 @@ pub mod coverage;
 pub mod exact;
 pub mod mesh;
 pub mod scaffold;
+pub mod selection;
 pub mod synth;
 
 pub use mesh::error::{ReadError, WriteError};

@@ -1,0 +1,72 @@
+//! CBC through coin_cbc: quiet, time-limited, deterministic.
+
+use coin_cbc::{Model, Sense};
+
+use super::{BinaryProgram, SelectionError, Solver};
+
+/// The COIN-OR branch-and-cut solver (Debian's libcbc, single-threaded:
+/// coin_cbc's default `singlethread-cbc` feature serialises calls, since
+/// that build is not thread safe).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CbcSolver {
+    /// Time limit in seconds.
+    pub time_limit_seconds: f64,
+}
+
+impl Solver for CbcSolver {
+    fn solve(&self, program: &BinaryProgram) -> Result<Vec<bool>, SelectionError> {
+        let mut model = Model::default();
+        let columns: Vec<_> = program
+            .variables
+            .iter()
+            .map(|_| model.add_binary())
+            .collect();
+        for (c, &cost) in columns.iter().zip(&program.objective) {
+            model.set_obj_coeff(*c, cost);
+        }
+        for &v in &program.fixed_to_zero {
+            model.set_col_upper(columns[v], 0.0);
+        }
+        for constraint in &program.constraints {
+            let row = model.add_row();
+            for &(v, k) in &constraint.terms {
+                model.set_weight(row, columns[v], k);
+            }
+            if constraint.lower.is_finite() {
+                model.set_row_lower(row, constraint.lower);
+            }
+            if constraint.upper.is_finite() {
+                model.set_row_upper(row, constraint.upper);
+            }
+        }
+        model.set_obj_sense(Sense::Minimize);
+        model.set_log_level(0);
+        model.set_parameter("log", "0");
+        model.set_parameter("slog", "0");
+        model.set_parameter("threads", "1");
+        model.set_parameter("randomSeed", "1");
+        model.set_parameter("randomCbcSeed", "1");
+        model.set_parameter("sec", &format!("{}", self.time_limit_seconds));
+        let solution = model.solve();
+        let raw = solution.raw();
+        let found = raw.is_proven_optimal()
+            || (raw.is_seconds_limit_reached()
+                && raw.number_primal_infeasibilities() == 0
+                && raw.obj_value().is_finite());
+        if raw.is_seconds_limit_reached() && !found {
+            return Err(SelectionError::TimeOut {
+                seconds: self.time_limit_seconds,
+                variables: program.variables.len(),
+                constraints: program.constraints.len(),
+            });
+        }
+        if !found {
+            return Err(SelectionError::Solver(format!(
+                "status {:?}, secondary {:?}",
+                raw.status(),
+                raw.secondary_status()
+            )));
+        }
+        Ok(columns.iter().map(|c| solution.col(*c) > 0.5).collect())
+    }
+}

@@ -1,0 +1,96 @@
+//! Helpers shared by the integration tests: generator buildings turned into
+//! scaffold inputs (exact planes through the model's corners, or the true
+//! planes' f64 fits), adjacency by shared corner, and triangles per plane.
+
+#![allow(dead_code)]
+
+use std::collections::{BTreeSet, HashMap};
+
+use structura::exact::{ExactPlane, ExactPoint, Number};
+use structura::scaffold::{PlaneId, ScaffoldInput};
+use structura::synth::{PolygonalModel, Synthetic};
+
+/// How the true planes become exact.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Planes {
+    /// Exactly through the model's corners (exact Newell normal of a face):
+    /// corners where four planes meet are exactly concurrent.
+    ThroughCorners,
+    /// The true planes' f64 fits (unit normal and offset), as segmentation
+    /// would hand them on: four-plane corners are only nearly concurrent.
+    Fitted,
+}
+
+/// The scaffold input of a generated building's true model.
+pub fn scaffold_input<N: Number>(model: &PolygonalModel, planes: Planes) -> ScaffoldInput<N> {
+    let planes = match planes {
+        Planes::ThroughCorners => (0..model.planes.len())
+            .map(|i| plane_through_corners(model, i))
+            .collect(),
+        // synth's planes are `normal · x = offset`; the kernel's `normal · x + offset = 0`.
+        Planes::Fitted => model
+            .planes
+            .iter()
+            .map(|p| ExactPlane::from_f64(p.normal, -p.offset).unwrap())
+            .collect(),
+    };
+    let (min, max) = model.bounds();
+    ScaffoldInput {
+        planes,
+        adjacency: adjacency_by_corner(model),
+        bounding_box: [min, max],
+    }
+}
+
+/// Plane pairs that share a model corner (the structure graph's rule).
+pub fn adjacency_by_corner(model: &PolygonalModel) -> Vec<[PlaneId; 2]> {
+    let mut vertex_planes: HashMap<u32, BTreeSet<u32>> = HashMap::new();
+    for f in &model.faces {
+        for v in f.rings().flatten() {
+            vertex_planes.entry(v.0).or_default().insert(f.plane.0);
+        }
+    }
+    let mut adjacency = BTreeSet::new();
+    for ps in vertex_planes.values() {
+        let ps: Vec<u32> = ps.iter().copied().collect();
+        for i in 0..ps.len() {
+            for j in i + 1..ps.len() {
+                adjacency.insert([PlaneId(ps[i]), PlaneId(ps[j])]);
+            }
+        }
+    }
+    adjacency.into_iter().collect()
+}
+
+/// The exact plane of model plane `i`'s first face, oriented like its ring.
+fn plane_through_corners<N: Number>(model: &PolygonalModel, i: usize) -> ExactPlane<N> {
+    let face = model.faces.iter().find(|f| f.plane.index() == i).unwrap();
+    let ring: Vec<ExactPoint<N>> = face
+        .outer
+        .iter()
+        .map(|v| ExactPoint::from_f64(model.vertices[v.index()]).unwrap())
+        .collect();
+    let mut n = [N::zero(), N::zero(), N::zero()];
+    for k in 0..ring.len() {
+        let (p, q) = (&ring[k].coords, &ring[(k + 1) % ring.len()].coords);
+        n[0] = n[0].add(&p[1].sub(&q[1]).mul(&p[2].add(&q[2])));
+        n[1] = n[1].add(&p[2].sub(&q[2]).mul(&p[0].add(&q[0])));
+        n[2] = n[2].add(&p[0].sub(&q[0]).mul(&p[1].add(&q[1])));
+    }
+    let a = &ring[0].coords;
+    let d = n[0]
+        .mul(&a[0])
+        .add(&n[1].mul(&a[1]))
+        .add(&n[2].mul(&a[2]))
+        .neg();
+    ExactPlane::from_coefficients([n[0].clone(), n[1].clone(), n[2].clone(), d]).unwrap()
+}
+
+/// The dense mesh's triangles grouped by their true plane.
+pub fn triangles_by_plane(house: &Synthetic) -> Vec<Vec<[[f64; 3]; 3]>> {
+    let mut triangles = vec![Vec::new(); house.model.planes.len()];
+    for (t, plane) in house.mesh.triangles.iter().zip(&house.triangle_planes) {
+        triangles[plane.index()].push(t.map(|v| house.mesh.positions[v.index()]));
+    }
+    triangles
+}

@@ -1,0 +1,233 @@
+//! Face selection: CBC against the brute-force oracle, the sharp-edge
+//! constraints, and the true faces of generator buildings recovered from
+//! their exact planes and dense meshes.
+
+mod common;
+
+use std::collections::BTreeSet;
+
+use common::{Planes, scaffold_input, triangles_by_plane};
+
+use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
+use structura::arrangement::{Candidates, arrange};
+use structura::coverage::{Coverage, coverage};
+use structura::exact::Rational;
+use structura::scaffold::{Extent, Scaffold, ScaffoldInput, ScaffoldParams, build_scaffold};
+use structura::selection::{
+    BinaryProgram, BruteForce, CbcSolver, Normalisation, SelectionError, SelectionParams, Solver,
+    select,
+};
+use structura::synth::{Kind, SynthParams, Synthetic, generate};
+
+const CBC: CbcSolver = CbcSolver {
+    time_limit_seconds: 30.0,
+};
+
+/// A generator building and the scaffold input of its true planes.
+fn building(
+    kind: Kind,
+    planes: Planes,
+) -> (Synthetic, ScaffoldInput<Rational>, Vec<Vec<[[f64; 3]; 3]>>) {
+    let house = generate(&SynthParams {
+        kind,
+        seed: 2,
+        edge_length: 0.5,
+        ..SynthParams::default()
+    })
+    .unwrap();
+    let input = scaffold_input(&house.model, planes);
+    let triangles = triangles_by_plane(&house);
+    (house, input, triangles)
+}
+
+fn normalisation(house: &Synthetic) -> Normalisation {
+    let (min, max) = house.model.bounds();
+    let e = [0, 1, 2].map(|i| max[i] - min[i]);
+    Normalisation {
+        input_faces: house.mesh.triangles.len(),
+        model_area: 2.0 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]),
+    }
+}
+
+fn stages(
+    input: &ScaffoldInput<Rational>,
+    triangles: &[Vec<[[f64; 3]; 3]>],
+    extent: Extent,
+) -> (Scaffold<Rational>, Candidates, Vec<Coverage>) {
+    let scaffold = build_scaffold(
+        input,
+        &ScaffoldParams {
+            extent,
+            ..ScaffoldParams::default()
+        },
+    )
+    .unwrap();
+    let candidates = arrange(&scaffold);
+    let cover = coverage(&scaffold, &candidates, triangles).unwrap();
+    (scaffold, candidates, cover)
+}
+
+const KINDS: [Kind; 7] = [
+    Kind::Gable,
+    Kind::Hip,
+    Kind::LHip,
+    Kind::TGable,
+    Kind::ChimneyDormer,
+    Kind::Twin,
+    Kind::Pair,
+];
+
+#[test]
+fn the_true_faces_of_generator_buildings_are_selected() {
+    // Exact planes through the corners: the candidates tiling the model's
+    // faces are exactly the fully covered ones, and exactly those are chosen.
+    for kind in KINDS {
+        let (house, input, triangles) = building(kind, Planes::ThroughCorners);
+        let (_, candidates, cover) = stages(&input, &triangles, Extent::Box);
+        let program = BinaryProgram::new(
+            &candidates,
+            &cover,
+            normalisation(&house),
+            &SelectionParams::default(),
+        );
+        let selection = select(&program, &CBC).unwrap();
+        // The fully covered candidates are exactly the ones tiling the model's faces.
+        let covered: Vec<_> = (0..candidates.faces.len())
+            .filter(|&i| cover[i].covered_area > 0.999 * candidates.faces[i].area)
+            .map(|i| structura::arrangement::CandidateId(i as u32))
+            .collect();
+        assert_eq!(selection.faces, covered, "{kind}");
+        let area: f64 = selection
+            .faces
+            .iter()
+            .map(|f| candidates.faces[f.index()].area)
+            .sum();
+        assert!(
+            (area - house.model.area()).abs() < 1e-6 * house.model.area(),
+            "{kind}: {area} vs {}",
+            house.model.area()
+        );
+    }
+}
+
+#[test]
+fn fitted_planes_select_covered_faces_of_the_true_area() {
+    // f64 fits: four-plane corners are only nearly concurrent and leave
+    // slivers; the selection still covers the model's area with covered faces.
+    for kind in KINDS {
+        let (house, input, triangles) = building(kind, Planes::Fitted);
+        let (_, candidates, cover) = stages(&input, &triangles, Extent::Box);
+        let program = BinaryProgram::new(
+            &candidates,
+            &cover,
+            normalisation(&house),
+            &SelectionParams::default(),
+        );
+        let selection = select(&program, &CBC).unwrap();
+        for f in &selection.faces {
+            let (face, c) = (&candidates.faces[f.index()], &cover[f.index()]);
+            assert!(
+                c.covered_area > 0.99 * face.area,
+                "{kind}: a chosen face is {} covered",
+                c.covered_area / face.area
+            );
+        }
+        let area: f64 = selection
+            .faces
+            .iter()
+            .map(|f| candidates.faces[f.index()].area)
+            .sum();
+        assert!(
+            (area - house.model.area()).abs() < 1e-6 * house.model.area(),
+            "{kind}: {area} vs {}",
+            house.model.area()
+        );
+    }
+}
+
+#[test]
+fn sharp_edges_are_counted_so_complexity_acts() {
+    // The cube in vertices mode: six squares, all chosen, twelve sharp edges.
+    let (house, input, triangles) = building(Kind::Box, Planes::ThroughCorners);
+    let (scaffold, candidates, cover) = stages(&input, &triangles, Extent::Vertices);
+    assert_eq!(candidates.faces.len(), 6);
+    let params = SelectionParams::default();
+    let scale = normalisation(&house);
+    let program = BinaryProgram::new(&candidates, &cover, scale, &params);
+    let selection = select(&program, &CBC).unwrap();
+    assert_eq!((selection.faces.len(), selection.sharp_edges), (6, 12));
+    let support: usize = cover.iter().map(|c| c.support).sum();
+    let uncovered: f64 = candidates
+        .faces
+        .iter()
+        .zip(&cover)
+        .map(|(f, c)| (f.area - c.covered_area).max(0.0))
+        .sum();
+    let expected = params.lambda_fitting * (1.0 - support as f64 / scale.input_faces as f64)
+        + params.lambda_coverage * uncovered / scale.model_area
+        + params.lambda_complexity * 12.0 / scaffold.edges.len() as f64;
+    assert!(
+        (selection.energy - expected).abs() < 1e-9,
+        "{} vs {expected}",
+        selection.energy
+    );
+    // With complexity alone, choosing nothing is best: there is no model.
+    let only_complexity = SelectionParams {
+        lambda_fitting: 0.0,
+        lambda_coverage: 0.0,
+        lambda_complexity: 1.0,
+        ..params
+    };
+    let program = BinaryProgram::new(&candidates, &cover, scale, &only_complexity);
+    assert_eq!(
+        select(&program, &CBC),
+        Err(SelectionError::Empty { candidates: 6 })
+    );
+}
+
+#[test]
+fn a_face_alone_on_an_edge_cannot_be_chosen() {
+    // Box extent: candidates touching the box have box edges with fans of one.
+    let (house, input, triangles) = building(Kind::Gable, Planes::Fitted);
+    let (_, candidates, cover) = stages(&input, &triangles, Extent::Box);
+    let program = BinaryProgram::new(
+        &candidates,
+        &cover,
+        normalisation(&house),
+        &SelectionParams::default(),
+    );
+    let lonely: BTreeSet<usize> = candidates
+        .fans
+        .iter()
+        .filter(|f| f.len() == 1)
+        .map(|f| f[0].index())
+        .collect();
+    assert!(!lonely.is_empty());
+    assert!(lonely.iter().all(|v| program.fixed_to_zero.contains(v)));
+    let selection = select(&program, &CBC).unwrap();
+    assert!(selection.faces.iter().all(|f| !lonely.contains(&f.index())));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 24,
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct("proptest-regressions/selection.txt"))),
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn cbc_finds_the_brute_force_optimum(supports in prop::collection::vec(0usize..200, 16), ratios in prop::collection::vec(0.0..1.0f64, 16), lambdas in [0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64]) {
+        // The hip house in vertices mode: 15 candidates, with made-up coverage.
+        let (house, input, triangles) = building(Kind::Hip, Planes::ThroughCorners);
+        let (_, candidates, _) = stages(&input, &triangles, Extent::Vertices);
+        prop_assert_eq!(candidates.faces.len(), 15);
+        let cover: Vec<Coverage> = candidates.faces.iter().enumerate().map(|(i, f)| Coverage { covered_area: ratios[i] * f.area, support: supports[i] }).collect();
+        let params = SelectionParams { lambda_fitting: lambdas[0], lambda_coverage: lambdas[1], lambda_complexity: lambdas[2], ..SelectionParams::default() };
+        let program = BinaryProgram::new(&candidates, &cover, normalisation(&house), &params);
+        let cbc = CBC.solve(&program).unwrap();
+        let brute = BruteForce.solve(&program).unwrap();
+        prop_assert!(program.feasible(&cbc));
+        prop_assert!((program.value(&cbc) - program.value(&brute)).abs() < 1e-7, "cbc {} vs brute {}", program.value(&cbc), program.value(&brute));
+    }
+}
