@@ -40,6 +40,7 @@
 #![warn(missing_docs, rustdoc::broken_intra_doc_links)]
 
 pub mod arrangement;
+pub mod assembly;
 pub mod coverage;
 pub mod exact;
 pub mod mesh;

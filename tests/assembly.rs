@@ -1,0 +1,148 @@
+//! From true planes to a certified model: selection, merging, orientation
+//! and exact triangulation on generator buildings.
+
+mod common;
+
+use common::{Planes, scaffold_input, triangles_by_plane};
+use structura::arrangement::arrange;
+use structura::assembly::assemble;
+use structura::coverage::coverage;
+use structura::exact::Rational;
+use structura::mesh::{HygieneCounts, MeshReport};
+use structura::scaffold::{ScaffoldParams, build_scaffold};
+use structura::selection::{BinaryProgram, CbcSolver, Normalisation, SelectionParams, select};
+use structura::synth::{Kind, SynthParams, generate};
+
+/// Every kind but `chimney-dormer`, whose chimney the default weights
+/// simplify away (tested on its own below).
+const KINDS: [Kind; 11] = [
+    Kind::Box,
+    Kind::Gable,
+    Kind::Hip,
+    Kind::Shed,
+    Kind::LGable,
+    Kind::LHip,
+    Kind::TGable,
+    Kind::THip,
+    Kind::Parapet,
+    Kind::Twin,
+    Kind::Pair,
+];
+
+/// Runs the exact stages on a kind's true planes; returns the report of the
+/// triangulated result, its polygon count and the model's face count and volume.
+fn run(kind: Kind, planes: Planes) -> (MeshReport, usize, usize, f64, usize) {
+    run_with(kind, planes, SelectionParams::default())
+}
+
+fn run_with(
+    kind: Kind,
+    planes: Planes,
+    params: SelectionParams,
+) -> (MeshReport, usize, usize, f64, usize) {
+    let house = generate(&SynthParams {
+        kind,
+        seed: 4,
+        edge_length: 0.5,
+        ..SynthParams::default()
+    })
+    .unwrap();
+    let input = scaffold_input::<Rational>(&house.model, planes);
+    let scaffold = build_scaffold(&input, &ScaffoldParams::default()).unwrap();
+    let candidates = arrange(&scaffold);
+    let cover = coverage(&scaffold, &candidates, &triangles_by_plane(&house)).unwrap();
+    let (min, max) = house.model.bounds();
+    let e = [0, 1, 2].map(|i| max[i] - min[i]);
+    let scale = Normalisation {
+        input_faces: house.mesh.triangles.len(),
+        model_area: 2.0 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]),
+    };
+    let program = BinaryProgram::new(&candidates, &cover, scale, &params);
+    let selection = select(
+        &program,
+        &CbcSolver {
+            time_limit_seconds: 30.0,
+        },
+    )
+    .unwrap();
+    let assembled = assemble(&scaffold, &candidates, &selection).unwrap();
+    assert!(assembled.consistently_oriented, "{kind}");
+    let mesh = assembled.triangle_mesh(&scaffold);
+    let report = MeshReport::new(&mesh, &HygieneCounts::default());
+    let holes = assembled.polygons.iter().map(|p| p.holes.len()).sum();
+    (
+        report,
+        assembled.polygons.len(),
+        house.model.faces.len(),
+        house.model.volume(),
+        holes,
+    )
+}
+
+#[test]
+fn exact_true_planes_give_back_every_kind_as_a_closed_outward_solid() {
+    for kind in KINDS {
+        let (report, polygons, faces, volume, _) = run(kind, Planes::ThroughCorners);
+        assert!(
+            report.watertight && report.manifold && report.consistently_oriented,
+            "{kind}: {report:?}"
+        );
+        assert_eq!(polygons, faces, "{kind}: one polygon per model face");
+        let v = report.volume.unwrap();
+        assert!(
+            (v - volume).abs() < 1e-9 * volume,
+            "{kind}: volume {v} vs {volume}"
+        );
+        let genus_zero = report.per_component.iter().all(|c| c.genus == Some(0));
+        assert!(genus_zero, "{kind}");
+    }
+}
+
+#[test]
+fn fitted_planes_give_closed_outward_solids_of_the_true_volume() {
+    for kind in KINDS {
+        let (report, _, _, volume, _) = run(kind, Planes::Fitted);
+        assert!(
+            report.watertight && report.manifold && report.consistently_oriented,
+            "{kind}: {report:?}"
+        );
+        let v = report.volume.unwrap();
+        assert!(
+            (v - volume).abs() < 1e-6 * volume,
+            "{kind}: volume {v} vs {volume}"
+        );
+    }
+}
+
+#[test]
+fn small_details_may_be_simplified_away_but_the_solid_stays_closed() {
+    // With the default weights, the chimney's five small faces cost more in
+    // complexity (sharp edges) than they gain in fitting: the optimum drops
+    // them and closes the roof under it. The dormer stays.
+    for planes in [Planes::ThroughCorners, Planes::Fitted] {
+        let (report, polygons, faces, volume, _) = run(Kind::ChimneyDormer, planes);
+        assert!(
+            report.watertight && report.manifold && report.consistently_oriented,
+            "{report:?}"
+        );
+        assert_eq!((polygons, faces), (11, 16));
+        let v = report.volume.unwrap();
+        assert!((v - volume).abs() < 0.01 * volume, "volume {v} vs {volume}");
+    }
+    // With complexity not counted, every face is kept, the roof polygon
+    // keeps its hole, and the volume is exact.
+    let (report, polygons, faces, volume, holes) = run_with(
+        Kind::ChimneyDormer,
+        Planes::ThroughCorners,
+        SelectionParams {
+            lambda_complexity: 0.0,
+            ..SelectionParams::default()
+        },
+    );
+    assert_eq!(polygons, faces);
+    assert!(
+        holes >= 1,
+        "the slope the chimney passes through has a hole"
+    );
+    assert!((report.volume.unwrap() - volume).abs() < 1e-9 * volume);
+}
