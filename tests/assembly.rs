@@ -6,6 +6,7 @@ mod common;
 use common::{Planes, scaffold_input, triangles_by_plane};
 use structura::arrangement::arrange;
 use structura::assembly::assemble;
+use structura::assembly::certificate::self_intersections;
 use structura::coverage::coverage;
 use structura::exact::Rational;
 use structura::mesh::{HygieneCounts, MeshReport};
@@ -67,6 +68,11 @@ fn run_with(
     .unwrap();
     let assembled = assemble(&scaffold, &candidates, &selection).unwrap();
     assert!(assembled.consistently_oriented, "{kind}");
+    let crossings = self_intersections(&scaffold, &assembled);
+    assert!(
+        crossings.is_empty(),
+        "{kind}: triangles {crossings:?} meet improperly"
+    );
     let mesh = assembled.triangle_mesh(&scaffold);
     let report = MeshReport::new(&mesh, &HygieneCounts::default());
     let holes = assembled.polygons.iter().map(|p| p.holes.len()).sum();
@@ -145,4 +151,42 @@ fn small_details_may_be_simplified_away_but_the_solid_stays_closed() {
         "the slope the chimney passes through has a hole"
     );
     assert!((report.volume.unwrap() - volume).abs() < 1e-9 * volume);
+}
+
+#[test]
+fn the_certificate_catches_overlapping_triangles() {
+    let house = generate(&SynthParams {
+        kind: Kind::Gable,
+        seed: 4,
+        edge_length: 0.5,
+        ..SynthParams::default()
+    })
+    .unwrap();
+    let input = scaffold_input::<Rational>(&house.model, Planes::ThroughCorners);
+    let scaffold = build_scaffold(&input, &ScaffoldParams::default()).unwrap();
+    let candidates = arrange(&scaffold);
+    let cover = coverage(&scaffold, &candidates, &triangles_by_plane(&house)).unwrap();
+    let scale = Normalisation {
+        input_faces: house.mesh.triangles.len(),
+        model_area: 1000.0,
+    };
+    let selection = select(
+        &BinaryProgram::new(&candidates, &cover, scale, &SelectionParams::default()),
+        &CbcSolver {
+            time_limit_seconds: 30.0,
+        },
+    )
+    .unwrap();
+    let mut assembled = assemble(&scaffold, &candidates, &selection).unwrap();
+    assert!(self_intersections(&scaffold, &assembled).is_empty());
+    // Split a quadrilateral polygon along its other diagonal as well: the new
+    // triangles overlap the old ones in their plane.
+    let quad = assembled
+        .polygons
+        .iter()
+        .position(|p| p.outer.len() == 4 && p.holes.is_empty())
+        .unwrap();
+    let [a, b, c, d] = [0, 1, 2, 3].map(|k| assembled.polygons[quad].outer[k]);
+    assembled.triangles[quad].extend([[a, b, d], [b, c, d]]);
+    assert!(!self_intersections(&scaffold, &assembled).is_empty());
 }

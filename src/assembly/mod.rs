@@ -12,6 +12,7 @@
 //! Every vertex stays a scaffold vertex (an exact plane triple); f64 appears
 //! only when the result is written out.
 
+pub mod certificate;
 mod merge;
 mod orient;
 mod triangulate;
