@@ -12,6 +12,9 @@
 //! |---|---|---|
 //! | mesh | [`mesh`] | file → indexed triangle mesh, hygiene counts, adjacency ([`mesh::Topology`]), validity report ([`mesh::MeshReport`]) |
 //! | exact kernel | [`exact`] | f64 planes → exact planes, plane-triple points, lines, exact sign predicates (two backends) |
+//! | planarity | [`planarity`] | mesh → per-vertex k-ring PCA planarity, per-face mean |
+//! | segmentation | [`segment`] | mesh + planarity → planar regions (region growing, refinement) |
+//! | structure | [`structure`] | regions → important regions + structure graph (petgraph); [`structure::analyse`] runs these three |
 //! | (test data) | [`synth`] | procedural kind or CityJSON building → dense, perturbed mesh + ground truth ([`synth::Synthetic`]) |
 //!
 //! # Example
@@ -41,6 +44,11 @@
 
 pub mod exact;
 pub mod mesh;
+pub mod params;
+mod pca;
+pub mod planarity;
+pub mod segment;
+pub mod structure;
 pub mod synth;
 
 pub use mesh::error::{ReadError, WriteError};
@@ -62,4 +70,13 @@ pub enum Error {
     /// A synthetic building could not be generated (see [`synth::SynthError`]).
     #[error(transparent)]
     Synth(#[from] synth::SynthError),
+    /// Parameters are out of range or a parameter file is unusable (see [`params::ParamsError`]).
+    #[error(transparent)]
+    Params(#[from] params::ParamsError),
+    /// Segmentation failed (see [`segment::SegmentError`]).
+    #[error(transparent)]
+    Segment(#[from] segment::SegmentError),
+    /// The structure graph could not be built (see [`structure::StructureError`]).
+    #[error(transparent)]
+    Structure(#[from] structure::StructureError),
 }

@@ -27,7 +27,7 @@
 mod cityjson;
 mod densify;
 mod error;
-mod geometry;
+pub(crate) mod geometry;
 mod model;
 mod perturb;
 mod procedural;

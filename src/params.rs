@@ -1,0 +1,306 @@
+//! Every tunable of the modelling stages, in one serde struct.
+//!
+//! Tolerances live here and only here (`../shared/DESIGN.md`: "Exactness:
+//! where tolerances may live"). Defaults are the thesis' (Bouzas 2019,
+//! §3.2). A file of parameters is TOML (`.toml`) or JSON (`.json`); fields
+//! left out keep their defaults, unknown fields are refused:
+//!
+//! ```
+//! use structura::params::{Distance, Params};
+//!
+//! let p: Params = toml::from_str("distance = { absolute = 0.25 }\nimportance = 0.02").unwrap();
+//! assert_eq!(p.distance, Distance::Absolute(0.25));
+//! assert_eq!(p.k_ring, 3);
+//! p.validate().unwrap();
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+/// The distance threshold of segmentation: how far a vertex may lie from a
+/// region's plane and still be on it (thesis §3.2.2).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Distance {
+    /// This multiple of the mesh's mean edge length (default: 1, the thesis' choice).
+    MeanEdgeLength(f64),
+    /// An absolute distance in model units.
+    Absolute(f64),
+}
+
+impl Distance {
+    /// The threshold in model units for a mesh of this mean edge length.
+    pub fn resolve(self, mean_edge_length: f64) -> f64 {
+        match self {
+            Distance::MeanEdgeLength(multiple) => multiple * mean_edge_length,
+            Distance::Absolute(d) => d,
+        }
+    }
+}
+
+/// Parameters of planarity, segmentation and structure (thesis §3.2).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Params {
+    /// Size of the vertex neighbourhood for planarity and seed planes, in
+    /// edges (default 3; thesis §3.2.1). At least 1.
+    pub k_ring: usize,
+    /// Largest distance of a face's vertices from a region's plane for the
+    /// face to join it, in region growing and refinement (default: the mean
+    /// edge length; thesis §3.2.2).
+    pub distance: Distance,
+    /// A region's plane is fitted only to the faces whose normal (the mean
+    /// of their vertices' k-ring plane normals) was within this angle of the
+    /// region's normal when they joined, in degrees, in (0, 90] (default 20;
+    /// 90 fits all faces, as the thesis does). Not in the thesis: faces of a
+    /// neighbouring plane within the distance threshold of an edge would
+    /// otherwise tilt the plane, and on noisy meshes the region then grows
+    /// across shallow edges (see [`crate::segment`]).
+    pub fit_angle_degrees: f64,
+    /// Least area of an important region, as a share of the mesh's surface
+    /// area, in [0, 1) (default 0.01 = 1 %; thesis §3.2.3).
+    pub importance: f64,
+    /// Refinement merges two regions only when their normals differ by less
+    /// than this angle, in degrees, in (0, 90] (default 10; thesis §3.2.2).
+    pub merge_angle_degrees: f64,
+    /// Refinement merges two regions only when at least this share of one
+    /// region's faces lies (all three vertices) within the distance
+    /// threshold of the other's plane, in (0, 1] (default 0.2; thesis §3.2.2).
+    pub merge_fraction: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            k_ring: 3,
+            distance: Distance::MeanEdgeLength(1.0),
+            fit_angle_degrees: 20.0,
+            importance: 0.01,
+            merge_angle_degrees: 10.0,
+            merge_fraction: 0.2,
+        }
+    }
+}
+
+/// Why parameters could not be loaded or are out of range.
+#[derive(Debug, thiserror::Error)]
+pub enum ParamsError {
+    /// A parameter is out of range. Remedy: use a value in the documented
+    /// range (see [`Params`]).
+    #[error("parameter {name} = {value} is out of range: {expected}")]
+    OutOfRange {
+        /// The field.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// The allowed range.
+        expected: &'static str,
+    },
+    /// The parameter file cannot be read. Remedy: check the path and permissions.
+    #[error("{}: cannot read the parameter file: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The parameter file is not valid TOML or JSON for [`Params`]. Remedy:
+    /// fix the named field (unknown fields are refused, so typos show).
+    #[error("{}: {message}", path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// What the parser said.
+        message: String,
+    },
+    /// The file's extension is neither `.toml` nor `.json`. Remedy: rename it.
+    #[error("{}: parameter files are .toml or .json", path.display())]
+    UnknownFormat {
+        /// The file.
+        path: PathBuf,
+    },
+}
+
+impl Params {
+    /// Checks every parameter's range; stages call it once at entry.
+    ///
+    /// # Errors
+    /// [`ParamsError::OutOfRange`] naming the first bad parameter.
+    pub fn validate(&self) -> Result<(), ParamsError> {
+        let (distance_name, distance) = match self.distance {
+            Distance::MeanEdgeLength(m) => ("distance.mean_edge_length", m),
+            Distance::Absolute(d) => ("distance.absolute", d),
+        };
+        let checks = [
+            ("k_ring", self.k_ring as f64, self.k_ring >= 1, ">= 1"),
+            (
+                distance_name,
+                distance,
+                distance.is_finite() && distance > 0.0,
+                "> 0 and finite",
+            ),
+            (
+                "importance",
+                self.importance,
+                (0.0..1.0).contains(&self.importance),
+                "in [0, 1)",
+            ),
+            (
+                "fit_angle_degrees",
+                self.fit_angle_degrees,
+                self.fit_angle_degrees > 0.0 && self.fit_angle_degrees <= 90.0,
+                "in (0, 90]",
+            ),
+            (
+                "merge_angle_degrees",
+                self.merge_angle_degrees,
+                self.merge_angle_degrees > 0.0 && self.merge_angle_degrees <= 90.0,
+                "in (0, 90]",
+            ),
+            (
+                "merge_fraction",
+                self.merge_fraction,
+                self.merge_fraction > 0.0 && self.merge_fraction <= 1.0,
+                "in (0, 1]",
+            ),
+        ];
+        match checks.into_iter().find(|c| !c.2) {
+            Some((name, value, _, expected)) => Err(ParamsError::OutOfRange {
+                name,
+                value,
+                expected,
+            }),
+            None => Ok(()),
+        }
+    }
+
+    /// Reads parameters from a `.toml` or `.json` file and validates them.
+    ///
+    /// # Errors
+    /// [`ParamsError::Io`], [`ParamsError::UnknownFormat`],
+    /// [`ParamsError::Parse`] and [`ParamsError::OutOfRange`].
+    pub fn from_file(path: &Path) -> Result<Self, ParamsError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ParamsError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let parse = |message: String| ParamsError::Parse {
+            path: path.to_path_buf(),
+            message,
+        };
+        let params: Params = match path.extension().and_then(|e| e.to_str()) {
+            Some("toml") => toml::from_str(&text).map_err(|e| parse(e.to_string()))?,
+            Some("json") => serde_json::from_str(&text).map_err(|e| parse(e.to_string()))?,
+            _ => {
+                return Err(ParamsError::UnknownFormat {
+                    path: path.to_path_buf(),
+                });
+            }
+        };
+        params.validate()?;
+        Ok(params)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_the_thesis_values_and_valid() {
+        let p = Params::default();
+        p.validate().unwrap();
+        assert_eq!(p.k_ring, 3);
+        assert_eq!(p.distance.resolve(0.5), 0.5);
+        assert_eq!(
+            (p.importance, p.merge_angle_degrees, p.merge_fraction),
+            (0.01, 10.0, 0.2)
+        );
+    }
+
+    #[test]
+    fn out_of_range_values_are_named() {
+        let bad = [
+            Params {
+                k_ring: 0,
+                ..Params::default()
+            },
+            Params {
+                distance: Distance::Absolute(0.0),
+                ..Params::default()
+            },
+            Params {
+                distance: Distance::MeanEdgeLength(f64::NAN),
+                ..Params::default()
+            },
+            Params {
+                importance: 1.0,
+                ..Params::default()
+            },
+            Params {
+                merge_angle_degrees: 0.0,
+                ..Params::default()
+            },
+            Params {
+                merge_fraction: 1.5,
+                ..Params::default()
+            },
+        ];
+        let names = bad.map(|p| match p.validate() {
+            Err(ParamsError::OutOfRange { name, .. }) => name,
+            other => panic!("{other:?}"),
+        });
+        assert_eq!(
+            names,
+            [
+                "k_ring",
+                "distance.absolute",
+                "distance.mean_edge_length",
+                "importance",
+                "merge_angle_degrees",
+                "merge_fraction"
+            ]
+        );
+    }
+
+    #[test]
+    fn files_load_as_toml_and_json() {
+        let dir = tempfile::tempdir().unwrap();
+        let toml_path = dir.path().join("p.toml");
+        std::fs::write(
+            &toml_path,
+            "k_ring = 2\ndistance = { mean_edge_length = 1.5 }\n",
+        )
+        .unwrap();
+        let p = Params::from_file(&toml_path).unwrap();
+        assert_eq!((p.k_ring, p.distance), (2, Distance::MeanEdgeLength(1.5)));
+        let json_path = dir.path().join("p.json");
+        std::fs::write(
+            &json_path,
+            r#"{"distance": {"absolute": 0.3}, "merge_fraction": 0.5}"#,
+        )
+        .unwrap();
+        let p = Params::from_file(&json_path).unwrap();
+        assert_eq!(
+            (p.distance, p.merge_fraction),
+            (Distance::Absolute(0.3), 0.5)
+        );
+        std::fs::write(&toml_path, "k_rings = 2\n").unwrap();
+        assert!(matches!(
+            Params::from_file(&toml_path),
+            Err(ParamsError::Parse { .. })
+        ));
+        std::fs::write(&toml_path, "importance = 2.0\n").unwrap();
+        assert!(matches!(
+            Params::from_file(&toml_path),
+            Err(ParamsError::OutOfRange { .. })
+        ));
+        let other = dir.path().join("p.yaml");
+        std::fs::write(&other, "").unwrap();
+        assert!(matches!(
+            Params::from_file(&other),
+            Err(ParamsError::UnknownFormat { .. })
+        ));
+    }
+}

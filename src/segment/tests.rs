@@ -1,0 +1,268 @@
+//! Unit tests of growing and refinement.
+
+use super::grow::{Grown, grow};
+use super::refine::{MergeTest, refine};
+use super::state::{Frame, RegionState};
+use super::*;
+use crate::mesh::{Topology, TriangleMesh, VertexId};
+use crate::params::{Distance, Params};
+use crate::planarity;
+use crate::synth::{Kind, SynthParams, generate};
+
+/// An n × n grid of unit squares in the plane z = 0, each cut in two, then
+/// (when `fold`) the part with x > n/2 bent up by 90° about x = n/2.
+fn sheet(n: u32, fold: bool) -> TriangleMesh {
+    let half = (n / 2) as f64;
+    let positions = (0..(n + 1) * (n + 1))
+        .map(|i| {
+            let (x, y) = ((i % (n + 1)) as f64, (i / (n + 1)) as f64);
+            if fold && x > half {
+                [half, y, x - half]
+            } else {
+                [x, y, 0.0]
+            }
+        })
+        .collect();
+    let mut triangles = Vec::new();
+    for y in 0..n {
+        for x in 0..n {
+            let v = y * (n + 1) + x;
+            triangles.push([v, v + 1, v + n + 2].map(VertexId));
+            triangles.push([v, v + n + 2, v + n + 1].map(VertexId));
+        }
+    }
+    TriangleMesh {
+        positions,
+        triangles,
+    }
+}
+
+fn params() -> Params {
+    Params {
+        distance: Distance::Absolute(0.1),
+        ..Params::default()
+    }
+}
+
+/// The regions of `mesh` grown with `params`, with its frame.
+fn grown(mesh: &TriangleMesh, topology: &Topology, params: &Params) -> Grown {
+    let frame = Frame::new(mesh, topology, params.distance.resolve(1.0));
+    grow(&frame, &planarity::compute(mesh, topology, params), params)
+}
+
+#[test]
+fn every_face_is_in_exactly_one_region_and_seeds_stay_in_theirs() {
+    let s = generate(&SynthParams {
+        kind: Kind::Hip,
+        noise: 0.1,
+        seed: 3,
+        ..SynthParams::default()
+    })
+    .unwrap();
+    let topology = Topology::new(&s.mesh);
+    let p = planarity::compute(&s.mesh, &topology, &Params::default());
+    let g = grown(&s.mesh, &topology, &Params::default());
+    let mut last = f64::INFINITY;
+    for (r, region) in g.regions.iter().enumerate() {
+        let seed = region.faces[0];
+        assert_eq!(
+            g.label[seed.index()],
+            r as u32,
+            "the seed of region {r} left it"
+        );
+        assert!(
+            p.face[seed.index()] <= last,
+            "seeds are not in decreasing planarity"
+        );
+        last = p.face[seed.index()];
+        assert!(region.faces.iter().all(|f| g.label[f.index()] == r as u32));
+    }
+    let total: usize = g.regions.iter().map(|r| r.faces.len()).sum();
+    assert_eq!(total, s.mesh.face_count());
+    let seg = segment(&s.mesh, &topology, &p, &Params::default()).unwrap();
+    seg.sanity_check(&s.mesh).unwrap();
+}
+
+#[test]
+fn a_flat_sheet_is_one_region_with_its_plane() {
+    let mesh = sheet(8, false);
+    let topology = Topology::new(&mesh);
+    let p = planarity::compute(&mesh, &topology, &params());
+    let seg = segment(&mesh, &topology, &p, &params()).unwrap();
+    assert_eq!(seg.regions.len(), 1);
+    assert_eq!(seg.regions[0].plane.normal, [0.0, 0.0, 1.0]);
+    assert!(seg.regions[0].plane.offset.abs() < 1e-12);
+    assert!((seg.regions[0].area - 64.0).abs() < 1e-9);
+}
+
+/// Splits the faces of `mesh` into two grown regions by `left`, with planes fitted to each.
+fn two_regions(mesh: &TriangleMesh, frame: &Frame, left: impl Fn(usize) -> bool) -> Grown {
+    let label: Vec<u32> = (0..mesh.face_count())
+        .map(|f| u32::from(!left(f)))
+        .collect();
+    let regions = (0..2)
+        .map(|r| {
+            let faces: Vec<FaceId> = (0..mesh.face_count() as u32)
+                .map(FaceId)
+                .filter(|f| label[f.index()] == r)
+                .collect();
+            region_of(frame, faces)
+        })
+        .collect();
+    Grown {
+        regions,
+        core: vec![true; mesh.face_count()],
+        label,
+    }
+}
+
+fn region_of(frame: &Frame, faces: Vec<FaceId>) -> RegionState {
+    let mut moments = crate::pca::Moments::default();
+    let mut seen = std::collections::BTreeSet::new();
+    let mut area_vector = [0.0; 3];
+    for &f in &faces {
+        area_vector = crate::synth::geometry::add(area_vector, frame.area_vector(f));
+        for v in frame.mesh.triangles[f.index()] {
+            if seen.insert(v) {
+                moments.add(frame.local(v));
+            }
+        }
+    }
+    let plane = frame.fit(&moments, area_vector).unwrap();
+    RegionState {
+        faces,
+        moments,
+        area_vector,
+        plane,
+        support: 0,
+    }
+}
+
+#[test]
+fn refinement_merges_two_halves_of_a_plane() {
+    let mesh = sheet(8, false);
+    let topology = Topology::new(&mesh);
+    let frame = Frame::new(&mesh, &topology, 0.1);
+    let halves = two_regions(&mesh, &frame, |f| f % 16 < 8);
+    let (regions, labels) = refine(&frame, halves, &params()).into_regions(&frame);
+    assert_eq!(regions.len(), 1);
+    assert!(labels.iter().all(|r| r.0 == 0));
+    assert_eq!(regions[0].faces.len(), mesh.face_count());
+}
+
+#[test]
+fn refinement_keeps_perpendicular_planes_apart() {
+    let mesh = sheet(8, true);
+    let topology = Topology::new(&mesh);
+    let frame = Frame::new(&mesh, &topology, 0.1);
+    let planes = two_regions(&mesh, &frame, |f| {
+        mesh.corners(FaceId(f as u32)).iter().all(|p| p[2] == 0.0)
+    });
+    let (regions, _) = refine(&frame, planes, &params()).into_regions(&frame);
+    assert_eq!(regions.len(), 2);
+    let n: Vec<Point3> = regions.iter().map(|r| r.plane.normal).collect();
+    assert!(
+        crate::synth::geometry::dot(n[0], n[1]).abs() < 1e-12,
+        "{n:?}"
+    );
+}
+
+#[test]
+fn after_refinement_no_touching_pair_passes_the_merge_test() {
+    let s = generate(&SynthParams {
+        kind: Kind::TGable,
+        noise: 0.25,
+        seed: 2,
+        ..SynthParams::default()
+    })
+    .unwrap();
+    let topology = Topology::new(&s.mesh);
+    let params = Params::default();
+    let p = planarity::compute(&s.mesh, &topology, &params);
+    let seg = segment(&s.mesh, &topology, &p, &params).unwrap();
+    assert!(
+        seg.regions.len() < seg.grown_count,
+        "refinement merged nothing"
+    );
+    let frame = Frame::new(&s.mesh, &topology, seg.distance);
+    let states: Vec<RegionState> = seg
+        .regions
+        .iter()
+        .map(|r| {
+            let mut state = region_of(&frame, r.faces.clone());
+            state.plane = state::LocalPlane {
+                normal: r.plane.normal,
+                offset: r.plane.offset + crate::synth::geometry::dot(r.plane.normal, frame.origin),
+            };
+            state
+        })
+        .collect();
+    let test = MergeTest::new(&params);
+    for e in 0..topology.edge_count() {
+        let faces = topology.edge_faces(crate::mesh::EdgeId(e as u32));
+        let (a, b) = (
+            seg.face_region[faces[0].index()],
+            seg.face_region[faces[faces.len() - 1].index()],
+        );
+        if a != b {
+            assert!(
+                test.check(&frame, &states[a.index()], &states[b.index()])
+                    .is_none(),
+                "regions {a:?} and {b:?} should have merged"
+            );
+        }
+    }
+}
+
+#[test]
+fn normals_point_out_of_a_closed_outward_mesh() {
+    let s = generate(&SynthParams {
+        kind: Kind::Gable,
+        seed: 1,
+        ..SynthParams::default()
+    })
+    .unwrap();
+    let topology = Topology::new(&s.mesh);
+    let p = planarity::compute(&s.mesh, &topology, &Params::default());
+    let seg = segment(&s.mesh, &topology, &p, &Params::default()).unwrap();
+    let (lo, hi) = s.model.bounds();
+    let centre = [0, 1, 2].map(|i| 0.5 * (lo[i] + hi[i]));
+    for r in &seg.regions {
+        assert!(
+            r.plane.distance(centre) < 0.0,
+            "the centre is outside {:?}",
+            r.plane
+        );
+    }
+}
+
+#[test]
+fn bad_inputs_are_refused() {
+    let mesh = sheet(2, false);
+    let topology = Topology::new(&mesh);
+    let p = planarity::compute(&mesh, &topology, &params());
+    let bad = Params {
+        merge_fraction: 0.0,
+        ..params()
+    };
+    assert!(matches!(
+        segment(&mesh, &topology, &p, &bad),
+        Err(SegmentError::Params(_))
+    ));
+    let other = planarity::compute(
+        &sheet(3, false),
+        &Topology::new(&sheet(3, false)),
+        &params(),
+    );
+    assert!(matches!(
+        segment(&mesh, &topology, &other, &params()),
+        Err(SegmentError::PlanarityMismatch { .. })
+    ));
+    let empty = TriangleMesh::default();
+    let t = Topology::new(&empty);
+    let pe = planarity::compute(&empty, &t, &params());
+    assert!(matches!(
+        segment(&empty, &t, &pe, &params()),
+        Err(SegmentError::EmptyMesh)
+    ));
+}

@@ -1,0 +1,420 @@
+//! Stage 4: important regions and the structure graph (thesis §3.2.3).
+//!
+//! A region is important when its area is at least [`Params::importance`]
+//! times the mesh's surface area. The structure graph has one node per
+//! important region, in increasing [`RegionId`] order (so node indices are
+//! deterministic), and an edge between two important regions that share at
+//! least one mesh vertex, weighted by the length of their shared border
+//! (the summed length of mesh edges with faces in both; 0 when they meet
+//! only at vertices).
+//!
+//! For adjacency only, the faces of unimportant regions count as part of
+//! the nearest important region (breadth-first over edge-adjacent faces):
+//! thin strips of small regions along an edge, which noisy meshes have,
+//! would otherwise hide that two planes meet. A node's `faces` are still
+//! only its region's own.
+//!
+//! ```
+//! use structura::mesh::Topology;
+//! use structura::params::{Distance, Params};
+//! use structura::synth::{generate, Dimensions, Kind, SynthParams};
+//!
+//! let cube = Dimensions { length: 4.0, width: 4.0, eave: 4.0, ridge: 4.0 };
+//! let s = generate(&SynthParams { kind: Kind::Box, dimensions: Some(cube), ..SynthParams::default() }).unwrap();
+//! // A threshold far below the mesh spacing, so sides take no faces of their neighbours.
+//! let params = Params { distance: Distance::Absolute(0.01), ..Params::default() };
+//! let stages = structura::structure::analyse(&s.mesh, &params).unwrap();
+//! let graph = &stages.structure.graph;
+//! assert_eq!((graph.node_count(), graph.edge_count()), (6, 12));
+//! assert!(graph.edge_weights().all(|&length| (length - 4.0).abs() < 1e-9));
+//! ```
+
+use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
+
+use petgraph::graph::{NodeIndex, UnGraph};
+use serde::Serialize;
+
+use crate::mesh::{EdgeId, FaceId, Topology, TriangleMesh};
+use crate::params::{Params, ParamsError};
+use crate::planarity::{self, Planarity};
+use crate::segment::{self, FittedPlane, RegionId, Segmentation};
+use crate::synth::geometry::{norm, sub};
+
+/// An important region: a node of the structure graph.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ImportantRegion {
+    /// The region of the [`Segmentation`] it is.
+    pub region: RegionId,
+    /// Its fitted plane (unit normal, outward on a closed outward mesh).
+    pub plane: FittedPlane,
+    /// Its area.
+    pub area: f64,
+    /// Its faces (of the input [`TriangleMesh`]), in increasing id order.
+    pub faces: Vec<FaceId>,
+}
+
+/// The output of the first half of the pipeline: **what the exact scaffold reads.**
+///
+/// `graph` has one node per important region (weight [`ImportantRegion`]:
+/// plane `normal · x + offset = 0`, area, faces), node indices in increasing
+/// region id, and one edge per pair of important regions sharing a mesh
+/// vertex, weighted by the shared border length (model units).
+#[derive(Clone, Debug)]
+pub struct Structure {
+    /// The structure graph.
+    pub graph: UnGraph<ImportantRegion, f64>,
+    /// The mesh's surface area.
+    pub surface_area: f64,
+    /// The least area of an important region (importance × surface area).
+    pub min_area: f64,
+}
+
+/// Why the structure could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum StructureError {
+    /// The parameters are out of range. Remedy: see [`Params`].
+    #[error(transparent)]
+    Params(#[from] ParamsError),
+    /// No region reaches the importance threshold. Remedy: lower
+    /// `importance`, or raise `distance` so that noisy planes form larger regions.
+    #[error(
+        "no important region: the largest of {regions} regions has {largest_share:.4} of the surface area, below the importance {importance}"
+    )]
+    NoImportantRegion {
+        /// Number of regions.
+        regions: usize,
+        /// The largest region's share of the surface area.
+        largest_share: f64,
+        /// The importance threshold used.
+        importance: f64,
+    },
+    /// The segmentation belongs to another mesh. Remedy: segment this mesh.
+    #[error("the segmentation has {segmentation} faces but the mesh has {mesh}")]
+    SegmentationMismatch {
+        /// Faces in the segmentation.
+        segmentation: usize,
+        /// Faces in the mesh.
+        mesh: usize,
+    },
+}
+
+/// Selects the important regions of `segmentation` and builds their graph.
+///
+/// # Errors
+/// [`StructureError::Params`], [`StructureError::SegmentationMismatch`],
+/// and [`StructureError::NoImportantRegion`] when no region is large enough.
+pub fn build(
+    mesh: &TriangleMesh,
+    topology: &Topology,
+    segmentation: &Segmentation,
+    params: &Params,
+) -> Result<Structure, StructureError> {
+    params.validate()?;
+    if segmentation.face_region.len() != mesh.face_count() {
+        return Err(StructureError::SegmentationMismatch {
+            segmentation: segmentation.face_region.len(),
+            mesh: mesh.face_count(),
+        });
+    }
+    let surface_area: f64 = segmentation.regions.iter().map(|r| r.area).sum();
+    let min_area = params.importance * surface_area;
+    let mut graph = UnGraph::default();
+    let mut node = vec![None; segmentation.regions.len()];
+    for (r, region) in segmentation.regions.iter().enumerate() {
+        if region.area >= min_area {
+            node[r] = Some(graph.add_node(ImportantRegion {
+                region: RegionId(r as u32),
+                plane: region.plane,
+                area: region.area,
+                faces: region.faces.clone(),
+            }));
+        }
+    }
+    if graph.node_count() == 0 {
+        let largest = segmentation
+            .regions
+            .iter()
+            .map(|r| r.area)
+            .fold(0.0, f64::max);
+        return Err(StructureError::NoImportantRegion {
+            regions: segmentation.regions.len(),
+            largest_share: largest / surface_area,
+            importance: params.importance,
+        });
+    }
+    for ((a, b), length) in borders(mesh, topology, &segmentation.face_region, &node) {
+        graph.add_edge(a, b, length);
+    }
+    let structure = Structure {
+        graph,
+        surface_area,
+        min_area,
+    };
+    debug_assert_eq!(structure.sanity_check(), Ok(()));
+    Ok(structure)
+}
+
+/// The node of each face: its region's, or for a face of an unimportant
+/// region the nearest node's (breadth-first over edge-adjacent faces from
+/// all important faces at once, ties to the earlier face); `None` in
+/// components without an important region.
+fn owners(
+    topology: &Topology,
+    face_region: &[RegionId],
+    node: &[Option<NodeIndex>],
+) -> Vec<Option<NodeIndex>> {
+    let mut owner: Vec<Option<NodeIndex>> = face_region.iter().map(|r| node[r.index()]).collect();
+    let mut queue: std::collections::VecDeque<FaceId> = (0..owner.len() as u32)
+        .map(FaceId)
+        .filter(|f| owner[f.index()].is_some())
+        .collect();
+    while let Some(f) = queue.pop_front() {
+        for g in topology.face_neighbours(f) {
+            if owner[g.index()].is_none() {
+                owner[g.index()] = owner[f.index()];
+                queue.push_back(g);
+            }
+        }
+    }
+    owner
+}
+
+/// Node pairs sharing a vertex, with their shared border length, in sorted order.
+fn borders(
+    mesh: &TriangleMesh,
+    topology: &Topology,
+    face_region: &[RegionId],
+    node: &[Option<NodeIndex>],
+) -> BTreeMap<(NodeIndex, NodeIndex), f64> {
+    let owner = owners(topology, face_region, node);
+    let node_of = |f: &FaceId| owner[f.index()];
+    let mut pairs = BTreeMap::new();
+    let mut around = Vec::new();
+    for v in 0..topology.vertex_count() {
+        around.clear();
+        around.extend(
+            topology
+                .vertex_faces(crate::mesh::VertexId(v as u32))
+                .iter()
+                .filter_map(node_of),
+        );
+        around.sort_unstable();
+        around.dedup();
+        for (i, &a) in around.iter().enumerate() {
+            for &b in &around[i + 1..] {
+                pairs.entry((a, b)).or_insert(0.0);
+            }
+        }
+    }
+    for e in 0..topology.edge_count() {
+        let e = EdgeId(e as u32);
+        let mut on: Vec<NodeIndex> = topology.edge_faces(e).iter().filter_map(node_of).collect();
+        on.sort_unstable();
+        on.dedup();
+        let [p, q] = topology.edge(e).map(|v| mesh.positions[v.index()]);
+        for (i, &a) in on.iter().enumerate() {
+            for &b in &on[i + 1..] {
+                *pairs.entry((a, b)).or_insert(0.0) += norm(sub(p, q));
+            }
+        }
+    }
+    pairs
+}
+
+impl Structure {
+    /// The important regions, in node order.
+    pub fn regions(&self) -> impl Iterator<Item = &ImportantRegion> + '_ {
+        self.graph.node_weights()
+    }
+
+    /// Checks the invariants: at least one node; nodes in increasing region
+    /// id, each at least `min_area`, with sorted faces and a unit normal;
+    /// edges between distinct nodes, no pair twice, finite non-negative lengths.
+    ///
+    /// # Errors
+    /// A message naming the first broken invariant.
+    pub fn sanity_check(&self) -> Result<(), String> {
+        let nodes: Vec<&ImportantRegion> = self.regions().collect();
+        if nodes.is_empty() {
+            return Err("no node".into());
+        }
+        if nodes.windows(2).any(|w| w[0].region >= w[1].region) {
+            return Err("nodes are not in increasing region order".into());
+        }
+        for n in &nodes {
+            let unit = (norm(n.plane.normal) - 1.0).abs() <= 1e-9;
+            let sorted = n.faces.windows(2).all(|w| w[0] < w[1]) && !n.faces.is_empty();
+            if n.area < self.min_area || !unit || !sorted {
+                return Err(format!("node of region {} is malformed", n.region.0));
+            }
+        }
+        let mut seen = std::collections::BTreeSet::new();
+        for e in self.graph.edge_indices() {
+            let (a, b) = self.graph.edge_endpoints(e).expect("an edge");
+            let length = self.graph[e];
+            if a == b
+                || !seen.insert((a.min(b), a.max(b)))
+                || !(length.is_finite() && length >= 0.0)
+            {
+                return Err(format!("edge {a:?}–{b:?} is malformed"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Wall-clock time of each stage of [`analyse`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct StageTimes {
+    /// Adjacency of the mesh ([`Topology::new`]).
+    pub topology: Duration,
+    /// [`planarity::compute`].
+    pub planarity: Duration,
+    /// [`segment::segment`] (growing and refinement).
+    pub segmentation: Duration,
+    /// [`build`].
+    pub structure: Duration,
+}
+
+/// Every output of the first half of the pipeline, for one mesh.
+#[derive(Clone, Debug)]
+pub struct Analysis {
+    /// The mesh's adjacency.
+    pub topology: Topology,
+    /// Planarity of vertices and faces.
+    pub planarity: Planarity,
+    /// All regions.
+    pub segmentation: Segmentation,
+    /// Important regions and their graph.
+    pub structure: Structure,
+    /// Time per stage.
+    pub times: StageTimes,
+}
+
+/// Runs planarity, segmentation and structure on `mesh`, timing each.
+///
+/// # Errors
+/// [`crate::Error::Params`] for invalid parameters, [`crate::Error::Segment`]
+/// or [`crate::Error::Structure`] from the stages.
+pub fn analyse(mesh: &TriangleMesh, params: &Params) -> Result<Analysis, crate::Error> {
+    params.validate()?;
+    let mut times = StageTimes::default();
+    let topology = timed(&mut times.topology, || Topology::new(mesh));
+    let planarity = timed(&mut times.planarity, || {
+        planarity::compute(mesh, &topology, params)
+    });
+    let segmentation = timed(&mut times.segmentation, || {
+        segment::segment(mesh, &topology, &planarity, params)
+    })?;
+    let structure = timed(&mut times.structure, || {
+        build(mesh, &topology, &segmentation, params)
+    })?;
+    Ok(Analysis {
+        topology,
+        planarity,
+        segmentation,
+        structure,
+        times,
+    })
+}
+
+fn timed<T>(time: &mut Duration, f: impl FnOnce() -> T) -> T {
+    let start = Instant::now();
+    let out = f();
+    *time = start.elapsed();
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::{Dimensions, Kind, SynthParams, generate};
+
+    fn cube(side: f64) -> TriangleMesh {
+        let d = Dimensions {
+            length: side,
+            width: side,
+            eave: side,
+            ridge: side,
+        };
+        generate(&SynthParams {
+            kind: Kind::Box,
+            dimensions: Some(d),
+            ..SynthParams::default()
+        })
+        .unwrap()
+        .mesh
+    }
+
+    /// A threshold far below the mesh spacing (the cube has no noise),
+    /// so that no face of a neighbouring side joins a region (with the
+    /// default, a first row of the sides grown later joins the earlier ones).
+    fn tight() -> Params {
+        Params {
+            distance: crate::params::Distance::Absolute(0.01),
+            ..Params::default()
+        }
+    }
+
+    #[test]
+    fn a_cube_has_six_nodes_twelve_edges_and_borders_of_its_edge_length() {
+        let a = analyse(&cube(4.0), &tight()).unwrap();
+        a.structure.sanity_check().unwrap();
+        let g = &a.structure.graph;
+        assert_eq!((g.node_count(), g.edge_count()), (6, 12));
+        for e in g.edge_references() {
+            use petgraph::visit::EdgeRef;
+            assert!((e.weight() - 4.0).abs() < 1e-9, "border {}", e.weight());
+            let (p, q) = (g[e.source()].plane.normal, g[e.target()].plane.normal);
+            assert!(
+                crate::synth::geometry::dot(p, q).abs() < 1e-9,
+                "an edge joins opposite sides"
+            );
+        }
+        assert!(g.node_weights().all(|n| (n.area - 16.0).abs() < 1e-9));
+    }
+
+    #[test]
+    fn importance_keeps_exactly_the_regions_above_the_threshold() {
+        let mesh = cube(4.0);
+        // Each side is 1/6 ≈ 0.167 of the area.
+        let keep = Params {
+            importance: 0.16,
+            ..tight()
+        };
+        assert_eq!(
+            analyse(&mesh, &keep).unwrap().structure.graph.node_count(),
+            6
+        );
+        let drop = Params {
+            importance: 0.17,
+            ..tight()
+        };
+        assert!(matches!(
+            analyse(&mesh, &drop),
+            Err(crate::Error::Structure(StructureError::NoImportantRegion {
+                regions: 6,
+                ..
+            }))
+        ));
+        let s = generate(&SynthParams {
+            kind: Kind::ChimneyDormer,
+            ..SynthParams::default()
+        })
+        .unwrap();
+        let a = analyse(&s.mesh, &Params::default()).unwrap();
+        let min = a.structure.min_area;
+        let expected = a
+            .segmentation
+            .regions
+            .iter()
+            .filter(|r| r.area >= min)
+            .count();
+        assert_eq!(a.structure.graph.node_count(), expected);
+        assert!(
+            expected < a.segmentation.regions.len(),
+            "nothing was unimportant"
+        );
+    }
+}
