@@ -42,6 +42,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs, rustdoc::broken_intra_doc_links)]
 
+pub mod debug;
 pub mod exact;
 pub mod mesh;
 pub mod params;

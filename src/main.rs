@@ -34,6 +34,8 @@ enum Command {
     },
     /// Generate a synthetic building (procedural or from CityJSON) with its ground truth.
     Synth(Box<cli::synth::SynthArgs>),
+    /// Planar segmentation and the structure graph: prints counts and per-stage times.
+    Segment(Box<cli::segment::SegmentArgs>),
 }
 
 /// What `structura info --json` prints.
@@ -52,6 +54,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Info { file, json } => info(file, json),
         Command::Synth(args) => cli::synth::run(*args),
+        Command::Segment(args) => cli::segment::run(*args),
     }
 }
 

@@ -204,3 +204,94 @@ fn synth_all_writes_one_mesh_and_truth_per_usable_building() {
         ]
     );
 }
+
+#[test]
+fn segment_prints_counts_and_times_and_writes_debug_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = dir.path().join("gable.off");
+    let out = structura(&[
+        "synth",
+        "--kind",
+        "gable",
+        "--seed",
+        "1",
+        "-o",
+        mesh.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let debug = dir.path().join("debug");
+    let out = structura(&[
+        "segment",
+        mesh.to_str().unwrap(),
+        "--debug-dir",
+        debug.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("important       7 "), "{text}");
+    assert!(text.contains("graph edges     15"), "{text}");
+    assert!(text.contains("times (ms)      topology"), "{text}");
+    for name in [
+        "planarity.ply",
+        "grown.ply",
+        "regions.ply",
+        "important.ply",
+        "graph.obj",
+        "summary.json",
+    ] {
+        assert!(debug.join(name).is_file(), "{name} missing");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(debug.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["important"].as_array().unwrap().len(), 7);
+    let graph = std::fs::read_to_string(debug.join("graph.obj")).unwrap();
+    assert_eq!(graph.lines().filter(|l| l.starts_with("l ")).count(), 15);
+
+    // A parameter file, overridden by a flag.
+    let params = dir.path().join("p.toml");
+    std::fs::write(&params, "importance = 0.5\n").unwrap();
+    let out = structura(&[
+        "segment",
+        mesh.to_str().unwrap(),
+        "--params",
+        params.to_str().unwrap(),
+        "--importance",
+        "0.05",
+    ]);
+    assert!(out.status.success());
+    let out = structura(&[
+        "segment",
+        mesh.to_str().unwrap(),
+        "--params",
+        params.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no important region"));
+}
+
+#[test]
+fn segment_usage_and_input_errors_have_their_exit_codes() {
+    let out = structura(&[
+        "segment",
+        &fixture("gable-house.obj"),
+        "--merge-fraction",
+        "0",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("merge_fraction"));
+    let out = structura(&["segment", "/no/such/mesh.off"]);
+    assert_eq!(out.status.code(), Some(3));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/mesh.off"));
+    let out = structura(&[
+        "segment",
+        &fixture("gable-house.obj"),
+        "--params",
+        "/no/such/p.toml",
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/p.toml"));
+}

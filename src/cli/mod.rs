@@ -1,3 +1,4 @@
 //! Subcommands of the `structura` binary that need more than a few lines.
 
+pub mod segment;
 pub mod synth;

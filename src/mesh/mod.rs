@@ -34,7 +34,7 @@ pub use hygiene::{Cleaned, HygieneCounts, clean};
 pub use report::{BoundingBox, ComponentReport, MeshReport};
 pub use topology::{RingWalker, Topology};
 pub(crate) use write::atomic_write;
-pub use write::{WriteOptions, write_mesh, write_mesh_with};
+pub use write::{WriteOptions, write_mesh, write_mesh_with, write_ply_face_colours};
 
 /// Index of a vertex in a mesh's position array.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]

@@ -533,6 +533,32 @@ pub(crate) fn write(
     }
 }
 
+/// Writes `mesh` as ASCII PLY with an RGB colour per face (for inspection).
+pub(crate) fn write_face_colours(
+    mesh: &PolygonMesh,
+    colours: &[[u8; 3]],
+    out: &mut impl Write,
+) -> io::Result<()> {
+    write!(
+        out,
+        "ply\nformat ascii 1.0\ncomment written by structura {}\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nelement face {}\nproperty list uint int vertex_indices\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n",
+        env!("CARGO_PKG_VERSION"),
+        mesh.positions.len(),
+        mesh.face_count()
+    )?;
+    for [x, y, z] in &mesh.positions {
+        writeln!(out, "{x:?} {y:?} {z:?}")?;
+    }
+    for (face, [r, g, b]) in mesh.faces().zip(colours) {
+        write!(out, "{}", face.len())?;
+        for v in face {
+            write!(out, " {}", v.0)?;
+        }
+        writeln!(out, " {r} {g} {b}")?;
+    }
+    Ok(())
+}
+
 fn write_ascii_body(mesh: &PolygonMesh, out: &mut impl Write) -> io::Result<()> {
     for [x, y, z] in &mesh.positions {
         writeln!(out, "{x:?} {y:?} {z:?}")?;

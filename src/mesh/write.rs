@@ -67,6 +67,31 @@ pub fn write_mesh_with(
     .map_err(|e| fail(WriteErrorKind::Io(e)))
 }
 
+/// Writes `mesh` to `path` as ASCII PLY with one RGB colour per face
+/// (`red`, `green`, `blue` face properties, as MeshLab reads them), atomically.
+///
+/// # Errors
+/// [`WriteErrorKind::InvalidMesh`] as for [`write_mesh`], or when
+/// `colours` does not have one entry per face; [`WriteErrorKind::Io`] when
+/// the file cannot be written.
+pub fn write_ply_face_colours(
+    path: &Path,
+    mesh: &PolygonMesh,
+    colours: &[[u8; 3]],
+) -> Result<(), WriteError> {
+    let fail = |kind| WriteError {
+        path: path.to_path_buf(),
+        kind,
+    };
+    if colours.len() != mesh.face_count() {
+        let message = format!("{} colours for {} faces", colours.len(), mesh.face_count());
+        return Err(fail(WriteErrorKind::InvalidMesh(message)));
+    }
+    validate(mesh).map_err(|m| fail(WriteErrorKind::InvalidMesh(m)))?;
+    atomic_write(path, |out| ply::write_face_colours(mesh, colours, out))
+        .map_err(|e| fail(WriteErrorKind::Io(e)))
+}
+
 fn validate(mesh: &PolygonMesh) -> Result<(), String> {
     if mesh.offsets.first() != Some(&0) || mesh.offsets.last() != Some(&mesh.indices.len()) {
         return Err("face offsets do not cover the index array".into());
@@ -193,5 +218,20 @@ mod tests {
             WriteErrorKind::Io(_)
         ));
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+
+    #[test]
+    fn face_colours_are_written_and_the_geometry_reads_back() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("c.ply");
+        write_ply_face_colours(&path, &square(), &[[255, 0, 7]]).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            text.contains("property uchar red") && text.contains("4 0 1 2 3 255 0 7"),
+            "{text}"
+        );
+        assert_eq!(read_mesh(&path).unwrap().1, square());
+        let err = write_ply_face_colours(&dir.path().join("d.ply"), &square(), &[]).unwrap_err();
+        assert!(matches!(err.kind, WriteErrorKind::InvalidMesh(_)));
     }
 }

@@ -1,0 +1,126 @@
+//! `structura segment`: planarity, segmentation and the structure graph of a mesh.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use structura::mesh;
+use structura::params::{Distance, Params};
+use structura::structure::{Analysis, analyse};
+
+const EXIT_USAGE: u8 = 2;
+const EXIT_BAD_INPUT: u8 = 3;
+
+/// Arguments of `structura segment`.
+#[derive(Args)]
+pub struct SegmentArgs {
+    /// Mesh file: .off, .obj, .ply or .stl.
+    file: PathBuf,
+    /// Write inspection files (coloured PLY, graph OBJ, summary JSON) into this directory.
+    #[arg(long, value_name = "DIR")]
+    debug_dir: Option<PathBuf>,
+    /// Read parameters from a TOML or JSON file; flags given as well override it.
+    #[arg(long, value_name = "FILE")]
+    params: Option<PathBuf>,
+    /// k-ring size of planarity and seed planes (default 3).
+    #[arg(long)]
+    k_ring: Option<usize>,
+    /// Distance threshold in model units.
+    #[arg(long, value_name = "D", conflicts_with = "distance_multiple")]
+    distance: Option<f64>,
+    /// Distance threshold as a multiple of the mean edge length (default 1).
+    #[arg(long, value_name = "M")]
+    distance_multiple: Option<f64>,
+    /// Least area of an important region, as a share of the surface area (default 0.01).
+    #[arg(long)]
+    importance: Option<f64>,
+    /// Angle (degrees) within which a face counts in its region's plane fit (default 20).
+    #[arg(long, value_name = "DEGREES")]
+    fit_angle: Option<f64>,
+    /// Largest normal angle (degrees) of two regions that refinement merges (default 10).
+    #[arg(long, value_name = "DEGREES")]
+    merge_angle: Option<f64>,
+    /// Least share of a region's faces on the other's plane for a merge (default 0.2).
+    #[arg(long, value_name = "SHARE")]
+    merge_fraction: Option<f64>,
+}
+
+impl SegmentArgs {
+    fn params(&self) -> Result<Params, structura::params::ParamsError> {
+        let mut p = match &self.params {
+            Some(path) => Params::from_file(path)?,
+            None => Params::default(),
+        };
+        if let Some(d) = self.distance {
+            p.distance = Distance::Absolute(d);
+        }
+        if let Some(m) = self.distance_multiple {
+            p.distance = Distance::MeanEdgeLength(m);
+        }
+        p.k_ring = self.k_ring.unwrap_or(p.k_ring);
+        p.importance = self.importance.unwrap_or(p.importance);
+        p.fit_angle_degrees = self.fit_angle.unwrap_or(p.fit_angle_degrees);
+        p.merge_angle_degrees = self.merge_angle.unwrap_or(p.merge_angle_degrees);
+        p.merge_fraction = self.merge_fraction.unwrap_or(p.merge_fraction);
+        p.validate()?;
+        Ok(p)
+    }
+}
+
+fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(code)
+}
+
+/// Runs `structura segment`.
+pub fn run(args: SegmentArgs) -> ExitCode {
+    let params = match args.params() {
+        Ok(p) => p,
+        Err(e @ structura::params::ParamsError::OutOfRange { .. }) => return fail(EXIT_USAGE, &e),
+        Err(e) => return fail(EXIT_BAD_INPUT, &e),
+    };
+    let loaded = match mesh::load(&args.file) {
+        Ok(l) => l,
+        Err(e) => return fail(EXIT_BAD_INPUT, &e),
+    };
+    let mesh = &loaded.cleaned.mesh;
+    let analysis = match analyse(mesh, &params) {
+        Ok(a) => a,
+        Err(e) => return fail(EXIT_BAD_INPUT, &format!("{}: {e}", args.file.display())),
+    };
+    print_report(&args, mesh.face_count(), &analysis);
+    if let Some(dir) = &args.debug_dir {
+        if let Err(e) = structura::debug::write_debug(dir, mesh, &analysis) {
+            return fail(1, &e);
+        }
+        println!("debug files     {}", dir.display());
+    }
+    ExitCode::SUCCESS
+}
+
+fn print_report(args: &SegmentArgs, faces: usize, a: &Analysis) {
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+    let (seg, g) = (&a.segmentation, &a.structure.graph);
+    println!("{}", args.file.display());
+    println!("faces           {faces}");
+    println!(
+        "distance        {:.4} (mean edge length {:.4})",
+        seg.distance, seg.mean_edge_length
+    );
+    println!("grown regions   {}", seg.grown_count);
+    println!("refined regions {}", seg.regions.len());
+    println!(
+        "important       {} (area >= {:.3})",
+        g.node_count(),
+        a.structure.min_area
+    );
+    println!("graph edges     {}", g.edge_count());
+    let t = &a.times;
+    println!(
+        "times (ms)      topology {:.1}, planarity {:.1}, segmentation {:.1}, structure {:.1}",
+        ms(t.topology),
+        ms(t.planarity),
+        ms(t.segmentation),
+        ms(t.structure)
+    );
+}
