@@ -33,8 +33,8 @@ impl Moments {
     /// Adds point `p` (relative to the origin).
     pub fn add(&mut self, p: Point3) {
         self.count += 1.0;
-        for i in 0..3 {
-            self.sum[i] += p[i];
+        for (s, c) in self.sum.iter_mut().zip(p) {
+            *s += c;
         }
         let [x, y, z] = p;
         for (o, v) in self

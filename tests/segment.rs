@@ -166,8 +166,12 @@ fn check(kind: Kind, seed: u64, noise: f64) -> String {
     let node_of = |patch: usize| nodes.iter().position(|&q| q == patch);
     let mut edges = 0;
     for (x, y) in adjacent_patches(&p, &a.topology) {
-        if let (Some(m), Some(n)) = (node_of(x), node_of(y)) {
-            if significant.contains(&x) && significant.contains(&y) {
+        if let (Some(m), Some(n), true) = (
+            node_of(x),
+            node_of(y),
+            significant.contains(&x) && significant.contains(&y),
+        ) {
+            {
                 let (m, n) = (
                     petgraph::graph::NodeIndex::new(m),
                     petgraph::graph::NodeIndex::new(n),
@@ -232,8 +236,11 @@ fn every_kind_planes_and_adjacency_are_recovered() {
     check_all(&KINDS, &[0, 1, 2, 3], &NOISES);
 }
 
+/// Planarity bits, face labels and graph edges (endpoints, length bits).
+type Fingerprint = (Vec<u64>, Vec<u32>, Vec<(usize, usize, u64)>);
+
 /// Everything the stages return, as comparable values.
-fn fingerprint(a: &Analysis) -> (Vec<u64>, Vec<u32>, Vec<(usize, usize, u64)>) {
+fn fingerprint(a: &Analysis) -> Fingerprint {
     let planarity = a.planarity.vertex.iter().map(|p| p.to_bits()).collect();
     let labels = a.segmentation.face_region.iter().map(|r| r.0).collect();
     let g = &a.structure.graph;

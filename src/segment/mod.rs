@@ -12,6 +12,18 @@
 //!    distance threshold of the other's plane; smallest regions first, the
 //!    plane refitted after each merge.
 //!
+//! **Which faces a plane is fitted to (not in the thesis).** The distance
+//! threshold (the mean edge length by default) admits faces of a
+//! neighbouring plane near an edge. Fitted to them, the plane tilts, and on
+//! noisy meshes the next ring admits more: measured on generated gable
+//! roofs with noise σ = half the edge length, a region took 220 faces of the
+//! opposite slope and its normal was 12° off. So a face joins by the
+//! thesis' distance test alone, but counts in the fit only when its normal
+//! (the mean of its vertices' k-ring normals from planarity) is within
+//! [`Params::fit_angle_degrees`] of the region's (20° by default; 90°
+//! restores the thesis' fit). An angle test on joining instead leaves
+//! strips of unassigned faces along every edge, hiding adjacency.
+//!
 //! **Merging requires touching.** Refinement only merges regions that share
 //! a mesh edge, so every region is an edge-connected patch. The thesis'
 //! purpose for refinement is to rejoin a plane split by noise, and such

@@ -114,10 +114,10 @@ pub(super) fn refine(frame: &Frame, grown: Grown, params: &Params) -> Refined {
         refiner.push(r);
     }
     while let Some(Reverse((_, r, version))) = refiner.queue.pop() {
-        if refiner.regions[r as usize].is_some() && refiner.version[r as usize] == version {
-            if let Some(partner) = refiner.best_partner(r) {
-                refiner.merge(r, partner);
-            }
+        let current =
+            refiner.regions[r as usize].is_some() && refiner.version[r as usize] == version;
+        if let Some(partner) = current.then(|| refiner.best_partner(r)).flatten() {
+            refiner.merge(r, partner);
         }
     }
     Refined {
@@ -159,10 +159,9 @@ impl Refiner<'_, '_> {
         let region = self.region(r);
         let mut best: Option<(f64, u32)> = None;
         for &c in &self.neighbours[r as usize] {
-            if let Some(alignment) = self.test.check(self.frame, region, self.region(c)) {
-                if best.is_none_or(|(b, _)| alignment > b) {
-                    best = Some((alignment, c));
-                }
+            let alignment = self.test.check(self.frame, region, self.region(c));
+            if let Some(a) = alignment.filter(|&a| best.is_none_or(|(b, _)| a > b)) {
+                best = Some((a, c));
             }
         }
         best.map(|(_, c)| c)

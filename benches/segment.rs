@@ -1,0 +1,111 @@
+//! Per-stage times of planarity, segmentation (growing + refinement) and
+//! structure, on easy3d-building.off (19k faces, from ../shared/data; skipped
+//! when absent) and on a generated building of about 200k faces.
+//!
+//! Run: `cargo bench --bench segment`; figures are recorded in docs/benchmarks.md.
+
+use std::path::Path;
+use std::sync::OnceLock;
+
+use divan::Bencher;
+use structura::mesh::{Topology, TriangleMesh};
+use structura::params::Params;
+use structura::planarity::{self, Planarity};
+use structura::segment::{self, Segmentation};
+use structura::structure;
+use structura::synth::{Kind, SynthParams, generate};
+
+fn main() {
+    divan::main();
+}
+
+/// A mesh with everything the stages before each timed one produce.
+struct Input {
+    mesh: TriangleMesh,
+    topology: Topology,
+    planarity: Planarity,
+    segmentation: Segmentation,
+}
+
+impl Input {
+    fn new(mesh: TriangleMesh) -> Self {
+        let params = Params::default();
+        let topology = Topology::new(&mesh);
+        let planarity = planarity::compute(&mesh, &topology, &params);
+        let segmentation = segment::segment(&mesh, &topology, &planarity, &params).unwrap();
+        Self {
+            mesh,
+            topology,
+            planarity,
+            segmentation,
+        }
+    }
+}
+
+fn easy3d() -> Option<&'static Input> {
+    static INPUT: OnceLock<Option<Input>> = OnceLock::new();
+    INPUT
+        .get_or_init(|| {
+            let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../shared/data/real/easy3d-building.off");
+            if !path.exists() {
+                eprintln!("skipped: {} is absent", path.display());
+                return None;
+            }
+            Some(Input::new(
+                structura::mesh::load(&path).unwrap().cleaned.mesh,
+            ))
+        })
+        .as_ref()
+}
+
+/// An l-hip building meshed at 0.075 m, with noise of 0.019 m (a quarter edge): about 200k faces.
+fn large() -> Option<&'static Input> {
+    static INPUT: OnceLock<Input> = OnceLock::new();
+    Some(INPUT.get_or_init(|| {
+        let params = SynthParams {
+            kind: Kind::LHip,
+            seed: 1,
+            edge_length: 0.075,
+            noise: 0.019,
+            ..SynthParams::default()
+        };
+        let mesh = generate(&params).unwrap().mesh;
+        eprintln!("generated building: {} faces", mesh.face_count());
+        Input::new(mesh)
+    }))
+}
+
+const INPUTS: [&str; 2] = ["easy3d-building", "generated-200k"];
+
+fn input(name: &str) -> Option<&'static Input> {
+    if name == INPUTS[0] { easy3d() } else { large() }
+}
+
+#[divan::bench(args = INPUTS)]
+fn planarity(bencher: Bencher, name: &str) {
+    let Some(i) = input(name) else { return };
+    bencher.bench(|| planarity::compute(&i.mesh, &i.topology, &Params::default()));
+}
+
+#[divan::bench(args = INPUTS)]
+fn segmentation(bencher: Bencher, name: &str) {
+    let Some(i) = input(name) else { return };
+    bencher.bench(|| {
+        segment::segment(&i.mesh, &i.topology, &i.planarity, &Params::default()).unwrap()
+    });
+}
+
+#[divan::bench(args = INPUTS)]
+fn structure(bencher: Bencher, name: &str) {
+    let Some(i) = input(name) else { return };
+    bencher.bench(|| {
+        structure::build(&i.mesh, &i.topology, &i.segmentation, &Params::default()).unwrap()
+    });
+}
+
+#[divan::bench(args = INPUTS)]
+fn topology(bencher: Bencher, name: &str) {
+    let Some(i) = input(name) else { return };
+    bencher.bench(|| Topology::new(&i.mesh));
+}
