@@ -31,6 +31,7 @@ use std::path::Path;
 pub use error::{Location, ReadError, ReadErrorKind, WriteError, WriteErrorKind};
 pub use format::{Format, PlyEncoding};
 pub use hygiene::{Cleaned, HygieneCounts, clean};
+pub(crate) use report::bounding_box;
 pub use report::{BoundingBox, ComponentReport, MeshReport};
 pub use topology::{RingWalker, Topology};
 pub(crate) use write::atomic_write;

@@ -546,29 +546,31 @@ pub(crate) fn write_face_colours(
         mesh.positions.len(),
         mesh.face_count()
     )?;
-    for [x, y, z] in &mesh.positions {
-        writeln!(out, "{x:?} {y:?} {z:?}")?;
-    }
-    for (face, [r, g, b]) in mesh.faces().zip(colours) {
-        write!(out, "{}", face.len())?;
-        for v in face {
-            write!(out, " {}", v.0)?;
-        }
-        writeln!(out, " {r} {g} {b}")?;
-    }
-    Ok(())
+    write_ascii_rows(mesh, out, |f| {
+        let [r, g, b] = colours[f];
+        format!(" {r} {g} {b}")
+    })
 }
 
 fn write_ascii_body(mesh: &PolygonMesh, out: &mut impl Write) -> io::Result<()> {
+    write_ascii_rows(mesh, out, |_| String::new())
+}
+
+/// Vertex rows, then face rows each followed by `suffix(face)`.
+fn write_ascii_rows(
+    mesh: &PolygonMesh,
+    out: &mut impl Write,
+    suffix: impl Fn(usize) -> String,
+) -> io::Result<()> {
     for [x, y, z] in &mesh.positions {
         writeln!(out, "{x:?} {y:?} {z:?}")?;
     }
-    for face in mesh.faces() {
+    for (f, face) in mesh.faces().enumerate() {
         write!(out, "{}", face.len())?;
         for v in face {
             write!(out, " {}", v.0)?;
         }
-        writeln!(out)?;
+        writeln!(out, "{}", suffix(f))?;
     }
     Ok(())
 }

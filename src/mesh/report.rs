@@ -396,7 +396,7 @@ impl BoundingBox {
     }
 }
 
-fn bounding_box(positions: &[Point3]) -> BoundingBox {
+pub(crate) fn bounding_box(positions: &[Point3]) -> BoundingBox {
     let mut min = [f64::INFINITY; 3];
     let mut max = [f64::NEG_INFINITY; 3];
     for p in positions {

@@ -46,19 +46,10 @@ pub(super) struct RegionState {
 
 impl<'a> Frame<'a> {
     pub fn new(mesh: &'a TriangleMesh, topology: &'a Topology, threshold: f64) -> Self {
-        let mut lo = [f64::INFINITY; 3];
-        let mut hi = [f64::NEG_INFINITY; 3];
-        for p in &mesh.positions {
-            for i in 0..3 {
-                lo[i] = lo[i].min(p[i]);
-                hi[i] = hi[i].max(p[i]);
-            }
-        }
-        let origin = [0, 1, 2].map(|i| 0.5 * (lo[i] + hi[i]));
         Self {
             mesh,
             topology,
-            origin,
+            origin: crate::mesh::bounding_box(&mesh.positions).centre(),
             threshold,
         }
     }

@@ -50,18 +50,24 @@ fn grown(mesh: &TriangleMesh, topology: &Topology, params: &Params) -> Grown {
     grow(&frame, &planarity::compute(mesh, topology, params), params)
 }
 
+/// A generated building, its topology and its planarity (default parameters).
+fn building(kind: Kind, seed: u64, noise: f64) -> (TriangleMesh, Topology, planarity::Planarity) {
+    let params = SynthParams {
+        kind,
+        seed,
+        noise,
+        ..SynthParams::default()
+    };
+    let mesh = generate(&params).unwrap().mesh;
+    let topology = Topology::new(&mesh);
+    let p = planarity::compute(&mesh, &topology, &Params::default());
+    (mesh, topology, p)
+}
+
 #[test]
 fn every_face_is_in_exactly_one_region_and_seeds_stay_in_theirs() {
-    let s = generate(&SynthParams {
-        kind: Kind::Hip,
-        noise: 0.1,
-        seed: 3,
-        ..SynthParams::default()
-    })
-    .unwrap();
-    let topology = Topology::new(&s.mesh);
-    let p = planarity::compute(&s.mesh, &topology, &Params::default());
-    let g = grown(&s.mesh, &topology, &Params::default());
+    let (mesh, topology, p) = building(Kind::Hip, 3, 0.1);
+    let g = grown(&mesh, &topology, &Params::default());
     let mut last = f64::INFINITY;
     for (r, region) in g.regions.iter().enumerate() {
         let seed = region.faces[0];
@@ -78,9 +84,9 @@ fn every_face_is_in_exactly_one_region_and_seeds_stay_in_theirs() {
         assert!(region.faces.iter().all(|f| g.label[f.index()] == r as u32));
     }
     let total: usize = g.regions.iter().map(|r| r.faces.len()).sum();
-    assert_eq!(total, s.mesh.face_count());
-    let seg = segment(&s.mesh, &topology, &p, &Params::default()).unwrap();
-    seg.sanity_check(&s.mesh).unwrap();
+    assert_eq!(total, mesh.face_count());
+    let seg = segment(&mesh, &topology, &p, &Params::default()).unwrap();
+    seg.sanity_check(&mesh).unwrap();
 }
 
 #[test]
@@ -169,22 +175,14 @@ fn refinement_keeps_perpendicular_planes_apart() {
 
 #[test]
 fn after_refinement_no_touching_pair_passes_the_merge_test() {
-    let s = generate(&SynthParams {
-        kind: Kind::TGable,
-        noise: 0.25,
-        seed: 2,
-        ..SynthParams::default()
-    })
-    .unwrap();
-    let topology = Topology::new(&s.mesh);
+    let (mesh, topology, p) = building(Kind::TGable, 2, 0.25);
     let params = Params::default();
-    let p = planarity::compute(&s.mesh, &topology, &params);
-    let seg = segment(&s.mesh, &topology, &p, &params).unwrap();
+    let seg = segment(&mesh, &topology, &p, &params).unwrap();
     assert!(
         seg.regions.len() < seg.grown_count,
         "refinement merged nothing"
     );
-    let frame = Frame::new(&s.mesh, &topology, seg.distance);
+    let frame = Frame::new(&mesh, &topology, seg.distance);
     let states: Vec<RegionState> = seg
         .regions
         .iter()
