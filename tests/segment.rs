@@ -225,8 +225,9 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
     check_all(&[Kind::Box, Kind::Gable], &[0, 1, 2, 3], &NOISES);
 }
 
-/// The issue's full acceptance test. Known failures (see docs/benchmarks.md
-/// and the report of issue 5): hip roofs (faces near 31° hip edges count in
+/// The issue's full acceptance test: 54 of 96 cases fail (box 0, gable 0,
+/// hip 3, pair 5, chimney-dormer 11, twin 11, l-hip 12, t-gable 12 of 12). Known failures
+/// (measured 2026-12-14): hip roofs (faces near 31° hip edges count in
 /// the neighbouring plane's fit), small features (chimney tops and twin gable
 /// remnants below the distance threshold are absorbed), and a plane split
 /// in two regions that refinement does not rejoin. Run with `--ignored`.
