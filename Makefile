@@ -10,7 +10,8 @@ CARGO ?= cargo
 # g++ for the cross-check tests (tests/cgal/).
 APT_PACKAGES := coinor-libcbc-dev pkg-config m4 g++ libcgal-dev libgmp-dev libmpfr-dev
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
-DEMO_INPUT := fixtures/gable-house.obj
+DEMO_INPUT := fixtures/noisy-gable.off
+DEMO_OUTPUT := target/demo/noisy-gable.obj
 
 .PHONY: deps demo test fixtures bench clean
 
@@ -24,8 +25,12 @@ deps:
 	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
 	fi
 
+# Simplifies a dense, noisy, open-bottomed house (made by the generator) and
+# reports on the result.
 demo: deps
-	$(CARGO) run --release --quiet -- info $(DEMO_INPUT)
+	mkdir -p target/demo
+	$(CARGO) run --release --quiet -- simplify $(DEMO_INPUT) -o $(DEMO_OUTPUT) --report target/demo/report.json
+	$(CARGO) run --release --quiet -- info $(DEMO_OUTPUT)
 
 # --all-features runs the kernel's tests on both exact backends (rug and
 # num-rational) and compares them; the last line checks the pure-Rust build.

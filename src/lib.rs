@@ -54,6 +54,7 @@ pub mod planarity;
 pub mod scaffold;
 pub mod segment;
 pub mod selection;
+pub mod simplify;
 pub mod structure;
 pub mod synth;
 
@@ -85,4 +86,16 @@ pub enum Error {
     /// The structure graph could not be built (see [`structure::StructureError`]).
     #[error(transparent)]
     Structure(#[from] structure::StructureError),
+    /// The scaffold could not be built (see [`scaffold::ScaffoldError`]).
+    #[error(transparent)]
+    Scaffold(#[from] scaffold::ScaffoldError),
+    /// Coverage was given the wrong triangles (see [`coverage::CoverageError`]).
+    #[error(transparent)]
+    Coverage(#[from] coverage::CoverageError),
+    /// No model was selected (see [`selection::SelectionError`]).
+    #[error(transparent)]
+    Selection(#[from] selection::SelectionError),
+    /// The chosen faces could not be assembled (see [`assembly::AssemblyError`]).
+    #[error(transparent)]
+    Assembly(#[from] assembly::AssemblyError),
 }

@@ -36,6 +36,8 @@ enum Command {
     Synth(Box<cli::synth::SynthArgs>),
     /// Planar segmentation and the structure graph: prints counts and per-stage times.
     Segment(Box<cli::segment::SegmentArgs>),
+    /// Simplify a mesh into a certified piecewise-planar model (the whole pipeline).
+    Simplify(Box<cli::simplify::SimplifyArgs>),
 }
 
 /// What `structura info --json` prints.
@@ -55,6 +57,7 @@ fn main() -> ExitCode {
         Command::Info { file, json } => info(file, json),
         Command::Synth(args) => cli::synth::run(*args),
         Command::Segment(args) => cli::segment::run(*args),
+        Command::Simplify(args) => cli::simplify::run(*args),
     }
 }
 

@@ -68,6 +68,26 @@ pub struct Params {
     /// region's faces lies (all three vertices) within the distance
     /// threshold of the other's plane, in (0, 1] (default 0.2; thesis §3.2.2).
     pub merge_fraction: f64,
+    /// The exact scaffold: box margin, line extent, which plane pairs make lines.
+    pub scaffold: crate::scaffold::ScaffoldParams,
+    /// Face selection: the energies' weights and the solver's time limit.
+    pub selection: crate::selection::SelectionParams,
+    /// The ground plane added to open meshes (default `auto`).
+    pub ground: Ground,
+}
+
+/// Whether a horizontal ground plane is added below the mesh (MVS meshes
+/// usually have no floor; without one they cannot be closed).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Ground {
+    /// At the lowest z, when the mesh has boundary edges (the default).
+    #[default]
+    Auto,
+    /// Never.
+    None,
+    /// Always, at this height.
+    At(f64),
 }
 
 impl Default for Params {
@@ -79,6 +99,9 @@ impl Default for Params {
             importance: 0.01,
             merge_angle_degrees: 10.0,
             merge_fraction: 0.2,
+            scaffold: crate::scaffold::ScaffoldParams::default(),
+            selection: crate::selection::SelectionParams::default(),
+            ground: Ground::Auto,
         }
     }
 }

@@ -295,3 +295,75 @@ fn segment_usage_and_input_errors_have_their_exit_codes() {
     assert_eq!(out.status.code(), Some(3));
     assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/p.toml"));
 }
+
+#[test]
+fn simplify_turns_the_demo_mesh_into_a_certified_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, report) = (dir.path().join("house.obj"), dir.path().join("report.json"));
+    let run = structura(&[
+        "simplify",
+        &fixture("noisy-gable.off"),
+        "-o",
+        out.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(run.stdout.is_empty(), "-q prints nothing");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(json["counts"]["output_polygons"], 7);
+    assert_eq!(json["counts"]["ground_plane_added"], true);
+    assert_eq!(json["certificate"]["self_intersections"], 0);
+    assert_eq!(json["certificate"]["report"]["watertight"], true);
+    assert_eq!(json["params"]["selection"]["lambda_fitting"], 0.43);
+    let info = structura(&["info", "--json", out.to_str().unwrap()]);
+    let model: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    assert_eq!(
+        (
+            model["watertight"].clone(),
+            model["manifold"].clone(),
+            model["genus"].clone()
+        ),
+        (true.into(), true.into(), 0.into())
+    );
+    assert_eq!(model["hygiene"]["stored_faces"], 7);
+}
+
+#[test]
+fn simplify_failures_write_nothing_and_say_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("m.obj");
+    // A mesh of a few large triangles has no planar structure to find.
+    let run = structura(&[
+        "simplify",
+        &fixture("gable-house.obj"),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        run.status.code(),
+        Some(4),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(!out.exists());
+    let run = structura(&[
+        "simplify",
+        &fixture("noisy-gable.off"),
+        "-o",
+        out.to_str().unwrap(),
+        "--ground",
+        "below",
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("--ground takes auto, none or z=VALUE"));
+    let run = structura(&["simplify", "/no/such.off", "-o", out.to_str().unwrap()]);
+    assert_eq!(run.status.code(), Some(3));
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}

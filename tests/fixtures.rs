@@ -83,10 +83,26 @@ fn check_or_bless(name: &str, mesh: &PolygonMesh) {
     );
 }
 
+/// A dense, noisy gable house with an open bottom, as an MVS mesh would be:
+/// what `make demo` simplifies.
+fn noisy_gable() -> PolygonMesh {
+    use structura::synth::{Kind, SynthParams, generate};
+    let params = SynthParams {
+        kind: Kind::Gable,
+        seed: 1,
+        edge_length: 0.6,
+        noise: 0.02,
+        open_bottom: true,
+        ..SynthParams::default()
+    };
+    PolygonMesh::from_triangles(&generate(&params).unwrap().mesh)
+}
+
 #[test]
 fn fixtures_match_the_code_that_builds_them() {
     check_or_bless("unit-cube.off", &unit_cube());
     check_or_bless("gable-house.obj", &gable_house());
+    check_or_bless("noisy-gable.off", &noisy_gable());
 }
 
 #[test]

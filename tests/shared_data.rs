@@ -237,3 +237,23 @@ fn a_mesh_round_trips_through_every_writer() {
         assert_eq!(mesh::read_mesh(&path).unwrap().1, stored, "{name}");
     }
 }
+
+#[test]
+fn easy3d_building_simplifies_to_a_certified_model_of_under_300_triangles() {
+    let Some(data) = data_dir() else { return };
+    let loaded = load(&data.join("real/easy3d-building.off")).unwrap();
+    let result =
+        structura::simplify::simplify(&loaded.cleaned.mesh, &structura::params::Params::default())
+            .unwrap();
+    assert!(result.certificate.is_valid(), "{:?}", result.certificate);
+    assert!(
+        result.ground_added,
+        "the MVS mesh is open: a ground plane closes it"
+    );
+    assert!(
+        result.mesh.triangles.len() < 300,
+        "{} triangles",
+        result.mesh.triangles.len()
+    );
+    assert!(result.assembled.polygons.len() >= 6);
+}

@@ -1,4 +1,5 @@
 //! Subcommands of the `structura` binary that need more than a few lines.
 
 pub mod segment;
+pub mod simplify;
 pub mod synth;

@@ -19,6 +19,13 @@ pub struct SegmentArgs {
     /// Write inspection files (coloured PLY, graph OBJ, summary JSON) into this directory.
     #[arg(long, value_name = "DIR")]
     debug_dir: Option<PathBuf>,
+    #[command(flatten)]
+    model: ModelArgs,
+}
+
+/// The modelling parameters, shared by `segment` and `simplify`.
+#[derive(Args)]
+pub struct ModelArgs {
     /// Read parameters from a TOML or JSON file; flags given as well override it.
     #[arg(long, value_name = "FILE")]
     params: Option<PathBuf>,
@@ -45,8 +52,9 @@ pub struct SegmentArgs {
     merge_fraction: Option<f64>,
 }
 
-impl SegmentArgs {
-    fn params(&self) -> Result<Params, structura::params::ParamsError> {
+impl ModelArgs {
+    /// The parameters: the file's (or the defaults), then the flags.
+    pub fn params(&self) -> Result<Params, structura::params::ParamsError> {
         let mut p = match &self.params {
             Some(path) => Params::from_file(path)?,
             None => Params::default(),
@@ -74,7 +82,7 @@ fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
 
 /// Runs `structura segment`.
 pub fn run(args: SegmentArgs) -> ExitCode {
-    let params = match args.params() {
+    let params = match args.model.params() {
         Ok(p) => p,
         Err(e @ structura::params::ParamsError::OutOfRange { .. }) => return fail(EXIT_USAGE, &e),
         Err(e) => return fail(EXIT_BAD_INPUT, &e),

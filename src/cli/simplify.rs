@@ -1,0 +1,305 @@
+//! `structura simplify`: a dense mesh in, a certified piecewise-planar model out.
+//!
+//! Exit codes: 0 success, 2 usage, 3 bad input, 4 no model (nothing
+//! selected, or a result that fails its certificate), 5 solver time-out,
+//! 1 any other failure. On failure nothing is written.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, ValueEnum};
+use serde::Serialize;
+use structura::mesh::{self, PolygonMesh};
+use structura::params::{Ground, Params};
+use structura::scaffold::{Extent, LineSet};
+use structura::selection::SelectionError;
+use structura::simplify::{Certificate, Simplified, Times, simplify};
+
+use super::segment::ModelArgs;
+
+const EXIT_USAGE: u8 = 2;
+const EXIT_BAD_INPUT: u8 = 3;
+const EXIT_NO_MODEL: u8 = 4;
+const EXIT_TIME_OUT: u8 = 5;
+
+/// Arguments of `structura simplify`.
+#[derive(Args)]
+pub struct SimplifyArgs {
+    /// Input mesh: .off, .obj, .ply or .stl.
+    input: PathBuf,
+    /// Output model: .off, .obj or .ply (polygons; holes are written as triangles).
+    #[arg(short, long, value_name = "FILE")]
+    output: PathBuf,
+    /// Write a JSON report (parameters, times, counts, certificate).
+    #[arg(long, value_name = "FILE")]
+    report: Option<PathBuf>,
+    /// Write triangles instead of polygons.
+    #[arg(long)]
+    triangulate: bool,
+    /// Ground plane: auto (for open meshes), none, or z=VALUE.
+    #[arg(long, value_name = "auto|none|z=VALUE")]
+    ground: Option<String>,
+    /// Line extent: box (default) or vertices (the thesis').
+    #[arg(long, value_enum)]
+    extent: Option<ExtentArg>,
+    /// Plane pairs making lines: graph (default, the thesis') or all (PolyFit's).
+    #[arg(long, value_enum)]
+    lines: Option<LinesArg>,
+    /// Solver time limit in seconds (default 60).
+    #[arg(long, value_name = "SECONDS")]
+    time_limit: Option<f64>,
+    /// Print nothing but errors.
+    #[arg(short, long)]
+    quiet: bool,
+    #[command(flatten)]
+    model: ModelArgs,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ExtentArg {
+    Box,
+    Vertices,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum LinesArg {
+    Graph,
+    All,
+}
+
+fn parse_ground(text: &str) -> Option<Ground> {
+    match text {
+        "auto" => Some(Ground::Auto),
+        "none" => Some(Ground::None),
+        _ => text
+            .strip_prefix("z=")
+            .and_then(|z| z.parse().ok())
+            .filter(|z: &f64| z.is_finite())
+            .map(Ground::At),
+    }
+}
+
+impl SimplifyArgs {
+    fn params(&self) -> Result<Params, String> {
+        let mut p = self.model.params().map_err(|e| e.to_string())?;
+        if let Some(g) = &self.ground {
+            p.ground = parse_ground(g)
+                .ok_or_else(|| format!("--ground takes auto, none or z=VALUE, not '{g}'"))?;
+        }
+        if let Some(e) = self.extent {
+            p.scaffold.extent = match e {
+                ExtentArg::Box => Extent::Box,
+                ExtentArg::Vertices => Extent::Vertices,
+            };
+        }
+        if let Some(l) = self.lines {
+            p.scaffold.lines = match l {
+                LinesArg::Graph => LineSet::Graph,
+                LinesArg::All => LineSet::All,
+            };
+        }
+        if let Some(t) = self.time_limit {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(format!("--time-limit must be positive, not {t}"));
+            }
+            p.selection.time_limit_seconds = t;
+        }
+        Ok(p)
+    }
+}
+
+/// What `--report` writes.
+#[derive(Serialize)]
+struct Report<'a> {
+    input: String,
+    output: String,
+    params: &'a Params,
+    times_seconds: TimesSeconds,
+    counts: Counts,
+    certificate: &'a Certificate,
+}
+
+#[derive(Serialize)]
+struct TimesSeconds {
+    analysis: f64,
+    scaffold: f64,
+    arrangement: f64,
+    coverage: f64,
+    selection: f64,
+    assembly: f64,
+}
+
+impl From<&Times> for TimesSeconds {
+    fn from(t: &Times) -> Self {
+        TimesSeconds {
+            analysis: t.analysis.as_secs_f64(),
+            scaffold: t.scaffold.as_secs_f64(),
+            arrangement: t.arrangement.as_secs_f64(),
+            coverage: t.coverage.as_secs_f64(),
+            selection: t.selection.as_secs_f64(),
+            assembly: t.assembly.as_secs_f64(),
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct Counts {
+    input_vertices: usize,
+    input_faces: usize,
+    regions_grown: usize,
+    regions_refined: usize,
+    regions_important: usize,
+    graph_edges: usize,
+    ground_plane_added: bool,
+    scaffold_vertices: usize,
+    scaffold_edges: usize,
+    candidates: usize,
+    variables: usize,
+    constraints: usize,
+    selected_faces: usize,
+    output_polygons: usize,
+    output_triangles: usize,
+}
+
+fn counts(s: &Simplified, input: &structura::mesh::TriangleMesh) -> Counts {
+    let graph = &s.analysis.structure.graph;
+    Counts {
+        input_vertices: input.positions.len(),
+        input_faces: input.triangles.len(),
+        regions_grown: s.analysis.segmentation.grown_count,
+        regions_refined: s.analysis.segmentation.regions.len(),
+        regions_important: graph.node_count(),
+        graph_edges: graph.edge_count(),
+        ground_plane_added: s.ground_added,
+        scaffold_vertices: s.scaffold.vertices.len(),
+        scaffold_edges: s.scaffold.edges.len(),
+        candidates: s.candidates.faces.len(),
+        variables: s.program_size.0,
+        constraints: s.program_size.1,
+        selected_faces: s.selection.faces.len(),
+        output_polygons: s.assembled.polygons.len(),
+        output_triangles: s.mesh.triangles.len(),
+    }
+}
+
+fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(code)
+}
+
+/// Runs `structura simplify`.
+pub fn run(args: SimplifyArgs) -> ExitCode {
+    let params = match args.params() {
+        Ok(p) => p,
+        Err(e) => return fail(EXIT_USAGE, &e),
+    };
+    let loaded = match mesh::load(&args.input) {
+        Ok(l) => l,
+        Err(e) => return fail(EXIT_BAD_INPUT, &e),
+    };
+    let input = &loaded.cleaned.mesh;
+    let result = match simplify(input, &params) {
+        Ok(r) => r,
+        Err(structura::Error::Selection(e @ SelectionError::TimeOut { .. })) => {
+            return fail(EXIT_TIME_OUT, &e);
+        }
+        Err(e @ structura::Error::Selection(_)) => return fail(EXIT_NO_MODEL, &e),
+        Err(e @ (structura::Error::Params(_) | structura::Error::Structure(_))) => {
+            return fail(EXIT_BAD_INPUT, &e);
+        }
+        Err(e) => return fail(1, &e),
+    };
+    if !result.certificate.is_valid() {
+        let r = &result.certificate.report;
+        let message = format!(
+            "the result is not certified (watertight {}, 2-manifold {}, oriented {}, outward {}, self-intersections {}); nothing written",
+            r.watertight,
+            r.manifold,
+            r.consistently_oriented,
+            result.certificate.outward,
+            result.certificate.self_intersections
+        );
+        return fail(EXIT_NO_MODEL, &message);
+    }
+    let out: PolygonMesh = if args.triangulate {
+        PolygonMesh::from_triangles(&result.mesh)
+    } else {
+        result.assembled.polygon_mesh(&result.scaffold)
+    };
+    if let Err(e) = mesh::write_mesh(&args.output, &out) {
+        return fail(1, &e);
+    }
+    let counts = counts(&result, input);
+    if let Some(path) = &args.report {
+        let report = Report {
+            input: args.input.display().to_string(),
+            output: args.output.display().to_string(),
+            params: &params,
+            times_seconds: (&result.times).into(),
+            counts,
+            certificate: &result.certificate,
+        };
+        let text = serde_json::to_string_pretty(&report).expect("reports serialise");
+        // Written beside the destination and renamed, as the meshes are.
+        let partial = path.with_extension("json.partial");
+        if let Err(e) = std::fs::write(&partial, text).and_then(|_| std::fs::rename(&partial, path))
+        {
+            let _ = std::fs::remove_file(&partial);
+            return fail(1, &format!("{}: {e}", path.display()));
+        }
+        if !args.quiet {
+            print_summary(&args, &report.counts, &result);
+        }
+    } else if !args.quiet {
+        print_summary(&args, &counts, &result);
+    }
+    ExitCode::SUCCESS
+}
+
+fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified) {
+    let t = &s.times;
+    println!("{} -> {}", args.input.display(), args.output.display());
+    println!(
+        "  input             {} vertices, {} faces",
+        c.input_vertices, c.input_faces
+    );
+    println!(
+        "  regions           {} grown, {} refined, {} important ({} graph edges{})",
+        c.regions_grown,
+        c.regions_refined,
+        c.regions_important,
+        c.graph_edges,
+        if c.ground_plane_added {
+            ", ground plane added"
+        } else {
+            ""
+        }
+    );
+    println!(
+        "  scaffold          {} vertices, {} edges",
+        c.scaffold_vertices, c.scaffold_edges
+    );
+    println!(
+        "  candidates        {} ({} variables, {} constraints)",
+        c.candidates, c.variables, c.constraints
+    );
+    println!(
+        "  output            {} faces selected, {} polygons, {} triangles",
+        c.selected_faces, c.output_polygons, c.output_triangles
+    );
+    let r = &s.certificate.report;
+    println!(
+        "  certificate       watertight, 2-manifold, outward, no self-intersections; {} component(s), genus {}",
+        r.components,
+        r.genus.map_or("-".into(), |g| g.to_string())
+    );
+    println!(
+        "  times             analysis {:.3} s, scaffold {:.3} s, arrangement {:.3} s, coverage {:.3} s, selection {:.3} s, assembly {:.3} s",
+        t.analysis.as_secs_f64(),
+        t.scaffold.as_secs_f64(),
+        t.arrangement.as_secs_f64(),
+        t.coverage.as_secs_f64(),
+        t.selection.as_secs_f64(),
+        t.assembly.as_secs_f64()
+    );
+}

@@ -1,0 +1,258 @@
+//! The whole pipeline: a dense mesh in, a certified piecewise-planar model out.
+//!
+//! [`simplify`] reads as the list of stages: analysis (planarity,
+//! segmentation, structure graph), exact planes (and the ground plane for
+//! open meshes), scaffold, arrangements, coverage, selection, assembly and
+//! certificate. Each stage's output is kept in [`Simplified`], so a caller can
+//! inspect it or re-solve with other weights.
+
+use std::time::{Duration, Instant};
+
+use serde::Serialize;
+
+use crate::arrangement::{Candidates, arrange};
+use crate::assembly::certificate::self_intersections;
+use crate::assembly::{Assembled, assemble};
+use crate::coverage::{Coverage, coverage};
+use crate::exact::{ExactPlane, Rational};
+use crate::mesh::{HygieneCounts, MeshReport, Point3, TriangleMesh};
+use crate::params::{Ground, Params};
+use crate::scaffold::{PlaneId, Scaffold, ScaffoldInput, build_scaffold};
+use crate::selection::{BinaryProgram, CbcSolver, Normalisation, Selection, select};
+use crate::structure::{Analysis, analyse};
+
+/// Per-stage wall-clock times.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Times {
+    /// Topology, planarity, segmentation and structure.
+    pub analysis: Duration,
+    /// Exact planes and the scaffold.
+    pub scaffold: Duration,
+    /// Arrangements and candidates.
+    pub arrangement: Duration,
+    /// Coverage.
+    pub coverage: Duration,
+    /// Building and solving the binary program.
+    pub selection: Duration,
+    /// Merging, orientation, triangulation and the certificate.
+    pub assembly: Duration,
+}
+
+/// What the result is certified to be.
+#[derive(Clone, Debug, Serialize)]
+pub struct Certificate {
+    /// Topology and validity of the triangulated result (watertight,
+    /// 2-manifold, oriented, Euler characteristic and genus per component).
+    pub report: MeshReport,
+    /// Whether every component's exact volume is positive (faces point outwards).
+    pub outward: bool,
+    /// Pairs of triangles that meet other than along shared edges and vertices (none for a valid model).
+    pub self_intersections: usize,
+}
+
+impl Certificate {
+    /// Whether the model is watertight, 2-manifold, consistently and
+    /// outwardly oriented, and free of self-intersections.
+    pub fn is_valid(&self) -> bool {
+        self.report.watertight
+            && self.report.manifold
+            && self.report.consistently_oriented
+            && self.outward
+            && self.self_intersections == 0
+    }
+}
+
+/// Every stage's output.
+pub struct Simplified {
+    /// Planarity, segmentation and the structure graph.
+    pub analysis: Analysis,
+    /// Whether a ground plane was added (it is the last region plane).
+    pub ground_added: bool,
+    /// The exact scaffold.
+    pub scaffold: Scaffold<Rational>,
+    /// Candidate faces and edge fans.
+    pub candidates: Candidates,
+    /// Coverage of each candidate.
+    pub coverage: Vec<Coverage>,
+    /// The binary program's size: variables and constraints.
+    pub program_size: (usize, usize),
+    /// The chosen faces.
+    pub selection: Selection,
+    /// The assembled model.
+    pub assembled: Assembled,
+    /// The model as triangles.
+    pub mesh: TriangleMesh,
+    /// The certificate.
+    pub certificate: Certificate,
+    /// Per-stage times.
+    pub times: Times,
+}
+
+/// Simplifies a mesh (see the module documentation).
+///
+/// # Errors
+/// Any stage's error, through [`crate::Error`]: bad parameters, a mesh with
+/// no important region, a degenerate box, no selected face (no model), a
+/// solver time-out, or a polygon that cannot be triangulated.
+pub fn simplify(mesh: &TriangleMesh, params: &Params) -> Result<Simplified, crate::Error> {
+    let mut times = Times::default();
+    let analysis = timed(&mut times.analysis, || analyse(mesh, params))?;
+    let (input, triangles, ground_added) = timed(&mut times.scaffold, || {
+        scaffold_input(mesh, &analysis, params.ground)
+    });
+    let scaffold = timed(&mut times.scaffold, || {
+        build_scaffold(&input, &params.scaffold)
+    })?;
+    let candidates = timed(&mut times.arrangement, || arrange(&scaffold));
+    let coverage = timed(&mut times.coverage, || {
+        coverage(&scaffold, &candidates, &triangles)
+    })?;
+    let program = timed(&mut times.selection, || {
+        BinaryProgram::new(
+            &candidates,
+            &coverage,
+            normalisation(mesh),
+            &params.selection,
+        )
+    });
+    let solver = CbcSolver {
+        time_limit_seconds: params.selection.time_limit_seconds,
+    };
+    let selection = timed(&mut times.selection, || select(&program, &solver))?;
+    let assembled = timed(&mut times.assembly, || {
+        assemble(&scaffold, &candidates, &selection)
+    })?;
+    let (out, certificate) = timed(&mut times.assembly, || certify(&scaffold, &assembled));
+    Ok(Simplified {
+        analysis,
+        ground_added,
+        scaffold,
+        candidates,
+        coverage,
+        program_size: (program.variables.len(), program.constraints.len()),
+        selection,
+        assembled,
+        mesh: out,
+        certificate,
+        times,
+    })
+}
+
+fn timed<T>(time: &mut Duration, f: impl FnOnce() -> T) -> T {
+    let start = Instant::now();
+    let out = f();
+    *time += start.elapsed();
+    out
+}
+
+/// The energies' normalisations: input faces, and the bounding box's surface area.
+fn normalisation(mesh: &TriangleMesh) -> Normalisation {
+    let [min, max] = bounds(&mesh.positions);
+    let e = [0, 1, 2].map(|i| max[i] - min[i]);
+    Normalisation {
+        input_faces: mesh.triangles.len(),
+        model_area: 2.0 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]),
+    }
+}
+
+fn bounds(points: &[Point3]) -> [Point3; 2] {
+    let mut b = [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]];
+    for p in points {
+        for i in 0..3 {
+            b[0][i] = b[0][i].min(p[i]);
+            b[1][i] = b[1][i].max(p[i]);
+        }
+    }
+    b
+}
+
+/// The important regions' planes made exact, the graph's edges, each plane's
+/// triangles, and the ground plane when asked for (or, in `auto`, when the
+/// mesh is open): `z = lowest`, adjacent to the regions that come within the
+/// distance threshold of it, covered by the mesh's vertical projection.
+fn scaffold_input(
+    mesh: &TriangleMesh,
+    analysis: &Analysis,
+    ground: Ground,
+) -> (ScaffoldInput<Rational>, Vec<Vec<[Point3; 3]>>, bool) {
+    let graph = &analysis.structure.graph;
+    let corners = |f: &crate::mesh::FaceId| mesh.corners(*f);
+    let mut planes: Vec<ExactPlane<Rational>> = Vec::new();
+    let mut triangles: Vec<Vec<[Point3; 3]>> = Vec::new();
+    for region in graph.node_weights() {
+        let plane = ExactPlane::from_f64(region.plane.normal, region.plane.offset)
+            .expect("a fitted plane is finite with a unit normal");
+        planes.push(plane);
+        triangles.push(region.faces.iter().map(corners).collect());
+    }
+    let mut adjacency: Vec<[PlaneId; 2]> = graph
+        .edge_indices()
+        .filter_map(|e| graph.edge_endpoints(e))
+        .map(|(a, b)| [PlaneId(a.index() as u32), PlaneId(b.index() as u32)])
+        .collect();
+    let bounding_box = bounds(&mesh.positions);
+    let open = MeshReport::with_topology(mesh, &analysis.topology, &HygieneCounts::default())
+        .boundary_edges
+        > 0;
+    let height = match ground {
+        Ground::Auto if open => Some(bounding_box[0][2]),
+        Ground::At(z) => Some(z),
+        _ => None,
+    };
+    if let Some(z) = height {
+        let id = PlaneId(planes.len() as u32);
+        planes.push(ExactPlane::from_f64([0.0, 0.0, -1.0], z).expect("finite ground height"));
+        let reach = analysis.segmentation.distance;
+        for (i, region) in graph.node_weights().enumerate() {
+            let touches = region
+                .faces
+                .iter()
+                .any(|f| mesh.corners(*f).iter().any(|p| p[2] - z <= reach));
+            if touches {
+                adjacency.push([PlaneId(i as u32), id]);
+            }
+        }
+        triangles.push(
+            mesh.triangles
+                .iter()
+                .map(|t| {
+                    t.map(|v| {
+                        [
+                            mesh.positions[v.index()][0],
+                            mesh.positions[v.index()][1],
+                            z,
+                        ]
+                    })
+                })
+                .collect(),
+        );
+    }
+    (
+        ScaffoldInput {
+            planes,
+            adjacency,
+            bounding_box,
+        },
+        triangles,
+        height.is_some(),
+    )
+}
+
+/// The triangulated result and its certificate.
+fn certify(scaffold: &Scaffold<Rational>, assembled: &Assembled) -> (TriangleMesh, Certificate) {
+    let mesh = assembled.triangle_mesh(scaffold);
+    let report = MeshReport::new(&mesh, &HygieneCounts::default());
+    let outward = report
+        .per_component
+        .iter()
+        .all(|c| c.volume.is_some_and(|v| v > 0.0));
+    let self_intersections = self_intersections(scaffold, assembled).len();
+    (
+        mesh,
+        Certificate {
+            report,
+            outward,
+            self_intersections,
+        },
+    )
+}
