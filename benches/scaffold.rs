@@ -21,7 +21,14 @@ fn main() {
     divan::main();
 }
 
-const KINDS: [&str; 4] = ["gable", "l-hip", "chimney-dormer", "twin"];
+/// Generator kinds, and the MVS mesh of ../shared/data segmented with the default parameters.
+const KINDS: [&str; 5] = [
+    "gable",
+    "l-hip",
+    "chimney-dormer",
+    "twin",
+    "easy3d-building",
+];
 
 struct Case {
     input: ScaffoldInput<Rational>,
@@ -29,6 +36,9 @@ struct Case {
 }
 
 fn case(kind: &str) -> Case {
+    if kind == "easy3d-building" {
+        return easy3d();
+    }
     let kind: Kind = kind.parse().unwrap();
     let house: Synthetic = generate(&SynthParams {
         kind,
@@ -41,6 +51,30 @@ fn case(kind: &str) -> Case {
         input: scaffold_input(&house.model, Planes::Fitted),
         triangles: triangles_by_plane(&house),
     }
+}
+
+/// easy3d-building.off as `structura simplify` hands it on (with the ground
+/// plane); an empty case, with a notice, when ../shared/data is absent.
+fn easy3d() -> Case {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/real/easy3d-building.off");
+    let Ok(loaded) = structura::mesh::load(&path) else {
+        eprintln!("notice: {} is absent; its case is empty", path.display());
+        let input = ScaffoldInput {
+            planes: Vec::new(),
+            adjacency: Vec::new(),
+            bounding_box: [[0.0; 3], [1.0; 3]],
+        };
+        return Case {
+            input,
+            triangles: Vec::new(),
+        };
+    };
+    let mesh = &loaded.cleaned.mesh;
+    let params = structura::params::Params::default();
+    let analysis = structura::structure::analyse(mesh, &params).unwrap();
+    let (input, triangles, _) = structura::simplify::scaffold_input(mesh, &analysis, params.ground);
+    Case { input, triangles }
 }
 
 #[divan::bench(args = KINDS)]

@@ -170,7 +170,9 @@ fn bounds(points: &[Point3]) -> [Point3; 2] {
 /// triangles, and the ground plane when asked for (or, in `auto`, when the
 /// mesh is open): `z = lowest`, adjacent to the regions that come within the
 /// distance threshold of it, covered by the mesh's vertical projection.
-fn scaffold_input(
+/// Returns the scaffold's input, the triangles of each of its planes, and
+/// whether the ground plane was added.
+pub fn scaffold_input(
     mesh: &TriangleMesh,
     analysis: &Analysis,
     ground: Ground,
