@@ -16,19 +16,9 @@ use structura::synth::{Kind, SynthParams, generate};
 
 /// Every kind but `chimney-dormer`, whose chimney the default weights
 /// simplify away (tested on its own below).
-const KINDS: [Kind; 11] = [
-    Kind::Box,
-    Kind::Gable,
-    Kind::Hip,
-    Kind::Shed,
-    Kind::LGable,
-    Kind::LHip,
-    Kind::TGable,
-    Kind::THip,
-    Kind::Parapet,
-    Kind::Twin,
-    Kind::Pair,
-];
+fn kinds() -> impl Iterator<Item = Kind> {
+    Kind::ALL.into_iter().filter(|k| *k != Kind::ChimneyDormer)
+}
 
 /// Runs the exact stages on a kind's true planes; returns the report of the
 /// triangulated result, its polygon count and the model's face count and volume.
@@ -87,7 +77,7 @@ fn run_with(
 
 #[test]
 fn exact_true_planes_give_back_every_kind_as_a_closed_outward_solid() {
-    for kind in KINDS {
+    for kind in kinds() {
         let (report, polygons, faces, volume, _) = run(kind, Planes::ThroughCorners);
         assert!(
             report.watertight && report.manifold && report.consistently_oriented,
@@ -106,7 +96,7 @@ fn exact_true_planes_give_back_every_kind_as_a_closed_outward_solid() {
 
 #[test]
 fn fitted_planes_give_closed_outward_solids_of_the_true_volume() {
-    for kind in KINDS {
+    for kind in kinds() {
         let (report, _, _, volume, _) = run(kind, Planes::Fitted);
         assert!(
             report.watertight && report.manifold && report.consistently_oriented,

@@ -1,5 +1,7 @@
 //! Coverage of candidate faces by their regions' triangles.
 
+mod common;
+
 use structura::arrangement::arrange;
 use structura::coverage::{CoverageError, coverage};
 use structura::exact::{ExactPlane, Rational};
@@ -7,30 +9,7 @@ use structura::mesh::Point3;
 use structura::scaffold::{Extent, PlaneId, ScaffoldInput, ScaffoldParams, build_scaffold};
 
 fn roof_with_chimney() -> ScaffoldInput<Rational> {
-    let planes = [
-        ([0.0, 0.0, 1.0], -3.0),
-        ([-1.0, 0.0, 0.0], 0.0),
-        ([1.0, 0.0, 0.0], -10.0),
-        ([0.0, -1.0, 0.0], 0.0),
-        ([0.0, 1.0, 0.0], -6.0),
-        ([-1.0, 0.0, 0.0], 4.0),
-        ([1.0, 0.0, 0.0], -5.0),
-        ([0.0, -1.0, 0.0], 2.0),
-        ([0.0, 1.0, 0.0], -3.0),
-        ([0.0, 0.0, 1.0], -4.0),
-    ];
-    let mut adjacency = vec![
-        [1, 3],
-        [1, 4],
-        [2, 3],
-        [2, 4],
-        [5, 7],
-        [5, 8],
-        [6, 7],
-        [6, 8],
-    ];
-    adjacency.extend((1..=8).map(|w| [0, w]));
-    adjacency.extend((5..=8).map(|w| [9, w]));
+    let (planes, adjacency) = common::roof_with_chimney();
     ScaffoldInput {
         planes: planes
             .iter()

@@ -1,6 +1,8 @@
 //! The exact scaffold and the per-plane arrangements on buildings whose
 //! answer is known, and their invariants on random plane sets.
 
+mod common;
+
 use std::collections::HashSet;
 
 use proptest::prelude::*;
@@ -186,30 +188,7 @@ fn check_island_becomes_a_hole<N: Number>() {
     // A flat roof z = 3 over x ∈ [0, 10], y ∈ [0, 6] with a chimney over
     // [4, 5] × [2, 3]: in vertices mode the chimney's trace is an island of
     // the roof plane, so the roof is a rectangle with a square hole.
-    let planes = vec![
-        ([0.0, 0.0, 1.0], -3.0), // 0 roof
-        ([-1.0, 0.0, 0.0], 0.0), // 1..=4 walls
-        ([1.0, 0.0, 0.0], -10.0),
-        ([0.0, -1.0, 0.0], 0.0),
-        ([0.0, 1.0, 0.0], -6.0),
-        ([-1.0, 0.0, 0.0], 4.0), // 5..=8 chimney walls
-        ([1.0, 0.0, 0.0], -5.0),
-        ([0.0, -1.0, 0.0], 2.0),
-        ([0.0, 1.0, 0.0], -3.0),
-        ([0.0, 0.0, 1.0], -4.0), // 9 chimney top
-    ];
-    let mut adjacency = vec![
-        [1, 3],
-        [1, 4],
-        [2, 3],
-        [2, 4],
-        [5, 7],
-        [5, 8],
-        [6, 7],
-        [6, 8],
-    ];
-    adjacency.extend((1..=8).map(|w| [0, w]));
-    adjacency.extend((5..=8).map(|w| [9, w]));
+    let (planes, adjacency) = common::roof_with_chimney();
     let (s, c) = build(
         &input::<N>(&planes, &adjacency, [[0.0; 3], [10.0, 6.0, 4.0]]),
         vertices_mode(),

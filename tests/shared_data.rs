@@ -1,6 +1,9 @@
 //! The public meshes of ../shared/data: known figures, defective files, and
 //! truncated and garbled variants of every file, none of which may panic.
 
+mod common;
+
+use common::Rng;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 
@@ -133,22 +136,6 @@ fn defective_files_are_diagnosed() {
     let off = report_of(&bad.join("val3dity-poly-cube5.off"));
     let ply = report_of(&bad.join("val3dity-poly-cube5.ply"));
     assert_eq!(off, ply);
-}
-
-/// A small deterministic generator (xorshift64*), so every run garbles alike.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
 }
 
 fn variants(bytes: &[u8], rng: &mut Rng) -> Vec<(String, Vec<u8>)> {

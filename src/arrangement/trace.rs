@@ -221,21 +221,9 @@ impl<N: Number> PlaneGraph<N> {
         containing.min_by(|a, b| a.1.1.cmp(&b.1.1)).map(|(i, _)| i)
     }
 
-    /// Whether `q` (not on the walk) lies inside the closed walk: exact crossing number.
+    /// Whether `q` (not on the walk) lies inside the closed walk (exact).
     fn contains(&self, walk: &[usize], q: &[N; 2]) -> bool {
-        let mut inside = false;
-        for &h in walk {
-            let (p, r) = (&self.coords[self.origin(h)], &self.coords[self.dest(h)]);
-            let (p_above, r_above) = (p[1] > q[1], r[1] > q[1]);
-            if p_above == r_above {
-                continue;
-            }
-            let turn = crate::exact::orient2d(p, r, q);
-            if (r_above && turn == Sign::Positive) || (!r_above && turn == Sign::Negative) {
-                inside = !inside;
-            }
-        }
-        inside
+        crate::exact::inside_polygon(walk.iter().map(|&h| self.coords[self.origin(h)].clone()), q)
     }
 
     fn candidate(&self, outer: Vec<usize>, twice: N, holes: Vec<Vec<usize>>) -> TracedFace {

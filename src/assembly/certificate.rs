@@ -181,7 +181,7 @@ mod coplanar {
     //! Coplanar pairs, decided in 2D by dropping the normal's dominant axis.
 
     use super::P;
-    use crate::exact::{Number, Sign, orient2d};
+    use crate::exact::{Number, Sign, orient2d, segments_meet};
 
     pub(super) fn meet_properly<N: Number>(
         a: [&P<N>; 3],
@@ -253,27 +253,6 @@ mod coplanar {
     fn contains<N: Number>(t: &[[N; 2]; 3], p: &[N; 2]) -> bool {
         let s = [0, 1, 2].map(|k| orient2d(&t[k], &t[(k + 1) % 3], p));
         s.iter().all(|x| *x != Sign::Negative) || s.iter().all(|x| *x != Sign::Positive)
-    }
-
-    fn segments_meet<N: Number>(p: &[N; 2], q: &[N; 2], a: &[N; 2], b: &[N; 2]) -> bool {
-        let (o1, o2, o3, o4) = (
-            orient2d(p, q, a),
-            orient2d(p, q, b),
-            orient2d(a, b, p),
-            orient2d(a, b, q),
-        );
-        if o1 != o2 && o3 != o4 && ![o1, o2, o3, o4].contains(&Sign::Zero) {
-            return true;
-        }
-        let within = |s: &[N; 2], t: &[N; 2], x: &[N; 2]| {
-            (0..2).all(|i| {
-                s[i].clone().min(t[i].clone()) <= x[i] && x[i] <= s[i].clone().max(t[i].clone())
-            })
-        };
-        (o1 == Sign::Zero && within(p, q, a))
-            || (o2 == Sign::Zero && within(p, q, b))
-            || (o3 == Sign::Zero && within(a, b, p))
-            || (o4 == Sign::Zero && within(a, b, q))
     }
 }
 

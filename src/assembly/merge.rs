@@ -5,7 +5,7 @@ use std::collections::{HashMap, HashSet};
 
 use super::OutputPolygon;
 use crate::arrangement::{CandidateId, Candidates};
-use crate::exact::{Frame, Number, Sign, cmp_angle, orient2d};
+use crate::exact::{Frame, Number, Sign, cmp_angle, inside_polygon, orient2d};
 use crate::scaffold::{PlaneId, PointId, Scaffold};
 
 /// One polygon per connected set of chosen faces on each plane.
@@ -158,24 +158,13 @@ fn midpoint<N: Number>(p: &[N; 2], q: &[N; 2]) -> [N; 2] {
     [p[0].add(&q[0]).div(&two), p[1].add(&q[1]).div(&two)]
 }
 
-/// Whether `q` (not on the ring) lies inside it: exact crossing number.
+/// Whether `q` (not on the ring) lies inside it (exact).
 pub(super) fn inside<N: Number>(
     ring: &[PointId],
     q: &[N; 2],
     at: &impl Fn(PointId) -> [N; 2],
 ) -> bool {
-    let mut inside = false;
-    for k in 0..ring.len() {
-        let (p, r) = (at(ring[k]), at(ring[(k + 1) % ring.len()]));
-        let (p_above, r_above) = (p[1] > q[1], r[1] > q[1]);
-        if p_above != r_above {
-            let turn = orient2d(&p, &r, q);
-            if (r_above && turn == Sign::Positive) || (!r_above && turn == Sign::Negative) {
-                inside = !inside;
-            }
-        }
-    }
-    inside
+    inside_polygon(ring.iter().map(|&v| at(v)), q)
 }
 
 /// Drops every vertex that is straight-through (between two collinear

@@ -5,7 +5,7 @@
 
 use super::OutputPolygon;
 use super::merge::{inside, twice_area};
-use crate::exact::{Frame, Number, Sign, orient2d};
+use crate::exact::{Frame, Number, Sign, orient2d, segments_meet};
 use crate::scaffold::{PointId, Scaffold};
 
 type Ring = Vec<PointId>;
@@ -114,30 +114,6 @@ fn visible<N: Number>(
         && !std::iter::once(hole)
             .chain(later)
             .any(|h| inside(h, &mid, at))
-}
-
-/// Whether two closed segments share a point (exact).
-fn segments_meet<N: Number>(p: &[N; 2], q: &[N; 2], a: &[N; 2], b: &[N; 2]) -> bool {
-    let (o1, o2) = (orient2d(p, q, a), orient2d(p, q, b));
-    let (o3, o4) = (orient2d(a, b, p), orient2d(a, b, q));
-    if o1 != o2
-        && o3 != o4
-        && o1 != Sign::Zero
-        && o2 != Sign::Zero
-        && o3 != Sign::Zero
-        && o4 != Sign::Zero
-    {
-        return true;
-    }
-    let within = |s: &[N; 2], t: &[N; 2], x: &[N; 2]| {
-        (0..2).all(|i| {
-            s[i].clone().min(t[i].clone()) <= x[i] && x[i] <= s[i].clone().max(t[i].clone())
-        })
-    };
-    (o1 == Sign::Zero && within(p, q, a))
-        || (o2 == Sign::Zero && within(p, q, b))
-        || (o3 == Sign::Zero && within(a, b, p))
-        || (o4 == Sign::Zero && within(a, b, q))
 }
 
 /// Ear clipping of a counter-clockwise (weakly simple) ring: an ear is a

@@ -88,3 +88,46 @@ pub fn cmp_angle<N: Number>(a: &[N; 2], b: &[N; 2]) -> Ordering {
         turn.reverse()
     })
 }
+
+/// Whether two closed 2D segments `p q` and `a b` share a point (exact).
+pub fn segments_meet<N: Number>(p: &[N; 2], q: &[N; 2], a: &[N; 2], b: &[N; 2]) -> bool {
+    let (o1, o2, o3, o4) = (
+        orient2d(p, q, a),
+        orient2d(p, q, b),
+        orient2d(a, b, p),
+        orient2d(a, b, q),
+    );
+    if o1 != o2 && o3 != o4 && ![o1, o2, o3, o4].contains(&Sign::Zero) {
+        return true;
+    }
+    let within = |s: &[N; 2], t: &[N; 2], x: &[N; 2]| {
+        (0..2).all(|i| {
+            s[i].clone().min(t[i].clone()) <= x[i] && x[i] <= s[i].clone().max(t[i].clone())
+        })
+    };
+    (o1 == Sign::Zero && within(p, q, a))
+        || (o2 == Sign::Zero && within(p, q, b))
+        || (o3 == Sign::Zero && within(a, b, p))
+        || (o4 == Sign::Zero && within(a, b, q))
+}
+
+/// Whether `q` lies inside the closed polygon through `points` (in order),
+/// by the exact crossing number; `q` must not lie on the polygon.
+pub fn inside_polygon<N: Number>(points: impl Iterator<Item = [N; 2]> + Clone, q: &[N; 2]) -> bool {
+    let first = points.clone().next();
+    let mut inside = false;
+    let mut previous: Option<[N; 2]> = None;
+    for r in points.chain(first) {
+        if let Some(p) = previous {
+            let (p_above, r_above) = (p[1] > q[1], r[1] > q[1]);
+            if p_above != r_above {
+                let turn = orient2d(&p, &r, q);
+                if (r_above && turn == Sign::Positive) || (!r_above && turn == Sign::Negative) {
+                    inside = !inside;
+                }
+            }
+        }
+        previous = Some(r);
+    }
+    inside
+}

@@ -44,7 +44,7 @@ mod num_backend;
 #[cfg(feature = "rug")]
 mod rug_backend;
 
-pub use frame::{Frame, cmp_angle, orient2d};
+pub use frame::{Frame, cmp_angle, inside_polygon, orient2d, segments_meet};
 pub use line::Line;
 pub use number::{Number, Sign};
 pub use plane::{ExactPlane, Quantisation};

@@ -94,3 +94,58 @@ pub fn triangles_by_plane(house: &Synthetic) -> Vec<Vec<[[f64; 3]; 3]>> {
     }
     triangles
 }
+
+/// A small deterministic generator (xorshift64*), so every run draws alike.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// The next 64 random bits.
+    pub fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+
+    /// Uniform in `0..n` (0 when `n` is 0).
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+
+    /// Uniform in `[lo, hi)`.
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// A flat roof `z = 3` over [0, 10] × [0, 6] with walls, and a chimney over
+/// [4, 5] × [2, 3] rising to `z = 4`: planes (normal, offset with
+/// `normal · x + offset = 0`) and adjacency. In vertices mode the chimney's
+/// trace is an island of the roof plane.
+pub fn roof_with_chimney() -> (Vec<([f64; 3], f64)>, Vec<[u32; 2]>) {
+    let planes = vec![
+        ([0.0, 0.0, 1.0], -3.0),
+        ([-1.0, 0.0, 0.0], 0.0),
+        ([1.0, 0.0, 0.0], -10.0),
+        ([0.0, -1.0, 0.0], 0.0),
+        ([0.0, 1.0, 0.0], -6.0),
+        ([-1.0, 0.0, 0.0], 4.0),
+        ([1.0, 0.0, 0.0], -5.0),
+        ([0.0, -1.0, 0.0], 2.0),
+        ([0.0, 1.0, 0.0], -3.0),
+        ([0.0, 0.0, 1.0], -4.0),
+    ];
+    let mut adjacency = vec![
+        [1, 3],
+        [1, 4],
+        [2, 3],
+        [2, 4],
+        [5, 7],
+        [5, 8],
+        [6, 7],
+        [6, 8],
+    ];
+    adjacency.extend((1..=8).map(|w| [0, w]));
+    adjacency.extend((5..=8).map(|w| [9, w]));
+    (planes, adjacency)
+}
