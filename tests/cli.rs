@@ -367,3 +367,52 @@ fn simplify_failures_write_nothing_and_say_why() {
     assert_eq!(run.status.code(), Some(3));
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
+
+#[test]
+fn cityjson_output_reads_back_into_the_same_solid() {
+    use structura::synth::{Semantic, read_cityjson};
+    let dir = tempfile::tempdir().unwrap();
+    let (obj, city) = (
+        dir.path().join("house.obj"),
+        dir.path().join("house.city.json"),
+    );
+    for out in [&obj, &city] {
+        let run = structura(&[
+            "simplify",
+            &fixture("noisy-gable.off"),
+            "-o",
+            out.to_str().unwrap(),
+            "-q",
+        ]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+    }
+    let buildings = read_cityjson(&city, 0.01).unwrap();
+    assert_eq!(buildings.len(), 1);
+    assert_eq!(buildings[0].id, "house");
+    assert_eq!(buildings[0].lod.as_deref(), Some("2.2"));
+    let model = buildings[0].model.as_ref().unwrap();
+    let (_, polygons) = structura::mesh::read_mesh(&obj).unwrap();
+    assert_eq!(model.faces.len(), polygons.face_count());
+    let info = structura(&["info", "--json", obj.to_str().unwrap()]);
+    let volume = serde_json::from_slice::<serde_json::Value>(&info.stdout).unwrap()["volume"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        (model.volume() - volume).abs() < 1e-3 * volume,
+        "{} vs {volume}",
+        model.volume()
+    );
+    let count = |s: Semantic| model.planes.iter().filter(|p| p.semantic == s).count();
+    assert_eq!(
+        (
+            count(Semantic::Roof),
+            count(Semantic::Wall),
+            count(Semantic::Ground)
+        ),
+        (2, 4, 1)
+    );
+}

@@ -13,6 +13,7 @@
 //! only when the result is written out.
 
 pub mod certificate;
+pub mod cityjson;
 mod merge;
 mod orient;
 mod triangulate;

@@ -9,6 +9,7 @@ use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
 use serde::Serialize;
+use structura::assembly::cityjson::write_cityjson;
 use structura::mesh::{self, PolygonMesh};
 use structura::params::{Ground, Params};
 use structura::scaffold::{Extent, LineSet};
@@ -27,7 +28,8 @@ const EXIT_TIME_OUT: u8 = 5;
 pub struct SimplifyArgs {
     /// Input mesh: .off, .obj, .ply or .stl.
     input: PathBuf,
-    /// Output model: .off, .obj or .ply (polygons; holes are written as triangles).
+    /// Output model: .off, .obj or .ply (polygons; holes are written as
+    /// triangles), or .json / .city.json (CityJSON 2.0, one LoD 2.2 building).
     #[arg(short, long, value_name = "FILE")]
     output: PathBuf,
     /// Write a JSON report (parameters, times, counts, certificate).
@@ -221,12 +223,27 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         );
         return fail(EXIT_NO_MODEL, &message);
     }
-    let out: PolygonMesh = if args.triangulate {
-        PolygonMesh::from_triangles(&result.mesh)
+    let cityjson = args
+        .output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let written = if cityjson {
+        let stem = args
+            .output
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let id = stem.trim_end_matches(".city");
+        write_cityjson(&args.output, &result.scaffold, &result.assembled, id)
     } else {
-        result.assembled.polygon_mesh(&result.scaffold)
+        let out: PolygonMesh = if args.triangulate {
+            PolygonMesh::from_triangles(&result.mesh)
+        } else {
+            result.assembled.polygon_mesh(&result.scaffold)
+        };
+        mesh::write_mesh(&args.output, &out)
     };
-    if let Err(e) = mesh::write_mesh(&args.output, &out) {
+    if let Err(e) = written {
         return fail(1, &e);
     }
     let counts = counts(&result, input);
