@@ -300,6 +300,7 @@ fn segment_usage_and_input_errors_have_their_exit_codes() {
 fn simplify_turns_the_demo_mesh_into_a_certified_model() {
     let dir = tempfile::tempdir().unwrap();
     let (out, report) = (dir.path().join("house.obj"), dir.path().join("report.json"));
+    let debug = dir.path().join("debug");
     let run = structura(&[
         "simplify",
         &fixture("noisy-gable.off"),
@@ -307,6 +308,8 @@ fn simplify_turns_the_demo_mesh_into_a_certified_model() {
         out.to_str().unwrap(),
         "--report",
         report.to_str().unwrap(),
+        "--debug-dir",
+        debug.to_str().unwrap(),
         "-q",
     ]);
     assert!(
@@ -333,6 +336,15 @@ fn simplify_turns_the_demo_mesh_into_a_certified_model() {
         (true.into(), true.into(), 0.into())
     );
     assert_eq!(model["hygiene"]["stored_faces"], 7);
+    for name in [
+        "important.ply",
+        "graph.obj",
+        "scaffold.obj",
+        "candidates.ply",
+        "scaffold.json",
+    ] {
+        assert!(debug.join(name).is_file(), "{name} missing");
+    }
 }
 
 #[test]

@@ -12,6 +12,7 @@ use serde::Serialize;
 use structura::assembly::cityjson::write_cityjson;
 use structura::mesh::{self, PolygonMesh};
 use structura::params::{Ground, Params};
+use structura::scaffold::debug::write_debug_files;
 use structura::scaffold::{Extent, LineSet};
 use structura::selection::SelectionError;
 use structura::simplify::{Certificate, Simplified, Times, simplify};
@@ -35,6 +36,10 @@ pub struct SimplifyArgs {
     /// Write a JSON report (parameters, times, counts, certificate).
     #[arg(long, value_name = "FILE")]
     report: Option<PathBuf>,
+    /// Write every stage's inspection files (segmentation PLYs and graph,
+    /// scaffold OBJ, candidates PLY coloured by coverage, JSON summaries) into this directory.
+    #[arg(long, value_name = "DIR")]
+    debug_dir: Option<PathBuf>,
     /// Write triangles instead of polygons.
     #[arg(long)]
     triangulate: bool,
@@ -211,6 +216,20 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         }
         Err(e) => return fail(1, &e),
     };
+    if let Some(dir) = &args.debug_dir {
+        let written = structura::debug::write_debug(dir, input, &result.analysis).and_then(|_| {
+            write_debug_files(
+                dir,
+                &result.scaffold,
+                &result.candidates,
+                Some(&result.coverage),
+            )
+            .map(drop)
+        });
+        if let Err(e) = written {
+            return fail(1, &e);
+        }
+    }
     if !result.certificate.is_valid() {
         let r = &result.certificate.report;
         let message = format!(
