@@ -14,10 +14,8 @@ use structura::scaffold::{ScaffoldParams, build_scaffold};
 use structura::selection::{BinaryProgram, CbcSolver, Normalisation, SelectionParams, select};
 use structura::synth::{Kind, SynthParams, generate};
 
-/// Every kind but `chimney-dormer`, whose chimney the default weights
-/// simplify away (tested on its own below).
 fn kinds() -> impl Iterator<Item = Kind> {
-    Kind::ALL.into_iter().filter(|k| *k != Kind::ChimneyDormer)
+    Kind::ALL.into_iter()
 }
 
 /// Runs the exact stages on a kind's true planes; returns the report of the
@@ -111,36 +109,32 @@ fn fitted_planes_give_closed_outward_solids_of_the_true_volume() {
 }
 
 #[test]
-fn small_details_may_be_simplified_away_but_the_solid_stays_closed() {
-    // With the default weights, the chimney's five small faces cost more in
-    // complexity (sharp edges) than they gain in fitting: the optimum drops
-    // them and closes the roof under it. The dormer stays.
+fn a_heavy_complexity_weight_drops_small_details_but_keeps_the_solid_closed() {
+    // With complexity weighted heavily, the chimney's five small faces cost
+    // more in sharp edges than they gain in fitting: the optimum drops them
+    // (and may drop the dormer) and closes the roof under them; the solid
+    // stays closed, within the details' few percent of the volume.
+    let heavy = SelectionParams {
+        lambda_fitting: 0.1,
+        lambda_coverage: 0.1,
+        lambda_complexity: 0.8,
+        ..SelectionParams::default()
+    };
     for planes in [Planes::ThroughCorners, Planes::Fitted] {
-        let (report, polygons, faces, volume, _) = run(Kind::ChimneyDormer, planes);
+        let (report, polygons, faces, volume, _) = run_with(Kind::ChimneyDormer, planes, heavy);
         assert!(
             report.watertight && report.manifold && report.consistently_oriented,
             "{report:?}"
         );
-        assert_eq!((polygons, faces), (11, 16));
+        assert!(polygons < faces, "{polygons} polygons for {faces} faces");
         let v = report.volume.unwrap();
-        assert!((v - volume).abs() < 0.01 * volume, "volume {v} vs {volume}");
+        assert!((v - volume).abs() < 0.03 * volume, "volume {v} vs {volume}");
     }
-    // With complexity not counted, every face is kept, the roof polygon
-    // keeps its hole, and the volume is exact.
-    let (report, polygons, faces, volume, holes) = run_with(
-        Kind::ChimneyDormer,
-        Planes::ThroughCorners,
-        SelectionParams {
-            lambda_complexity: 0.0,
-            ..SelectionParams::default()
-        },
-    );
+    // With the default weights every face is kept, and the slope the chimney
+    // passes through keeps its hole.
+    let (_, polygons, faces, _, holes) = run(Kind::ChimneyDormer, Planes::ThroughCorners);
     assert_eq!(polygons, faces);
-    assert!(
-        holes >= 1,
-        "the slope the chimney passes through has a hole"
-    );
-    assert!((report.volume.unwrap() - volume).abs() < 1e-9 * volume);
+    assert!(holes >= 1);
 }
 
 #[test]

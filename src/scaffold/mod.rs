@@ -70,10 +70,14 @@ pub enum Extent {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum LineSet {
-    /// The structure graph's edges (thesis §3.3; the default).
-    #[default]
+    /// The structure graph's edges (thesis §3.3). Faces of two planes that
+    /// are not adjacent in the graph are not cut by each other's line, so
+    /// chosen faces can cross: the certificate then refuses the result.
     Graph,
-    /// Every pair of region planes whose line crosses the box, as PolyFit does.
+    /// Every pair of region planes whose line crosses the box, as PolyFit
+    /// does (the default): every candidate is cut by every plane, so chosen
+    /// faces meet only along scaffold edges.
+    #[default]
     All,
 }
 
@@ -88,7 +92,7 @@ pub struct ScaffoldParams {
     pub box_margin: f64,
     /// How far lines reach (default [`Extent::Box`]).
     pub extent: Extent,
-    /// Which plane pairs make lines (default [`LineSet::Graph`]).
+    /// Which plane pairs make lines (default [`LineSet::All`]).
     pub lines: LineSet,
 }
 
@@ -97,7 +101,7 @@ impl Default for ScaffoldParams {
         Self {
             box_margin: 0.05,
             extent: Extent::Box,
-            lines: LineSet::Graph,
+            lines: LineSet::All,
         }
     }
 }
