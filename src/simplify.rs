@@ -17,7 +17,7 @@ use crate::coverage::{Coverage, coverage};
 use crate::exact::{ExactPlane, Rational};
 use crate::mesh::{HygieneCounts, MeshReport, Point3, TriangleMesh};
 use crate::params::{Ground, Params};
-use crate::scaffold::{PlaneId, Scaffold, ScaffoldInput, build_scaffold};
+use crate::scaffold::{PlaneId, Scaffold, ScaffoldError, ScaffoldInput, build_scaffold};
 use crate::selection::{BinaryProgram, CbcSolver, Normalisation, Selection, select};
 use crate::structure::{Analysis, analyse};
 
@@ -99,7 +99,7 @@ pub fn simplify(mesh: &TriangleMesh, params: &Params) -> Result<Simplified, crat
     let analysis = timed(&mut times.analysis, || analyse(mesh, params))?;
     let (input, triangles, ground_added) = timed(&mut times.scaffold, || {
         scaffold_input(mesh, &analysis, params.ground)
-    });
+    })?;
     let scaffold = timed(&mut times.scaffold, || {
         build_scaffold(&input, &params.scaffold)
     })?;
@@ -172,18 +172,22 @@ fn bounds(points: &[Point3]) -> [Point3; 2] {
 /// distance threshold of it, covered by the mesh's vertical projection.
 /// Returns the scaffold's input, the triangles of each of its planes, and
 /// whether the ground plane was added.
+///
+/// # Errors
+/// [`ScaffoldError::BadPlane`] when a fitted plane or the ground height is
+/// not finite.
 pub fn scaffold_input(
     mesh: &TriangleMesh,
     analysis: &Analysis,
     ground: Ground,
-) -> (ScaffoldInput<Rational>, Vec<Vec<[Point3; 3]>>, bool) {
+) -> Result<(ScaffoldInput<Rational>, Vec<Vec<[Point3; 3]>>, bool), ScaffoldError> {
     let graph = &analysis.structure.graph;
     let corners = |f: &crate::mesh::FaceId| mesh.corners(*f);
     let mut planes: Vec<ExactPlane<Rational>> = Vec::new();
     let mut triangles: Vec<Vec<[Point3; 3]>> = Vec::new();
-    for region in graph.node_weights() {
+    for (i, region) in graph.node_weights().enumerate() {
         let plane = ExactPlane::from_f64(region.plane.normal, region.plane.offset)
-            .expect("a fitted plane is finite with a unit normal");
+            .ok_or(ScaffoldError::BadPlane(i as u32))?;
         planes.push(plane);
         triangles.push(region.faces.iter().map(corners).collect());
     }
@@ -203,7 +207,8 @@ pub fn scaffold_input(
     };
     if let Some(z) = height {
         let id = PlaneId(planes.len() as u32);
-        planes.push(ExactPlane::from_f64([0.0, 0.0, -1.0], z).expect("finite ground height"));
+        planes
+            .push(ExactPlane::from_f64([0.0, 0.0, -1.0], z).ok_or(ScaffoldError::BadPlane(id.0))?);
         let reach = analysis.segmentation.distance;
         for (i, region) in graph.node_weights().enumerate() {
             let touches = region
@@ -229,7 +234,7 @@ pub fn scaffold_input(
                 .collect(),
         );
     }
-    (
+    Ok((
         ScaffoldInput {
             planes,
             adjacency,
@@ -237,7 +242,7 @@ pub fn scaffold_input(
         },
         triangles,
         height.is_some(),
-    )
+    ))
 }
 
 /// The triangulated result and its certificate.

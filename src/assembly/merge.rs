@@ -110,8 +110,10 @@ fn trace_loops<N: Number>(
             }
             ring.push(v);
             let back = direction(v, u);
-            let options: Vec<PointId> = outgoing[&v]
-                .iter()
+            let options: Vec<PointId> = outgoing
+                .get(&v)
+                .into_iter()
+                .flatten()
                 .copied()
                 .filter(|w| !used.contains(&(v, *w)))
                 .collect();

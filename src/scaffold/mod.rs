@@ -190,6 +190,9 @@ pub enum ScaffoldError {
     /// The box margin must be positive and finite.
     #[error("box margin {0} must be positive and finite")]
     BadMargin(f64),
+    /// A plane is not finite or has a zero normal: check the fit that made it.
+    #[error("plane {0} is not finite or has a zero normal")]
+    BadPlane(u32),
     /// An adjacency pair names a plane that does not exist.
     #[error("adjacency names plane {0}, but there are {1} planes")]
     UnknownPlane(u32, usize),
