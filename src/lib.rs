@@ -95,6 +95,9 @@ pub enum Error {
     /// No model was selected (see [`selection::SelectionError`]).
     #[error(transparent)]
     Selection(#[from] selection::SelectionError),
+    /// The pipeline found no model; the error carries what it found (see [`simplify::NoModel`]).
+    #[error(transparent)]
+    NoModel(#[from] Box<simplify::NoModel>),
     /// The chosen faces could not be assembled (see [`assembly::AssemblyError`]).
     #[error(transparent)]
     Assembly(#[from] assembly::AssemblyError),

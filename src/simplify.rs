@@ -18,7 +18,9 @@ use crate::exact::{ExactPlane, Rational};
 use crate::mesh::{HygieneCounts, MeshReport, Point3, TriangleMesh};
 use crate::params::{Ground, Params};
 use crate::scaffold::{PlaneId, Scaffold, ScaffoldError, ScaffoldInput, build_scaffold};
-use crate::selection::{BinaryProgram, CbcSolver, Normalisation, Selection, select};
+use crate::selection::{
+    BinaryProgram, CbcSolver, Normalisation, Selection, SelectionError, select,
+};
 use crate::structure::{Analysis, analyse};
 
 /// Per-stage wall-clock times.
@@ -92,8 +94,9 @@ pub struct Simplified {
 ///
 /// # Errors
 /// Any stage's error, through [`crate::Error`]: bad parameters, a mesh with
-/// no important region, a degenerate box, no selected face (no model), a
-/// solver time-out, or a polygon that cannot be triangulated.
+/// no important region, a degenerate box, [`crate::Error::NoModel`] (nothing
+/// selected or a solver time-out, with what was found), or a polygon that
+/// cannot be triangulated.
 pub fn simplify(mesh: &TriangleMesh, params: &Params) -> Result<Simplified, crate::Error> {
     let mut times = Times::default();
     let analysis = timed(&mut times.analysis, || analyse(mesh, params))?;
@@ -118,7 +121,8 @@ pub fn simplify(mesh: &TriangleMesh, params: &Params) -> Result<Simplified, crat
     let solver = CbcSolver {
         time_limit_seconds: params.selection.time_limit_seconds,
     };
-    let selection = timed(&mut times.selection, || select(&program, &solver))?;
+    let selection = timed(&mut times.selection, || select(&program, &solver))
+        .map_err(|cause| Box::new(NoModel::new(&input, &candidates, cause)))?;
     let assembled = timed(&mut times.assembly, || {
         assemble(&scaffold, &candidates, &selection)
     })?;
@@ -136,6 +140,48 @@ pub fn simplify(mesh: &TriangleMesh, params: &Params) -> Result<Simplified, crat
         certificate,
         times,
     })
+}
+
+/// No model could be selected: what the pipeline had found, for diagnosis.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[error(
+    "no model: {cause} ({planes} planes, {candidates} candidates, {edges} scaffold edges; edges by fan size {fan_sizes:?})"
+)]
+pub struct NoModel {
+    /// Why (nothing selected, a time-out, a solver failure).
+    #[source]
+    pub cause: SelectionError,
+    /// The supporting planes (regions and the ground plane), f64 rounding of the exact ones.
+    pub plane_equations: Vec<([f64; 3], f64)>,
+    /// How many planes.
+    pub planes: usize,
+    /// How many candidate faces.
+    pub candidates: usize,
+    /// How many scaffold edges.
+    pub edges: usize,
+    /// Scaffold edges by fan size: entry `k` counts edges with `k` candidates (the last: `k` or more).
+    pub fan_sizes: Vec<usize>,
+}
+
+impl NoModel {
+    fn new(
+        input: &ScaffoldInput<Rational>,
+        candidates: &Candidates,
+        cause: SelectionError,
+    ) -> Self {
+        let mut fan_sizes = vec![0; 6];
+        for fan in &candidates.fans {
+            fan_sizes[fan.len().min(5)] += 1;
+        }
+        NoModel {
+            cause,
+            plane_equations: input.planes.iter().map(|p| p.to_f64()).collect(),
+            planes: input.planes.len(),
+            candidates: candidates.faces.len(),
+            edges: candidates.fans.len(),
+            fan_sizes,
+        }
+    }
 }
 
 fn timed<T>(time: &mut Duration, f: impl FnOnce() -> T) -> T {

@@ -52,3 +52,31 @@ fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+#[test]
+fn no_model_errors_carry_what_was_found() {
+    // Complexity alone: choosing nothing is optimal, so there is no model.
+    let house = generate(&SynthParams {
+        kind: Kind::Gable,
+        seed: 1,
+        ..SynthParams::default()
+    })
+    .unwrap();
+    let mut params = Params::default();
+    params.selection.lambda_fitting = 0.0;
+    params.selection.lambda_coverage = 0.0;
+    match simplify(&house.mesh, &params) {
+        Err(structura::Error::NoModel(found)) => {
+            assert!(matches!(
+                found.cause,
+                structura::selection::SelectionError::Empty { .. }
+            ));
+            assert_eq!(found.planes, 7);
+            assert_eq!(found.plane_equations.len(), 7);
+            assert!(found.candidates > 7 && found.edges > 0);
+            assert_eq!(found.fan_sizes.iter().sum::<usize>(), found.edges);
+        }
+        Err(e) => panic!("unexpected error {e}"),
+        Ok(_) => panic!("a model without fitting or coverage terms"),
+    }
+}

@@ -207,10 +207,10 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
     let input = &loaded.cleaned.mesh;
     let result = match simplify(input, &params) {
         Ok(r) => r,
-        Err(structura::Error::Selection(e @ SelectionError::TimeOut { .. })) => {
+        Err(structura::Error::NoModel(e)) if matches!(e.cause, SelectionError::TimeOut { .. }) => {
             return fail(EXIT_TIME_OUT, &e);
         }
-        Err(e @ structura::Error::Selection(_)) => return fail(EXIT_NO_MODEL, &e),
+        Err(e @ structura::Error::NoModel(_)) => return fail(EXIT_NO_MODEL, &e),
         Err(e @ (structura::Error::Params(_) | structura::Error::Structure(_))) => {
             return fail(EXIT_BAD_INPUT, &e);
         }
