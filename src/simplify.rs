@@ -98,18 +98,36 @@ pub struct Simplified {
 /// selected or a solver time-out, with what was found), or a polygon that
 /// cannot be triangulated.
 pub fn simplify(mesh: &TriangleMesh, params: &Params) -> Result<Simplified, crate::Error> {
+    simplify_with_progress(mesh, params, &mut |_| {})
+}
+
+/// As [`simplify`], calling `progress` with each stage's name as it starts
+/// (for a progress display).
+///
+/// # Errors
+/// As [`simplify`].
+pub fn simplify_with_progress(
+    mesh: &TriangleMesh,
+    params: &Params,
+    progress: &mut dyn FnMut(&'static str),
+) -> Result<Simplified, crate::Error> {
     let mut times = Times::default();
+    progress("segmentation");
     let analysis = timed(&mut times.analysis, || analyse(mesh, params))?;
     let (input, triangles, ground_added) = timed(&mut times.scaffold, || {
         scaffold_input(mesh, &analysis, params.ground)
     })?;
+    progress("exact scaffold");
     let scaffold = timed(&mut times.scaffold, || {
         build_scaffold(&input, &params.scaffold)
     })?;
+    progress("arrangements");
     let candidates = timed(&mut times.arrangement, || arrange(&scaffold));
+    progress("coverage");
     let coverage = timed(&mut times.coverage, || {
         coverage(&scaffold, &candidates, &triangles)
     })?;
+    progress("face selection (CBC)");
     let program = timed(&mut times.selection, || {
         BinaryProgram::new(
             &candidates,
@@ -123,6 +141,7 @@ pub fn simplify(mesh: &TriangleMesh, params: &Params) -> Result<Simplified, crat
     };
     let selection = timed(&mut times.selection, || select(&program, &solver))
         .map_err(|cause| Box::new(NoModel::new(&input, &candidates, cause)))?;
+    progress("assembly and certificate");
     let assembled = timed(&mut times.assembly, || {
         assemble(&scaffold, &candidates, &selection)
     })?;

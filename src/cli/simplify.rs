@@ -15,7 +15,7 @@ use structura::params::{Ground, Params};
 use structura::scaffold::debug::write_debug_files;
 use structura::scaffold::{Extent, LineSet};
 use structura::selection::SelectionError;
-use structura::simplify::{Certificate, Simplified, Times, simplify};
+use structura::simplify::{Certificate, Simplified, Times, simplify_with_progress};
 
 use super::segment::ModelArgs;
 
@@ -189,6 +189,17 @@ fn counts(s: &Simplified, input: &structura::mesh::TriangleMesh) -> Counts {
     }
 }
 
+/// A spinner on stderr naming the running stage; hidden with `-q` or when
+/// stderr is not a terminal.
+fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
+    if quiet {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new_spinner();
+    bar.enable_steady_tick(std::time::Duration::from_millis(100));
+    bar
+}
+
 fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
     eprintln!("error: {e}");
     ExitCode::from(code)
@@ -205,7 +216,10 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         Err(e) => return fail(EXIT_BAD_INPUT, &e),
     };
     let input = &loaded.cleaned.mesh;
-    let result = match simplify(input, &params) {
+    let bar = progress_bar(args.quiet);
+    let outcome = simplify_with_progress(input, &params, &mut |stage| bar.set_message(stage));
+    bar.finish_and_clear();
+    let result = match outcome {
         Ok(r) => r,
         Err(structura::Error::NoModel(e)) if matches!(e.cause, SelectionError::TimeOut { .. }) => {
             return fail(EXIT_TIME_OUT, &e);
