@@ -73,8 +73,13 @@ fn easy3d() -> Case {
     let mesh = &loaded.cleaned.mesh;
     let params = structura::params::Params::default();
     let analysis = structura::structure::analyse(mesh, &params).unwrap();
-    let (input, triangles, _) =
-        structura::simplify::scaffold_input(mesh, &analysis, params.ground).unwrap();
+    let (input, triangles, _) = structura::simplify::scaffold_input(
+        mesh,
+        &analysis,
+        params.ground,
+        params.merge_angle_degrees,
+    )
+    .unwrap();
     Case { input, triangles }
 }
 

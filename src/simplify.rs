@@ -115,7 +115,7 @@ pub fn simplify_with_progress(
     progress("segmentation");
     let analysis = timed(&mut times.analysis, || analyse(mesh, params))?;
     let (input, triangles, ground_added) = timed(&mut times.scaffold, || {
-        scaffold_input(mesh, &analysis, params.ground)
+        scaffold_input(mesh, &analysis, params.ground, params.merge_angle_degrees)
     })?;
     progress("exact scaffold");
     let scaffold = timed(&mut times.scaffold, || {
@@ -234,7 +234,9 @@ fn bounds(points: &[Point3]) -> [Point3; 2] {
 /// The important regions' planes made exact, the graph's edges, each plane's
 /// triangles, and the ground plane when asked for (or, in `auto`, when the
 /// mesh is open): `z = lowest`, adjacent to the regions that come within the
-/// distance threshold of it, covered by the mesh's vertical projection.
+/// distance threshold of it, covered by the mesh's vertical projection. In
+/// `auto`, no ground plane is added when a region already lies there
+/// (within `merge_angle_degrees` of horizontal and the distance threshold).
 /// Returns the scaffold's input, the triangles of each of its planes, and
 /// whether the ground plane was added.
 ///
@@ -245,6 +247,7 @@ pub fn scaffold_input(
     mesh: &TriangleMesh,
     analysis: &Analysis,
     ground: Ground,
+    merge_angle_degrees: f64,
 ) -> Result<(ScaffoldInput<Rational>, Vec<Vec<[Point3; 3]>>, bool), ScaffoldError> {
     let graph = &analysis.structure.graph;
     let corners = |f: &crate::mesh::FaceId| mesh.corners(*f);
@@ -265,8 +268,11 @@ pub fn scaffold_input(
     let open = MeshReport::with_topology(mesh, &analysis.topology, &HygieneCounts::default())
         .boundary_edges
         > 0;
+    let lowest = bounding_box[0][2];
     let height = match ground {
-        Ground::Auto if open => Some(bounding_box[0][2]),
+        Ground::Auto if open && !has_floor(mesh, analysis, merge_angle_degrees, lowest) => {
+            Some(lowest)
+        }
         Ground::At(z) => Some(z),
         _ => None,
     };
@@ -308,6 +314,28 @@ pub fn scaffold_input(
         triangles,
         height.is_some(),
     ))
+}
+
+/// Whether an important region already lies on the horizontal plane at
+/// `z`: its normal within the merge angle of vertical and its plane within
+/// the distance threshold of `z` at the region's centroid. A ground plane
+/// there would duplicate it.
+fn has_floor(mesh: &TriangleMesh, analysis: &Analysis, merge_angle_degrees: f64, z: f64) -> bool {
+    let vertical = merge_angle_degrees.to_radians().cos();
+    let reach = analysis.segmentation.distance;
+    analysis.structure.graph.node_weights().any(|r| {
+        let n = r.plane.normal;
+        if n[2].abs() < vertical || r.faces.is_empty() {
+            return false;
+        }
+        let corners = r.faces.iter().flat_map(|f| mesh.corners(*f));
+        let (count, sum) = corners.fold((0.0, [0.0; 2]), |(k, s), p| {
+            (k + 1.0, [s[0] + p[0], s[1] + p[1]])
+        });
+        let centre = sum.map(|c| c / count);
+        let height = -(n[0] * centre[0] + n[1] * centre[1] + r.plane.offset) / n[2];
+        (height - z).abs() <= reach
+    })
 }
 
 /// The triangulated result and its certificate.
