@@ -48,6 +48,7 @@ pub mod coverage;
 pub mod debug;
 pub mod exact;
 pub mod mesh;
+pub mod metrics;
 pub mod params;
 mod pca;
 pub mod planarity;

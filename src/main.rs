@@ -38,6 +38,22 @@ enum Command {
     Segment(Box<cli::segment::SegmentArgs>),
     /// Simplify a mesh into a certified piecewise-planar model (the whole pipeline).
     Simplify(Box<cli::simplify::SimplifyArgs>),
+    /// Sampled distances between two meshes (Hausdorff, mean, RMS; MeshLab's convention).
+    Compare {
+        /// The first mesh.
+        a: PathBuf,
+        /// The second mesh.
+        b: PathBuf,
+        /// Samples per direction (default: the larger vertex count).
+        #[arg(long)]
+        samples: Option<usize>,
+        /// Seed of the face samples.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 /// What `structura info --json` prints.
@@ -58,7 +74,67 @@ fn main() -> ExitCode {
         Command::Synth(args) => cli::synth::run(*args),
         Command::Segment(args) => cli::segment::run(*args),
         Command::Simplify(args) => cli::simplify::run(*args),
+        Command::Compare {
+            a,
+            b,
+            samples,
+            seed,
+            json,
+        } => compare(&a, &b, samples, seed, json),
     }
+}
+
+fn compare(
+    a: &std::path::Path,
+    b: &std::path::Path,
+    samples: Option<usize>,
+    seed: u64,
+    json: bool,
+) -> ExitCode {
+    let load = |p: &std::path::Path| mesh::load(p).map(|l| l.cleaned.mesh);
+    let (ma, mb) = match (load(a), load(b)) {
+        (Ok(ma), Ok(mb)) => (ma, mb),
+        (Err(e), _) | (_, Err(e)) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    let d = structura::metrics::distances(&ma, &mb, samples, seed);
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&d).expect("distances serialise")
+        );
+    } else {
+        let pct = |x: f64| 100.0 * x / d.diagonal;
+        println!(
+            "{} <-> {} ({} + {} samples, bounding-box diagonal {})",
+            a.display(),
+            b.display(),
+            d.a_to_b.samples,
+            d.b_to_a.samples,
+            d.diagonal
+        );
+        for (name, s) in [("a -> b", d.a_to_b), ("b -> a", d.b_to_a)] {
+            println!(
+                "  {name}   max {:.6} ({:.3} %)  mean {:.6} ({:.3} %)  rms {:.6}",
+                s.max,
+                pct(s.max),
+                s.mean,
+                pct(s.mean),
+                s.rms
+            );
+        }
+        println!(
+            "  symmetric  Hausdorff {:.6} ({:.3} %)  mean {:.6} ({:.3} %)  rms {:.6}",
+            d.hausdorff,
+            pct(d.hausdorff),
+            d.mean,
+            pct(d.mean),
+            d.rms
+        );
+    }
+    ExitCode::SUCCESS
 }
 
 fn info(file: PathBuf, json: bool) -> ExitCode {

@@ -31,7 +31,7 @@ pub(crate) mod geometry;
 mod model;
 mod perturb;
 mod procedural;
-mod rng;
+pub(crate) mod rng;
 #[cfg(feature = "testing")]
 pub mod testing;
 mod truth;

@@ -14,6 +14,8 @@ pub(crate) enum Purpose {
     Holes = 3,
     Bumps = 4,
     Noise = 5,
+    /// Surface samples of `metrics` (not the generator).
+    Sampling = 6,
 }
 
 /// A deterministic random stream.
