@@ -44,6 +44,7 @@
 
 pub mod arrangement;
 pub mod assembly;
+pub mod baseline;
 pub mod coverage;
 pub mod debug;
 pub mod exact;

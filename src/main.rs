@@ -38,6 +38,9 @@ enum Command {
     Segment(Box<cli::segment::SegmentArgs>),
     /// Simplify a mesh into a certified piecewise-planar model (the whole pipeline).
     Simplify(Box<cli::simplify::SimplifyArgs>),
+    /// Baseline simplifiers to compare with.
+    #[command(subcommand)]
+    Baseline(Baseline),
     /// Sampled distances between two meshes (Hausdorff, mean, RMS; MeshLab's convention).
     Compare {
         /// The first mesh.
@@ -53,6 +56,21 @@ enum Command {
         /// Print JSON.
         #[arg(long)]
         json: bool,
+    },
+}
+
+#[derive(Subcommand)]
+enum Baseline {
+    /// QEM edge collapse (meshoptimizer) towards N triangles.
+    Qem {
+        /// Input mesh.
+        input: PathBuf,
+        /// Target number of triangles (the result may stay a little above it).
+        #[arg(long)]
+        faces: usize,
+        /// Output mesh: .off, .obj or .ply.
+        #[arg(short, long)]
+        output: PathBuf,
     },
 }
 
@@ -74,6 +92,11 @@ fn main() -> ExitCode {
         Command::Synth(args) => cli::synth::run(*args),
         Command::Segment(args) => cli::segment::run(*args),
         Command::Simplify(args) => cli::simplify::run(*args),
+        Command::Baseline(Baseline::Qem {
+            input,
+            faces,
+            output,
+        }) => qem(&input, faces, &output),
         Command::Compare {
             a,
             b,
@@ -82,6 +105,29 @@ fn main() -> ExitCode {
             json,
         } => compare(&a, &b, samples, seed, json),
     }
+}
+
+fn qem(input: &std::path::Path, faces: usize, output: &std::path::Path) -> ExitCode {
+    let loaded = match mesh::load(input) {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    let simplified = structura::baseline::qem(&loaded.cleaned.mesh, faces);
+    if let Err(e) = mesh::write_mesh(output, &mesh::PolygonMesh::from_triangles(&simplified)) {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
+    }
+    println!(
+        "{} -> {}: {} triangles, {} vertices",
+        input.display(),
+        output.display(),
+        simplified.triangles.len(),
+        simplified.positions.len()
+    );
+    ExitCode::SUCCESS
 }
 
 fn compare(

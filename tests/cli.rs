@@ -431,7 +431,12 @@ fn cityjson_output_reads_back_into_the_same_solid() {
 
 #[test]
 fn compare_measures_zero_between_a_mesh_and_itself_and_the_gap_otherwise() {
-    let run = structura(&["compare", &fixture("unit-cube.off"), &fixture("unit-cube.off"), "--json"]);
+    let run = structura(&[
+        "compare",
+        &fixture("unit-cube.off"),
+        &fixture("unit-cube.off"),
+        "--json",
+    ]);
     assert!(run.status.success());
     let d: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
     assert_eq!(d["hausdorff"], 0.0);
@@ -440,12 +445,37 @@ fn compare_measures_zero_between_a_mesh_and_itself_and_the_gap_otherwise() {
     // to the model; the model's floor is far from the missing input floor.
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("m.obj");
-    assert!(structura(&["simplify", &fixture("noisy-gable.off"), "-o", out.to_str().unwrap(), "-q"]).status.success());
-    let run = structura(&["compare", &fixture("noisy-gable.off"), out.to_str().unwrap(), "--json", "--samples", "5000"]);
+    assert!(
+        structura(&[
+            "simplify",
+            &fixture("noisy-gable.off"),
+            "-o",
+            out.to_str().unwrap(),
+            "-q"
+        ])
+        .status
+        .success()
+    );
+    let run = structura(&[
+        "compare",
+        &fixture("noisy-gable.off"),
+        out.to_str().unwrap(),
+        "--json",
+        "--samples",
+        "5000",
+    ]);
     let d: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
-    let (ab, ba) = (d["a_to_b"]["max"].as_f64().unwrap(), d["b_to_a"]["max"].as_f64().unwrap());
+    let (ab, ba) = (
+        d["a_to_b"]["max"].as_f64().unwrap(),
+        d["b_to_a"]["max"].as_f64().unwrap(),
+    );
     assert!(ab < 0.1, "input to model: {ab}");
     assert!(ba > 1.0, "model's floor to the open input: {ba}");
     assert_eq!(d["a_to_b"]["samples"], 5000);
-    assert_eq!(structura(&["compare", "/no/such.off", &fixture("unit-cube.off")]).status.code(), Some(3));
+    assert_eq!(
+        structura(&["compare", "/no/such.off", &fixture("unit-cube.off")])
+            .status
+            .code(),
+        Some(3)
+    );
 }
