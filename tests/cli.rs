@@ -484,10 +484,26 @@ fn compare_measures_zero_between_a_mesh_and_itself_and_the_gap_otherwise() {
 fn qem_baseline_writes_a_smaller_mesh_of_input_vertices() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("q.off");
-    let run = structura(&["baseline", "qem", &fixture("noisy-gable.off"), "--faces", "200", "-o", out.to_str().unwrap()]);
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let run = structura(&[
+        "baseline",
+        "qem",
+        &fixture("noisy-gable.off"),
+        "--faces",
+        "200",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     let (_, q) = structura::mesh::read_mesh(&out).unwrap();
-    assert!(q.face_count() <= 260 && q.face_count() >= 150, "{} triangles", q.face_count());
+    assert!(
+        q.face_count() <= 260 && q.face_count() >= 150,
+        "{} triangles",
+        q.face_count()
+    );
     let (_, input) = structura::mesh::read_mesh(Path::new(&fixture("noisy-gable.off"))).unwrap();
     assert!(q.positions.iter().all(|p| input.positions.contains(p)));
 }
