@@ -265,9 +265,9 @@ pub fn scaffold_input(
         .map(|(a, b)| [PlaneId(a.index() as u32), PlaneId(b.index() as u32)])
         .collect();
     let bounding_box = bounds(&mesh.positions);
-    let open = MeshReport::with_topology(mesh, &analysis.topology, &HygieneCounts::default())
-        .boundary_edges
-        > 0;
+    let topology = &analysis.topology;
+    let open = (0..topology.edge_count() as u32)
+        .any(|e| topology.edge_faces(crate::mesh::EdgeId(e)).len() == 1);
     let lowest = bounding_box[0][2];
     let height = match ground {
         Ground::Auto if open && !has_floor(mesh, analysis, merge_angle_degrees, lowest) => {
