@@ -42,6 +42,19 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs, rustdoc::broken_intra_doc_links)]
 
+/// `index()` for id newtypes over `u32`: the id as an index into the arrays it refers to.
+macro_rules! id_index {
+    ($($t:ty),*) => {$(
+        impl $t {
+            /// The id as an index into the arrays it refers to.
+            #[inline]
+            pub fn index(self) -> usize {
+                self.0 as usize
+            }
+        }
+    )*};
+}
+
 pub mod arrangement;
 pub mod assembly;
 pub mod baseline;

@@ -6,7 +6,7 @@
 //! certificate. Each stage's output is kept in [`Simplified`], so a caller can
 //! inspect it or re-solve with other weights.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use serde::Serialize;
 
@@ -21,7 +21,7 @@ use crate::scaffold::{PlaneId, Scaffold, ScaffoldError, ScaffoldInput, build_sca
 use crate::selection::{
     BinaryProgram, CbcSolver, Normalisation, Selection, SelectionError, select,
 };
-use crate::structure::{Analysis, analyse};
+use crate::structure::{Analysis, analyse, timed};
 
 /// Per-stage wall-clock times.
 #[derive(Clone, Debug, Default, Serialize)]
@@ -203,32 +203,15 @@ impl NoModel {
     }
 }
 
-fn timed<T>(time: &mut Duration, f: impl FnOnce() -> T) -> T {
-    let start = Instant::now();
-    let out = f();
-    *time += start.elapsed();
-    out
-}
-
 /// The energies' normalisations: input faces, and the bounding box's surface area.
 fn normalisation(mesh: &TriangleMesh) -> Normalisation {
-    let [min, max] = bounds(&mesh.positions);
+    let b = crate::mesh::bounding_box(&mesh.positions);
+    let (min, max) = (b.min, b.max);
     let e = [0, 1, 2].map(|i| max[i] - min[i]);
     Normalisation {
         input_faces: mesh.triangles.len(),
         model_area: 2.0 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]),
     }
-}
-
-fn bounds(points: &[Point3]) -> [Point3; 2] {
-    let mut b = [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]];
-    for p in points {
-        for i in 0..3 {
-            b[0][i] = b[0][i].min(p[i]);
-            b[1][i] = b[1][i].max(p[i]);
-        }
-    }
-    b
 }
 
 /// The important regions' planes made exact, the graph's edges, each plane's
@@ -264,7 +247,8 @@ pub fn scaffold_input(
         .filter_map(|e| graph.edge_endpoints(e))
         .map(|(a, b)| [PlaneId(a.index() as u32), PlaneId(b.index() as u32)])
         .collect();
-    let bounding_box = bounds(&mesh.positions);
+    let b = crate::mesh::bounding_box(&mesh.positions);
+    let bounding_box = [b.min, b.max];
     let topology = &analysis.topology;
     let open = (0..topology.edge_count() as u32)
         .any(|e| topology.edge_faces(crate::mesh::EdgeId(e)).len() == 1);

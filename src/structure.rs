@@ -319,10 +319,11 @@ pub fn analyse(mesh: &TriangleMesh, params: &Params) -> Result<Analysis, crate::
     })
 }
 
-fn timed<T>(time: &mut Duration, f: impl FnOnce() -> T) -> T {
+/// Runs `f`, adding its wall-clock time to `time`.
+pub(crate) fn timed<T>(time: &mut Duration, f: impl FnOnce() -> T) -> T {
     let start = Instant::now();
     let out = f();
-    *time = start.elapsed();
+    *time += start.elapsed();
     out
 }
 

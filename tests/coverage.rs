@@ -2,22 +2,20 @@
 
 mod common;
 
-use structura::arrangement::arrange;
+use structura::arrangement::Candidates;
 use structura::coverage::{CoverageError, coverage};
-use structura::exact::{ExactPlane, Rational};
+use structura::exact::Rational;
 use structura::mesh::Point3;
-use structura::scaffold::{Extent, PlaneId, ScaffoldInput, ScaffoldParams, build_scaffold};
+use structura::scaffold::{PlaneId, Scaffold};
 
-fn roof_with_chimney() -> ScaffoldInput<Rational> {
+/// Candidates of the roof with a chimney (vertices mode: the chimney is an island of the roof).
+fn roof_with_chimney() -> (Scaffold<Rational>, Candidates) {
     let (planes, adjacency) = common::roof_with_chimney();
-    ScaffoldInput {
-        planes: planes
-            .iter()
-            .map(|(n, d)| ExactPlane::from_f64(*n, *d).unwrap())
-            .collect(),
-        adjacency: adjacency.iter().map(|p| p.map(PlaneId)).collect(),
-        bounding_box: [[0.0; 3], [10.0, 6.0, 4.0]],
-    }
+    common::vertices_mode(&common::exact_input::<Rational>(
+        &planes,
+        &adjacency,
+        [[0.0; 3], [10.0, 6.0, 4.0]],
+    ))
 }
 
 /// A grid of `n × n` squares (two triangles each) over [x0, x1] × [y0, y1] at height z.
@@ -43,17 +41,8 @@ fn grid(n: usize, [x0, x1]: [f64; 2], [y0, y1]: [f64; 2], z: f64) -> Vec<[Point3
 
 #[test]
 fn a_holed_candidate_is_covered_except_its_hole() {
-    let input = roof_with_chimney();
-    let scaffold = build_scaffold(
-        &input,
-        &ScaffoldParams {
-            extent: Extent::Vertices,
-            ..ScaffoldParams::default()
-        },
-    )
-    .unwrap();
-    let candidates = arrange(&scaffold);
-    let mut triangles = vec![Vec::new(); input.planes.len()];
+    let (scaffold, candidates) = roof_with_chimney();
+    let mut triangles = vec![Vec::new(); scaffold.region_count()];
     // The roof region: two triangles over the whole roof, chimney footprint included.
     triangles[0] = grid(1, [0.0, 10.0], [0.0, 6.0], 3.0);
     let cover = coverage(&scaffold, &candidates, &triangles).unwrap();
@@ -90,17 +79,8 @@ fn a_holed_candidate_is_covered_except_its_hole() {
 
 #[test]
 fn coverage_is_proportional_to_the_triangles_given() {
-    let input = roof_with_chimney();
-    let scaffold = build_scaffold(
-        &input,
-        &ScaffoldParams {
-            extent: Extent::Vertices,
-            ..ScaffoldParams::default()
-        },
-    )
-    .unwrap();
-    let candidates = arrange(&scaffold);
-    let mut triangles = vec![Vec::new(); input.planes.len()];
+    let (scaffold, candidates) = roof_with_chimney();
+    let mut triangles = vec![Vec::new(); scaffold.region_count()];
     // A dense grid over the left half of the roof only: x ∈ [0, 5].
     triangles[0] = grid(20, [0.0, 5.0], [0.0, 6.0], 3.0);
     let cover = coverage(&scaffold, &candidates, &triangles).unwrap();
@@ -124,49 +104,12 @@ fn coverage_is_proportional_to_the_triangles_given() {
 #[test]
 fn tilted_planes_report_true_areas() {
     // The gable house's south roof (area 10·√13) covered by its own two triangles.
-    let planes = [
-        ([0.0, 0.0, -1.0], 0.0),
-        ([0.0, -1.0, 0.0], 0.0),
-        ([0.0, 1.0, 0.0], -6.0),
-        ([-1.0, 0.0, 0.0], 0.0),
-        ([1.0, 0.0, 0.0], -10.0),
-        ([0.0, -2.0, 3.0], -9.0),
-        ([0.0, 2.0, 3.0], -21.0),
-    ];
-    let adjacency = [
-        [0, 1],
-        [0, 2],
-        [0, 3],
-        [0, 4],
-        [1, 3],
-        [1, 4],
-        [2, 3],
-        [2, 4],
-        [1, 5],
-        [2, 6],
-        [3, 5],
-        [3, 6],
-        [4, 5],
-        [4, 6],
-        [5, 6],
-    ];
-    let input = ScaffoldInput::<Rational> {
-        planes: planes
-            .iter()
-            .map(|(n, d)| ExactPlane::from_f64(*n, *d).unwrap())
-            .collect(),
-        adjacency: adjacency.iter().map(|p| p.map(PlaneId)).collect(),
-        bounding_box: [[0.0; 3], [10.0, 6.0, 5.0]],
-    };
-    let scaffold = build_scaffold(
-        &input,
-        &ScaffoldParams {
-            extent: Extent::Vertices,
-            ..ScaffoldParams::default()
-        },
-    )
-    .unwrap();
-    let candidates = arrange(&scaffold);
+    let (planes, adjacency) = common::gable_house_planes();
+    let (scaffold, candidates) = common::vertices_mode(&common::exact_input::<Rational>(
+        &planes,
+        &adjacency,
+        [[0.0; 3], [10.0, 6.0, 5.0]],
+    ));
     let mut triangles = vec![Vec::new(); 7];
     let (a, b, c, d) = (
         [0.0, 0.0, 3.0],

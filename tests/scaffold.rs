@@ -8,7 +8,7 @@ use std::collections::HashSet;
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 use structura::arrangement::{Candidates, arrange};
-use structura::exact::{ExactPlane, ExactPoint, Frame, Number, Sign, cmp_angle, triple_point};
+use structura::exact::{ExactPoint, Frame, Number, Sign, cmp_angle, triple_point};
 use structura::scaffold::{
     Extent, LineSet, PlaneId, Scaffold, ScaffoldInput, ScaffoldParams, build_scaffold,
 };
@@ -20,14 +20,7 @@ fn input<N: Number>(
     adjacency: &[[u32; 2]],
     bounding_box: [[f64; 3]; 2],
 ) -> ScaffoldInput<N> {
-    ScaffoldInput {
-        planes: planes
-            .iter()
-            .map(|(n, d)| ExactPlane::from_f64(*n, *d).unwrap())
-            .collect(),
-        adjacency: adjacency.iter().map(|p| p.map(PlaneId)).collect(),
-        bounding_box,
-    }
+    common::exact_input(planes, adjacency, bounding_box)
 }
 
 fn vertices_mode() -> ScaffoldParams {
@@ -64,38 +57,6 @@ fn cube() -> (Vec<Plane64>, Vec<[u32; 2]>) {
     (planes, adjacency)
 }
 
-/// The gable house of fixtures/gable-house.obj: floor, walls y = 0 / y = 6,
-/// gables x = 0 / x = 10, roof slopes meeting at the ridge z = 5 over y = 3.
-fn gable() -> (Vec<Plane64>, Vec<[u32; 2]>) {
-    let planes = vec![
-        ([0.0, 0.0, -1.0], 0.0),  // 0 floor
-        ([0.0, -1.0, 0.0], 0.0),  // 1 south wall
-        ([0.0, 1.0, 0.0], -6.0),  // 2 north wall
-        ([-1.0, 0.0, 0.0], 0.0),  // 3 west gable
-        ([1.0, 0.0, 0.0], -10.0), // 4 east gable
-        ([0.0, -2.0, 3.0], -9.0), // 5 south roof
-        ([0.0, 2.0, 3.0], -21.0), // 6 north roof
-    ];
-    let adjacency = vec![
-        [0, 1],
-        [0, 2],
-        [0, 3],
-        [0, 4],
-        [1, 3],
-        [1, 4],
-        [2, 3],
-        [2, 4],
-        [1, 5],
-        [2, 6],
-        [3, 5],
-        [3, 6],
-        [4, 5],
-        [4, 6],
-        [5, 6],
-    ];
-    (planes, adjacency)
-}
-
 fn check_cube<N: Number>() {
     let (planes, adjacency) = cube();
     let (s, c) = build(
@@ -113,7 +74,7 @@ fn check_cube<N: Number>() {
 }
 
 fn check_gable<N: Number>() {
-    let (planes, adjacency) = gable();
+    let (planes, adjacency) = common::gable_house_planes();
     let (s, c) = build(
         &input::<N>(&planes, &adjacency, [[0.0; 3], [10.0, 6.0, 5.0]]),
         vertices_mode(),
@@ -417,7 +378,7 @@ proptest! {
 #[test]
 fn debug_files_show_the_scaffold_and_the_candidates() {
     use structura::scaffold::debug::write_debug_files;
-    let (planes, adjacency) = gable();
+    let (planes, adjacency) = common::gable_house_planes();
     let (s, c) = build(
         &input::<structura::exact::Rational>(&planes, &adjacency, [[0.0; 3], [10.0, 6.0, 5.0]]),
         ScaffoldParams::default(),

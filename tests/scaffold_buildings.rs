@@ -7,10 +7,8 @@ use std::collections::HashSet;
 
 use common::{Planes, scaffold_input, triangles_by_plane};
 
-use structura::arrangement::arrange;
 use structura::coverage::coverage;
 use structura::exact::ExactPoint;
-use structura::scaffold::{Extent, ScaffoldParams, build_scaffold};
 use structura::synth::{Dimensions, Kind, PolygonalModel, SynthParams, generate};
 
 fn model_edges(model: &PolygonalModel) -> usize {
@@ -45,16 +43,7 @@ fn check_kind(kind: Kind) -> ((usize, usize, usize), (usize, usize, usize)) {
     let house = generate(&params).unwrap();
     let model = &house.model;
     let input = scaffold_input::<structura::exact::Rational>(model, Planes::ThroughCorners);
-    let scaffold = build_scaffold(
-        &input,
-        &ScaffoldParams {
-            extent: Extent::Vertices,
-            ..ScaffoldParams::default()
-        },
-    )
-    .unwrap();
-    scaffold.sanity_check();
-    let candidates = arrange(&scaffold);
+    let (scaffold, candidates) = common::vertices_mode(&input);
     assert!(
         candidates.arrangements.iter().all(|a| a.euler_holds()),
         "{kind}"

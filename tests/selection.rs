@@ -78,6 +78,25 @@ const KINDS: [Kind; 7] = [
     Kind::Pair,
 ];
 
+/// The chosen faces' total area is the model's.
+fn assert_true_area(
+    kind: Kind,
+    house: &Synthetic,
+    candidates: &Candidates,
+    selection: &structura::selection::Selection,
+) {
+    let area: f64 = selection
+        .faces
+        .iter()
+        .map(|f| candidates.faces[f.index()].area)
+        .sum();
+    let truth = house.model.area();
+    assert!(
+        (area - truth).abs() < 1e-6 * truth,
+        "{kind}: {area} vs {truth}"
+    );
+}
+
 #[test]
 fn the_true_faces_of_generator_buildings_are_selected() {
     // Exact planes through the corners: the candidates tiling the model's
@@ -98,16 +117,7 @@ fn the_true_faces_of_generator_buildings_are_selected() {
             .map(|i| structura::arrangement::CandidateId(i as u32))
             .collect();
         assert_eq!(selection.faces, covered, "{kind}");
-        let area: f64 = selection
-            .faces
-            .iter()
-            .map(|f| candidates.faces[f.index()].area)
-            .sum();
-        assert!(
-            (area - house.model.area()).abs() < 1e-6 * house.model.area(),
-            "{kind}: {area} vs {}",
-            house.model.area()
-        );
+        assert_true_area(kind, &house, &candidates, &selection);
     }
 }
 
@@ -133,16 +143,7 @@ fn fitted_planes_select_covered_faces_of_the_true_area() {
                 c.covered_area / face.area
             );
         }
-        let area: f64 = selection
-            .faces
-            .iter()
-            .map(|f| candidates.faces[f.index()].area)
-            .sum();
-        assert!(
-            (area - house.model.area()).abs() < 1e-6 * house.model.area(),
-            "{kind}: {area} vs {}",
-            house.model.area()
-        );
+        assert_true_area(kind, &house, &candidates, &selection);
     }
 }
 

@@ -24,12 +24,7 @@ use crate::scaffold::{EdgeId, PlaneId, PlaneKind, PointId, Scaffold};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 pub struct CandidateId(pub u32);
 
-impl CandidateId {
-    /// The id as an array index.
-    pub fn index(self) -> usize {
-        self.0 as usize
-    }
-}
+id_index!(CandidateId);
 
 /// A bounded face of one plane's arrangement.
 #[derive(Clone, Debug, PartialEq, Serialize)]

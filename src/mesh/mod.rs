@@ -52,17 +52,6 @@ pub struct FaceId(pub u32);
 #[repr(transparent)]
 pub struct EdgeId(pub u32);
 
-macro_rules! id_index {
-    ($($t:ty),*) => {$(
-        impl $t {
-            /// The id as an index into the arrays it refers to.
-            #[inline]
-            pub fn index(self) -> usize {
-                self.0 as usize
-            }
-        }
-    )*};
-}
 id_index!(VertexId, FaceId, EdgeId);
 
 /// A point in model coordinates.

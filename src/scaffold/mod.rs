@@ -38,18 +38,7 @@ pub struct LineId(pub u32);
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 pub struct EdgeId(pub u32);
 
-macro_rules! index {
-    ($($t:ty),*) => {$(
-        impl $t {
-            /// The id as an array index.
-            #[inline]
-            pub fn index(self) -> usize {
-                self.0 as usize
-            }
-        }
-    )*};
-}
-index!(PlaneId, PointId, LineId, EdgeId);
+id_index!(PlaneId, PointId, LineId, EdgeId);
 
 /// How far each line reaches.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]

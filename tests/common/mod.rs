@@ -149,3 +149,69 @@ pub fn roof_with_chimney() -> (Vec<([f64; 3], f64)>, Vec<[u32; 2]>) {
     adjacency.extend((5..=8).map(|w| [9, w]));
     (planes, adjacency)
 }
+
+/// The gable house of fixtures/gable-house.obj as planes and adjacency:
+/// floor, walls y = 0 / y = 6, gables x = 0 / x = 10, roof slopes meeting at
+/// the ridge z = 5 over y = 3 (planes 0 to 6 in that order).
+pub fn gable_house_planes() -> (Vec<([f64; 3], f64)>, Vec<[u32; 2]>) {
+    let planes = vec![
+        ([0.0, 0.0, -1.0], 0.0),
+        ([0.0, -1.0, 0.0], 0.0),
+        ([0.0, 1.0, 0.0], -6.0),
+        ([-1.0, 0.0, 0.0], 0.0),
+        ([1.0, 0.0, 0.0], -10.0),
+        ([0.0, -2.0, 3.0], -9.0),
+        ([0.0, 2.0, 3.0], -21.0),
+    ];
+    let adjacency = vec![
+        [0, 1],
+        [0, 2],
+        [0, 3],
+        [0, 4],
+        [1, 3],
+        [1, 4],
+        [2, 3],
+        [2, 4],
+        [1, 5],
+        [2, 6],
+        [3, 5],
+        [3, 6],
+        [4, 5],
+        [4, 6],
+        [5, 6],
+    ];
+    (planes, adjacency)
+}
+
+/// A scaffold input from f64 planes, adjacency pairs and a bounding box.
+pub fn exact_input<N: Number>(
+    planes: &[([f64; 3], f64)],
+    adjacency: &[[u32; 2]],
+    bounding_box: [[f64; 3]; 2],
+) -> ScaffoldInput<N> {
+    ScaffoldInput {
+        planes: planes
+            .iter()
+            .map(|(n, d)| ExactPlane::from_f64(*n, *d).unwrap())
+            .collect(),
+        adjacency: adjacency.iter().map(|p| p.map(PlaneId)).collect(),
+        bounding_box,
+    }
+}
+
+/// The scaffold (vertices extent, other parameters default, sanity-checked) and candidates of an input.
+pub fn vertices_mode<N: Number>(
+    input: &ScaffoldInput<N>,
+) -> (
+    structura::scaffold::Scaffold<N>,
+    structura::arrangement::Candidates,
+) {
+    let params = structura::scaffold::ScaffoldParams {
+        extent: structura::scaffold::Extent::Vertices,
+        ..Default::default()
+    };
+    let scaffold = structura::scaffold::build_scaffold(input, &params).unwrap();
+    scaffold.sanity_check();
+    let candidates = structura::arrangement::arrange(&scaffold);
+    (scaffold, candidates)
+}
