@@ -88,13 +88,6 @@ pub fn coverage<N: Number>(
         .collect())
 }
 
-impl Frame {
-    /// The 2D coordinates of an f64 point in this frame (for scores only).
-    pub fn project_f64(&self, p: &Point3) -> Point2 {
-        [p[self.kept[0]], p[self.kept[1]]]
-    }
-}
-
 /// One plane's projected triangles (counter-clockwise) and their R-tree.
 struct PlaneTriangles {
     triangles: Vec<[Point2; 3]>,

@@ -11,14 +11,13 @@
 //! `OuterCeilingSurface`; the rest `WallSurface`. The shell is oriented
 //! outwards, as CityJSON requires.
 
-use std::io::Write;
 use std::path::Path;
 
 use serde_json::json;
 
 use super::Assembled;
 use crate::exact::Number;
-use crate::mesh::{WriteError, WriteErrorKind, atomic_write};
+use crate::mesh::{WriteError, WriteErrorKind, write_file_atomically};
 use crate::scaffold::{PointId, Scaffold};
 
 /// The `transform` scale of written CityJSON: 1 mm for models in metres.
@@ -42,10 +41,7 @@ pub fn write_cityjson<N: Number>(
             path: path.to_path_buf(),
             kind: WriteErrorKind::Io(e.into()),
         })?;
-    atomic_write(path, |out| out.write_all(text.as_bytes())).map_err(|e| WriteError {
-        path: path.to_path_buf(),
-        kind: WriteErrorKind::Io(e),
-    })
+    write_file_atomically(path, text.as_bytes())
 }
 
 fn document<N: Number>(

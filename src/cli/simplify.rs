@@ -290,12 +290,8 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
             certificate: &result.certificate,
         };
         let text = serde_json::to_string_pretty(&report).expect("reports serialise");
-        // Written beside the destination and renamed, as the meshes are.
-        let partial = path.with_extension("json.partial");
-        if let Err(e) = std::fs::write(&partial, text).and_then(|_| std::fs::rename(&partial, path))
-        {
-            let _ = std::fs::remove_file(&partial);
-            return fail(1, &format!("{}: {e}", path.display()));
+        if let Err(e) = mesh::write_file_atomically(path, text.as_bytes()) {
+            return fail(1, &e);
         }
         if !args.quiet {
             print_summary(&args, &report.counts, &result);

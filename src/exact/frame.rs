@@ -61,6 +61,12 @@ impl Frame {
         self.project(&p.coords)
     }
 
+    /// The 2D coordinates of an f64 point in this frame, for scores only
+    /// (coverage, debug output): the same projection, in f64.
+    pub fn project_f64(&self, p: &[f64; 3]) -> [f64; 2] {
+        [p[self.kept[0]], p[self.kept[1]]]
+    }
+
     /// `|n| / |n_dropped|`: a 2D area in this frame times this factor is the
     /// true 3D area (in f64: areas are scores, not topology).
     pub fn area_factor(&self) -> f64 {

@@ -35,7 +35,9 @@ pub(crate) use report::bounding_box;
 pub use report::{BoundingBox, ComponentReport, MeshReport};
 pub use topology::{RingWalker, Topology};
 pub(crate) use write::atomic_write;
-pub use write::{WriteOptions, write_mesh, write_mesh_with, write_ply_with_face_colours};
+pub use write::{
+    WriteOptions, write_file_atomically, write_mesh, write_mesh_with, write_ply_with_face_colours,
+};
 
 /// Index of a vertex in a mesh's position array.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]

@@ -123,6 +123,18 @@ fn validate(mesh: &PolygonMesh) -> Result<(), String> {
     Ok(())
 }
 
+/// Writes `bytes` to `path` through a temporary file and a rename, so a
+/// failure leaves nothing behind (for reports and other non-mesh outputs).
+///
+/// # Errors
+/// [`WriteErrorKind::Io`] when the file cannot be written.
+pub fn write_file_atomically(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+    atomic_write(path, |out| out.write_all(bytes)).map_err(|e| WriteError {
+        path: path.to_path_buf(),
+        kind: WriteErrorKind::Io(e),
+    })
+}
+
 /// Runs `body` on a buffered temporary file beside `path`, then renames it to `path`.
 pub(crate) fn atomic_write(
     path: &Path,

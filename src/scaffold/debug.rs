@@ -13,7 +13,7 @@ use crate::coverage::Coverage;
 use crate::exact::{Frame, Number};
 use crate::mesh::{
     PlyEncoding, PolygonMesh, VertexId, WriteError, WriteErrorKind, atomic_write,
-    write_ply_with_face_colours,
+    write_file_atomically, write_ply_with_face_colours,
 };
 
 /// The counts written to `scaffold.json`.
@@ -110,7 +110,7 @@ pub fn write_debug_files<N: Number>(
     let summary = DebugSummary::new(scaffold, candidates);
     let json = dir.join("scaffold.json");
     let text = serde_json::to_string_pretty(&summary).map_err(|e| fail(&json, e.into()))?;
-    atomic_write(&json, |out| out.write_all(text.as_bytes())).map_err(|e| fail(&json, e))?;
+    write_file_atomically(&json, text.as_bytes())?;
     Ok(summary)
 }
 
