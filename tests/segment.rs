@@ -38,9 +38,10 @@ fn building(kind: Kind, seed: u64, noise: f64) -> Synthetic {
 struct Patches {
     /// Patch of each triangle.
     of_face: Vec<usize>,
-    /// True plane and area of each patch.
+    /// True plane, area and area-weighted centroid of each patch.
     plane: Vec<usize>,
     area: Vec<f64>,
+    centroid: Vec<[f64; 3]>,
 }
 
 fn area(s: &Synthetic, f: FaceId) -> f64 {
@@ -63,6 +64,7 @@ fn patches(s: &Synthetic, topology: &Topology) -> Patches {
         of_face: vec![usize::MAX; n],
         plane: Vec::new(),
         area: Vec::new(),
+        centroid: Vec::new(),
     };
     for start in 0..n {
         if p.of_face[start] != usize::MAX {
@@ -71,10 +73,16 @@ fn patches(s: &Synthetic, topology: &Topology) -> Patches {
         let (id, plane) = (p.plane.len(), s.triangle_planes[start]);
         p.plane.push(plane.index());
         p.area.push(0.0);
+        let mut moment = [0.0; 3];
         let mut stack = vec![FaceId(start as u32)];
         p.of_face[start] = id;
         while let Some(f) = stack.pop() {
-            p.area[id] += area(s, f);
+            let a = area(s, f);
+            p.area[id] += a;
+            let corners = s.mesh.corners(f);
+            for (i, m) in moment.iter_mut().enumerate() {
+                *m += a * corners.iter().map(|c| c[i]).sum::<f64>() / 3.0;
+            }
             for g in topology.face_neighbours(f) {
                 if p.of_face[g.index()] == usize::MAX && s.triangle_planes[g.index()] == plane {
                     p.of_face[g.index()] = id;
@@ -82,6 +90,7 @@ fn patches(s: &Synthetic, topology: &Topology) -> Patches {
                 }
             }
         }
+        p.centroid.push(moment.map(|m| m / p.area[id]));
     }
     p
 }
@@ -150,8 +159,10 @@ fn check(kind: Kind, seed: u64, noise: f64) -> String {
         let fitted = regions[found[0]].plane;
         let cos: f64 = (0..3).map(|i| fitted.normal[i] * truth.normal[i]).sum();
         let angle = cos.clamp(-1.0, 1.0).acos().to_degrees();
-        // Truth: n · x = offset; fitted: n · x + offset = 0.
-        let offset = (fitted.offset + truth.offset).abs();
+        // The offset error is the fitted plane's distance from the patch's
+        // centroid (which lies on the true plane): the offset at the
+        // origin would grow with the distance of the building from it.
+        let offset = fitted.distance(p.centroid[patch]).abs();
         worst_angle = worst_angle.max(angle);
         worst_offset = worst_offset.max(offset);
         assert!(
@@ -225,12 +236,15 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
     check_all(&[Kind::Box, Kind::Gable], &[0, 1, 2, 3], &NOISES);
 }
 
-/// The full acceptance test: 54 of 96 cases fail (box 0, gable 0,
-/// hip 3, pair 5, chimney-dormer 11, twin 11, l-hip 12, t-gable 12 of 12). Known failures
-/// (measured 2026-12-14): hip roofs (faces near 31° hip edges count in
-/// the neighbouring plane's fit), small features (chimney tops and twin gable
-/// remnants below the distance threshold are absorbed), and a plane split
-/// in two regions that refinement does not rejoin. Run with `--ignored`.
+/// The full acceptance test: 34 of 96 cases fail (box 0, gable 0,
+/// hip 2, pair 3, twin 5, t-gable 6, chimney-dormer 9, l-hip 9 of 12),
+/// measured 2026-12-14 with settling. Known failures: small planes that lie
+/// within the distance threshold of their neighbours throughout (a twin's
+/// 0.44 m step wall, dormer fronts and tops, the small hip of an L-hip wing)
+/// are taken whole by their neighbours' regions, and no region has their
+/// plane; at noise σ = half the edge length the normals of small roof
+/// planes are 3–9° off, as border faces count in their fits. Run with
+/// `--ignored`.
 #[test]
 #[ignore = "known failures on hip, chimney-dormer, l-hip, t-gable, twin and pair; see the doc comment"]
 fn every_kind_planes_and_adjacency_are_recovered() {

@@ -13,32 +13,16 @@ use crate::pca::Moments;
 use crate::planarity::{Planarity, ring_moments};
 use crate::synth::geometry::{add, dot, norm};
 
-use super::RegionId;
-use super::state::{Frame, LocalPlane, RegionState};
+use super::state::{Frame, LocalPlane, Partition, RegionState};
 
 /// Label of a face no region holds yet.
 const UNASSIGNED: u32 = u32::MAX;
-
-/// The regions after growing, in creation order, the region of each face,
-/// and whether each face counts in its region's plane fit.
-pub(super) struct Grown {
-    pub regions: Vec<RegionState>,
-    pub label: Vec<u32>,
-    pub core: Vec<bool>,
-}
-
-impl Grown {
-    /// The label of each face as a [`RegionId`] (creation order).
-    pub fn labels(&self) -> Vec<RegionId> {
-        self.label.iter().map(|&r| RegionId(r)).collect()
-    }
-}
 
 /// Scratch space reused across regions.
 struct Grower<'f, 'a> {
     frame: &'f Frame<'a>,
     /// Each face's normal from its vertices' k-ring planes.
-    face_normal: Vec<Point3>,
+    face_normal: &'f [Point3],
     /// Cosine of the fit angle.
     min_alignment: f64,
     /// Whether each face counts in its region's plane fit.
@@ -50,15 +34,20 @@ struct Grower<'f, 'a> {
     ring: Vec<VertexId>,
 }
 
-/// Grows regions until every face is in one.
-pub(super) fn grow(frame: &Frame, planarity: &Planarity, params: &Params) -> Grown {
-    let k_ring = params.k_ring;
+/// Grows regions until every face is in one; regions in creation order.
+pub(super) fn grow(
+    frame: &Frame,
+    planarity: &Planarity,
+    face_normal: &[Point3],
+    params: &Params,
+) -> Partition {
+    let n = frame.mesh.face_count();
     let mut grower = Grower {
         frame,
-        face_normal: face_normals(frame, planarity),
+        face_normal,
         min_alignment: params.fit_angle_degrees.to_radians().cos(),
-        core: vec![false; frame.mesh.face_count()],
-        label: vec![UNASSIGNED; frame.mesh.face_count()],
+        core: vec![false; n],
+        label: vec![UNASSIGNED; n],
         counted: vec![UNASSIGNED; frame.mesh.vertex_count()],
         walker: RingWalker::new(frame.topology),
         ring: Vec::new(),
@@ -66,11 +55,11 @@ pub(super) fn grow(frame: &Frame, planarity: &Planarity, params: &Params) -> Gro
     let mut regions = Vec::new();
     for seed in planarity.seed_order() {
         if grower.label[seed.index()] == UNASSIGNED {
-            let region = grower.grow_one(seed, regions.len() as u32, k_ring);
-            regions.push(region);
+            let region = grower.grow_one(seed, regions.len() as u32, params.k_ring);
+            regions.push(Some(region));
         }
     }
-    Grown {
+    Partition {
         regions,
         label: grower.label,
         core: grower.core,
@@ -78,7 +67,7 @@ pub(super) fn grow(frame: &Frame, planarity: &Planarity, params: &Params) -> Gro
 }
 
 /// The unit mean of each face's vertex k-ring normals, each turned to agree with the face.
-fn face_normals(frame: &Frame, planarity: &Planarity) -> Vec<Point3> {
+pub(super) fn face_normals(frame: &Frame, planarity: &Planarity) -> Vec<Point3> {
     (0..frame.mesh.face_count() as u32)
         .map(|f| {
             let f = FaceId(f);

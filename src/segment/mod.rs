@@ -11,6 +11,14 @@
 //!    [`Params::merge_fraction`] of one region's faces lie within the
 //!    distance threshold of the other's plane; smallest regions first, the
 //!    plane refitted after each merge.
+//! 3. **Settling** ([`settle`], not in the thesis): faces along region
+//!    borders move to the neighbouring region whose plane fits them best,
+//!    undoing the bands of a neighbour's faces that the distance threshold
+//!    lets a region take near an edge; regions are kept edge-connected and
+//!    refitted. Refinement then runs once more, as settling can make two
+//!    parts of one plane touch. Measured on the acceptance test of
+//!    `tests/segment.rs` (8 kinds × 4 seeds × 3 noise levels): 34 of 96
+//!    cases fail instead of 54 without it.
 //!
 //! **Which faces a plane is fitted to (not in the thesis).** The distance
 //! threshold (the mean edge length by default) admits faces of a
@@ -45,6 +53,7 @@
 
 mod grow;
 mod refine;
+mod settle;
 mod state;
 
 use serde::Serialize;
@@ -156,10 +165,13 @@ pub fn segment(
     }
     let mean = mean_edge_length(mesh, topology);
     let frame = state::Frame::new(mesh, topology, params.distance.resolve(mean));
-    let grown = grow::grow(&frame, planarity, params);
+    let face_normal = grow::face_normals(&frame, planarity);
+    let grown = grow::grow(&frame, planarity, &face_normal, params);
     let grown_face_region = grown.labels();
-    let grown_count = grown.regions.len();
-    let refined = refine::refine(&frame, grown, params);
+    let grown_count = grown.len();
+    let mut refined = refine::refine(&frame, grown, params);
+    settle::settle(&frame, &mut refined);
+    let refined = refine::refine(&frame, refined, params);
     let (regions, face_region) = refined.into_regions(&frame);
     let segmentation = Segmentation {
         regions,

@@ -20,20 +20,7 @@ use crate::mesh::FaceId;
 use crate::params::Params;
 use crate::synth::geometry::{add, dot};
 
-use super::grow::Grown;
-use super::state::{Frame, RegionState, output_regions};
-use super::{Region, RegionId};
-
-/// The regions after refinement (`None` for merged-away ones).
-pub(super) struct Refined {
-    regions: Vec<Option<RegionState>>,
-}
-
-impl Refined {
-    pub fn into_regions(self, frame: &Frame) -> (Vec<Region>, Vec<RegionId>) {
-        output_regions(frame, self.regions.into_iter().flatten())
-    }
-}
+use super::state::{Frame, Partition, RegionState};
 
 /// The merge test of thesis §3.2.2.
 pub(super) struct MergeTest {
@@ -96,22 +83,24 @@ struct Refiner<'f, 'a> {
 }
 
 /// Merges regions until no two touching ones pass the merge test.
-pub(super) fn refine(frame: &Frame, grown: Grown, params: &Params) -> Refined {
-    let n = grown.regions.len();
+pub(super) fn refine(frame: &Frame, partition: Partition, params: &Params) -> Partition {
+    let n = partition.regions.len();
     let mut refiner = Refiner {
         frame,
         test: MergeTest::new(params),
-        neighbours: adjacency(frame, &grown.label, n),
-        label: grown.label,
-        core: grown.core,
-        regions: grown.regions.into_iter().map(Some).collect(),
+        neighbours: adjacency(frame, &partition.label, n),
+        label: partition.label,
+        core: partition.core,
+        regions: partition.regions,
         version: vec![0; n],
         queue: BinaryHeap::with_capacity(n),
         vertex_stamp: vec![0; frame.mesh.vertex_count()],
         stamp: 0,
     };
     for r in 0..n as u32 {
-        refiner.push(r);
+        if refiner.regions[r as usize].is_some() {
+            refiner.push(r);
+        }
     }
     while let Some(Reverse((_, r, version))) = refiner.queue.pop() {
         let current =
@@ -120,13 +109,15 @@ pub(super) fn refine(frame: &Frame, grown: Grown, params: &Params) -> Refined {
             refiner.merge(r, partner);
         }
     }
-    Refined {
+    Partition {
         regions: refiner.regions,
+        label: refiner.label,
+        core: refiner.core,
     }
 }
 
 /// Regions sharing a mesh edge, per region.
-fn adjacency(frame: &Frame, label: &[u32], n: usize) -> Vec<BTreeSet<u32>> {
+pub(super) fn adjacency(frame: &Frame, label: &[u32], n: usize) -> Vec<BTreeSet<u32>> {
     let mut neighbours = vec![BTreeSet::new(); n];
     for e in 0..frame.topology.edge_count() {
         let faces = frame.topology.edge_faces(crate::mesh::EdgeId(e as u32));

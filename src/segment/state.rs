@@ -30,6 +30,34 @@ impl LocalPlane {
     }
 }
 
+/// Every face in one region: the state passed from growing to refinement
+/// and settling.
+pub(super) struct Partition {
+    /// Regions by label; `None` for labels merged away or emptied.
+    pub regions: Vec<Option<RegionState>>,
+    /// The region of each face.
+    pub label: Vec<u32>,
+    /// Whether each face counts in its region's plane fit.
+    pub core: Vec<bool>,
+}
+
+impl Partition {
+    /// The label of each face as a [`RegionId`] (label order).
+    pub fn labels(&self) -> Vec<RegionId> {
+        self.label.iter().map(|&r| RegionId(r)).collect()
+    }
+
+    /// Number of live regions.
+    pub fn len(&self) -> usize {
+        self.regions.iter().flatten().count()
+    }
+
+    /// The regions as the stage outputs them, and the label of every face.
+    pub fn into_regions(self, frame: &Frame) -> (Vec<Region>, Vec<RegionId>) {
+        output_regions(frame, self.regions.into_iter().flatten())
+    }
+}
+
 /// One region under construction.
 #[derive(Clone, Debug)]
 pub(super) struct RegionState {
@@ -120,7 +148,7 @@ impl RegionState {
 }
 
 /// Regions in output order (by smallest face id) and the label of every face.
-pub(super) fn output_regions(
+fn output_regions(
     frame: &Frame,
     states: impl Iterator<Item = RegionState>,
 ) -> (Vec<Region>, Vec<RegionId>) {

@@ -1,8 +1,9 @@
 //! Unit tests of growing and refinement.
 
-use super::grow::{Grown, grow};
+use super::grow::{face_normals, grow};
 use super::refine::{MergeTest, refine};
-use super::state::{Frame, RegionState};
+use super::settle;
+use super::state::{Frame, Partition, RegionState};
 use super::*;
 use crate::mesh::{Topology, TriangleMesh, VertexId};
 use crate::params::{Distance, Params};
@@ -45,9 +46,15 @@ fn params() -> Params {
 }
 
 /// The regions of `mesh` grown with `params`, with its frame.
-fn grown(mesh: &TriangleMesh, topology: &Topology, params: &Params) -> Grown {
+fn grown(mesh: &TriangleMesh, topology: &Topology, params: &Params) -> Partition {
     let frame = Frame::new(mesh, topology, params.distance.resolve(1.0));
-    grow(&frame, &planarity::compute(mesh, topology, params), params)
+    let planarity = planarity::compute(mesh, topology, params);
+    grow(
+        &frame,
+        &planarity,
+        &face_normals(&frame, &planarity),
+        params,
+    )
 }
 
 /// A generated building, its topology and its planarity (default parameters).
@@ -69,7 +76,7 @@ fn every_face_is_in_exactly_one_region_and_seeds_stay_in_theirs() {
     let (mesh, topology, p) = building(Kind::Hip, 3, 0.1);
     let g = grown(&mesh, &topology, &Params::default());
     let mut last = f64::INFINITY;
-    for (r, region) in g.regions.iter().enumerate() {
+    for (r, region) in g.regions.iter().flatten().enumerate() {
         let seed = region.faces[0];
         assert_eq!(
             g.label[seed.index()],
@@ -83,7 +90,7 @@ fn every_face_is_in_exactly_one_region_and_seeds_stay_in_theirs() {
         last = p.face[seed.index()];
         assert!(region.faces.iter().all(|f| g.label[f.index()] == r as u32));
     }
-    let total: usize = g.regions.iter().map(|r| r.faces.len()).sum();
+    let total: usize = g.regions.iter().flatten().map(|r| r.faces.len()).sum();
     assert_eq!(total, mesh.face_count());
     let seg = segment(&mesh, &topology, &p, &Params::default()).unwrap();
     seg.sanity_check(&mesh).unwrap();
@@ -102,7 +109,7 @@ fn a_flat_sheet_is_one_region_with_its_plane() {
 }
 
 /// Splits the faces of `mesh` into two grown regions by `left`, with planes fitted to each.
-fn two_regions(mesh: &TriangleMesh, frame: &Frame, left: impl Fn(usize) -> bool) -> Grown {
+fn two_regions(mesh: &TriangleMesh, frame: &Frame, left: impl Fn(usize) -> bool) -> Partition {
     let label: Vec<u32> = (0..mesh.face_count())
         .map(|f| u32::from(!left(f)))
         .collect();
@@ -112,10 +119,10 @@ fn two_regions(mesh: &TriangleMesh, frame: &Frame, left: impl Fn(usize) -> bool)
                 .map(FaceId)
                 .filter(|f| label[f.index()] == r)
                 .collect();
-            region_of(frame, faces)
+            Some(region_of(frame, faces))
         })
         .collect();
-    Grown {
+    Partition {
         regions,
         core: vec![true; mesh.face_count()],
         label,
@@ -178,11 +185,13 @@ fn after_refinement_no_touching_pair_passes_the_merge_test() {
     let (mesh, topology, p) = building(Kind::TGable, 2, 0.25);
     let params = Params::default();
     let seg = segment(&mesh, &topology, &p, &params).unwrap();
+    let frame = Frame::new(&mesh, &topology, seg.distance);
+    let grown = grow(&frame, &p, &face_normals(&frame, &p), &params);
+    let before = grown.len();
     assert!(
-        seg.regions.len() < seg.grown_count,
+        refine(&frame, grown, &params).len() < before,
         "refinement merged nothing"
     );
-    let frame = Frame::new(&mesh, &topology, seg.distance);
     let states: Vec<RegionState> = seg
         .regions
         .iter()
@@ -263,4 +272,52 @@ fn bad_inputs_are_refused() {
         segment(&empty, &t, &pe, &params()),
         Err(SegmentError::EmptyMesh)
     ));
+}
+
+#[test]
+fn settling_gives_a_band_taken_across_an_edge_back() {
+    let mesh = sheet(8, true);
+    let topology = Topology::new(&mesh);
+    let frame = Frame::new(&mesh, &topology, 1.5);
+    let flat = |f: usize| mesh.corners(FaceId(f as u32)).iter().all(|p| p[2] == 0.0);
+    // The flat region also holds the first row of the upright part.
+    let band = |f: usize| mesh.corners(FaceId(f as u32)).iter().all(|p| p[2] <= 1.0);
+    let mut partition = two_regions(&mesh, &frame, band);
+    assert!((0..mesh.face_count()).any(|f| band(f) && !flat(f)));
+    settle::settle(&frame, &mut partition);
+    let (regions, labels) = partition.into_regions(&frame);
+    assert_eq!(regions.len(), 2);
+    for f in 0..mesh.face_count() {
+        assert_eq!(labels[f] == labels[0], flat(f) == flat(0), "face {f}");
+    }
+    let normals: Vec<Point3> = regions.iter().map(|r| r.plane.normal).collect();
+    assert!(
+        normals.contains(&[0.0, 0.0, 1.0]) || normals.contains(&[0.0, 0.0, -1.0]),
+        "{normals:?}"
+    );
+    assert!(normals.iter().any(|n| n[0].abs() == 1.0), "{normals:?}");
+}
+
+#[test]
+fn regions_are_edge_connected_after_settling() {
+    for (kind, seed) in [(Kind::Hip, 1), (Kind::ChimneyDormer, 2), (Kind::Twin, 0)] {
+        let (mesh, topology, p) = building(kind, seed, 0.25);
+        let seg = segment(&mesh, &topology, &p, &Params::default()).unwrap();
+        for (r, region) in seg.regions.iter().enumerate() {
+            let mut reached = std::collections::BTreeSet::from([region.faces[0]]);
+            let mut stack = vec![region.faces[0]];
+            while let Some(f) = stack.pop() {
+                for g in topology.face_neighbours(f) {
+                    if seg.face_region[g.index()].index() == r && reached.insert(g) {
+                        stack.push(g);
+                    }
+                }
+            }
+            assert_eq!(
+                reached.len(),
+                region.faces.len(),
+                "{kind} {seed}: region {r} is not connected"
+            );
+        }
+    }
 }
