@@ -43,5 +43,12 @@ test: deps
 fixtures:
 	STRUCTURA_BLESS=1 $(CARGO) test --test fixtures
 
+# Measures the whole pipeline (real meshes, generator buildings, a scaling
+# series up to 1M faces; 5 runs each, each in a fresh process) and writes
+# docs/results.md. Takes several minutes.
+bench: deps
+	$(CARGO) build --release --quiet
+	./target/release/structura bench --runs 5 -o docs/results.md
+
 clean:
 	$(CARGO) clean

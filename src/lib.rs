@@ -58,6 +58,7 @@ macro_rules! id_index {
 pub mod arrangement;
 pub mod assembly;
 pub mod baseline;
+pub mod bench;
 pub mod coverage;
 pub mod debug;
 pub mod exact;

@@ -38,6 +38,11 @@ enum Command {
     Segment(Box<cli::segment::SegmentArgs>),
     /// Simplify a mesh into a certified piecewise-planar model (the whole pipeline).
     Simplify(Box<cli::simplify::SimplifyArgs>),
+    /// Measure the whole pipeline (times, peak memory, sizes, accuracy beside QEM) and write docs/results.md.
+    Bench(Box<cli::bench::BenchArgs>),
+    /// One measured run in this process (what `bench` starts per run).
+    #[command(hide = true)]
+    BenchRun(Box<cli::bench::BenchRunArgs>),
     /// Baseline simplifiers to compare with.
     #[command(subcommand)]
     Baseline(Baseline),
@@ -92,6 +97,8 @@ fn main() -> ExitCode {
         Command::Synth(args) => cli::synth::run(*args),
         Command::Segment(args) => cli::segment::run(*args),
         Command::Simplify(args) => cli::simplify::run(*args),
+        Command::Bench(args) => cli::bench::run_all(*args),
+        Command::BenchRun(args) => cli::bench::run_one(*args),
         Command::Baseline(Baseline::Qem {
             input,
             faces,

@@ -114,10 +114,10 @@ pub fn simplify_with_progress(
     let mut times = Times::default();
     progress("segmentation");
     let analysis = timed(&mut times.analysis, || analyse(mesh, params))?;
+    progress("exact scaffold");
     let (input, triangles, ground_added) = timed(&mut times.scaffold, || {
         scaffold_input(mesh, &analysis, params.ground, params.merge_angle_degrees)
     })?;
-    progress("exact scaffold");
     let scaffold = timed(&mut times.scaffold, || {
         build_scaffold(&input, &params.scaffold)
     })?;

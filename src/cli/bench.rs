@@ -1,0 +1,349 @@
+//! `structura bench`: the whole pipeline on the shared real meshes, a set
+//! of generator buildings and a scaling series, one fresh process per run
+//! (`structura bench-run`), written up as `docs/results.md`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+use clap::Args;
+use structura::bench::results::{Entry, Header, markdown};
+use structura::bench::{Outcome, Run, accuracy, run::run};
+use structura::exact::{Number, Rational};
+use structura::mesh::{self, Format, PlyEncoding, PolygonMesh, TriangleMesh, WriteOptions};
+use structura::params::Params;
+use structura::synth::{Kind, SynthParams, generate, triangulate};
+
+const EXIT_BAD_INPUT: u8 = 3;
+/// Seed of the distance samples.
+const SAMPLE_SEED: u64 = 1;
+/// Generator buildings of the main table: edge length and noise (σ per axis), in metres.
+const BUILDING_EDGE: f64 = 0.25;
+const BUILDING_NOISE: f64 = 0.05;
+/// The scaling series: kind, seed, and noise as a share of the edge length.
+const SCALING_KIND: Kind = Kind::LHip;
+const SCALING_NOISE_SHARE: f64 = 0.1;
+
+/// Arguments of `structura bench`.
+#[derive(Args)]
+pub struct BenchArgs {
+    /// Directory of real meshes (every .off, .obj, .ply and .stl file in it).
+    #[arg(long, value_name = "DIR", default_value = "../shared/data/real")]
+    data: PathBuf,
+    /// Generator kinds for the main table (comma-separated; `none` for none).
+    #[arg(
+        long,
+        value_name = "KINDS",
+        default_value = "gable,hip,l-hip,t-gable,chimney-dormer,twin"
+    )]
+    buildings: String,
+    /// Approximate face counts of the scaling series (comma-separated; `none` for none).
+    #[arg(long, value_name = "FACES", default_value = "10000,100000,1000000")]
+    scaling: String,
+    /// Runs per mesh (medians are reported).
+    #[arg(long, default_value_t = 5)]
+    runs: usize,
+    /// Where to write the results.
+    #[arg(short, long, value_name = "FILE", default_value = "docs/results.md")]
+    output: PathBuf,
+    /// Working directory for generated inputs, models and run records.
+    #[arg(long, value_name = "DIR", default_value = "target/bench")]
+    work: PathBuf,
+}
+
+/// Arguments of the hidden `structura bench-run`: one run in this process.
+#[derive(Args)]
+pub struct BenchRunArgs {
+    /// Input mesh.
+    input: PathBuf,
+    /// Where to write the model (polygons).
+    #[arg(long)]
+    model: PathBuf,
+    /// Where to write the run's record (JSON).
+    #[arg(long)]
+    record: PathBuf,
+}
+
+/// One mesh to measure.
+struct Input {
+    name: String,
+    origin: String,
+    path: PathBuf,
+    truth: Option<TriangleMesh>,
+}
+
+fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(code)
+}
+
+/// Runs `structura bench-run`.
+pub fn run_one(args: BenchRunArgs) -> ExitCode {
+    let record = match run(&args.input, &args.model, &Params::default()) {
+        Ok(r) => r,
+        Err(e @ structura::Error::Read(_)) => return fail(EXIT_BAD_INPUT, &e),
+        Err(e) => return fail(1, &e),
+    };
+    let text = serde_json::to_string_pretty(&record).expect("run records serialise");
+    match mesh::write_file_atomically(&args.record, text.as_bytes()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => fail(1, &e),
+    }
+}
+
+/// Runs `structura bench`.
+pub fn run_all(args: BenchArgs) -> ExitCode {
+    if args.runs == 0 {
+        return fail(2, &"--runs must be at least 1");
+    }
+    match measure(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => fail(e.code, &e.message),
+    }
+}
+
+struct Failure {
+    code: u8,
+    message: String,
+}
+
+impl<E: std::fmt::Display> From<E> for Failure {
+    fn from(e: E) -> Self {
+        Failure {
+            code: 1,
+            message: e.to_string(),
+        }
+    }
+}
+
+fn measure(args: &BenchArgs) -> Result<(), Failure> {
+    let inputs_dir = args.work.join("inputs");
+    std::fs::create_dir_all(&inputs_dir)?;
+    let mut inputs = real_meshes(&args.data)?;
+    for kind in list(&args.buildings)? {
+        inputs.push(building(kind, &inputs_dir)?);
+    }
+    let scaling_inputs = list(&args.scaling)?
+        .into_iter()
+        .map(|faces| scaling_mesh(faces, &inputs_dir))
+        .collect::<Result<Vec<_>, _>>()?;
+    let entries = inputs
+        .iter()
+        .map(|i| entry(i, args, true))
+        .collect::<Result<Vec<_>, _>>()?;
+    let scaling = scaling_inputs
+        .iter()
+        .map(|i| entry(i, args, false))
+        .collect::<Result<Vec<_>, _>>()?;
+    let text = markdown(&header(), &entries, &scaling);
+    mesh::write_file_atomically(&args.output, text.as_bytes())?;
+    println!("{}", args.output.display());
+    Ok(())
+}
+
+fn list<T: std::str::FromStr>(text: &str) -> Result<Vec<T>, Failure>
+where
+    T::Err: std::fmt::Display,
+{
+    if text == "none" || text.is_empty() {
+        return Ok(Vec::new());
+    }
+    text.split(',')
+        .map(|w| {
+            w.trim().parse().map_err(|e| Failure {
+                code: 2,
+                message: format!("'{w}': {e}"),
+            })
+        })
+        .collect()
+}
+
+fn real_meshes(dir: &Path) -> Result<Vec<Input>, Failure> {
+    let entries = std::fs::read_dir(dir).map_err(|e| Failure {
+        code: EXIT_BAD_INPUT,
+        message: format!("{}: {e}", dir.display()),
+    })?;
+    let mut paths: Vec<PathBuf> = entries
+        .filter_map(|e| Some(e.ok()?.path()))
+        .filter(|p| Format::from_path(p).is_ok())
+        .collect();
+    paths.sort();
+    Ok(paths
+        .into_iter()
+        .map(|path| Input {
+            name: stem(&path),
+            origin: format!("`{}`", path.display()),
+            path,
+            truth: None,
+        })
+        .collect())
+}
+
+fn stem(path: &Path) -> String {
+    path.file_stem()
+        .map_or("mesh".into(), |s| s.to_string_lossy().into_owned())
+}
+
+fn building(kind: Kind, dir: &Path) -> Result<Input, Failure> {
+    let params = SynthParams {
+        kind,
+        seed: 3,
+        edge_length: BUILDING_EDGE,
+        noise: BUILDING_NOISE,
+        ..SynthParams::default()
+    };
+    let house = generate(&params)?;
+    let name = format!("synth-{kind}");
+    let path = dir.join(format!("{name}.off"));
+    mesh::write_mesh(&path, &PolygonMesh::from_triangles(&house.mesh))?;
+    Ok(Input {
+        origin: format!(
+            "`structura synth --kind {kind} --seed 3 --edge-length {BUILDING_EDGE} --noise {BUILDING_NOISE}`"
+        ),
+        name,
+        path,
+        truth: Some(triangulate(&house.model)?),
+    })
+}
+
+/// A generated mesh of about `faces` faces (binary PLY): the edge length
+/// is scaled from a trial mesh's face count.
+fn scaling_mesh(faces: usize, dir: &Path) -> Result<Input, Failure> {
+    let trial = SynthParams {
+        kind: SCALING_KIND,
+        seed: 1,
+        ..SynthParams::default()
+    };
+    let trial_faces = generate(&trial)?.mesh.triangles.len();
+    let edge_length = trial.edge_length * (trial_faces as f64 / faces as f64).sqrt();
+    let params = SynthParams {
+        edge_length,
+        noise: SCALING_NOISE_SHARE * edge_length,
+        ..trial
+    };
+    let house = generate(&params)?;
+    let name = format!("scale-{faces}");
+    let path = dir.join(format!("{name}.ply"));
+    let options = WriteOptions {
+        format: None,
+        ply_encoding: PlyEncoding::BinaryLittleEndian,
+    };
+    mesh::write_mesh_with(&path, &PolygonMesh::from_triangles(&house.mesh), options)?;
+    Ok(Input {
+        origin: format!(
+            "`structura synth --kind {SCALING_KIND} --seed 1 --edge-length {edge_length:.5} --noise {:.5}` (binary PLY)",
+            params.noise
+        ),
+        name,
+        path,
+        truth: None,
+    })
+}
+
+/// Runs the pipeline `args.runs` times on `input`, each in a fresh
+/// process, and measures accuracy once when asked and a model was made.
+fn entry(input: &Input, args: &BenchArgs, with_accuracy: bool) -> Result<Entry, Failure> {
+    let model = args.work.join(format!("{}.model.obj", input.name));
+    let mut runs = Vec::new();
+    for k in 0..args.runs {
+        eprintln!("bench: {} run {}/{}", input.name, k + 1, args.runs);
+        runs.push(child_run(input, &model, &args.work.join(format!("{}.run{k}.json", input.name)))?);
+    }
+    if runs.iter().any(|r| r.outcome != runs[0].outcome) {
+        return Err(format!("{}: the runs gave different results", input.name).into());
+    }
+    let accuracy = match (&runs[0].outcome, with_accuracy) {
+        (Outcome::Model(m), true) => {
+            let original = mesh::load(&input.path)?.cleaned.mesh;
+            let simplified = mesh::load(&m.path)?.cleaned.mesh;
+            Some(accuracy(&original, &simplified, input.truth.as_ref(), SAMPLE_SEED))
+        }
+        _ => None,
+    };
+    Ok(Entry {
+        name: input.name.clone(),
+        origin: input.origin.clone(),
+        runs,
+        accuracy,
+    })
+}
+
+fn child_run(input: &Input, model: &Path, record: &Path) -> Result<Run, Failure> {
+    let status = Command::new(std::env::current_exe()?)
+        .arg("bench-run")
+        .arg(&input.path)
+        .arg("--model")
+        .arg(model)
+        .arg("--record")
+        .arg(record)
+        .status()?;
+    if !status.success() {
+        return Err(Failure {
+            code: status.code().map_or(1, |c| c as u8),
+            message: format!("structura bench-run {} failed ({status})", input.path.display()),
+        });
+    }
+    let text = std::fs::read_to_string(record)?;
+    Ok(serde_json::from_str(&text)?)
+}
+
+fn header() -> Header {
+    let cpu = read("/proc/cpuinfo")
+        .and_then(|t| {
+            let line = t.lines().find(|l| l.starts_with("model name"))?.to_owned();
+            Some(line.split(':').nth(1)?.trim().to_owned())
+        })
+        .unwrap_or_else(|| "unknown processor".into());
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let memory = read("/proc/meminfo")
+        .and_then(|t| {
+            let kb: f64 = t.lines().next()?.split_whitespace().nth(1)?.parse().ok()?;
+            Some(format!(", {:.0} GiB", kb / (1u64 << 20) as f64))
+        })
+        .unwrap_or_default();
+    let os = read("/proc/sys/kernel/osrelease")
+        .map(|r| format!(", Linux {}", r.trim()))
+        .unwrap_or_default();
+    let commit = Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| format!(", commit {}", String::from_utf8_lossy(&o.stdout).trim()))
+        .unwrap_or_default();
+    let profile = if cfg!(debug_assertions) { "debug" } else { "release" };
+    Header {
+        date: today(),
+        machine: format!("{cpu}, {cores} cores{memory}{os}"),
+        command: std::iter::once("structura".to_owned())
+            .chain(std::env::args().skip(1))
+            .collect::<Vec<_>>()
+            .join(" "),
+        build: format!(
+            "structura {} ({profile} build, exact backend {}{commit})",
+            env!("CARGO_PKG_VERSION"),
+            Rational::NAME
+        ),
+    }
+}
+
+fn read(path: &str) -> Option<String> {
+    std::fs::read_to_string(path).ok()
+}
+
+/// Today's date (UTC) as `YYYY-MM-DD`, from the system clock (days to a
+/// civil date: Howard Hinnant's algorithm).
+fn today() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let z = (secs / 86_400) as i64 + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!("{year:04}-{month:02}-{day:02}")
+}
