@@ -13,7 +13,7 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 DEMO_INPUT := fixtures/noisy-gable.off
 DEMO_OUTPUT := target/demo/noisy-gable.obj
 
-.PHONY: deps demo test fixtures bench clean
+.PHONY: deps demo test fixtures reference bench clean
 
 deps:
 	@command -v $(CARGO) >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs) first" >&2; exit 1; }
@@ -42,6 +42,12 @@ test: deps
 # Regenerates fixtures/ from the code that builds them (tests/fixtures.rs).
 fixtures:
 	STRUCTURA_BLESS=1 $(CARGO) test --test fixtures
+
+# Regenerates fixtures/reference/ (docs/reference.md): the exact scaffold,
+# candidates, selection and output of the reference inputs. Both exact
+# backends must give the same text, so the check runs with both.
+reference: deps
+	STRUCTURA_BLESS=1 $(CARGO) test --all-features --test reference
 
 # Measures the whole pipeline (real meshes, generator buildings, a scaling
 # series up to 1M faces; 5 runs each, each in a fresh process) and writes

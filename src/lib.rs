@@ -67,6 +67,7 @@ pub mod metrics;
 pub mod params;
 mod pca;
 pub mod planarity;
+pub mod reference;
 pub mod scaffold;
 pub mod segment;
 pub mod selection;
