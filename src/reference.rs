@@ -226,7 +226,7 @@ mod tests {
         let d = first_difference("a\nb\nc\n", "a\nx\nc\n").unwrap();
         assert_eq!((d.line, d.expected.as_deref(), d.actual.as_deref()), (2, Some("b"), Some("x")));
         let d = first_difference("a\n", "a\nb\n").unwrap();
-        assert_eq!((d.line, d.expected, d.actual.as_deref()), (2, None, Some("b")));
+        assert_eq!((d.line, d.expected.as_deref(), d.actual.as_deref()), (2, None, Some("b")));
         assert!(d.to_string().contains("(end of document)"));
     }
 }

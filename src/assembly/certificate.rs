@@ -18,8 +18,8 @@ use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{AABB, RTree};
 
 use super::Assembled;
-use crate::exact::{Number, Sign};
-use crate::scaffold::{PointId, Scaffold};
+use crate::exact::{ExactPlane, Number, Sign, orient2d};
+use crate::scaffold::{PlaneId, PointId, Scaffold};
 
 type P<N> = [N; 3];
 
@@ -45,9 +45,18 @@ pub fn self_intersections<N: Number>(
     scaffold: &Scaffold<N>,
     assembled: &Assembled,
 ) -> Vec<(usize, usize)> {
-    let triangles: Vec<[PointId; 3]> = assembled.triangles.iter().flatten().copied().collect();
+    let triangles: Vec<([PointId; 3], PlaneId)> = assembled
+        .triangles
+        .iter()
+        .zip(&assembled.polygons)
+        .flat_map(|(ts, polygon)| ts.iter().map(|t| (*t, polygon.plane)))
+        .collect();
     let at = |v: PointId| &scaffold.vertices[v.index()].point.coords;
-    let boxes = triangles.iter().enumerate().map(|(i, t)| {
+    let supports: Vec<Support<N>> = triangles
+        .iter()
+        .map(|(t, plane)| Support::new(t.map(at), &scaffold.planes[plane.index()]))
+        .collect();
+    let boxes = triangles.iter().enumerate().map(|(i, (t, _))| {
         GeomWithData::new(
             Rectangle::from_aabb(envelope(
                 t.map(|v| scaffold.vertices[v.index()].point.to_f64()),
@@ -57,16 +66,66 @@ pub fn self_intersections<N: Number>(
     });
     let tree = RTree::bulk_load(boxes.collect());
     let mut found = Vec::new();
-    for (i, t) in triangles.iter().enumerate() {
+    for (i, (t, _)) in triangles.iter().enumerate() {
         let query = envelope(t.map(|v| scaffold.vertices[v.index()].point.to_f64()));
         for hit in tree.locate_in_envelope_intersecting(&query) {
             let j = hit.data;
-            if j > i && !meet_properly(t.map(at), triangles[j].map(at), shared(t, &triangles[j])) {
+            let (u, s) = (&triangles[j].0, shared(t, &triangles[j].0));
+            if j > i && !meet_properly([t.map(at), u.map(at)], [&supports[i], &supports[j]], s) {
                 found.push((i, j));
             }
         }
     }
     found
+}
+
+/// The plane through a triangle, as `normal · p + offset` (zero on the
+/// plane; any non-zero scale, since only signs and ratios of its values are
+/// used). Taken from the triangle's polygon plane, whose coefficients are
+/// small integers, when the triangle lies exactly in it and is not
+/// degenerate (the assembly invariant); otherwise computed from the
+/// corners, which gives the same answers at a higher cost.
+struct Support<N> {
+    normal: P<N>,
+    offset: N,
+}
+
+impl<N: Number> Support<N> {
+    fn new(t: [&P<N>; 3], plane: &ExactPlane<N>) -> Self {
+        let [a, b, c, d] = plane.coefficients();
+        let on_plane = t.iter().all(|p| {
+            let [x, y, z] = p;
+            a.mul(x).add(&b.mul(y)).add(&c.mul(z)).add(d).is_zero()
+        });
+        if on_plane && !degenerate(t, &[a.clone(), b.clone(), c.clone()]) {
+            return Support {
+                normal: [a.clone(), b.clone(), c.clone()],
+                offset: d.clone(),
+            };
+        }
+        Self::of_corners(t)
+    }
+
+    /// The plane through the corners (a zero normal for a degenerate triangle).
+    fn of_corners(t: [&P<N>; 3]) -> Self {
+        let normal = cross(&sub(t[1], t[0]), &sub(t[2], t[0]));
+        let offset = dot(&normal, t[0]).neg();
+        Support { normal, offset }
+    }
+
+    /// A value whose sign says the side of `p` (the same factor for every point).
+    fn side(&self, p: &P<N>) -> N {
+        dot(&self.normal, p).add(&self.offset)
+    }
+}
+
+/// Whether a triangle lying in a plane of normal `n` has zero area: its
+/// projection along the normal's dominant axis (one-to-one on the plane) is collinear.
+fn degenerate<N: Number>(t: [&P<N>; 3], n: &P<N>) -> bool {
+    let drop = coplanar::dominant_axis(n);
+    let (u, v) = ((drop + 1) % 3, (drop + 2) % 3);
+    let flat = |p: &P<N>| [p[u].clone(), p[v].clone()];
+    orient2d(&flat(t[0]), &flat(t[1]), &flat(t[2])) == Sign::Zero
 }
 
 /// The bounding box, rounded one ulp outwards.
@@ -93,16 +152,19 @@ fn shared(a: &[PointId; 3], b: &[PointId; 3]) -> [Option<usize>; 3] {
     a.map(|v| b.iter().position(|&w| w == v))
 }
 
-/// Whether two triangles meet only along what they share.
-fn meet_properly<N: Number>(a: [&P<N>; 3], b: [&P<N>; 3], shared: [Option<usize>; 3]) -> bool {
+/// Whether two triangles meet only along what they share, given the planes they lie in.
+fn meet_properly<N: Number>(
+    [a, b]: [[&P<N>; 3]; 2],
+    [sa, sb]: [&Support<N>; 2],
+    shared: [Option<usize>; 3],
+) -> bool {
     let count = shared.iter().flatten().count();
     if count == 3 {
         return false;
     }
-    let na = cross(&sub(a[1], a[0]), &sub(a[2], a[0]));
-    let nb = cross(&sub(b[1], b[0]), &sub(b[2], b[0]));
-    let side_b: Vec<N> = b.iter().map(|p| dot(&na, &sub(p, a[0]))).collect();
-    let side_a: Vec<N> = a.iter().map(|p| dot(&nb, &sub(p, b[0]))).collect();
+    let (na, nb) = (&sa.normal, &sb.normal);
+    let side_b: Vec<N> = b.iter().map(|p| sa.side(p)).collect();
+    let side_a: Vec<N> = a.iter().map(|p| sb.side(p)).collect();
     let strictly_apart = |s: &[N]| {
         s.iter().all(|x| x.sign() == Sign::Positive) || s.iter().all(|x| x.sign() == Sign::Negative)
     };
@@ -110,9 +172,9 @@ fn meet_properly<N: Number>(a: [&P<N>; 3], b: [&P<N>; 3], shared: [Option<usize>
         return true;
     }
     if side_b.iter().all(Number::is_zero) {
-        return coplanar::meet_properly(a, b, &na, shared);
+        return coplanar::meet_properly(a, b, na, shared);
     }
-    let direction = cross(&na, &nb);
+    let direction = cross(na, nb);
     match count {
         2 => true,
         1 => {
@@ -189,20 +251,7 @@ mod coplanar {
         normal: &P<N>,
         shared: [Option<usize>; 3],
     ) -> bool {
-        let abs = |c: &N| {
-            if c.sign() == Sign::Negative {
-                c.neg()
-            } else {
-                c.clone()
-            }
-        };
-        let drop = (0..3).fold(0, |best, i| {
-            if abs(&normal[i]) > abs(&normal[best]) {
-                i
-            } else {
-                best
-            }
-        });
+        let drop = dominant_axis(normal);
         let (u, v) = ((drop + 1) % 3, (drop + 2) % 3);
         let flat = |p: &P<N>| [p[u].clone(), p[v].clone()];
         let (a2, b2) = (a.map(flat), b.map(flat));
@@ -224,6 +273,24 @@ mod coplanar {
             }
             _ => !triangles_meet(&a2, &b2),
         }
+    }
+
+    /// The axis of the largest absolute component of `n` (the first of equals).
+    pub(super) fn dominant_axis<N: Number>(n: &P<N>) -> usize {
+        let abs = |c: &N| {
+            if c.sign() == Sign::Negative {
+                c.neg()
+            } else {
+                c.clone()
+            }
+        };
+        (0..3).fold(0, |best, i| {
+            if abs(&n[i]) > abs(&n[best]) {
+                i
+            } else {
+                best
+            }
+        })
     }
 
     /// Whether the corner cones of `a` at `i` and `b` at `j` (same apex) share more than the apex.
@@ -266,7 +333,9 @@ mod tests {
     }
 
     fn check(a: [P<Rational>; 3], b: [P<Rational>; 3], shared: [Option<usize>; 3]) -> bool {
-        meet_properly([&a[0], &a[1], &a[2]], [&b[0], &b[1], &b[2]], shared)
+        let (a, b) = ([&a[0], &a[1], &a[2]], [&b[0], &b[1], &b[2]]);
+        let supports = [Support::of_corners(a), Support::of_corners(b)];
+        meet_properly([a, b], [&supports[0], &supports[1]], shared)
     }
 
     #[test]
