@@ -81,44 +81,25 @@ fn check(name: &str, input: Option<(String, TriangleMesh)>) {
     compare::<structura::exact::BigRational>(name, &source, &mesh);
 }
 
-#[test]
-fn synth_gable() {
-    check("synth-gable", Some(building("synth-gable")));
+/// One test per reference document, so that they run in parallel.
+macro_rules! reference_tests {
+    ($($test:ident: $name:literal <- $input:expr;)*) => {$(
+        #[test]
+        fn $test() {
+            check($name, $input);
+        }
+    )*};
 }
 
-#[test]
-fn synth_hip() {
-    check("synth-hip", Some(building("synth-hip")));
-}
-
-#[test]
-fn synth_l_hip() {
-    check("synth-l-hip", Some(building("synth-l-hip")));
-}
-
-#[test]
-fn synth_chimney_dormer() {
-    check("synth-chimney-dormer", Some(building("synth-chimney-dormer")));
-}
-
-#[test]
-fn synth_gable_noisy_open() {
-    check("synth-gable-noisy-open", Some(building("synth-gable-noisy-open")));
-}
-
-#[test]
-fn easy3d_building() {
-    check("easy3d-building", real("easy3d-building.off"));
-}
-
-#[test]
-fn easy3d_domik() {
-    check("easy3d-domik", real("easy3d-domik.obj"));
-}
-
-#[test]
-fn easy3d_house() {
-    check("easy3d-house", real("easy3d-house.obj"));
+reference_tests! {
+    synth_gable: "synth-gable" <- Some(building("synth-gable"));
+    synth_hip: "synth-hip" <- Some(building("synth-hip"));
+    synth_l_hip: "synth-l-hip" <- Some(building("synth-l-hip"));
+    synth_chimney_dormer: "synth-chimney-dormer" <- Some(building("synth-chimney-dormer"));
+    synth_gable_noisy_open: "synth-gable-noisy-open" <- Some(building("synth-gable-noisy-open"));
+    easy3d_building: "easy3d-building" <- real("easy3d-building.off");
+    easy3d_domik: "easy3d-domik" <- real("easy3d-domik.obj");
+    easy3d_house: "easy3d-house" <- real("easy3d-house.obj");
 }
 
 #[test]

@@ -156,14 +156,15 @@ fn sizes(entries: &[Entry]) -> String {
     out + "\n"
 }
 
+/// A table header: `lead` columns, one per stage, then `tail` columns.
+fn stage_header(lead: &[&str], tail: &[&str]) -> String {
+    let columns: Vec<&str> = lead.iter().chain(&STAGES).chain(tail).copied().collect();
+    format!("| {} |\n|{}\n", columns.join(" | "), "---|".repeat(columns.len()))
+}
+
 fn times(entries: &[Entry], title: &str) -> String {
-    let mut out = format!("## {title} (median)\n\n| mesh | F |");
-    for s in STAGES {
-        let _ = write!(out, " {s} |");
-    }
-    out += " total (min–max) |\n|---|---|";
-    out += &"---|".repeat(STAGES.len() + 1);
-    out += "\n";
+    let mut out = format!("## {title} (median)\n\n");
+    out += &stage_header(&["mesh", "F"], &["total (min–max)"]);
     for e in entries {
         let Some(s) = e.summary() else { continue };
         let _ = write!(out, "| {} | {} |", e.name, e.runs[0].input_counts.faces);
@@ -183,13 +184,9 @@ fn times(entries: &[Entry], title: &str) -> String {
 }
 
 fn memory(entries: &[Entry]) -> String {
-    let mut out = String::from("## Peak memory per stage (median, MB)\n\n| mesh | at start |");
-    for s in STAGES {
-        let _ = write!(out, " {s} |");
-    }
-    out += " process peak | peak / input file | (peak − start) / input file |\n|---|";
-    out += &"---|".repeat(STAGES.len() + 4);
-    out += "\n";
+    let mut out = String::from("## Peak memory per stage (median, MB)\n\n");
+    let tail = ["process peak", "peak / input file", "(peak − start) / input file"];
+    out += &stage_header(&["mesh", "at start"], &tail);
     for e in entries {
         let Some(s) = e.summary() else { continue };
         let _ = write!(out, "| {} | {} |", e.name, megabytes(s.start_bytes));
@@ -267,17 +264,12 @@ fn f_log_f(faces: usize) -> f64 {
 
 fn scaling_tables(scaling: &[Entry]) -> String {
     let mut out = String::from("## Scaling\n\n");
-    out += &times(scaling, "Time per stage, generated meshes");
-    out += &memory(scaling);
+    out += &times(scaling, "Time per stage, generated meshes").replacen("## ", "### ", 1);
+    out += &memory(scaling).replacen("## ", "### ", 1);
     out += "### Growth against F log F\n\nEach entry is (t / t₀) / (F log F / F₀ log F₀) against the smallest mesh: \
             at most about 1 means the stage grows no faster than F log F. Stages that take \
-            under a millisecond at the smallest size are dominated by noise there.\n\n| mesh | F |";
-    for s in STAGES {
-        let _ = write!(out, " {s} |");
-    }
-    out += " total | peak memory / F (bytes) |\n|---|---|";
-    out += &"---|".repeat(STAGES.len() + 2);
-    out += "\n";
+            under a millisecond at the smallest size are dominated by noise there.\n\n";
+    out += &stage_header(&["mesh", "F"], &["total", "peak memory / F (bytes)"]);
     let summaries: Vec<(usize, Summary)> = scaling
         .iter()
         .filter_map(|e| Some((e.runs[0].input_counts.faces, e.summary()?)))
@@ -335,7 +327,7 @@ fn targets(entries: &[Entry], scaling: &[Entry]) -> String {
             .collect();
         let _ = writeln!(
             out,
-            "- Peak memory under {MEMORY_TARGET}× the input file: **{verdict}** for {} of {} meshes \
+            "- Peak memory under {MEMORY_TARGET}× the input file: **{verdict}**: under it for {} of {} meshes \
              (largest ratio {ratio:.1}×, {worst}){}.",
             ratios.len() - over.len(),
             ratios.len(),
