@@ -95,7 +95,11 @@ fn scaffold_section<N: Number>(input: &ScaffoldInput<N>, scaffold: &Scaffold<N>)
         let kind = match kind {
             PlaneKind::Region(r) => format!("region {r}"),
             PlaneKind::Box { axis, upper } => {
-                format!("box {}{}", ["x", "y", "z"][*axis as usize], if *upper { "+" } else { "-" })
+                format!(
+                    "box {}{}",
+                    ["x", "y", "z"][*axis as usize],
+                    if *upper { "+" } else { "-" }
+                )
             }
         };
         let [a, b, c, d] = plane.coefficients();
@@ -108,7 +112,11 @@ fn scaffold_section<N: Number>(input: &ScaffoldInput<N>, scaffold: &Scaffold<N>)
     let _ = writeln!(out, "vertices {}", scaffold.vertices.len());
     for (i, v) in scaffold.vertices.iter().enumerate() {
         let [x, y, z] = &v.point.coords;
-        let _ = writeln!(out, "vertex {i} {x} {y} {z} planes{}", ids(v.planes.iter().map(|p| p.0)));
+        let _ = writeln!(
+            out,
+            "vertex {i} {x} {y} {z} planes{}",
+            ids(v.planes.iter().map(|p| p.0))
+        );
     }
     let _ = writeln!(out, "edges {}", scaffold.edges.len());
     for (i, e) in scaffold.edges.iter().enumerate() {
@@ -123,7 +131,14 @@ fn scaffold_section<N: Number>(input: &ScaffoldInput<N>, scaffold: &Scaffold<N>)
     out
 }
 
-fn face_line(out: &mut String, tag: &str, i: usize, plane: u32, outer: &[PointId], holes: &[Vec<PointId>]) {
+fn face_line(
+    out: &mut String,
+    tag: &str,
+    i: usize,
+    plane: u32,
+    outer: &[PointId],
+    holes: &[Vec<PointId>],
+) {
     let _ = write!(out, "{tag} {i} plane {plane} outer{}", ring(outer));
     for hole in holes {
         let _ = write!(out, " hole{}", ring(hole));
@@ -224,9 +239,15 @@ mod tests {
     fn the_first_difference_names_its_line() {
         assert_eq!(first_difference("a\nb\n", "a\nb\n"), None);
         let d = first_difference("a\nb\nc\n", "a\nx\nc\n").unwrap();
-        assert_eq!((d.line, d.expected.as_deref(), d.actual.as_deref()), (2, Some("b"), Some("x")));
+        assert_eq!(
+            (d.line, d.expected.as_deref(), d.actual.as_deref()),
+            (2, Some("b"), Some("x"))
+        );
         let d = first_difference("a\n", "a\nb\n").unwrap();
-        assert_eq!((d.line, d.expected.as_deref(), d.actual.as_deref()), (2, None, Some("b")));
+        assert_eq!(
+            (d.line, d.expected.as_deref(), d.actual.as_deref()),
+            (2, None, Some("b"))
+        );
         assert!(d.to_string().contains("(end of document)"));
     }
 }

@@ -507,3 +507,60 @@ fn qem_baseline_writes_a_smaller_mesh_of_input_vertices() {
     let (_, input) = structura::mesh::read_mesh(Path::new(&fixture("noisy-gable.off"))).unwrap();
     assert!(q.positions.iter().all(|p| input.positions.contains(p)));
 }
+
+#[test]
+fn bench_measures_every_mesh_and_writes_the_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("data");
+    std::fs::create_dir(&data).unwrap();
+    std::fs::copy(fixture("noisy-gable.off"), data.join("noisy-gable.off")).unwrap();
+    let results = dir.path().join("results.md");
+    let work = dir.path().join("work");
+    let (data, results_arg, work) = (
+        data.to_str().unwrap(),
+        results.to_str().unwrap(),
+        work.to_str().unwrap(),
+    );
+    let args = [
+        "bench",
+        "--data",
+        data,
+        "--buildings",
+        "gable",
+        "--scaling",
+        "none",
+    ];
+    let out = structura(
+        &[
+            &args[..],
+            &["--runs", "2", "-o", results_arg, "--work", work],
+        ]
+        .concat(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&results).unwrap();
+    for expected in [
+        "| noisy-gable | 1134 / ",
+        "| synth-gable |",
+        "Each mesh runs 2 times",
+        "## Targets",
+        "certified",
+    ] {
+        assert!(text.contains(expected), "no '{expected}' in\n{text}");
+    }
+    // A missing data directory is bad input, and nothing is written.
+    let missing = dir.path().join("missing.md");
+    let out = structura(&[
+        "bench",
+        "--data",
+        "/nonexistent",
+        "-o",
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    assert!(!missing.exists());
+}

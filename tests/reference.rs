@@ -37,16 +37,20 @@ fn building(name: &str) -> (String, TriangleMesh) {
         open_bottom,
         ..SynthParams::default()
     };
-    let source = format!(
-        "synth kind {kind} seed 3 edge_length 0.5 noise {noise} open_bottom {open_bottom}"
-    );
+    let source =
+        format!("synth kind {kind} seed 3 edge_length 0.5 noise {noise} open_bottom {open_bottom}");
     (source, generate(&params).unwrap().mesh)
 }
 
 fn real(file: &str) -> Option<(String, TriangleMesh)> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/real").join(file);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/real")
+        .join(file);
     if !path.is_file() {
-        eprintln!("notice: {} is absent; skipping its reference", path.display());
+        eprintln!(
+            "notice: {} is absent; skipping its reference",
+            path.display()
+        );
         return None;
     }
     let mesh = load(&path).unwrap().cleaned.mesh;
@@ -106,7 +110,10 @@ reference_tests! {
 fn a_changed_vertex_is_reported_with_its_line() {
     let (source, mesh) = building("synth-gable");
     let text = document::<structura::exact::Rational>(&source, &mesh, &Params::default()).unwrap();
-    let line = text.lines().position(|l| l.starts_with("vertex 5 ")).unwrap();
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("vertex 5 "))
+        .unwrap();
     let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
     lines[line] = lines[line].replacen("vertex 5 ", "vertex 5 1/3 ", 1);
     let changed = lines.join("\n");

@@ -284,13 +284,12 @@ mod coplanar {
                 c.clone()
             }
         };
-        (0..3).fold(0, |best, i| {
-            if abs(&n[i]) > abs(&n[best]) {
-                i
-            } else {
-                best
-            }
-        })
+        (0..3).fold(
+            0,
+            |best, i| {
+                if abs(&n[i]) > abs(&n[best]) { i } else { best }
+            },
+        )
     }
 
     /// Whether the corner cones of `a` at `i` and `b` at `j` (same apex) share more than the apex.

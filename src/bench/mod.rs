@@ -136,7 +136,10 @@ mod tests {
         assert_eq!(median(&[3.0, 1.0, 2.0]), Some(2.0));
         assert_eq!(median(&[4.0, 1.0, 3.0, 2.0]), Some(2.5));
         assert_eq!(median_bytes([Some(5), None].into_iter()), None);
-        assert_eq!(median_bytes([Some(5), Some(1), Some(9)].into_iter()), Some(5));
+        assert_eq!(
+            median_bytes([Some(5), Some(1), Some(9)].into_iter()),
+            Some(5)
+        );
     }
 
     fn run_with(total: f64, peak: u64) -> Run {
@@ -164,7 +167,11 @@ mod tests {
         assert_eq!(s.total_seconds, 14.0);
         assert_eq!(s.total_range, [7.0, 70.0]);
         assert_eq!(s.peak_bytes, Some(20));
-        assert!(s.stages.iter().all(|st| st.seconds == 2.0 && st.peak_bytes == Some(20)));
+        assert!(
+            s.stages
+                .iter()
+                .all(|st| st.seconds == 2.0 && st.peak_bytes == Some(20))
+        );
         assert_eq!(Summary::of(&[]), None);
     }
 }

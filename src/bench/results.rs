@@ -144,7 +144,11 @@ fn sizes(entries: &[Entry]) -> String {
             }
             Outcome::NoModel(why) => {
                 let why = why.replace('|', "/");
-                let why = if why.starts_with("no model") { why } else { format!("no model: {why}") };
+                let why = if why.starts_with("no model") {
+                    why
+                } else {
+                    format!("no model: {why}")
+                };
                 let _ = writeln!(out, "– | – | – | – | {why} |");
             }
         }
@@ -159,7 +163,11 @@ fn sizes(entries: &[Entry]) -> String {
 /// A table header: `lead` columns, one per stage, then `tail` columns.
 fn stage_header(lead: &[&str], tail: &[&str]) -> String {
     let columns: Vec<&str> = lead.iter().chain(&STAGES).chain(tail).copied().collect();
-    format!("| {} |\n|{}\n", columns.join(" | "), "---|".repeat(columns.len()))
+    format!(
+        "| {} |\n|{}\n",
+        columns.join(" | "),
+        "---|".repeat(columns.len())
+    )
 }
 
 fn times(entries: &[Entry], title: &str) -> String {
@@ -170,7 +178,15 @@ fn times(entries: &[Entry], title: &str) -> String {
         let _ = write!(out, "| {} | {} |", e.name, e.runs[0].input_counts.faces);
         for st in &s.stages {
             let reached = st.seconds > 0.0 || st.peak_bytes.is_some();
-            let _ = write!(out, " {} |", if reached { seconds(st.seconds) } else { "–".into() });
+            let _ = write!(
+                out,
+                " {} |",
+                if reached {
+                    seconds(st.seconds)
+                } else {
+                    "–".into()
+                }
+            );
         }
         let _ = writeln!(
             out,
@@ -185,7 +201,11 @@ fn times(entries: &[Entry], title: &str) -> String {
 
 fn memory(entries: &[Entry]) -> String {
     let mut out = String::from("## Peak memory per stage (median, MB)\n\n");
-    let tail = ["process peak", "peak / input file", "(peak − start) / input file"];
+    let tail = [
+        "process peak",
+        "peak / input file",
+        "(peak − start) / input file",
+    ];
     out += &stage_header(&["mesh", "at start"], &tail);
     for e in entries {
         let Some(s) = e.summary() else { continue };
@@ -194,8 +214,12 @@ fn memory(entries: &[Entry]) -> String {
             let _ = write!(out, " {} |", megabytes(st.peak_bytes));
         }
         let input = e.runs[0].input_bytes as f64;
-        let ratio = |b: Option<u64>| b.map_or("n/a".into(), |b| format!("{:.1}×", b as f64 / input));
-        let above = s.peak_bytes.zip(s.start_bytes).map(|(p, s)| p.saturating_sub(s));
+        let ratio =
+            |b: Option<u64>| b.map_or("n/a".into(), |b| format!("{:.1}×", b as f64 / input));
+        let above = s
+            .peak_bytes
+            .zip(s.start_bytes)
+            .map(|(p, s)| p.saturating_sub(s));
         let _ = writeln!(
             out,
             " **{}** | {} | {} |",
@@ -225,9 +249,13 @@ fn accuracy(entries: &[Entry]) -> String {
          | mesh | model triangles | model mean | model max | QEM triangles | QEM mean | QEM max |\n\
          |---|---|---|---|---|---|---|\n",
     );
-    let with_accuracy = entries.iter().filter_map(|e| Some((e, e.accuracy.as_ref()?)));
+    let with_accuracy = entries
+        .iter()
+        .filter_map(|e| Some((e, e.accuracy.as_ref()?)));
     for (e, a) in with_accuracy.clone() {
-        let Outcome::Model(m) = &e.runs[0].outcome else { continue };
+        let Outcome::Model(m) = &e.runs[0].outcome else {
+            continue;
+        };
         let _ = writeln!(
             out,
             "| {} | {} | {} | {} | {} |",
@@ -286,7 +314,11 @@ fn scaling_tables(scaling: &[Entry]) -> String {
         let per_face = s
             .peak_bytes
             .map_or("n/a".into(), |p| format!("{:.0}", p as f64 / *f as f64));
-        let _ = writeln!(out, " {:.2} | {per_face} |", s.total_seconds / s0.total_seconds / scale);
+        let _ = writeln!(
+            out,
+            " {:.2} | {per_face} |",
+            s.total_seconds / s0.total_seconds / scale
+        );
     }
     out + "\n"
 }
@@ -294,9 +326,17 @@ fn scaling_tables(scaling: &[Entry]) -> String {
 fn targets(entries: &[Entry], scaling: &[Entry]) -> String {
     let mut out = String::from("## Targets (issue 8)\n\n");
     let (name, limit) = TIME_TARGET;
-    match entries.iter().find(|e| e.name == name).and_then(Entry::summary) {
+    match entries
+        .iter()
+        .find(|e| e.name == name)
+        .and_then(Entry::summary)
+    {
         Some(s) => {
-            let verdict = if s.total_seconds < limit { "met" } else { "not met" };
+            let verdict = if s.total_seconds < limit {
+                "met"
+            } else {
+                "not met"
+            };
             let selection = s.stages[5].seconds;
             let _ = writeln!(
                 out,
@@ -308,7 +348,10 @@ fn targets(entries: &[Entry], scaling: &[Entry]) -> String {
             );
         }
         None => {
-            let _ = writeln!(out, "- Whole pipeline on {name}: not measured (the mesh was not found).");
+            let _ = writeln!(
+                out,
+                "- Whole pipeline on {name}: not measured (the mesh was not found)."
+            );
         }
     }
     let all = entries.iter().chain(scaling);
@@ -319,7 +362,11 @@ fn targets(entries: &[Entry], scaling: &[Entry]) -> String {
         })
         .collect();
     if let Some((worst, ratio)) = ratios.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
-        let verdict = if *ratio < MEMORY_TARGET { "met" } else { "not met" };
+        let verdict = if *ratio < MEMORY_TARGET {
+            "met"
+        } else {
+            "not met"
+        };
         let over: Vec<&str> = ratios
             .iter()
             .filter(|(_, r)| *r >= MEMORY_TARGET)
@@ -331,7 +378,11 @@ fn targets(entries: &[Entry], scaling: &[Entry]) -> String {
              (largest ratio {ratio:.1}×, {worst}){}.",
             ratios.len() - over.len(),
             ratios.len(),
-            if over.is_empty() { String::new() } else { format!("; over: {}", over.join(", ")) }
+            if over.is_empty() {
+                String::new()
+            } else {
+                format!("; over: {}", over.join(", "))
+            }
         );
     }
     out += &growth_verdict(scaling);

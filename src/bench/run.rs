@@ -167,7 +167,10 @@ pub fn run(input: &Path, model: &Path, params: &Params) -> Result<Run, crate::Er
     let mesh = &loaded.cleaned.mesh;
     let outcome = simplify_with_progress(mesh, params, &mut |name| {
         let next = ANNOUNCED.iter().find(|(n, _)| *n == name).map(|(_, i)| *i);
-        switch(&mut stages, next.expect("every announced stage is measured"));
+        switch(
+            &mut stages,
+            next.expect("every announced stage is measured"),
+        );
     });
     switch(&mut stages, 0);
     let total_seconds = start.elapsed().as_secs_f64();

@@ -246,7 +246,11 @@ fn entry(input: &Input, args: &BenchArgs, with_accuracy: bool) -> Result<Entry, 
     let mut runs = Vec::new();
     for k in 0..args.runs {
         eprintln!("bench: {} run {}/{}", input.name, k + 1, args.runs);
-        runs.push(child_run(input, &model, &args.work.join(format!("{}.run{k}.json", input.name)))?);
+        runs.push(child_run(
+            input,
+            &model,
+            &args.work.join(format!("{}.run{k}.json", input.name)),
+        )?);
     }
     if runs.iter().any(|r| r.outcome != runs[0].outcome) {
         return Err(format!("{}: the runs gave different results", input.name).into());
@@ -255,7 +259,12 @@ fn entry(input: &Input, args: &BenchArgs, with_accuracy: bool) -> Result<Entry, 
         (Outcome::Model(m), true) => {
             let original = mesh::load(&input.path)?.cleaned.mesh;
             let simplified = mesh::load(&m.path)?.cleaned.mesh;
-            Some(accuracy(&original, &simplified, input.truth.as_ref(), SAMPLE_SEED))
+            Some(accuracy(
+                &original,
+                &simplified,
+                input.truth.as_ref(),
+                SAMPLE_SEED,
+            ))
         }
         _ => None,
     };
@@ -279,7 +288,10 @@ fn child_run(input: &Input, model: &Path, record: &Path) -> Result<Run, Failure>
     if !status.success() {
         return Err(Failure {
             code: status.code().map_or(1, |c| c as u8),
-            message: format!("structura bench-run {} failed ({status})", input.path.display()),
+            message: format!(
+                "structura bench-run {} failed ({status})",
+                input.path.display()
+            ),
         });
     }
     let text = std::fs::read_to_string(record)?;
@@ -310,7 +322,11 @@ fn header() -> Header {
         .filter(|o| o.status.success())
         .map(|o| format!(", commit {}", String::from_utf8_lossy(&o.stdout).trim()))
         .unwrap_or_default();
-    let profile = if cfg!(debug_assertions) { "debug" } else { "release" };
+    let profile = if cfg!(debug_assertions) {
+        "debug"
+    } else {
+        "release"
+    };
     Header {
         date: today(),
         machine: format!("{cpu}, {cores} cores{memory}{os}"),
