@@ -58,6 +58,7 @@ macro_rules! id_index {
 pub mod arrangement;
 pub mod assembly;
 pub mod baseline;
+pub mod bench;
 pub mod coverage;
 pub mod debug;
 pub mod exact;
@@ -66,6 +67,7 @@ pub mod metrics;
 pub mod params;
 mod pca;
 pub mod planarity;
+pub mod reference;
 pub mod scaffold;
 pub mod segment;
 pub mod selection;
