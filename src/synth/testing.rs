@@ -75,9 +75,47 @@ pub fn params() -> impl Strategy<Value = SynthParams> {
         )
 }
 
+/// Parameters over the whole range `simplify` must handle: any kind and
+/// size, scale log-uniform in 1e-2–1e3 (edge length 0.4–1.0 and noise up to
+/// 0.3 edge lengths, both scaled with it), an open bottom half of the time,
+/// holes (up to 5 % of the area) a third of the time, any rotation and a
+/// translation up to 1e6 per axis.
+pub fn wide_params() -> impl Strategy<Value = SynthParams> {
+    (
+        clean_params(),
+        -2.0..3.0f64,
+        0.0..0.3f64,
+        any::<bool>(),
+        prop_oneof![2 => Just(0.0), 1 => 0.0..0.05f64],
+        0.0..360.0f64,
+        prop::array::uniform3(-1e6..1e6f64),
+    )
+        .prop_map(
+            |(p, log_scale, noise, open_bottom, holes, rotation_degrees, translate)| {
+                let scale = 10f64.powf(log_scale);
+                let edge_length = p.edge_length * scale;
+                SynthParams {
+                    scale,
+                    edge_length,
+                    noise: noise * edge_length,
+                    open_bottom,
+                    holes,
+                    rotation_degrees,
+                    translate,
+                    ..p
+                }
+            },
+        )
+}
+
 /// A random clean building: its mesh lies on its true planes.
 pub fn clean_building() -> impl Strategy<Value = Synthetic> {
     clean_params().prop_map(|p| generate(&p).expect("valid parameters generate"))
+}
+
+/// A random building over [`wide_params`].
+pub fn wide_building() -> impl Strategy<Value = Synthetic> {
+    wide_params().prop_map(|p| generate(&p).expect("valid parameters generate"))
 }
 
 /// A random perturbed building.
