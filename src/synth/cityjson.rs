@@ -67,12 +67,29 @@ pub fn read_cityjson(
     path: &Path,
     planarity_tolerance: f64,
 ) -> Result<Vec<CityBuilding>, SynthError> {
+    let bytes = std::fs::read(path).map_err(|e| SynthError::CityJson {
+        path: path.to_path_buf(),
+        message: format!("cannot read the file: {e}"),
+    })?;
+    read_cityjson_bytes(path, &bytes, planarity_tolerance)
+}
+
+/// As [`read_cityjson`], from the file's bytes; `path` names the file in
+/// errors and its extension tells CityJSONSeq (`.jsonl`).
+///
+/// # Errors
+/// As [`read_cityjson`], and when the bytes are not UTF-8.
+pub fn read_cityjson_bytes(
+    path: &Path,
+    bytes: &[u8],
+    planarity_tolerance: f64,
+) -> Result<Vec<CityBuilding>, SynthError> {
     let fail = |message: String| SynthError::CityJson {
         path: path.to_path_buf(),
         message,
     };
-    let text =
-        std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read the file: {e}")))?;
+    let text = std::str::from_utf8(bytes)
+        .map_err(|e| fail(format!("not UTF-8 text: {e}")))?;
     let is_seq = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("jsonl"));
@@ -82,7 +99,7 @@ pub fn read_cityjson(
             continue;
         }
         if !is_seq {
-            documents.push(parse(&text).map_err(fail)?);
+            documents.push(parse(text).map_err(fail)?);
             break;
         }
         documents.push(parse(line).map_err(|e| fail(format!("line {}: {e}", n + 1)))?);

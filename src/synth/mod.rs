@@ -38,7 +38,7 @@ mod truth;
 
 use serde::{Deserialize, Serialize};
 
-pub use cityjson::{CityBuilding, Unusable, read_cityjson};
+pub use cityjson::{CityBuilding, Unusable, read_cityjson, read_cityjson_bytes};
 pub use error::{ModelError, SynthError};
 pub use model::{ModelFace, Plane, PlaneId, Polygon3, PolygonalModel, Semantic};
 pub use procedural::{Dimensions, Kind, build};
