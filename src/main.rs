@@ -1,7 +1,8 @@
 //! The `structura` command-line tool.
 //!
 //! Exit codes: 0 success, 2 usage error, 3 bad input (the file cannot be
-//! read as a mesh), 1 any other failure.
+//! read as a mesh, or has more faces than `--max-faces`), 4 no model and
+//! 5 solver time-out (`simplify`), 1 any other failure.
 
 use std::path::PathBuf;
 use std::process::ExitCode;

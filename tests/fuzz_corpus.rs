@@ -7,9 +7,9 @@
 //!
 //! `STRUCTURA_BLESS=1` rewrites the generated corpus (`make fuzz-corpus`).
 
+mod common;
 #[path = "../fuzz/src/lib.rs"]
 mod fuzz_body;
-mod common;
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
@@ -25,7 +25,11 @@ fn fuzz_dir() -> PathBuf {
 
 fn files_in(dir: &Path) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|d| d.map(|e| e.unwrap().path()).filter(|p| p.is_file()).collect())
+        .map(|d| {
+            d.map(|e| e.unwrap().path())
+                .filter(|p| p.is_file())
+                .collect()
+        })
         .unwrap_or_default();
     files.sort();
     files
@@ -61,7 +65,11 @@ fn the_corpus_kept_crashes_and_shared_seeds_replay_without_panics() {
     let mut failures = Vec::new();
     for (target, extensions) in TARGETS {
         let corpus = files_in(&fuzz_dir().join("corpus").join(target));
-        assert!(corpus.len() >= 3, "fuzz/corpus/{target} has {} files", corpus.len());
+        assert!(
+            corpus.len() >= 3,
+            "fuzz/corpus/{target} has {} files",
+            corpus.len()
+        );
         for file in seeds(target, extensions) {
             let bytes = std::fs::read(&file).unwrap();
             if let Err(e) = survives(target, &bytes) {
@@ -74,8 +82,20 @@ fn the_corpus_kept_crashes_and_shared_seeds_replay_without_panics() {
 
 /// Number tokens that readers must refuse or take.
 const NUMBERS: [&str; 14] = [
-    "nan", "inf", "-inf", "1e309", "-0", "-1", "4294967295", "4294967296",
-    "18446744073709551616", "0x10", "3.", ".5e-400", "1e-320", "99999999999",
+    "nan",
+    "inf",
+    "-inf",
+    "1e309",
+    "-0",
+    "-1",
+    "4294967295",
+    "4294967296",
+    "18446744073709551616",
+    "0x10",
+    "3.",
+    ".5e-400",
+    "1e-320",
+    "99999999999",
 ];
 
 /// A mutated copy of `bytes` (`other` is a second seed to splice with).
@@ -253,9 +273,16 @@ fn write_meshes(dir: &Path) {
             write_mesh_with(&path, m, options).unwrap();
         }
         let triangles = PolygonMesh::from_triangles(&structura::mesh::clean(m).unwrap().mesh);
-        std::fs::write(dir.join("stl").join(format!("{name}.stl")), stl_ascii(&triangles)).unwrap();
-        std::fs::write(dir.join("stl").join(format!("{name}-bin.stl")), stl_binary(&triangles))
-            .unwrap();
+        std::fs::write(
+            dir.join("stl").join(format!("{name}.stl")),
+            stl_ascii(&triangles),
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("stl").join(format!("{name}-bin.stl")),
+            stl_binary(&triangles),
+        )
+        .unwrap();
     }
 }
 
@@ -268,7 +295,8 @@ fn write_cityjson_corpus(dir: &Path) {
         ..SynthParams::default()
     })
     .unwrap();
-    let r = structura::simplify::simplify(&house.mesh, &structura::params::Params::default()).unwrap();
+    let r =
+        structura::simplify::simplify(&house.mesh, &structura::params::Params::default()).unwrap();
     let path = dir.join("cityjson").join("hip.city.json");
     structura::assembly::cityjson::write_cityjson(&path, &r.scaffold, &r.assembled, "hip").unwrap();
     let text = std::fs::read_to_string(&path).unwrap();

@@ -24,9 +24,7 @@ mod common;
 use std::cell::Cell;
 
 use proptest::prelude::*;
-use proptest::test_runner::{
-    Config, FileFailurePersistence, RngSeed, TestCaseError, TestRunner,
-};
+use proptest::test_runner::{Config, FileFailurePersistence, RngSeed, TestCaseError, TestRunner};
 use structura::mesh::{Point3, PolygonMesh, TriangleMesh, VertexId};
 use structura::params::Params;
 use structura::simplify::{Simplified, simplify};
@@ -200,7 +198,6 @@ fn size(mesh: &TriangleMesh) -> f64 {
     distance(lo, hi)
 }
 
-
 /// The largest coordinate magnitude of `mesh`.
 fn reach(mesh: &TriangleMesh) -> f64 {
     mesh.positions
@@ -281,7 +278,11 @@ fn simplify_gives_a_certified_model_or_a_typed_error_and_mostly_a_model() {
         cases.set(cases.get() + 1);
         match simplify(&mesh, &Params::default()) {
             Ok(r) => {
-                prop_assert!(r.certificate.is_valid(), "not certified: {:?}", r.certificate);
+                prop_assert!(
+                    r.certificate.is_valid(),
+                    "not certified: {:?}",
+                    r.certificate
+                );
                 certified.set(certified.get() + 1);
             }
             // A typed error by construction; its message must say something.
@@ -477,4 +478,3 @@ fn generator_meshes_a_rotated_scaled_l_gable_at_the_origin() {
     };
     generate(&params).unwrap();
 }
-

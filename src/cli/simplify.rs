@@ -55,6 +55,10 @@ pub struct SimplifyArgs {
     /// Solver time limit in seconds (default 60).
     #[arg(long, value_name = "SECONDS")]
     time_limit: Option<f64>,
+    /// Refuse inputs of more faces (as stored, or triangles after hygiene)
+    /// with exit code 3, before any heavy work (default: no limit).
+    #[arg(long, value_name = "N")]
+    max_faces: Option<usize>,
     /// Print nothing but errors.
     #[arg(short, long)]
     quiet: bool,
@@ -211,7 +215,7 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         Ok(p) => p,
         Err(e) => return fail(EXIT_USAGE, &e),
     };
-    let loaded = match mesh::load(&args.input) {
+    let loaded = match mesh::load_limited(&args.input, args.max_faces.unwrap_or(usize::MAX)) {
         Ok(l) => l,
         Err(e) => return fail(EXIT_BAD_INPUT, &e),
     };

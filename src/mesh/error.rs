@@ -164,6 +164,15 @@ pub enum ReadErrorKind {
         /// The most such elements those bytes can hold.
         capacity: u64,
     },
+    /// More faces than the caller's limit (`structura simplify --max-faces`):
+    /// raise the limit or simplify the mesh in parts.
+    #[error("{faces} faces, more than the limit of {limit}")]
+    TooManyFaces {
+        /// Faces found (as stored, or triangles after hygiene).
+        faces: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// More than 2³² − 1 vertices or faces: split the mesh.
     #[error("too many {0}: indices are 32-bit")]
     TooLarge(&'static str),

@@ -206,7 +206,30 @@ pub fn read_mesh_bytes(
 /// Any [`ReadError`] of [`read_mesh`], and [`ReadErrorKind::NoValidFaces`]
 /// when hygiene leaves no triangle.
 pub fn load(path: &Path) -> Result<LoadedMesh, ReadError> {
+    load_limited(path, usize::MAX)
+}
+
+/// As [`load`], refusing a mesh of more than `max_faces` faces as stored,
+/// or triangles after hygiene (polygons may triangulate into more), before
+/// any later stage runs.
+///
+/// # Errors
+/// As [`load`], and [`ReadErrorKind::TooManyFaces`].
+pub fn load_limited(path: &Path, max_faces: usize) -> Result<LoadedMesh, ReadError> {
+    let too_many = |faces: usize| {
+        let kind = ReadErrorKind::TooManyFaces {
+            faces,
+            limit: max_faces,
+        };
+        ReadError::new(path, None, kind)
+    };
     let (format, polygons) = read_mesh(path)?;
+    if polygons.face_count() > max_faces {
+        return Err(too_many(polygons.face_count()));
+    }
     let cleaned = clean(&polygons).map_err(|kind| ReadError::new(path, None, kind))?;
+    if cleaned.mesh.face_count() > max_faces {
+        return Err(too_many(cleaned.mesh.face_count()));
+    }
     Ok(LoadedMesh { format, cleaned })
 }

@@ -49,24 +49,26 @@ impl Solver for CbcSolver {
         model.set_parameter("sec", &format!("{}", self.time_limit_seconds));
         let solution = model.solve();
         let raw = solution.raw();
-        let found = raw.is_proven_optimal()
-            || (raw.is_seconds_limit_reached()
-                && raw.number_primal_infeasibilities() == 0
-                && raw.obj_value().is_finite());
-        if raw.is_seconds_limit_reached() && !found {
+        let assignment: Vec<bool> = columns.iter().map(|c| solution.col(*c) > 0.5).collect();
+        if raw.is_proven_optimal() {
+            return Ok(assignment);
+        }
+        if raw.is_seconds_limit_reached() {
+            // At the limit CBC may hand back a point that is no solution
+            // (its status then shows no primal infeasibility): check it.
+            if program.feasible(&assignment) {
+                return Ok(assignment);
+            }
             return Err(SelectionError::TimeOut {
                 seconds: self.time_limit_seconds,
                 variables: program.variables.len(),
                 constraints: program.constraints.len(),
             });
         }
-        if !found {
-            return Err(SelectionError::Solver(format!(
-                "status {:?}, secondary {:?}",
-                raw.status(),
-                raw.secondary_status()
-            )));
-        }
-        Ok(columns.iter().map(|c| solution.col(*c) > 0.5).collect())
+        Err(SelectionError::Solver(format!(
+            "status {:?}, secondary {:?}",
+            raw.status(),
+            raw.secondary_status()
+        )))
     }
 }

@@ -88,8 +88,7 @@ pub fn read_cityjson_bytes(
         path: path.to_path_buf(),
         message,
     };
-    let text = std::str::from_utf8(bytes)
-        .map_err(|e| fail(format!("not UTF-8 text: {e}")))?;
+    let text = std::str::from_utf8(bytes).map_err(|e| fail(format!("not UTF-8 text: {e}")))?;
     let is_seq = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("jsonl"));
