@@ -13,7 +13,7 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 DEMO_INPUT := fixtures/noisy-gable.off
 DEMO_OUTPUT := target/demo/noisy-gable.obj
 
-.PHONY: deps demo test fixtures bench clean
+.PHONY: deps demo test test-long fuzz-corpus fixtures bench clean
 
 deps:
 	@command -v $(CARGO) >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs) first" >&2; exit 1; }
@@ -38,6 +38,14 @@ test: deps
 	$(CARGO) test --all-targets --all-features
 	$(CARGO) test --doc --all-features
 	$(CARGO) test --lib --no-default-features --features num-rational exact::
+
+# The property tests of simplify with many random cases (docs/robustness.md).
+test-long: deps
+	PROPTEST_CASES=256 $(CARGO) test --release --features testing --test simplify_properties -- --nocapture
+
+# Regenerates the fuzz corpus, fuzz/corpus/ (tests/fuzz_corpus.rs).
+fuzz-corpus:
+	STRUCTURA_BLESS=1 $(CARGO) test --test fuzz_corpus bless
 
 # Regenerates fixtures/ from the code that builds them (tests/fixtures.rs).
 fixtures:

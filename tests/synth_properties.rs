@@ -4,8 +4,16 @@ use proptest::prelude::*;
 use structura::mesh::{HygieneCounts, MeshReport};
 use structura::synth::testing;
 
+/// 32 cases, or `PROPTEST_CASES` when set (`with_cases` alone would ignore it).
+fn config() -> ProptestConfig {
+    match std::env::var("PROPTEST_CASES") {
+        Ok(_) => ProptestConfig::default(),
+        Err(_) => ProptestConfig::with_cases(32),
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(32))]
+    #![proptest_config(config())]
 
     #[test]
     fn clean_buildings_are_closed_and_on_their_planes(s in testing::clean_building()) {
