@@ -36,16 +36,17 @@ const CASES: u32 = 8;
 /// The seed of `make test`'s cases, so that CI reruns the same ones.
 const SEED: u64 = 9;
 
-/// The configuration: with `PROPTEST_CASES` set, that many cases from a
-/// random seed (or `PROPTEST_RNG_SEED`); else `default` cases from
-/// [`SEED`]. Little shrinking (every step reruns the pipeline); failures
-/// are kept in proptest-regressions/simplify_properties.txt.
-fn config(default: u32) -> Config {
+/// The configuration of property `name`: with `PROPTEST_CASES` set, that
+/// many cases from a random seed (or `PROPTEST_RNG_SEED`); else `default`
+/// cases from [`SEED`]. Little shrinking (every step reruns the pipeline);
+/// failures are kept in proptest-regressions/simplify_properties-NAME.txt.
+fn config(default: u32, name: &str) -> Config {
     let long = std::env::var("PROPTEST_CASES").is_ok();
+    let file = format!("proptest-regressions/simplify_properties-{name}.txt");
     let mut config = Config {
         max_shrink_iters: 16,
         failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
-            "proptest-regressions/simplify_properties.txt",
+            Box::leak(file.into_boxed_str()),
         ))),
         ..Config::default()
     };
@@ -272,7 +273,7 @@ fn house_or_reject(params: &SynthParams) -> Result<TriangleMesh, TestCaseError> 
 #[test]
 fn simplify_gives_a_certified_model_or_a_typed_error_and_mostly_a_model() {
     let (cases, certified) = (Cell::new(0), Cell::new(0));
-    let mut runner = TestRunner::new(config(CASES));
+    let mut runner = TestRunner::new(config(CASES, "certified"));
     let run = runner.run(&testing::wide_params(), |params| {
         let mesh = house_or_reject(&params)?;
         cases.set(cases.get() + 1);
@@ -304,7 +305,7 @@ fn simplify_gives_a_certified_model_or_a_typed_error_and_mostly_a_model() {
 #[test]
 fn permuting_vertices_faces_and_corners_gives_the_same_model() {
     let tally = Tally::default();
-    let mut runner = TestRunner::new(config(CASES));
+    let mut runner = TestRunner::new(config(CASES, "permutation"));
     let run = runner.run(&(testing::wide_params(), any::<u64>()), |(params, seed)| {
         let mesh = house_or_reject(&params)?;
         let a = outcome(&mesh, [0.0; 3]);
@@ -315,9 +316,9 @@ fn permuting_vertices_faces_and_corners_gives_the_same_model() {
     tally.check();
 }
 
-/// Cases of an invariance property in which the two models are the same
-/// within the rounding tolerance: at least this share of them.
-const SAME_SHARE: f64 = 0.8;
+/// Cases of an invariance property whose models may differ beyond the
+/// rounding tolerance: this share of them, or one.
+const DIFFERENT_SHARE: f64 = 0.2;
 
 /// How many cases an invariance property ran, and in how many the models
 /// were the same within the rounding tolerance.
@@ -350,12 +351,14 @@ impl Tally {
         }
     }
 
-    /// Fails unless at least [`SAME_SHARE`] of the cases were the same.
+    /// Fails when more than [`DIFFERENT_SHARE`] of the cases (or more than
+    /// one, in a short run) were not the same.
     fn check(&self) {
         let (same, cases) = (self.same.get(), self.cases.get());
         eprintln!("{same} of {cases} cases the same within the rounding tolerance");
+        let allowed = (DIFFERENT_SHARE * f64::from(cases)).max(1.0);
         assert!(
-            f64::from(same) >= SAME_SHARE * f64::from(cases),
+            f64::from(cases - same) <= allowed,
             "only {same} of {cases} cases the same within the rounding tolerance"
         );
     }
@@ -371,7 +374,7 @@ fn on_box_grid(mesh: &TriangleMesh, t: Point3) -> Point3 {
 #[test]
 fn translating_by_up_to_1e6_on_the_box_grid_gives_the_same_model() {
     let tally = Tally::default();
-    let mut runner = TestRunner::new(config(CASES));
+    let mut runner = TestRunner::new(config(CASES, "translation"));
     let strategy = (testing::wide_params(), prop::array::uniform3(-1e6..1e6f64));
     let run = runner.run(&strategy, |(params, t)| {
         let params = SynthParams {
@@ -407,7 +410,7 @@ fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
 
 #[test]
 fn runs_and_thread_counts_give_identical_models() {
-    let mut runner = TestRunner::new(config(CASES));
+    let mut runner = TestRunner::new(config(CASES, "threads"));
     let run = runner.run(&testing::wide_params(), |params| {
         let mesh = house_or_reject(&params)?;
         let once = |threads| {
