@@ -47,15 +47,21 @@ impl Solver for CbcSolver {
         model.set_parameter("randomSeed", "1");
         model.set_parameter("randomCbcSeed", "1");
         model.set_parameter("sec", &format!("{}", self.time_limit_seconds));
+        let started = std::time::Instant::now();
         let solution = model.solve();
+        let ran_out = started.elapsed().as_secs_f64() >= self.time_limit_seconds;
         let raw = solution.raw();
         let assignment: Vec<bool> = columns.iter().map(|c| solution.col(*c) > 0.5).collect();
         if raw.is_proven_optimal() {
             return Ok(assignment);
         }
-        if raw.is_seconds_limit_reached() {
-            // At the limit CBC may hand back a point that is no solution
-            // (its status then shows no primal infeasibility): check it.
+        // At the limit CBC may hand back a point that is no solution (its
+        // status then shows no primal infeasibility): check it. Stopped
+        // early in its presolve it may even call the relaxation infeasible
+        // (seen with a limit of 1 µs on easy3d-building), which it never
+        // is: all zeros is a solution. So a run that used its whole time is
+        // a time-out, whatever the status says.
+        if raw.is_seconds_limit_reached() || ran_out {
             if program.feasible(&assignment) {
                 return Ok(assignment);
             }
