@@ -45,9 +45,9 @@ fn config(default: u32, name: &str) -> Config {
     let file = format!("proptest-regressions/simplify_properties-{name}.txt");
     let mut config = Config {
         max_shrink_iters: 16,
-        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
-            Box::leak(file.into_boxed_str()),
-        ))),
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(Box::leak(
+            file.into_boxed_str(),
+        )))),
         ..Config::default()
     };
     if !long {
