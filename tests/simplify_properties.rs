@@ -9,10 +9,9 @@
 //!   [`rounding_tolerance`]: the fitted planes sum the same points in
 //!   another order, so they differ in their last bits; nothing else may.
 //! - Translating the input by up to 1e6 and the result back gives the same
-//!   model within the same tolerance, for translations by multiples of the
-//!   scaffold box's power-of-two grid. Other translations move the rounded
-//!   box (`scaffold::build::enlarged_box`) and may change the model (see
-//!   `an_arbitrary_translation_moves_the_box_and_may_change_the_model`).
+//!   model within the same tolerance (the scaffold box moves with the mesh:
+//!   `an_arbitrary_translation_gives_the_same_model` keeps the case that
+//!   showed it did not when its bounds were rounded to a fixed grid).
 //! - It is identical, to the bit, across runs and thread counts.
 //!
 //! Each case runs the whole pipeline several times, so `make test` runs a
@@ -262,12 +261,12 @@ fn check_close(a: &Model, b: &Model) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// Generates the building, or rejects the case when the generator fails
-/// (see `generator_meshes_a_rotated_scaled_l_gable_at_the_origin`).
-fn house_or_reject(params: &SynthParams) -> Result<TriangleMesh, TestCaseError> {
+/// The generator's mesh of `params`; its failure fails the case (it meshed
+/// 3,000 of 3,000 `wide_params` cases, measured 2026-12-14).
+fn generated(params: &SynthParams) -> Result<TriangleMesh, TestCaseError> {
     generate(params)
         .map(|s| s.mesh)
-        .map_err(|e| TestCaseError::reject(format!("generator: {e}")))
+        .map_err(|e| TestCaseError::fail(format!("generator: {e}")))
 }
 
 #[test]
@@ -275,7 +274,7 @@ fn simplify_gives_a_certified_model_or_a_typed_error_and_mostly_a_model() {
     let (cases, certified) = (Cell::new(0), Cell::new(0));
     let mut runner = TestRunner::new(config(CASES, "certified"));
     let run = runner.run(&testing::wide_params(), |params| {
-        let mesh = house_or_reject(&params)?;
+        let mesh = generated(&params)?;
         cases.set(cases.get() + 1);
         match simplify(&mesh, &Params::default()) {
             Ok(r) => {
@@ -307,7 +306,7 @@ fn permuting_vertices_faces_and_corners_gives_the_same_model() {
     let tally = Tally::default();
     let mut runner = TestRunner::new(config(CASES, "permutation"));
     let run = runner.run(&(testing::wide_params(), any::<u64>()), |(params, seed)| {
-        let mesh = house_or_reject(&params)?;
+        let mesh = generated(&params)?;
         let a = outcome(&mesh, [0.0; 3]);
         let b = outcome(&permuted(&mesh, seed), [0.0; 3]);
         tally.same_or_close(&a, &b, rounding_tolerance(&mesh))
@@ -364,15 +363,8 @@ impl Tally {
     }
 }
 
-/// `t` rounded to a multiple of the smallest power of two at least the
-/// diagonal of `mesh`: a multiple of the scaffold box's grid.
-fn on_box_grid(mesh: &TriangleMesh, t: Point3) -> Point3 {
-    let grid = 2f64.powi(size(mesh).log2().ceil() as i32);
-    t.map(|c| (c / grid).round() * grid)
-}
-
 #[test]
-fn translating_by_up_to_1e6_on_the_box_grid_gives_the_same_model() {
+fn translating_by_up_to_1e6_gives_the_same_model() {
     let tally = Tally::default();
     let mut runner = TestRunner::new(config(CASES, "translation"));
     let strategy = (testing::wide_params(), prop::array::uniform3(-1e6..1e6f64));
@@ -381,8 +373,7 @@ fn translating_by_up_to_1e6_on_the_box_grid_gives_the_same_model() {
             translate: [0.0; 3],
             ..params
         };
-        let mesh = house_or_reject(&params)?;
-        let t = on_box_grid(&mesh, t);
+        let mesh = generated(&params)?;
         let moved = translated(&mesh, t);
         let a = outcome(&mesh, [0.0; 3]);
         let b = outcome(&moved, t);
@@ -412,7 +403,7 @@ fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
 fn runs_and_thread_counts_give_identical_models() {
     let mut runner = TestRunner::new(config(CASES, "threads"));
     let run = runner.run(&testing::wide_params(), |params| {
-        let mesh = house_or_reject(&params)?;
+        let mesh = generated(&params)?;
         let once = |threads| {
             in_pool(threads, || {
                 simplify(&mesh, &Params::default())
@@ -428,15 +419,14 @@ fn runs_and_thread_counts_give_identical_models() {
     run.unwrap();
 }
 
-/// Found by `translating_...` before it kept to the box grid: the scaffold
-/// box is rounded outwards to a power-of-two grid anchored at the origin,
-/// so a translation that is not a multiple of the grid moves the box
-/// relative to the building (here by up to 24 units of 640), and the
-/// selected model changes: 6 vs 7 polygons, volume 11.66e6 vs 9.42e6
-/// (truth 11.69e6), while segmentation agrees to 1e-14.
+/// Found by `translating_...` when the scaffold box was rounded outwards to
+/// a power-of-two grid anchored at the origin: a translation that is not a
+/// multiple of the grid moved the box relative to the building (here by up
+/// to 24 units of 640), and the selected model changed: 6 vs 7 polygons,
+/// volume 11.66e6 vs 9.42e6 (truth 11.69e6), while segmentation agreed to
+/// 1e-14. The box is now enlarged by a pad that depends on its size only.
 #[test]
-#[ignore = "known: the rounded scaffold box is not translation-covariant"]
-fn an_arbitrary_translation_moves_the_box_and_may_change_the_model() {
+fn an_arbitrary_translation_gives_the_same_model() {
     let params = SynthParams {
         kind: structura::synth::Kind::LGable,
         dimensions: Some(structura::synth::Dimensions {
@@ -460,11 +450,11 @@ fn an_arbitrary_translation_moves_the_box_and_may_change_the_model() {
     check_same(&a, &b, rounding_tolerance(&moved)).unwrap();
 }
 
-/// The generator fails on some rotated and scaled buildings at the origin
-/// (and meshes them when translated): found by these properties, which
-/// reject such cases until it is fixed.
+/// Found by these properties: the generator failed (`FaceNotSimple`) on
+/// some rotated and scaled buildings at the origin, as a model vertex at
+/// the origin projected to a 2D coordinate of 6e-64, which the constrained
+/// triangulation (spade) refuses below 2^-142; such remnants are now zero.
 #[test]
-#[ignore = "known generator bug: FaceNotSimple for a rotated, scaled l-gable at the origin"]
 fn generator_meshes_a_rotated_scaled_l_gable_at_the_origin() {
     let params = SynthParams {
         kind: structura::synth::Kind::LGable,

@@ -164,6 +164,15 @@ fn mesh_face(
     let mut ids: Vec<u32> = Vec::new();
     let mut coords: Vec<[f64; 2]> = Vec::new();
     let mut insert = |cdt: &mut ConstrainedDelaunayTriangulation<Point2<f64>>, q: [f64; 2], id| {
+        // spade refuses non-zero coordinates below 2^-142; a model vertex
+        // at the origin can project to such a remnant of rounding.
+        let q = q.map(|c| {
+            if c.abs() < spade::MIN_ALLOWED_VALUE {
+                0.0
+            } else {
+                c
+            }
+        });
         let handle = cdt
             .insert(Point2::new(q[0], q[1]))
             .map_err(|_| not_simple())?;
