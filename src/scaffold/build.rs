@@ -57,18 +57,19 @@ fn validate<N: Number>(
     }
 }
 
-/// The box enlarged by `margin × diagonal` on every side, rounded outwards
-/// to multiples of the largest power of two not above that distance.
+/// The box enlarged on every side by the largest power of two not above
+/// `margin × diagonal`. The pad depends on the box's size only, so the
+/// enlarged box moves with the mesh: rounding the bounds to a grid anchored
+/// at the origin instead (as before 2026-12-14) shifted the box against a
+/// translated building by up to a grid step, which changed the candidates
+/// and, measured on a generated l-gable moved by 6e5, the selected model.
 pub(crate) fn enlarged_box([min, max]: [[f64; 3]; 2], margin: f64) -> [[f64; 3]; 2] {
     let diagonal = (0..3)
         .map(|i| (max[i] - min[i]).powi(2))
         .sum::<f64>()
         .sqrt();
-    let pad = margin * diagonal;
-    let grid = f64::powi(2.0, pad.log2().floor() as i32);
-    let lower = min.map(|c| ((c - pad) / grid).floor() * grid);
-    let upper = max.map(|c| ((c + pad) / grid).ceil() * grid);
-    [lower, upper]
+    let pad = f64::powi(2.0, (margin * diagonal).log2().floor() as i32);
+    [min.map(|c| c - pad), max.map(|c| c + pad)]
 }
 
 fn plane_pairs<N: Number>(input: &ScaffoldInput<N>, params: &ScaffoldParams) -> Vec<[PlaneId; 2]> {

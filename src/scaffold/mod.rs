@@ -75,9 +75,8 @@ pub enum LineSet {
 #[serde(default, deny_unknown_fields)]
 pub struct ScaffoldParams {
     /// How far the mesh's bounding box is enlarged on every side, relative to
-    /// its diagonal (default 0.05). The box bounds are then rounded outwards
-    /// to a power-of-two grid no coarser than the margin, so the box planes
-    /// have small exact coefficients.
+    /// its diagonal (default 0.05), rounded down to a power of two; the box
+    /// moves with the mesh when it is translated.
     pub box_margin: f64,
     /// How far lines reach (default [`Extent::Box`]).
     pub extent: Extent,
