@@ -47,6 +47,17 @@ impl Solver for CbcSolver {
         model.set_parameter("randomSeed", "1");
         model.set_parameter("randomCbcSeed", "1");
         model.set_parameter("sec", &format!("{}", self.time_limit_seconds));
+        // Primal heuristics and the Gomory, knapsack, flow cover, mixed
+        // integer rounding and two-step MIR cuts cost more than they save on
+        // these programs (clique and probing cuts stay). Measured
+        // 2026-12-14 on 36 generator buildings and the 3 shared real
+        // meshes: CBC's time 5.10 s → 1.56 s in all (easy3d-building
+        // 116 → 46 ms, easy3d-house 3.3 → 0.79 s); small programs within a
+        // few ms. Solutions stay proven optimal, up to CBC's tolerances
+        // (equal energies, or 1e-7 apart where the default stopped early).
+        for cut in ["heuristics", "gomory", "knapsack", "flow", "mixed", "twomir"] {
+            model.set_parameter(cut, "off");
+        }
         let started = std::time::Instant::now();
         let solution = model.solve();
         let ran_out = started.elapsed().as_secs_f64() >= self.time_limit_seconds;
