@@ -65,27 +65,52 @@ pub fn coverage<N: Number>(
             regions,
         });
     }
+    Ok(coverage_with(scaffold, candidates, |p, visit| {
+        triangles[p].iter().for_each(|&t| visit(t));
+    }))
+}
+
+/// As [`coverage`], with region plane `p`'s triangles handed one by one to
+/// the visitor by `triangles_of(p, visitor)` when that plane's turn comes.
+/// Planes are indexed one at a time and triangles projected as they come,
+/// so only one plane's projected triangles and R-tree are held at once: at
+/// 1M input faces (measured 2026-12-14, `structura simplify` of a generated
+/// l-hip), copies of every plane's triangles in 3D and all planes' R-trees
+/// held together had raised the process's peak from 247 MB to 386 MB.
+pub fn coverage_with<N: Number>(
+    scaffold: &Scaffold<N>,
+    candidates: &Candidates,
+    mut triangles_of: impl FnMut(usize, &mut dyn FnMut([Point3; 3])),
+) -> Vec<Coverage> {
+    let regions = scaffold.region_count();
     let positions: Vec<Point3> = scaffold.vertices.iter().map(|v| v.point.to_f64()).collect();
-    let frames: Vec<Frame> = scaffold.planes[..regions].iter().map(Frame::of).collect();
-    let indexes: Vec<PlaneTriangles> = (0..regions)
-        .map(|p| PlaneTriangles::new(&frames[p], &triangles[p]))
-        .collect();
-    Ok(candidates
-        .faces
-        .iter()
-        .map(|face| {
-            let p = face.plane.index();
+    let mut by_plane: Vec<Vec<usize>> = vec![Vec::new(); regions];
+    for (i, face) in candidates.faces.iter().enumerate() {
+        by_plane[face.plane.index()].push(i);
+    }
+    let mut result = vec![Coverage::default(); candidates.faces.len()];
+    for (p, faces) in by_plane.iter().enumerate() {
+        if faces.is_empty() {
+            continue;
+        }
+        let frame = Frame::of(&scaffold.planes[p]);
+        let mut projected = Vec::new();
+        triangles_of(p, &mut |t| projected.push(project(&frame, t)));
+        let index = PlaneTriangles::new(projected);
+        for &i in faces {
+            let face = &candidates.faces[i];
             let ring = |r: &[PointId]| {
                 r.iter()
-                    .map(|v| frames[p].project_f64(&positions[v.index()]))
+                    .map(|v| frame.project_f64(&positions[v.index()]))
                     .collect::<Vec<Point2>>()
             };
             let rings: Vec<Vec<Point2>> = std::iter::once(ring(&face.outer))
                 .chain(face.holes.iter().map(|h| ring(h)))
                 .collect();
-            indexes[p].cover(&rings, frames[p].area_factor())
-        })
-        .collect())
+            result[i] = index.cover(&rings, frame.area_factor());
+        }
+    }
+    result
 }
 
 /// One plane's projected triangles (counter-clockwise) and their R-tree.
@@ -94,19 +119,18 @@ struct PlaneTriangles {
     tree: RTree<GeomWithData<Rectangle<Point2>, usize>>,
 }
 
+/// Triangle `t` in `frame`'s 2D coordinates, counter-clockwise.
+fn project(frame: &Frame, t: [Point3; 3]) -> [Point2; 3] {
+    let [a, b, c] = t.map(|p| frame.project_f64(&p));
+    if cross(a, b, c) < 0.0 {
+        [a, c, b]
+    } else {
+        [a, b, c]
+    }
+}
+
 impl PlaneTriangles {
-    fn new(frame: &Frame, triangles: &[[Point3; 3]]) -> Self {
-        let triangles: Vec<[Point2; 3]> = triangles
-            .iter()
-            .map(|t| {
-                let [a, b, c] = t.map(|p| frame.project_f64(&p));
-                if cross(a, b, c) < 0.0 {
-                    [a, c, b]
-                } else {
-                    [a, b, c]
-                }
-            })
-            .collect();
+    fn new(triangles: Vec<[Point2; 3]>) -> Self {
         let boxes = triangles
             .iter()
             .enumerate()

@@ -57,8 +57,9 @@ pub fn document<N: Number>(
     params: &Params,
 ) -> Result<String, crate::Error> {
     let analysis = analyse(mesh, params)?;
-    let (input, _, ground) =
+    let (input, support) =
         scaffold_input(mesh, &analysis, params.ground, params.merge_angle_degrees)?;
+    let ground = support.ground.is_some();
     let input: ScaffoldInput<N> = convert_input(&input);
     let scaffold = build_scaffold(&input, &params.scaffold)?;
     let candidates = arrange(&scaffold);

@@ -13,9 +13,9 @@ use serde::Serialize;
 use crate::arrangement::{Candidates, arrange};
 use crate::assembly::certificate::self_intersections;
 use crate::assembly::{Assembled, assemble};
-use crate::coverage::{Coverage, coverage};
+use crate::coverage::{Coverage, coverage_with};
 use crate::exact::{ExactPlane, Rational};
-use crate::mesh::{HygieneCounts, MeshReport, Point3, TriangleMesh};
+use crate::mesh::{FaceId, HygieneCounts, MeshReport, Point3, TriangleMesh};
 use crate::params::{Ground, Params};
 use crate::scaffold::{PlaneId, Scaffold, ScaffoldError, ScaffoldInput, build_scaffold};
 use crate::selection::{
@@ -115,9 +115,10 @@ pub fn simplify_with_progress(
     progress("segmentation");
     let analysis = timed(&mut times.analysis, || analyse(mesh, params))?;
     progress("exact scaffold");
-    let (input, triangles, ground_added) = timed(&mut times.scaffold, || {
+    let (input, source) = timed(&mut times.scaffold, || {
         scaffold_input(mesh, &analysis, params.ground, params.merge_angle_degrees)
     })?;
+    let ground_added = source.ground.is_some();
     let scaffold = timed(&mut times.scaffold, || {
         build_scaffold(&input, &params.scaffold)
     })?;
@@ -125,8 +126,10 @@ pub fn simplify_with_progress(
     let candidates = timed(&mut times.arrangement, || arrange(&scaffold));
     progress("coverage");
     let coverage = timed(&mut times.coverage, || {
-        coverage(&scaffold, &candidates, &triangles)
-    })?;
+        coverage_with(&scaffold, &candidates, |p, visit| {
+            source.triangles(mesh, p, visit)
+        })
+    });
     progress("face selection (CBC)");
     let program = timed(&mut times.selection, || {
         BinaryProgram::new(
@@ -214,14 +217,44 @@ fn normalisation(mesh: &TriangleMesh) -> Normalisation {
     }
 }
 
+/// The input triangles behind each region plane's coverage, kept as face
+/// ids (not copies of the triangles) until coverage reads them one plane at
+/// a time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CoverageSource {
+    /// The faces of each region (the structure graph's nodes, in order).
+    pub faces: Vec<Vec<FaceId>>,
+    /// The height of the added ground plane (the last region plane), which
+    /// is covered by every face of the mesh projected vertically onto it.
+    pub ground: Option<f64>,
+}
+
+impl CoverageSource {
+    /// Hands region plane `plane`'s triangles to `visit`, one by one.
+    pub fn triangles(&self, mesh: &TriangleMesh, plane: usize, visit: &mut dyn FnMut([Point3; 3])) {
+        match self.faces.get(plane) {
+            Some(faces) => faces.iter().for_each(|&f| visit(mesh.corners(f))),
+            None => {
+                let z = self.ground.expect("the ground plane follows the regions");
+                for t in &mesh.triangles {
+                    visit(t.map(|v| {
+                        let [x, y, _] = mesh.positions[v.index()];
+                        [x, y, z]
+                    }));
+                }
+            }
+        }
+    }
+}
+
 /// The important regions' planes made exact, the graph's edges, each plane's
 /// triangles, and the ground plane when asked for (or, in `auto`, when the
 /// mesh is open): `z = lowest`, adjacent to the regions that come within the
 /// distance threshold of it, covered by the mesh's vertical projection. In
 /// `auto`, no ground plane is added when a region already lies there
 /// (within `merge_angle_degrees` of horizontal and the distance threshold).
-/// Returns the scaffold's input, the triangles of each of its planes, and
-/// whether the ground plane was added.
+/// Returns the scaffold's input and where each of its region planes'
+/// triangles come from.
 ///
 /// # Errors
 /// [`ScaffoldError::BadPlane`] when a fitted plane or the ground height is
@@ -231,16 +264,15 @@ pub fn scaffold_input(
     analysis: &Analysis,
     ground: Ground,
     merge_angle_degrees: f64,
-) -> Result<(ScaffoldInput<Rational>, Vec<Vec<[Point3; 3]>>, bool), ScaffoldError> {
+) -> Result<(ScaffoldInput<Rational>, CoverageSource), ScaffoldError> {
     let graph = &analysis.structure.graph;
-    let corners = |f: &crate::mesh::FaceId| mesh.corners(*f);
     let mut planes: Vec<ExactPlane<Rational>> = Vec::new();
-    let mut triangles: Vec<Vec<[Point3; 3]>> = Vec::new();
+    let mut faces = Vec::new();
     for (i, region) in graph.node_weights().enumerate() {
         let plane = ExactPlane::from_f64(region.plane.normal, region.plane.offset)
             .ok_or(ScaffoldError::BadPlane(i as u32))?;
         planes.push(plane);
-        triangles.push(region.faces.iter().map(corners).collect());
+        faces.push(region.faces.clone());
     }
     let mut adjacency: Vec<[PlaneId; 2]> = graph
         .edge_indices()
@@ -274,20 +306,6 @@ pub fn scaffold_input(
                 adjacency.push([PlaneId(i as u32), id]);
             }
         }
-        triangles.push(
-            mesh.triangles
-                .iter()
-                .map(|t| {
-                    t.map(|v| {
-                        [
-                            mesh.positions[v.index()][0],
-                            mesh.positions[v.index()][1],
-                            z,
-                        ]
-                    })
-                })
-                .collect(),
-        );
     }
     Ok((
         ScaffoldInput {
@@ -295,8 +313,10 @@ pub fn scaffold_input(
             adjacency,
             bounding_box,
         },
-        triangles,
-        height.is_some(),
+        CoverageSource {
+            faces,
+            ground: height,
+        },
     ))
 }
 

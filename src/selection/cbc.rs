@@ -55,7 +55,14 @@ impl Solver for CbcSolver {
         // 116 → 46 ms, easy3d-house 3.3 → 0.79 s); small programs within a
         // few ms. Solutions stay proven optimal, up to CBC's tolerances
         // (equal energies, or 1e-7 apart where the default stopped early).
-        for cut in ["heuristics", "gomory", "knapsack", "flow", "mixed", "twomir"] {
+        for cut in [
+            "heuristics",
+            "gomory",
+            "knapsack",
+            "flow",
+            "mixed",
+            "twomir",
+        ] {
             model.set_parameter(cut, "off");
         }
         let started = std::time::Instant::now();
