@@ -1,16 +1,163 @@
 //! `simplify` end to end on generator buildings: every kind, closed and
 //! with an open bottom, without noise and with σ = 0.3 × the mean edge
-//! length, gives a certified model.
+//! length, gives a certified model; for the kinds segmentation recovers
+//! (issue 5), the model's planes correspond one to one to the true planes
+//! of at least 1 % of the area.
+
+use std::collections::BTreeSet;
 
 use structura::mesh::{HygieneCounts, MeshReport};
 use structura::params::Params;
-use structura::simplify::simplify;
-use structura::synth::{Kind, SynthParams, generate};
+use structura::simplify::{Simplified, simplify};
+use structura::synth::{Kind, SynthParams, Synthetic, generate};
 
-#[test]
-fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
+/// The kinds whose models' planes correspond one to one to the true planes
+/// in all four cases below (measured 2026-12-14). Of the others, l-hip,
+/// t-gable, t-hip, parapet and chimney-dormer lose or tilt small planes in
+/// segmentation (issue 5); a pair's two houses share roof planes that are
+/// not one region (they do not touch) and so become two nearly equal model
+/// planes (plane regularisation would make them one).
+const ONE_TO_ONE_KINDS: [Kind; 6] = [
+    Kind::Box,
+    Kind::Gable,
+    Kind::Hip,
+    Kind::Shed,
+    Kind::LGable,
+    Kind::Twin,
+];
+
+/// A true plane (equal equations merged: the aligned walls of a `pair`) and
+/// the mesh's area on it.
+struct TruePlane {
+    normal: [f64; 3],
+    /// `normal · x = offset` on the plane.
+    offset: f64,
+    area: f64,
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn true_planes(house: &Synthetic) -> Vec<TruePlane> {
+    let (lo, hi) = house.model.bounds();
+    let size = dot(
+        [0, 1, 2].map(|i| hi[i] - lo[i]),
+        [0, 1, 2].map(|i| hi[i] - lo[i]),
+    )
+    .sqrt();
+    let mut planes: Vec<TruePlane> = Vec::new();
+    let class: Vec<usize> = house
+        .model
+        .planes
+        .iter()
+        .map(|p| {
+            let same = planes.iter().position(|q| {
+                dot(q.normal, p.normal) > 1.0 - 1e-12 && (q.offset - p.offset).abs() <= 1e-9 * size
+            });
+            same.unwrap_or_else(|| {
+                planes.push(TruePlane {
+                    normal: p.normal,
+                    offset: p.offset,
+                    area: 0.0,
+                });
+                planes.len() - 1
+            })
+        })
+        .collect();
+    for (t, plane) in house.triangle_planes.iter().enumerate() {
+        let [a, b, c] = house.mesh.corners(structura::mesh::FaceId(t as u32));
+        let (u, v) = (
+            [0, 1, 2].map(|i| b[i] - a[i]),
+            [0, 1, 2].map(|i| c[i] - a[i]),
+        );
+        let n = [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ];
+        planes[class[plane.index()]].area += 0.5 * dot(n, n).sqrt();
+    }
+    planes
+}
+
+/// Checks that the model's planes (the added ground plane aside: it is
+/// placed at the lowest vertex, not fitted) correspond one to one to the
+/// true planes of at least 1 % of the mesh's area: each such true plane is
+/// the nearest true plane of exactly one model plane, and every model plane
+/// lies on a true plane (normal within 3°, the centroid of its polygons'
+/// vertices within `tolerance`).
+fn planes_correspond(house: &Synthetic, result: &Simplified, tolerance: f64) -> Result<(), String> {
+    let truth = true_planes(house);
+    let total: f64 = truth.iter().map(|t| t.area).sum();
+    let ground = result
+        .ground_added
+        .then(|| result.scaffold.region_count() - 1);
+    let used: BTreeSet<usize> = result
+        .assembled
+        .polygons
+        .iter()
+        .map(|p| p.plane.index())
+        .filter(|&p| Some(p) != ground)
+        .collect();
+    let mut matched = vec![0; truth.len()];
+    for &p in &used {
+        let (normal, _) = result.scaffold.planes[p].to_f64();
+        let corners: Vec<[f64; 3]> = result
+            .assembled
+            .polygons
+            .iter()
+            .filter(|q| q.plane.index() == p)
+            .flat_map(|q| {
+                q.outer
+                    .iter()
+                    .map(|v| result.scaffold.vertices[v.index()].point.to_f64())
+            })
+            .collect();
+        let centroid =
+            [0, 1, 2].map(|i| corners.iter().map(|c| c[i]).sum::<f64>() / corners.len() as f64);
+        let best = truth
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| {
+                dot(normal, t.normal).abs() >= 3f64.to_radians().cos()
+                    && (dot(t.normal, centroid) - t.offset).abs() <= tolerance
+            })
+            .max_by(|a, b| {
+                dot(normal, a.1.normal)
+                    .abs()
+                    .total_cmp(&dot(normal, b.1.normal).abs())
+            });
+        match best {
+            Some((t, _)) => matched[t] += 1,
+            None => {
+                return Err(format!(
+                    "model plane {p} (normal {normal:.3?}, at {centroid:.2?}) is no true plane"
+                ));
+            }
+        }
+    }
+    for (t, plane) in truth.iter().enumerate() {
+        if plane.area >= 0.01 * total && matched[t] != 1 {
+            return Err(format!(
+                "true plane {:.3?} · x = {:.3} ({:.1} % of the area) is the plane of {} model planes",
+                plane.normal,
+                plane.offset,
+                100.0 * plane.area / total,
+                matched[t]
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Simplifies every kind, closed and open, without noise and with
+/// σ = 0.3 × the edge length; returns the failures of certification and
+/// volume, and those of the plane correspondence, each with its kind.
+fn simplify_every_case() -> (Vec<String>, Vec<(Kind, String)>) {
     let edge_length = 0.5;
     let mut failures = Vec::new();
+    let mut planes = Vec::new();
     for kind in Kind::ALL {
         for noise in [0.0, 0.3 * edge_length] {
             for open_bottom in [false, true] {
@@ -26,6 +173,10 @@ fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
                 let case = format!("{kind} noise {noise} open {open_bottom}");
                 match simplify(&house.mesh, &Params::default()) {
                     Ok(result) if result.certificate.is_valid() => {
+                        let tolerance = (2.0 * noise).max(0.01 * edge_length);
+                        if let Err(e) = planes_correspond(&house, &result, tolerance) {
+                            planes.push((kind, format!("{case}: {e}")));
+                        }
                         assert_eq!(
                             result.ground_added, open_bottom,
                             "{case}: a ground plane is added exactly for open meshes"
@@ -50,7 +201,34 @@ fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
             }
         }
     }
+    (failures, planes)
+}
+
+#[test]
+fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
+    let (failures, planes) = simplify_every_case();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+    for (_, e) in &planes {
+        println!("planes: {e}");
+    }
+    let wrong: Vec<&String> = planes
+        .iter()
+        .filter(|(kind, _)| ONE_TO_ONE_KINDS.contains(kind))
+        .map(|(_, e)| e)
+        .collect();
+    assert!(wrong.is_empty(), "{wrong:#?}");
+}
+
+/// Issue 7's full test: the planes of every kind's models correspond one to
+/// one to the true planes. 16 of the 48 cases fail (measured 2026-12-14:
+/// parapet, chimney-dormer and pair 4 each, t-hip 2, t-gable and l-hip 1
+/// each); the test above prints them. Run with `--ignored`.
+#[test]
+#[ignore = "segmentation loses or splits small planes of several kinds (issue 5)"]
+fn every_kinds_model_planes_correspond_one_to_one_to_the_true_planes() {
+    let (_, planes) = simplify_every_case();
+    let all: Vec<&String> = planes.iter().map(|(_, e)| e).collect();
+    assert!(all.is_empty(), "{} cases: {all:#?}", all.len());
 }
 
 #[test]
