@@ -29,7 +29,11 @@ fn main() {
         }
     }
     let real = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/real");
-    for file in ["easy3d-building.off", "easy3d-domik.obj", "easy3d-house.obj"] {
+    for file in [
+        "easy3d-building.off",
+        "easy3d-domik.obj",
+        "easy3d-house.obj",
+    ] {
         match structura::mesh::load(&real.join(file)) {
             Ok(loaded) => meshes.push((file.to_string(), loaded.cleaned.mesh)),
             Err(e) => eprintln!("skipped: {e}"),

@@ -186,9 +186,7 @@ fn simplify_every_case() -> (Vec<String>, Vec<(Kind, String)>) {
                             .unwrap();
                         let truth = house.model.volume();
                         // Details may be simplified away; the bulk must be there.
-                        // `twin`'s two roofs are not both recovered by
-                        // segmentation yet (issue 5): its bound is wider.
-                        let bound = if kind == Kind::Twin { 0.2 } else { 0.1 };
+                        let bound = 0.1;
                         if (volume - truth).abs() > bound * truth {
                             failures.push(format!("{case}: volume {volume:.1} vs {truth:.1}"));
                         }

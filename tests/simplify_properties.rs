@@ -316,8 +316,9 @@ fn permuting_vertices_faces_and_corners_gives_the_same_model() {
 }
 
 /// Cases of an invariance property whose models may differ beyond the
-/// rounding tolerance: this share of them, or one.
-const DIFFERENT_SHARE: f64 = 0.2;
+/// rounding tolerance: this share of them, or one. Measured: 1 of 151
+/// (permutation) and 0 of 150 (translation) in long runs.
+const DIFFERENT_SHARE: f64 = 0.05;
 
 /// How many cases an invariance property ran, and in how many the models
 /// were the same within the rounding tolerance.
