@@ -153,7 +153,10 @@ fn check(kind: Kind, seed: u64, noise: f64) -> String {
         assert_eq!(
             found.len(),
             1,
-            "{kind} seed {seed} noise {noise}: patch {patch} ({truth:?}) maps to {} regions",
+            "{kind} seed {seed} noise {noise}: patch {patch} ({:.2} % of the area, {:?} {:.3?}) maps to {} regions",
+            100.0 * p.area[patch] / total,
+            truth.semantic,
+            truth.normal,
             found.len()
         );
         let fitted = regions[found[0]].plane;
