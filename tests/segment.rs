@@ -241,13 +241,22 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
 
 /// The full acceptance test: 34 of 96 cases fail (box 0, gable 0,
 /// hip 2, pair 3, twin 5, t-gable 6, chimney-dormer 9, l-hip 9 of 12),
-/// measured 2026-12-14 with settling. Known failures: small planes that lie
-/// within the distance threshold of their neighbours throughout (a twin's
-/// 0.44 m step wall, dormer fronts and tops, the small hip of an L-hip wing)
-/// are taken whole by their neighbours' regions, and no region has their
-/// plane; at noise σ = half the edge length the normals of small roof
-/// planes are 3–9° off, as border faces count in their fits. Run with
-/// `--ignored`.
+/// measured 2026-12-14 with settling. Known failures:
+/// - 13 cases: a patch of 1.0–1.6 % of the area gets no important region.
+///   These planes are smaller than what growing resolves: a twin's 0.44 m
+///   step wall lies within the distance threshold (the mean edge length,
+///   0.5 m) of its neighbours throughout, and a dormer's top (about
+///   2 × 2.5 m) is narrower than the k-ring (k = 3, about 1.5 m around
+///   each vertex), so no face's normal tells it from the roof and the
+///   roof's region takes it (tried: regrowing sets of faces whose normals
+///   disagree with their region's plane finds none there).
+/// - 17 cases: at noise σ = a quarter or half of the edge length, small
+///   roof planes (hip ends, a T's cross roof) come out 3–9° off, tilted by
+///   a band of the neighbouring wall that growing took and that fits the
+///   tilted plane better than the wall's own, so settling keeps it.
+/// - 2 cases: one plane split in two regions; 2: a missing graph edge.
+///
+/// Run with `--ignored`.
 #[test]
 #[ignore = "known failures on hip, chimney-dormer, l-hip, t-gable, twin and pair; see the doc comment"]
 fn every_kind_planes_and_adjacency_are_recovered() {
