@@ -73,13 +73,20 @@ fn easy3d() -> Case {
     let mesh = &loaded.cleaned.mesh;
     let params = structura::params::Params::default();
     let analysis = structura::structure::analyse(mesh, &params).unwrap();
-    let (input, triangles, _) = structura::simplify::scaffold_input(
+    let (input, source) = structura::simplify::scaffold_input(
         mesh,
         &analysis,
         params.ground,
         params.merge_angle_degrees,
     )
     .unwrap();
+    let triangles = (0..input.planes.len())
+        .map(|p| {
+            let mut triangles = Vec::new();
+            source.triangles(mesh, p, &mut |t| triangles.push(t));
+            triangles
+        })
+        .collect();
     Case { input, triangles }
 }
 

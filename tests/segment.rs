@@ -45,17 +45,7 @@ struct Patches {
 }
 
 fn area(s: &Synthetic, f: FaceId) -> f64 {
-    let [a, b, c] = s.mesh.corners(f);
-    let (u, v) = (
-        [0, 1, 2].map(|i| b[i] - a[i]),
-        [0, 1, 2].map(|i| c[i] - a[i]),
-    );
-    let n = [
-        u[1] * v[2] - u[2] * v[1],
-        u[2] * v[0] - u[0] * v[2],
-        u[0] * v[1] - u[1] * v[0],
-    ];
-    0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt()
+    s.mesh.face_area(f)
 }
 
 fn patches(s: &Synthetic, topology: &Topology) -> Patches {

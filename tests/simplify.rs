@@ -66,17 +66,8 @@ fn true_planes(house: &Synthetic) -> Vec<TruePlane> {
         })
         .collect();
     for (t, plane) in house.triangle_planes.iter().enumerate() {
-        let [a, b, c] = house.mesh.corners(structura::mesh::FaceId(t as u32));
-        let (u, v) = (
-            [0, 1, 2].map(|i| b[i] - a[i]),
-            [0, 1, 2].map(|i| c[i] - a[i]),
-        );
-        let n = [
-            u[1] * v[2] - u[2] * v[1],
-            u[2] * v[0] - u[0] * v[2],
-            u[0] * v[1] - u[1] * v[0],
-        ];
-        planes[class[plane.index()]].area += 0.5 * dot(n, n).sqrt();
+        planes[class[plane.index()]].area +=
+            house.mesh.face_area(structura::mesh::FaceId(t as u32));
     }
     planes
 }

@@ -75,6 +75,11 @@ impl TriangleMesh {
         self.triangles[f.index()].map(|v| self.positions[v.index()])
     }
 
+    /// The area of triangle `f`.
+    pub fn face_area(&self, f: FaceId) -> f64 {
+        report::triangle_area(self.corners(f))
+    }
+
     /// Number of vertices.
     pub fn vertex_count(&self) -> usize {
         self.positions.len()

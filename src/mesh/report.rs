@@ -164,9 +164,7 @@ impl MeshReport {
             manifold: non_manifold_edges == 0 && non_manifold_vertices == 0,
             consistently_oriented: facts.inconsistent.iter().all(|&b| !b),
             bounding_box: bounding_box(&mesh.positions),
-            surface_area: (0..faces)
-                .map(|f| triangle_area(mesh.corners(FaceId(f as u32))))
-                .sum(),
+            surface_area: (0..faces).map(|f| mesh.face_area(FaceId(f as u32))).sum(),
             volume,
             mean_edge_length: mean_edge_length(mesh, topology),
             hygiene: *hygiene,

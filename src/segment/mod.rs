@@ -237,11 +237,7 @@ fn check_region(r: usize, region: &Region, mesh: &TriangleMesh) -> Result<(), St
     if ((n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt() - 1.0).abs() > 1e-9 {
         return Err(format!("region {r} has a normal of length other than 1"));
     }
-    let area: f64 = region
-        .faces
-        .iter()
-        .map(|&f| state::face_area(mesh, f))
-        .sum();
+    let area: f64 = region.faces.iter().map(|&f| mesh.face_area(f)).sum();
     if (area - region.area).abs() > 1e-9 * area.max(1.0) {
         return Err(format!(
             "region {r} has area {} but its faces {area}",

@@ -141,7 +141,7 @@ impl RegionState {
         faces.sort_unstable();
         Region {
             plane: frame.fitted(&self.plane),
-            area: faces.iter().map(|&f| face_area(frame.mesh, f)).sum(),
+            area: faces.iter().map(|&f| frame.mesh.face_area(f)).sum(),
             faces,
         }
     }
@@ -171,11 +171,6 @@ pub fn mean_edge_length(mesh: &TriangleMesh, topology: &Topology) -> f64 {
         .map(|&[a, b]| norm(sub(mesh.positions[a.index()], mesh.positions[b.index()])))
         .sum();
     total / topology.edge_count().max(1) as f64
-}
-
-/// Area of triangle `f`.
-pub(crate) fn face_area(mesh: &TriangleMesh, f: FaceId) -> f64 {
-    0.5 * norm(area_vector(mesh, f))
 }
 
 fn area_vector(mesh: &TriangleMesh, f: FaceId) -> Point3 {
