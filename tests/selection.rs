@@ -15,8 +15,8 @@ use structura::coverage::{Coverage, coverage};
 use structura::exact::Rational;
 use structura::scaffold::{Extent, Scaffold, ScaffoldInput, ScaffoldParams, build_scaffold};
 use structura::selection::{
-    BinaryProgram, BruteForce, CbcSolver, Normalisation, SelectionError, SelectionParams, Solver,
-    select,
+    BinaryProgram, BruteForce, CbcSolver, Normalisation, SelectionError, SelectionParams, Solved,
+    Solver, select,
 };
 use structura::synth::{Kind, SynthParams, Synthetic, generate};
 
@@ -119,6 +119,35 @@ fn the_true_faces_of_generator_buildings_are_selected() {
         assert_eq!(selection.faces, covered, "{kind}");
         assert_true_area(kind, &house, &candidates, &selection);
     }
+}
+
+/// Hands back a fixed answer, as a solver stopped by its time limit would.
+struct Stopped(Vec<bool>);
+
+impl Solver for Stopped {
+    fn solve(&self, _: &BinaryProgram) -> Result<Solved, SelectionError> {
+        Ok(Solved {
+            assignment: self.0.clone(),
+            optimal: false,
+        })
+    }
+}
+
+#[test]
+fn a_selection_says_whether_it_is_proven_optimal() {
+    let (house, input, triangles) = building(Kind::Gable, Planes::ThroughCorners);
+    let (_, candidates, cover) = stages(&input, &triangles, Extent::Box);
+    let program = BinaryProgram::new(
+        &candidates,
+        &cover,
+        normalisation(&house),
+        &SelectionParams::default(),
+    );
+    let best = select(&program, &CBC).unwrap();
+    assert!(best.optimal);
+    let answer = CBC.solve(&program).unwrap().assignment;
+    let stopped = select(&program, &Stopped(answer)).unwrap();
+    assert_eq!((stopped.faces, stopped.optimal), (best.faces, false));
 }
 
 #[test]
@@ -227,7 +256,8 @@ proptest! {
         let params = SelectionParams { lambda_fitting: lambdas[0], lambda_coverage: lambdas[1], lambda_complexity: lambdas[2], ..SelectionParams::default() };
         let program = BinaryProgram::new(&candidates, &cover, normalisation(&house), &params);
         let cbc = CBC.solve(&program).unwrap();
-        let brute = BruteForce.solve(&program).unwrap();
+        prop_assert!(cbc.optimal, "CBC proves its answer optimal without a time-out");
+        let (cbc, brute) = (cbc.assignment, BruteForce.solve(&program).unwrap().assignment);
         prop_assert!(program.feasible(&cbc));
         prop_assert!((program.value(&cbc) - program.value(&brute)).abs() < 1e-7, "cbc {} vs brute {}", program.value(&cbc), program.value(&brute));
     }

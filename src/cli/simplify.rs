@@ -168,6 +168,8 @@ struct Counts {
     variables: usize,
     constraints: usize,
     selected_faces: usize,
+    /// False when the solver's time limit left a feasible but unproven selection.
+    selection_proven_optimal: bool,
     output_polygons: usize,
     output_triangles: usize,
 }
@@ -188,6 +190,7 @@ fn counts(s: &Simplified, input: &structura::mesh::TriangleMesh) -> Counts {
         variables: s.program_size.0,
         constraints: s.program_size.1,
         selected_faces: s.selection.faces.len(),
+        selection_proven_optimal: s.selection.optimal,
         output_polygons: s.assembled.polygons.len(),
         output_triangles: s.mesh.triangles.len(),
     }
@@ -334,8 +337,15 @@ fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified) {
         c.candidates, c.variables, c.constraints
     );
     println!(
-        "  output            {} faces selected, {} polygons, {} triangles",
-        c.selected_faces, c.output_polygons, c.output_triangles
+        "  output            {} faces selected{}, {} polygons, {} triangles",
+        c.selected_faces,
+        if c.selection_proven_optimal {
+            ""
+        } else {
+            " (the best found in the time limit, not proven optimal)"
+        },
+        c.output_polygons,
+        c.output_triangles
     );
     let r = &s.certificate.report;
     println!(

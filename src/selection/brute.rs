@@ -1,6 +1,6 @@
 //! An exhaustive solver for tiny programs: the test oracle for CBC.
 
-use super::{BinaryProgram, SelectionError, Solver, Variable};
+use super::{BinaryProgram, SelectionError, Solved, Solver, Variable};
 
 /// Tries every assignment of the face variables; the edge-use and sharp
 /// variables then take their cheapest feasible values. For at most 22 faces.
@@ -8,7 +8,7 @@ use super::{BinaryProgram, SelectionError, Solver, Variable};
 pub struct BruteForce;
 
 impl Solver for BruteForce {
-    fn solve(&self, program: &BinaryProgram) -> Result<Vec<bool>, SelectionError> {
+    fn solve(&self, program: &BinaryProgram) -> Result<Solved, SelectionError> {
         let faces: Vec<usize> = (0..program.variables.len())
             .filter(|&v| matches!(program.variables[v], Variable::Face(_)))
             .collect();
@@ -29,8 +29,11 @@ impl Solver for BruteForce {
                 }
             }
         }
-        best.map(|(_, a)| a)
-            .ok_or_else(|| SelectionError::Solver("no feasible assignment".into()))
+        best.map(|(_, assignment)| Solved {
+            assignment,
+            optimal: true,
+        })
+        .ok_or_else(|| SelectionError::Solver("no feasible assignment".into()))
     }
 }
 

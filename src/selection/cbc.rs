@@ -2,7 +2,7 @@
 
 use coin_cbc::{Model, Sense};
 
-use super::{BinaryProgram, SelectionError, Solver};
+use super::{BinaryProgram, SelectionError, Solved, Solver};
 
 /// The COIN-OR branch-and-cut solver (Debian's libcbc, single-threaded:
 /// coin_cbc's default `singlethread-cbc` feature serialises calls, since
@@ -14,7 +14,7 @@ pub struct CbcSolver {
 }
 
 impl Solver for CbcSolver {
-    fn solve(&self, program: &BinaryProgram) -> Result<Vec<bool>, SelectionError> {
+    fn solve(&self, program: &BinaryProgram) -> Result<Solved, SelectionError> {
         let mut model = Model::default();
         let columns: Vec<_> = program
             .variables
@@ -71,7 +71,10 @@ impl Solver for CbcSolver {
         let raw = solution.raw();
         let assignment: Vec<bool> = columns.iter().map(|c| solution.col(*c) > 0.5).collect();
         if raw.is_proven_optimal() {
-            return Ok(assignment);
+            return Ok(Solved {
+                assignment,
+                optimal: true,
+            });
         }
         // At the limit CBC may hand back a point that is no solution (its
         // status then shows no primal infeasibility): check it. Stopped
@@ -81,7 +84,10 @@ impl Solver for CbcSolver {
         // a time-out, whatever the status says.
         if raw.is_seconds_limit_reached() || ran_out {
             if program.feasible(&assignment) {
-                return Ok(assignment);
+                return Ok(Solved {
+                    assignment,
+                    optimal: false,
+                });
             }
             return Err(SelectionError::TimeOut {
                 seconds: self.time_limit_seconds,

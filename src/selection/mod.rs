@@ -247,7 +247,17 @@ pub trait Solver {
     ///
     /// # Errors
     /// [`SelectionError`] when no feasible assignment was found.
-    fn solve(&self, program: &BinaryProgram) -> Result<Vec<bool>, SelectionError>;
+    fn solve(&self, program: &BinaryProgram) -> Result<Solved, SelectionError>;
+}
+
+/// A solver's answer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Solved {
+    /// A value for every variable of the program.
+    pub assignment: Vec<bool>,
+    /// Whether the assignment is proven optimal (false when the time limit
+    /// stopped the solver at the best feasible point it had found).
+    pub optimal: bool,
 }
 
 /// The chosen faces.
@@ -259,6 +269,9 @@ pub struct Selection {
     pub energy: f64,
     /// Sharp edges of the result.
     pub sharp_edges: usize,
+    /// Whether the solver proved the selection optimal (false after a
+    /// time-out that left a feasible but unproven selection).
+    pub optimal: bool,
 }
 
 /// Solves the program and reads out the chosen faces.
@@ -267,7 +280,10 @@ pub struct Selection {
 /// The solver's [`SelectionError`], [`SelectionError::Empty`] when nothing
 /// is chosen, and [`SelectionError::Solver`] for an infeasible answer.
 pub fn select(program: &BinaryProgram, solver: &dyn Solver) -> Result<Selection, SelectionError> {
-    let assignment = solver.solve(program)?;
+    let Solved {
+        assignment,
+        optimal,
+    } = solver.solve(program)?;
     if !program.feasible(&assignment) {
         return Err(SelectionError::Solver(
             "the assignment breaks a constraint".into(),
@@ -300,5 +316,6 @@ pub fn select(program: &BinaryProgram, solver: &dyn Solver) -> Result<Selection,
         faces,
         energy: program.value(&assignment),
         sharp_edges,
+        optimal,
     })
 }
