@@ -348,6 +348,48 @@ fn simplify_turns_the_demo_mesh_into_a_certified_model() {
 }
 
 #[test]
+fn a_y_up_or_x_up_mesh_gives_the_z_up_model_turned_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, gable) = structura::mesh::read_mesh(Path::new(&fixture("noisy-gable.off"))).unwrap();
+    let simplify = |input: &Path, up: &str| {
+        let out = dir.path().join(format!("model-{up}.off"));
+        let run = structura(&[
+            "simplify",
+            input.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--up",
+            up,
+            "-q",
+        ]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        structura::mesh::read_mesh(&out).unwrap().1
+    };
+    let z_up = simplify(Path::new(&fixture("noisy-gable.off")), "z");
+    // The same house stored y-up (up along +y) and x-up (up along +x).
+    let turns: [(&str, fn([f64; 3]) -> [f64; 3]); 2] =
+        [("y", |[a, b, c]| [a, c, -b]), ("x", |[a, b, c]| [c, a, b])];
+    for (up, turn) in turns {
+        let mut stored = gable.clone();
+        stored.positions.iter_mut().for_each(|p| *p = turn(*p));
+        let input = dir.path().join(format!("gable-{up}.off"));
+        structura::mesh::write_mesh(&input, &stored).unwrap();
+        let model = simplify(&input, up);
+        let expected: Vec<[f64; 3]> = z_up.positions.iter().map(|&p| turn(p)).collect();
+        assert_eq!(model.positions, expected, "--up {up}");
+        assert_eq!(
+            (&model.indices, &model.offsets),
+            (&z_up.indices, &z_up.offsets),
+            "--up {up}"
+        );
+    }
+}
+
+#[test]
 fn simplify_failures_write_nothing_and_say_why() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("m.obj");

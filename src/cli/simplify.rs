@@ -52,6 +52,12 @@ pub struct SimplifyArgs {
     /// Plane pairs making lines: graph (default, the thesis') or all (PolyFit's).
     #[arg(long, value_enum)]
     lines: Option<LinesArg>,
+    /// The input's up axis (default z). A y- or x-up mesh is turned z-up for
+    /// the pipeline (ground plane, roof and wall semantics) and the model
+    /// turned back for OFF, OBJ and PLY; CityJSON output stays z-up, as the
+    /// format requires. Reports and debug files describe the z-up frame.
+    #[arg(long, value_enum, default_value_t = UpArg::Z)]
+    up: UpArg,
     /// Solver time limit in seconds (default 60).
     #[arg(long, value_name = "SECONDS")]
     time_limit: Option<f64>,
@@ -70,6 +76,35 @@ pub struct SimplifyArgs {
 enum ExtentArg {
     Box,
     Vertices,
+}
+
+/// Which input axis points up.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum UpArg {
+    X,
+    Y,
+    Z,
+}
+
+impl UpArg {
+    /// An input point in the pipeline's z-up frame: a rotation that only
+    /// swaps and negates coordinates, so it is exact and keeps orientation.
+    fn to_z_up(self, [x, y, z]: [f64; 3]) -> [f64; 3] {
+        match self {
+            UpArg::X => [y, z, x],
+            UpArg::Y => [x, -z, y],
+            UpArg::Z => [x, y, z],
+        }
+    }
+
+    /// The inverse of [`UpArg::to_z_up`].
+    fn from_z_up(self, [a, b, c]: [f64; 3]) -> [f64; 3] {
+        match self {
+            UpArg::X => [c, a, b],
+            UpArg::Y => [a, c, -b],
+            UpArg::Z => [a, b, c],
+        }
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -222,7 +257,17 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         Ok(l) => l,
         Err(e) => return fail(EXIT_BAD_INPUT, &e),
     };
-    let input = &loaded.cleaned.mesh;
+    let turned;
+    let input = if args.up == UpArg::Z {
+        &loaded.cleaned.mesh
+    } else {
+        let mut mesh = loaded.cleaned.mesh.clone();
+        mesh.positions
+            .iter_mut()
+            .for_each(|p| *p = args.up.to_z_up(*p));
+        turned = mesh;
+        &turned
+    };
     let bar = progress_bar(args.quiet);
     let outcome = simplify_with_progress(input, &params, &mut |stage| bar.set_message(stage));
     bar.finish_and_clear();
@@ -276,11 +321,14 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         let id = stem.trim_end_matches(".city");
         write_cityjson(&args.output, &result.scaffold, &result.assembled, id)
     } else {
-        let out: PolygonMesh = if args.triangulate {
+        let mut out: PolygonMesh = if args.triangulate {
             PolygonMesh::from_triangles(&result.mesh)
         } else {
             result.assembled.polygon_mesh(&result.scaffold)
         };
+        out.positions
+            .iter_mut()
+            .for_each(|p| *p = args.up.from_z_up(*p));
         mesh::write_mesh(&args.output, &out)
     };
     if let Err(e) = written {
