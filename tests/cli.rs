@@ -371,8 +371,8 @@ fn a_y_up_or_x_up_mesh_gives_the_z_up_model_turned_back() {
     };
     let z_up = simplify(Path::new(&fixture("noisy-gable.off")), "z");
     // The same house stored y-up (up along +y) and x-up (up along +x).
-    let turns: [(&str, fn([f64; 3]) -> [f64; 3]); 2] =
-        [("y", |[a, b, c]| [a, c, -b]), ("x", |[a, b, c]| [c, a, b])];
+    type Turn = fn([f64; 3]) -> [f64; 3];
+    let turns: [(&str, Turn); 2] = [("y", |[a, b, c]| [a, c, -b]), ("x", |[a, b, c]| [c, a, b])];
     for (up, turn) in turns {
         let mut stored = gable.clone();
         stored.positions.iter_mut().for_each(|p| *p = turn(*p));

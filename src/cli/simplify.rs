@@ -89,7 +89,7 @@ enum UpArg {
 impl UpArg {
     /// An input point in the pipeline's z-up frame: a rotation that only
     /// swaps and negates coordinates, so it is exact and keeps orientation.
-    fn to_z_up(self, [x, y, z]: [f64; 3]) -> [f64; 3] {
+    fn up_to_z(self, [x, y, z]: [f64; 3]) -> [f64; 3] {
         match self {
             UpArg::X => [y, z, x],
             UpArg::Y => [x, -z, y],
@@ -97,8 +97,8 @@ impl UpArg {
         }
     }
 
-    /// The inverse of [`UpArg::to_z_up`].
-    fn from_z_up(self, [a, b, c]: [f64; 3]) -> [f64; 3] {
+    /// The inverse of [`UpArg::up_to_z`].
+    fn z_to_up(self, [a, b, c]: [f64; 3]) -> [f64; 3] {
         match self {
             UpArg::X => [c, a, b],
             UpArg::Y => [a, c, -b],
@@ -264,7 +264,7 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         let mut mesh = loaded.cleaned.mesh.clone();
         mesh.positions
             .iter_mut()
-            .for_each(|p| *p = args.up.to_z_up(*p));
+            .for_each(|p| *p = args.up.up_to_z(*p));
         turned = mesh;
         &turned
     };
@@ -328,7 +328,7 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         };
         out.positions
             .iter_mut()
-            .for_each(|p| *p = args.up.from_z_up(*p));
+            .for_each(|p| *p = args.up.z_to_up(*p));
         mesh::write_mesh(&args.output, &out)
     };
     if let Err(e) = written {
