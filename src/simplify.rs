@@ -247,8 +247,8 @@ impl CoverageSource {
     }
 }
 
-/// The important regions' planes made exact, the graph's edges, each plane's
-/// triangles, and the ground plane when asked for (or, in `auto`, when the
+/// The important regions' planes made exact, the graph's edges, where each
+/// plane's triangles come from, and the ground plane when asked for (or, in `auto`, when the
 /// mesh is open): `z = lowest`, adjacent to the regions that come within the
 /// distance threshold of it, covered by the mesh's vertical projection. In
 /// `auto`, no ground plane is added when a region already lies there
