@@ -68,6 +68,23 @@ fn stages(
     (scaffold, candidates, cover)
 }
 
+/// A building's candidates in box mode, their coverage and the binary
+/// program with the default parameters.
+fn default_program(
+    kind: Kind,
+    planes: Planes,
+) -> (Synthetic, Candidates, Vec<Coverage>, BinaryProgram) {
+    let (house, input, triangles) = building(kind, planes);
+    let (_, candidates, cover) = stages(&input, &triangles, Extent::Box);
+    let program = BinaryProgram::new(
+        &candidates,
+        &cover,
+        normalisation(&house),
+        &SelectionParams::default(),
+    );
+    (house, candidates, cover, program)
+}
+
 const KINDS: [Kind; 7] = [
     Kind::Gable,
     Kind::Hip,
@@ -102,14 +119,7 @@ fn the_true_faces_of_generator_buildings_are_selected() {
     // Exact planes through the corners: the candidates tiling the model's
     // faces are exactly the fully covered ones, and exactly those are chosen.
     for kind in KINDS {
-        let (house, input, triangles) = building(kind, Planes::ThroughCorners);
-        let (_, candidates, cover) = stages(&input, &triangles, Extent::Box);
-        let program = BinaryProgram::new(
-            &candidates,
-            &cover,
-            normalisation(&house),
-            &SelectionParams::default(),
-        );
+        let (house, candidates, cover, program) = default_program(kind, Planes::ThroughCorners);
         let selection = select(&program, &CBC).unwrap();
         // The fully covered candidates are exactly the ones tiling the model's faces.
         let covered: Vec<_> = (0..candidates.faces.len())
@@ -135,14 +145,7 @@ impl Solver for Stopped {
 
 #[test]
 fn a_selection_says_whether_it_is_proven_optimal() {
-    let (house, input, triangles) = building(Kind::Gable, Planes::ThroughCorners);
-    let (_, candidates, cover) = stages(&input, &triangles, Extent::Box);
-    let program = BinaryProgram::new(
-        &candidates,
-        &cover,
-        normalisation(&house),
-        &SelectionParams::default(),
-    );
+    let (_, _, _, program) = default_program(Kind::Gable, Planes::ThroughCorners);
     let best = select(&program, &CBC).unwrap();
     assert!(best.optimal);
     let answer = CBC.solve(&program).unwrap().assignment;
@@ -155,14 +158,7 @@ fn fitted_planes_select_covered_faces_of_the_true_area() {
     // f64 fits: four-plane corners are only nearly concurrent and leave
     // slivers; the selection still covers the model's area with covered faces.
     for kind in KINDS {
-        let (house, input, triangles) = building(kind, Planes::Fitted);
-        let (_, candidates, cover) = stages(&input, &triangles, Extent::Box);
-        let program = BinaryProgram::new(
-            &candidates,
-            &cover,
-            normalisation(&house),
-            &SelectionParams::default(),
-        );
+        let (house, candidates, cover, program) = default_program(kind, Planes::Fitted);
         let selection = select(&program, &CBC).unwrap();
         for f in &selection.faces {
             let (face, c) = (&candidates.faces[f.index()], &cover[f.index()]);
