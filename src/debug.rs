@@ -137,6 +137,8 @@ struct Summary<'a> {
     surface_area: f64,
     min_area: f64,
     important: Vec<&'a ImportantSummary>,
+    /// The supporting planes (coplanar important regions share one): normal and offset.
+    supporting_planes: Vec<([f64; 3], f64)>,
     edges: Vec<(usize, usize, f64)>,
     times_seconds: Times,
 }
@@ -148,6 +150,8 @@ struct ImportantSummary {
     area: f64,
     normal: [f64; 3],
     offset: f64,
+    /// Index of its supporting plane in `supporting_planes`.
+    support: usize,
 }
 
 #[derive(Serialize)]
@@ -179,6 +183,7 @@ fn write_summary(path: &Path, analysis: &Analysis) -> Result<(), WriteError> {
             area: r.area,
             normal: r.plane.normal,
             offset: r.plane.offset,
+            support: r.support,
         })
         .collect();
     let graph = &structure.graph;
@@ -191,6 +196,11 @@ fn write_summary(path: &Path, analysis: &Analysis) -> Result<(), WriteError> {
         surface_area: structure.surface_area,
         min_area: structure.min_area,
         important: important.iter().collect(),
+        supporting_planes: structure
+            .planes
+            .iter()
+            .map(|p| (p.normal, p.offset))
+            .collect(),
         edges: graph
             .edge_indices()
             .map(|e| {

@@ -68,6 +68,7 @@ pub mod params;
 mod pca;
 pub mod planarity;
 pub mod reference;
+pub mod regularise;
 pub mod scaffold;
 pub mod segment;
 pub mod selection;

@@ -68,6 +68,11 @@ pub struct Params {
     /// region's faces lies (all three vertices) within the distance
     /// threshold of the other's plane, in (0, 1] (default 0.2; thesis §3.2.2).
     pub merge_fraction: f64,
+    /// Important regions are given one supporting plane when one plane
+    /// lies within this root-mean-square distance of each of their planes
+    /// over their vertices (default: a quarter of the mean edge length; 0
+    /// turns it off). Not in the thesis; see [`crate::regularise`].
+    pub coplanar: Distance,
     /// The exact scaffold: box margin, line extent, which plane pairs make lines.
     pub scaffold: crate::scaffold::ScaffoldParams,
     /// Face selection: the energies' weights and the solver's time limit.
@@ -99,6 +104,7 @@ impl Default for Params {
             importance: 0.01,
             merge_angle_degrees: 10.0,
             merge_fraction: 0.2,
+            coplanar: Distance::MeanEdgeLength(0.25),
             scaffold: crate::scaffold::ScaffoldParams::default(),
             selection: crate::selection::SelectionParams::default(),
             ground: Ground::Auto,
@@ -155,6 +161,10 @@ impl Params {
             Distance::MeanEdgeLength(m) => ("distance.mean_edge_length", m),
             Distance::Absolute(d) => ("distance.absolute", d),
         };
+        let (coplanar_name, coplanar) = match self.coplanar {
+            Distance::MeanEdgeLength(m) => ("coplanar.mean_edge_length", m),
+            Distance::Absolute(d) => ("coplanar.absolute", d),
+        };
         let checks = [
             ("k_ring", self.k_ring as f64, self.k_ring >= 1, ">= 1"),
             (
@@ -186,6 +196,12 @@ impl Params {
                 self.merge_fraction,
                 self.merge_fraction > 0.0 && self.merge_fraction <= 1.0,
                 "in (0, 1]",
+            ),
+            (
+                coplanar_name,
+                coplanar,
+                coplanar.is_finite() && coplanar >= 0.0,
+                ">= 0 and finite",
             ),
         ];
         match checks.into_iter().find(|c| !c.2) {
@@ -240,6 +256,8 @@ mod tests {
             (p.importance, p.merge_angle_degrees, p.merge_fraction),
             (0.01, 10.0, 0.2)
         );
+        // Not in the thesis: a quarter of the default distance threshold.
+        assert_eq!(p.coplanar, Distance::MeanEdgeLength(0.25));
     }
 
     #[test]
@@ -269,6 +287,10 @@ mod tests {
                 merge_fraction: 1.5,
                 ..Params::default()
             },
+            Params {
+                coplanar: Distance::Absolute(-0.1),
+                ..Params::default()
+            },
         ];
         let names = bad.map(|p| match p.validate() {
             Err(ParamsError::OutOfRange { name, .. }) => name,
@@ -282,7 +304,8 @@ mod tests {
                 "distance.mean_edge_length",
                 "importance",
                 "merge_angle_degrees",
-                "merge_fraction"
+                "merge_fraction",
+                "coplanar.absolute"
             ]
         );
     }

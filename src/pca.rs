@@ -46,6 +46,36 @@ impl Moments {
         }
     }
 
+    /// The moments of both point sets together.
+    pub fn merged(&self, other: &Moments) -> Moments {
+        let mut m = *self;
+        m.count += other.count;
+        (0..3).for_each(|i| m.sum[i] += other.sum[i]);
+        (0..6).for_each(|i| m.outer[i] += other.outer[i]);
+        m
+    }
+
+    /// Mean squared distance of the points from the plane `normal · x + offset = 0`
+    /// (0 for no points).
+    pub fn mean_square_distance(&self, normal: Point3, offset: f64) -> f64 {
+        if self.count == 0.0 {
+            return 0.0;
+        }
+        let [a, b, c] = normal;
+        let o = &self.outer;
+        let quadratic = a * a * o[0]
+            + b * b * o[3]
+            + c * c * o[5]
+            + 2.0 * (a * b * o[1] + a * c * o[2] + b * c * o[4]);
+        let linear = a * self.sum[0] + b * self.sum[1] + c * self.sum[2];
+        ((quadratic + 2.0 * offset * linear) / self.count + offset * offset).max(0.0)
+    }
+
+    /// Mean of the points; `None` for no points.
+    pub fn centroid(&self) -> Option<Point3> {
+        (self.count > 0.0).then(|| self.sum.map(|s| s / self.count))
+    }
+
     /// Number of points added.
     pub fn count(&self) -> usize {
         self.count as usize

@@ -247,8 +247,9 @@ impl CoverageSource {
     }
 }
 
-/// The important regions' planes made exact, the graph's edges, where each
-/// plane's triangles come from, and the ground plane when asked for (or, in `auto`, when the
+/// The supporting planes made exact (one per class of coplanar important
+/// regions), the graph's edges between them, where each plane's triangles
+/// come from (its regions'), and the ground plane when asked for (or, in `auto`, when the
 /// mesh is open): `z = lowest`, adjacent to the regions that come within the
 /// distance threshold of it, covered by the mesh's vertical projection. In
 /// `auto`, no ground plane is added when a region already lies there
@@ -265,20 +266,33 @@ pub fn scaffold_input(
     ground: Ground,
     merge_angle_degrees: f64,
 ) -> Result<(ScaffoldInput<Rational>, CoverageSource), ScaffoldError> {
-    let graph = &analysis.structure.graph;
+    let structure = &analysis.structure;
+    let graph = &structure.graph;
     let mut planes: Vec<ExactPlane<Rational>> = Vec::new();
-    let mut faces = Vec::new();
-    for (i, region) in graph.node_weights().enumerate() {
-        let plane = ExactPlane::from_f64(region.plane.normal, region.plane.offset)
-            .ok_or(ScaffoldError::BadPlane(i as u32))?;
-        planes.push(plane);
-        faces.push(region.faces.clone());
+    for (i, plane) in structure.planes.iter().enumerate() {
+        planes.push(
+            ExactPlane::from_f64(plane.normal, plane.offset)
+                .ok_or(ScaffoldError::BadPlane(i as u32))?,
+        );
     }
+    // Each supporting plane's triangles: those of its regions.
+    let mut faces: Vec<Vec<FaceId>> = vec![Vec::new(); planes.len()];
+    for region in graph.node_weights() {
+        faces[region.support].extend_from_slice(&region.faces);
+    }
+    faces.iter_mut().for_each(|f| f.sort_unstable());
+    let support = |n: petgraph::graph::NodeIndex| PlaneId(graph[n].support as u32);
     let mut adjacency: Vec<[PlaneId; 2]> = graph
         .edge_indices()
         .filter_map(|e| graph.edge_endpoints(e))
-        .map(|(a, b)| [PlaneId(a.index() as u32), PlaneId(b.index() as u32)])
+        .map(|(a, b)| {
+            let (a, b) = (support(a), support(b));
+            [a.min(b), a.max(b)]
+        })
+        .filter(|[a, b]| a != b)
         .collect();
+    adjacency.sort_unstable();
+    adjacency.dedup();
     let b = crate::mesh::bounding_box(&mesh.positions);
     let bounding_box = [b.min, b.max];
     let topology = &analysis.topology;
@@ -297,9 +311,8 @@ pub fn scaffold_input(
         planes
             .push(ExactPlane::from_f64([0.0, 0.0, -1.0], z).ok_or(ScaffoldError::BadPlane(id.0))?);
         let reach = analysis.segmentation.distance;
-        for (i, region) in graph.node_weights().enumerate() {
-            let touches = region
-                .faces
+        for (i, plane_faces) in faces.iter().enumerate() {
+            let touches = plane_faces
                 .iter()
                 .any(|f| mesh.corners(*f).iter().any(|p| p[2] - z <= reach));
             if touches {

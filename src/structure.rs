@@ -8,6 +8,9 @@
 //! (the summed length of mesh edges with faces in both; 0 when they meet
 //! only at vertices).
 //!
+//! Coplanar important regions then share one supporting plane
+//! ([`crate::regularise`]); most regions keep their own fitted plane.
+//!
 //! For adjacency only, the faces of unimportant regions count as part of
 //! the nearest important region (breadth-first over edge-adjacent faces):
 //! thin strips of small regions along an edge, which noisy meshes have,
@@ -38,6 +41,7 @@ use serde::Serialize;
 use crate::mesh::{EdgeId, FaceId, Topology, TriangleMesh};
 use crate::params::{Params, ParamsError};
 use crate::planarity::{self, Planarity};
+use crate::regularise::{Member, supporting_planes};
 use crate::segment::{self, FittedPlane, RegionId, Segmentation};
 use crate::synth::geometry::{norm, sub};
 
@@ -52,6 +56,9 @@ pub struct ImportantRegion {
     pub area: f64,
     /// Its faces (of the input [`TriangleMesh`]), in increasing id order.
     pub faces: Vec<FaceId>,
+    /// Index of its supporting plane in [`Structure::planes`] (shared by
+    /// coplanar regions; see [`crate::regularise`]).
+    pub support: usize,
 }
 
 /// The output of the first half of the pipeline: **what the exact scaffold reads.**
@@ -64,6 +71,10 @@ pub struct ImportantRegion {
 pub struct Structure {
     /// The structure graph.
     pub graph: UnGraph<ImportantRegion, f64>,
+    /// The supporting planes: one per class of coplanar important regions
+    /// (most classes have one region and its fitted plane), in order of
+    /// their first node. The scaffold is built on these.
+    pub planes: Vec<FittedPlane>,
     /// The mesh's surface area.
     pub surface_area: f64,
     /// The least area of an important region (importance × surface area).
@@ -128,6 +139,7 @@ pub fn build(
                 plane: region.plane,
                 area: region.area,
                 faces: region.faces.clone(),
+                support: 0,
             }));
         }
     }
@@ -146,8 +158,26 @@ pub fn build(
     for ((a, b), length) in borders(mesh, topology, &segmentation.face_region, &node) {
         graph.add_edge(a, b, length);
     }
+    let members: Vec<Member> = graph
+        .node_weights()
+        .map(|n| Member {
+            plane: n.plane,
+            area: n.area,
+            faces: &n.faces,
+        })
+        .collect();
+    let (planes, support) = supporting_planes(
+        mesh,
+        &members,
+        params.coplanar.resolve(segmentation.mean_edge_length),
+        params.merge_angle_degrees,
+    );
+    for (n, s) in graph.node_weights_mut().zip(support) {
+        n.support = s;
+    }
     let structure = Structure {
         graph,
+        planes,
         surface_area,
         min_area,
     };
@@ -229,7 +259,8 @@ impl Structure {
     }
 
     /// Checks the invariants: at least one node; nodes in increasing region
-    /// id, each at least `min_area`, with sorted faces and a unit normal;
+    /// id, each at least `min_area`, with sorted faces, a unit normal and a
+    /// supporting plane; every supporting plane used and of unit normal;
     /// edges between distinct nodes, no pair twice, finite non-negative lengths.
     ///
     /// # Errors
@@ -242,12 +273,18 @@ impl Structure {
         if nodes.windows(2).any(|w| w[0].region >= w[1].region) {
             return Err("nodes are not in increasing region order".into());
         }
+        let mut supported = vec![false; self.planes.len()];
         for n in &nodes {
             let unit = (norm(n.plane.normal) - 1.0).abs() <= 1e-9;
             let sorted = n.faces.windows(2).all(|w| w[0] < w[1]) && !n.faces.is_empty();
-            if n.area < self.min_area || !unit || !sorted {
+            if n.area < self.min_area || !unit || !sorted || n.support >= self.planes.len() {
                 return Err(format!("node of region {} is malformed", n.region.0));
             }
+            supported[n.support] = true;
+        }
+        let unit = |p: &FittedPlane| (norm(p.normal) - 1.0).abs() <= 1e-9;
+        if !supported.iter().all(|&s| s) || !self.planes.iter().all(unit) {
+            return Err("a supporting plane is unused or malformed".into());
         }
         let mut seen = std::collections::BTreeSet::new();
         for e in self.graph.edge_indices() {

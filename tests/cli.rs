@@ -348,6 +348,48 @@ fn simplify_turns_the_demo_mesh_into_a_certified_model() {
 }
 
 #[test]
+fn coplanar_regions_share_a_plane_unless_turned_off() {
+    // A pair of houses: aligned facades and equal roofs, 11 distinct true planes.
+    let dir = tempfile::tempdir().unwrap();
+    let (mesh, truth) = (dir.path().join("pair.off"), dir.path().join("pair.json"));
+    let (mesh, truth) = (mesh.to_str().unwrap(), truth.to_str().unwrap());
+    let run = structura(&[
+        "synth", "--kind", "pair", "--seed", "3", "-o", mesh, "--truth", truth,
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let truth: serde_json::Value = serde_json::from_slice(&std::fs::read(truth).unwrap()).unwrap();
+    let true_planes = truth["planes"].as_array().unwrap().len() as u64;
+    let counts = |extra: &[&str]| {
+        let (out, report) = (dir.path().join("m.obj"), dir.path().join("r.json"));
+        let (out, report) = (out.to_str().unwrap(), report.to_str().unwrap());
+        let mut args = vec!["simplify", mesh, "-o", out, "--report", report, "-q"];
+        args.extend_from_slice(extra);
+        let run = structura(&args);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(report).unwrap()).unwrap();
+        let c = &json["counts"];
+        (
+            c["regions_important"].as_u64().unwrap(),
+            c["supporting_planes"].as_u64().unwrap(),
+        )
+    };
+    let (regions, planes) = counts(&[]);
+    assert!(regions > true_planes, "each house has its own regions");
+    assert_eq!(planes, true_planes);
+    assert_eq!(counts(&["--coplanar", "0"]), (regions, regions));
+    assert_eq!(counts(&["--coplanar-multiple", "0"]), (regions, regions));
+}
+
+#[test]
 fn a_y_up_or_x_up_mesh_gives_the_z_up_model_turned_back() {
     let dir = tempfile::tempdir().unwrap();
     let (_, gable) = structura::mesh::read_mesh(Path::new(&fixture("noisy-gable.off"))).unwrap();

@@ -138,7 +138,10 @@ fn check(kind: Kind, seed: u64, noise: f64) -> String {
         .filter(|&i| p.area[i] >= 0.01 * total)
         .collect();
     for &patch in &significant {
-        let found: Vec<usize> = (0..nodes.len()).filter(|&n| nodes[n] == patch).collect();
+        // Regions given one supporting plane (coplanar regularisation) count once.
+        let mut found: Vec<usize> = (0..nodes.len()).filter(|&n| nodes[n] == patch).collect();
+        found.sort_by_key(|&n| regions[n].support);
+        found.dedup_by_key(|&mut n| regions[n].support);
         let truth = &s.model.planes[p.plane[patch]];
         assert_eq!(
             found.len(),
@@ -149,7 +152,7 @@ fn check(kind: Kind, seed: u64, noise: f64) -> String {
             truth.normal,
             found.len()
         );
-        let fitted = regions[found[0]].plane;
+        let fitted = a.structure.planes[regions[found[0]].support];
         let cos: f64 = (0..3).map(|i| fitted.normal[i] * truth.normal[i]).sum();
         let angle = cos.clamp(-1.0, 1.0).acos().to_degrees();
         // The offset error is the fitted plane's distance from the patch's
@@ -160,33 +163,34 @@ fn check(kind: Kind, seed: u64, noise: f64) -> String {
         worst_offset = worst_offset.max(offset);
         assert!(
             angle <= 3.0,
-            "{kind} seed {seed} noise {noise}: patch {patch}: normal {angle:.3}° off"
+            "{kind} seed {seed} noise {noise}: patch {patch} ({:.2} %): normal {angle:.3}° off; a fit to exactly its vertices {:.3}° off",
+            100.0 * p.area[patch] / total,
+            oracle_angle(&s, &p, patch)
         );
         assert!(
             offset <= tolerance,
             "{kind} seed {seed} noise {noise}: patch {patch}: offset {offset:.4} off (tolerance {tolerance})"
         );
     }
-    let node_of = |patch: usize| nodes.iter().position(|&q| q == patch);
+    // Two patches' planes are adjacent when a node of one has an edge to a
+    // node of the other (a patch's nodes share one supporting plane).
+    let nodes = &nodes;
+    let nodes_of = |patch: usize| {
+        (0..nodes.len())
+            .filter(move |&n| nodes[n] == patch)
+            .map(petgraph::graph::NodeIndex::new)
+    };
     let mut edges = 0;
     for (x, y) in adjacent_patches(&p, &a.topology) {
-        if let (Some(m), Some(n), true) = (
-            node_of(x),
-            node_of(y),
-            significant.contains(&x) && significant.contains(&y),
-        ) {
-            {
-                let (m, n) = (
-                    petgraph::graph::NodeIndex::new(m),
-                    petgraph::graph::NodeIndex::new(n),
-                );
-                assert!(
-                    a.structure.graph.contains_edge(m, n),
-                    "{kind} seed {seed} noise {noise}: patches {x} and {y} touch but their regions have no edge"
-                );
-                edges += 1;
-            }
+        let checked = significant.contains(&x) && significant.contains(&y);
+        if !checked || nodes_of(x).next().is_none() || nodes_of(y).next().is_none() {
+            continue;
         }
+        assert!(
+            nodes_of(x).any(|m| nodes_of(y).any(|n| a.structure.graph.contains_edge(m, n))),
+            "{kind} seed {seed} noise {noise}: patches {x} and {y} touch but their regions have no edge"
+        );
+        edges += 1;
     }
     format!(
         "{kind:>14} seed {seed} noise {noise}: {} faces, {} grown, {} regions, {} important, {} significant patches, {} graph edges ({edges} true checked), worst normal {worst_angle:.3}°, worst offset {worst_offset:.4}",
@@ -329,4 +333,28 @@ fn easy3d_building_gives_a_plausible_structure() {
     );
     let g = &a.structure.graph;
     assert!(g.node_indices().all(|n| g.neighbors(n).next().is_some()));
+}
+
+/// The angle between the true normal and the plane fitted (PCA) to
+/// exactly the true patch's vertices: the error no segmentation can beat
+/// at this noise, printed beside a failing angle.
+fn oracle_angle(s: &Synthetic, p: &Patches, patch: usize) -> f64 {
+    let vertices: BTreeSet<usize> = (0..s.mesh.face_count())
+        .filter(|&f| p.of_face[f] == patch)
+        .flat_map(|f| s.mesh.triangles[f].map(|v| v.index()))
+        .collect();
+    let points: Vec<nalgebra::Vector3<f64>> = vertices
+        .iter()
+        .map(|&v| nalgebra::Vector3::from(s.mesh.positions[v]))
+        .collect();
+    let centroid = points.iter().sum::<nalgebra::Vector3<f64>>() / points.len() as f64;
+    let scatter: nalgebra::Matrix3<f64> = points
+        .iter()
+        .map(|q| (q - centroid) * (q - centroid).transpose())
+        .sum();
+    let eigen = nalgebra::SymmetricEigen::new(scatter);
+    let least = eigen.eigenvalues.imin();
+    let normal = eigen.eigenvectors.column(least);
+    let truth = nalgebra::Vector3::from(s.model.planes[p.plane[patch]].normal);
+    normal.dot(&truth).abs().min(1.0).acos().to_degrees()
 }

@@ -14,16 +14,17 @@ use structura::synth::{Kind, SynthParams, Synthetic, generate};
 /// The kinds whose models' planes correspond one to one to the true planes
 /// in all four cases below (measured 2026-12-14). Of the others, l-hip,
 /// t-gable, t-hip, parapet and chimney-dormer lose or tilt small planes in
-/// segmentation (issue 5); a pair's two houses share roof planes that are
-/// not one region (they do not touch) and so become two nearly equal model
-/// planes (plane regularisation would make them one).
-const ONE_TO_ONE_KINDS: [Kind; 6] = [
+/// segmentation (issue 5). A pair's two houses share roof planes that are
+/// separate regions (they do not touch); coplanar regularisation gives
+/// them one plane.
+const ONE_TO_ONE_KINDS: [Kind; 7] = [
     Kind::Box,
     Kind::Gable,
     Kind::Hip,
     Kind::Shed,
     Kind::LGable,
     Kind::Twin,
+    Kind::Pair,
 ];
 
 /// A true plane (equal equations merged: the aligned walls of a `pair`) and
@@ -209,9 +210,9 @@ fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
 }
 
 /// Issue 7's full test: the planes of every kind's models correspond one to
-/// one to the true planes. 16 of the 48 cases fail (measured 2026-12-14:
-/// parapet, chimney-dormer and pair 4 each, t-hip 2, t-gable and l-hip 1
-/// each); the test above prints them. Run with `--ignored`.
+/// one to the true planes. 12 of the 48 cases fail (measured 2026-12-14:
+/// parapet and chimney-dormer 4 each, t-hip 2, t-gable and l-hip 1 each);
+/// the test above prints them. Run with `--ignored`.
 #[test]
 #[ignore = "segmentation loses or splits small planes of several kinds (issue 5)"]
 fn every_kinds_model_planes_correspond_one_to_one_to_the_true_planes() {

@@ -50,6 +50,13 @@ pub struct ModelArgs {
     /// Least share of a region's faces on the other's plane for a merge (default 0.2).
     #[arg(long, value_name = "SHARE")]
     merge_fraction: Option<f64>,
+    /// Coplanar regions get one plane when it lies within this RMS distance
+    /// of each, in model units (0: never).
+    #[arg(long, value_name = "D", conflicts_with = "coplanar_multiple")]
+    coplanar: Option<f64>,
+    /// The same as a multiple of the mean edge length (default 0.25).
+    #[arg(long, value_name = "M")]
+    coplanar_multiple: Option<f64>,
 }
 
 impl ModelArgs {
@@ -64,6 +71,12 @@ impl ModelArgs {
         }
         if let Some(m) = self.distance_multiple {
             p.distance = Distance::MeanEdgeLength(m);
+        }
+        if let Some(d) = self.coplanar {
+            p.coplanar = Distance::Absolute(d);
+        }
+        if let Some(m) = self.coplanar_multiple {
+            p.coplanar = Distance::MeanEdgeLength(m);
         }
         p.k_ring = self.k_ring.unwrap_or(p.k_ring);
         p.importance = self.importance.unwrap_or(p.importance);
@@ -121,6 +134,10 @@ fn print_report(args: &SegmentArgs, faces: usize, a: &Analysis) {
         "important       {} (area >= {:.3})",
         g.node_count(),
         a.structure.min_area
+    );
+    println!(
+        "planes          {} (coplanar regions share one)",
+        a.structure.planes.len()
     );
     println!("graph edges     {}", g.edge_count());
     let t = &a.times;

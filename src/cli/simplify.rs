@@ -195,6 +195,8 @@ struct Counts {
     regions_grown: usize,
     regions_refined: usize,
     regions_important: usize,
+    /// Planes the scaffold is built on: one per class of coplanar important regions.
+    supporting_planes: usize,
     graph_edges: usize,
     ground_plane_added: bool,
     scaffold_vertices: usize,
@@ -217,6 +219,7 @@ fn counts(s: &Simplified, input: &structura::mesh::TriangleMesh) -> Counts {
         regions_grown: s.analysis.segmentation.grown_count,
         regions_refined: s.analysis.segmentation.regions.len(),
         regions_important: graph.node_count(),
+        supporting_planes: s.analysis.structure.planes.len(),
         graph_edges: graph.edge_count(),
         ground_plane_added: s.ground_added,
         scaffold_vertices: s.scaffold.vertices.len(),
@@ -365,10 +368,11 @@ fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified) {
         c.input_vertices, c.input_faces
     );
     println!(
-        "  regions           {} grown, {} refined, {} important ({} graph edges{})",
+        "  regions           {} grown, {} refined, {} important on {} planes ({} graph edges{})",
         c.regions_grown,
         c.regions_refined,
         c.regions_important,
+        c.supporting_planes,
         c.graph_edges,
         if c.ground_plane_added {
             ", ground plane added"

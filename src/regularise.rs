@@ -1,0 +1,363 @@
+//! Coplanar regularisation (not in the thesis): important regions that lie
+//! on one plane get one supporting plane.
+//!
+//! Refinement merges only regions that touch, so separate patches of one
+//! true plane stay separate regions with nearly equal fitted planes: the
+//! aligned roofs and facades of a row of houses, or a facade that a
+//! protruding wing cuts in two. Given to the scaffold as they are, nearly
+//! equal planes cut each other along lines at arbitrary places and give the
+//! model two planes where there is one; the corners they should share do
+//! not coincide.
+//!
+//! **The test.** A set of regions is coplanar when one plane fits them all
+//! closely: the plane fitted (principal component analysis) to their
+//! vertices, each projected onto its own region's plane, lies within
+//! [`Params::coplanar`] of each region's plane in root-mean-square distance
+//! over that region's vertices, and agrees with each region's orientation.
+//! Projecting first keeps a region's merged plane as its own fit made it
+//! (the segmentation fits planes to chosen faces only; see
+//! [`crate::segment`]). The RMS distance over a region's own vertices
+//! weighs an offset and a tilt as the region sees them: two planes that
+//! agree within a few centimetres at a house may be metres apart across a
+//! city, and would not merge there.
+//!
+//! The default, a quarter of the mean edge length (a quarter of the
+//! default distance threshold), is below what separates real planes the
+//! segmentation resolves: the parallel roofs of a `twin` building, 0.44 m
+//! apart at a 0.5 m threshold, stay two planes (their merged plane is
+//! 0.22 m from each); noisy fits of one plane differ by far less.
+//! `coplanar = { absolute = 0 }` turns regularisation off.
+//!
+//! **Clustering.** Regions are taken in decreasing area (ties by node
+//! index); each joins the class it fits best (least worst RMS distance of
+//! the class's members and itself from the merged plane) among those that
+//! pass the test with it, or starts a class. Every member is tested against
+//! the class's merged plane, so a class cannot drift by chaining. Each pass
+//! tries the classes whose normal is within [`Params::merge_angle_degrees`]
+//! of the region's, so the cost is O(R · C · m) for R regions, C classes
+//! and m members a class has.
+
+use crate::mesh::{FaceId, Point3, TriangleMesh};
+use crate::pca::Moments;
+use crate::segment::FittedPlane;
+use crate::synth::geometry::{add, dot, sub};
+
+/// One region as regularisation sees it.
+pub(crate) struct Member<'a> {
+    /// Its fitted plane (unit normal, oriented like its faces).
+    pub plane: FittedPlane,
+    /// Its area.
+    pub area: f64,
+    /// Its faces.
+    pub faces: &'a [FaceId],
+}
+
+/// Moments of a region's vertices projected onto its plane, relative to an origin.
+struct Projected {
+    moments: Moments,
+    /// The region's normal times its area (the class's orientation).
+    weighted_normal: Point3,
+}
+
+/// The supporting planes of `members` (one per class, in order of the
+/// class's first member by index) and each member's class. A tolerance of
+/// 0 gives every member a class of its own, with its own plane.
+pub(crate) fn supporting_planes(
+    mesh: &TriangleMesh,
+    members: &[Member],
+    tolerance: f64,
+    merge_angle_degrees: f64,
+) -> (Vec<FittedPlane>, Vec<usize>) {
+    let origin = crate::mesh::bounding_box(&mesh.positions).centre();
+    let projected: Vec<Projected> = members.iter().map(|m| project(mesh, m, origin)).collect();
+    let near = merge_angle_degrees.to_radians().cos();
+    let mut order: Vec<usize> = (0..members.len()).collect();
+    order.sort_by(|&a, &b| members[b].area.total_cmp(&members[a].area).then(a.cmp(&b)));
+
+    // Classes as member lists with their summed moments and normals.
+    let mut classes: Vec<(Vec<usize>, Moments, Point3)> = Vec::new();
+    for &m in &order {
+        let own = &projected[m];
+        let mut best: Option<(f64, usize)> = None;
+        let tried = if tolerance > 0.0 { classes.len() } else { 0 };
+        for (c, (list, moments, normal)) in classes.iter().enumerate().take(tried) {
+            if dot(unit(*normal), members[m].plane.normal) <= near {
+                continue;
+            }
+            let merged_moments = moments.merged(&own.moments);
+            let merged_normal = add(*normal, own.weighted_normal);
+            let Some(plane) = fit(&merged_moments, merged_normal) else {
+                continue;
+            };
+            let worst = list
+                .iter()
+                .chain(std::iter::once(&m))
+                .map(|&i| deviation(&projected[i], &members[i].plane, &plane))
+                .fold(0.0, f64::max);
+            if worst <= tolerance && best.is_none_or(|(b, _)| worst < b) {
+                best = Some((worst, c));
+            }
+        }
+        match best {
+            Some((_, c)) => {
+                let class = &mut classes[c];
+                class.0.push(m);
+                class.1 = class.1.merged(&own.moments);
+                class.2 = add(class.2, own.weighted_normal);
+            }
+            None => classes.push((vec![m], own.moments, own.weighted_normal)),
+        }
+    }
+
+    // Classes in order of their first member; a class of one keeps its plane.
+    for class in &mut classes {
+        class.0.sort_unstable();
+    }
+    classes.sort_by_key(|c| c.0[0]);
+    let mut class_of = vec![0; members.len()];
+    let planes = classes
+        .iter()
+        .enumerate()
+        .map(|(c, (list, moments, normal))| {
+            list.iter().for_each(|&m| class_of[m] = c);
+            match list.as_slice() {
+                [single] => members[*single].plane,
+                _ => {
+                    let local =
+                        fit(moments, *normal).expect("a class that passed the test has a plane");
+                    FittedPlane {
+                        normal: local.normal,
+                        offset: local.offset - dot(local.normal, origin),
+                    }
+                }
+            }
+        })
+        .collect();
+    (planes, class_of)
+}
+
+/// A plane in coordinates relative to the origin.
+struct LocalPlane {
+    normal: Point3,
+    offset: f64,
+}
+
+fn project(mesh: &TriangleMesh, member: &Member, origin: Point3) -> Projected {
+    let mut vertices: Vec<_> = member
+        .faces
+        .iter()
+        .flat_map(|f| mesh.triangles[f.index()])
+        .collect();
+    vertices.sort_unstable();
+    vertices.dedup();
+    let n = member.plane.normal;
+    let local_offset = member.plane.offset + dot(n, origin);
+    let mut moments = Moments::default();
+    for v in vertices {
+        let p = sub(mesh.positions[v.index()], origin);
+        let d = dot(n, p) + local_offset;
+        moments.add([0, 1, 2].map(|i| p[i] - d * n[i]));
+    }
+    Projected {
+        moments,
+        weighted_normal: n.map(|c| c * member.area),
+    }
+}
+
+/// The plane of normal `weighted_normal` (normalised) through the
+/// centroid of `moments`; `None` without points or for a zero normal.
+fn fit(moments: &Moments, weighted_normal: Point3) -> Option<LocalPlane> {
+    let length = dot(weighted_normal, weighted_normal).sqrt();
+    let centroid = moments.centroid()?;
+    (length > 0.0).then(|| {
+        let normal = weighted_normal.map(|c| c / length);
+        LocalPlane {
+            normal,
+            offset: -dot(normal, centroid),
+        }
+    })
+}
+
+/// RMS distance of a member's projected vertices from `plane`, or infinity
+/// when the plane faces the other way.
+fn deviation(projected: &Projected, own: &FittedPlane, plane: &LocalPlane) -> f64 {
+    if dot(own.normal, plane.normal) <= 0.0 {
+        return f64::INFINITY;
+    }
+    projected
+        .moments
+        .mean_square_distance(plane.normal, plane.offset)
+        .sqrt()
+}
+
+fn unit(v: Point3) -> Point3 {
+    let length = dot(v, v).sqrt();
+    if length > 0.0 {
+        v.map(|c| c / length)
+    } else {
+        v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 2 × 2 square with corner `(x, y, z)`, facing up or down, whose
+    /// region's fitted plane passes through the square's centre raised by
+    /// `lift` and is tilted by `tilt` radians about the x axis.
+    struct Square {
+        corner: Point3,
+        up: bool,
+        lift: f64,
+        tilt: f64,
+    }
+
+    fn flat(corner: Point3) -> Square {
+        Square {
+            corner,
+            up: true,
+            lift: 0.0,
+            tilt: 0.0,
+        }
+    }
+
+    impl Square {
+        fn plane(&self) -> FittedPlane {
+            let s = if self.up { 1.0 } else { -1.0 };
+            let normal = [0.0, s * self.tilt.sin(), s * self.tilt.cos()];
+            let [x, y, z] = self.corner;
+            let centre = [x + 1.0, y + 1.0, z + self.lift];
+            FittedPlane {
+                normal,
+                offset: -dot(normal, centre),
+            }
+        }
+
+        fn add_to(&self, mesh: &mut TriangleMesh) -> Vec<FaceId> {
+            let base = mesh.positions.len() as u32;
+            let [x, y, z] = self.corner;
+            for (dx, dy) in [(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)] {
+                mesh.positions.push([x + dx, y + dy, z]);
+            }
+            let v = |i: u32| crate::mesh::VertexId(base + i);
+            let first = mesh.triangles.len() as u32;
+            if self.up {
+                mesh.triangles
+                    .extend([[v(0), v(1), v(2)], [v(0), v(2), v(3)]]);
+            } else {
+                mesh.triangles
+                    .extend([[v(0), v(2), v(1)], [v(0), v(3), v(2)]]);
+            }
+            vec![FaceId(first), FaceId(first + 1)]
+        }
+    }
+
+    /// The supporting planes of regions on `squares`, and each one's class.
+    fn classes(squares: &[Square], tolerance: f64) -> (Vec<FittedPlane>, Vec<usize>) {
+        let mut mesh = TriangleMesh::default();
+        let faces: Vec<Vec<FaceId>> = squares.iter().map(|s| s.add_to(&mut mesh)).collect();
+        let members: Vec<Member> = squares
+            .iter()
+            .zip(&faces)
+            .map(|(s, f)| Member {
+                plane: s.plane(),
+                area: 4.0,
+                faces: f,
+            })
+            .collect();
+        supporting_planes(&mesh, &members, tolerance, 10.0)
+    }
+
+    #[test]
+    fn separate_patches_of_one_plane_share_a_supporting_plane() {
+        // Two noisy fits of z = 1, 10 apart: 0.5° and 0.3° off, 3 mm high and low.
+        let squares = [
+            Square {
+                lift: 0.003,
+                tilt: 0.5f64.to_radians(),
+                ..flat([0.0, 0.0, 1.0])
+            },
+            Square {
+                lift: -0.003,
+                tilt: -0.3f64.to_radians(),
+                ..flat([0.0, 10.0, 1.0])
+            },
+        ];
+        let (planes, class) = classes(&squares, 0.05);
+        assert_eq!((planes.len(), class), (1, vec![0, 0]));
+        let n = planes[0].normal;
+        let angle = n[2].acos().to_degrees();
+        assert!(n[2] > 0.0 && (angle - 0.1).abs() < 1e-9, "{n:?}");
+        assert!(planes[0].distance([1.0, 6.0, 1.0]).abs() < 0.01);
+    }
+
+    #[test]
+    fn parallel_planes_further_apart_than_the_tolerance_stay_apart() {
+        // A twin's roofs: 0.44 apart, so a plane between is 0.22 from each.
+        let squares = [flat([0.0, 0.0, 1.0]), flat([0.0, 2.0, 1.44])];
+        let own: Vec<FittedPlane> = squares.iter().map(Square::plane).collect();
+        assert_eq!(classes(&squares, 0.125), (own, vec![0, 1]));
+        // A tolerance above half the distance merges them.
+        assert_eq!(classes(&squares, 0.25).1, vec![0, 0]);
+    }
+
+    #[test]
+    fn flat_roofs_far_apart_at_different_heights_are_not_tilted_into_one() {
+        // A free fit through both would tilt by 1.7° and lie within 0.05 of each.
+        let squares = [flat([0.0, 0.0, 1.0]), flat([0.0, 10.0, 1.3])];
+        assert_eq!(classes(&squares, 0.125).1, vec![0, 1]);
+    }
+
+    #[test]
+    fn opposite_orientations_never_merge() {
+        // The two sides of a slab 1 mm thick.
+        let squares = [
+            flat([0.0, 0.0, 1.0]),
+            Square {
+                up: false,
+                ..flat([0.0, 0.0, 0.999])
+            },
+        ];
+        let (planes, class) = classes(&squares, 1.0);
+        assert_eq!((planes.len(), class), (2, vec![0, 1]));
+    }
+
+    #[test]
+    fn a_class_does_not_drift_by_chaining() {
+        // Each neighbour pair is within the tolerance of a plane between
+        // them, but the first and the last are not.
+        let squares = [0.0, 0.1, 0.2].map(|z| flat([0.0, 0.0, z]));
+        let (planes, class) = classes(&squares, 0.08);
+        assert_eq!(class, vec![0, 0, 1]);
+        assert!((planes[0].distance([0.0, 0.0, 0.05])).abs() < 1e-9);
+        assert_eq!(planes[1], squares[2].plane());
+    }
+
+    #[test]
+    fn a_zero_tolerance_keeps_every_plane() {
+        let squares = [flat([0.0, 0.0, 1.0]), flat([5.0, 0.0, 1.0])];
+        let own: Vec<FittedPlane> = squares.iter().map(Square::plane).collect();
+        assert_eq!(classes(&squares, 0.0), (own, vec![0, 1]));
+        assert_eq!(classes(&squares, 1e-9).1, vec![0, 0]);
+    }
+
+    #[test]
+    fn the_test_weighs_a_tilt_by_the_distance_between_the_regions() {
+        // Planes 1° apart through (1, 1, 1): a patch 3 away agrees with
+        // the first's plane, one 40 away does not (0.7 off).
+        let tilted = |y: f64| Square {
+            tilt: 1f64.to_radians(),
+            lift: (y * 1f64.to_radians().tan()),
+            ..flat([0.0, y, 1.0])
+        };
+        assert_eq!(
+            classes(&[flat([0.0, 0.0, 1.0]), tilted(3.0)], 0.05).1,
+            vec![0, 0]
+        );
+        assert_eq!(
+            classes(&[flat([0.0, 0.0, 1.0]), tilted(40.0)], 0.05).1,
+            vec![0, 1]
+        );
+    }
+}
