@@ -290,7 +290,10 @@ fn arrangement_script<N: Number>(
     (script, ours)
 }
 
-fn arrangement_cases() -> Vec<(&'static str, Vec<Plane64>, ScaffoldParams, Vec<[u32; 2]>)> {
+/// A named arrangement case: planes, scaffold parameters and adjacency.
+type ArrangementCase = (&'static str, Vec<Plane64>, ScaffoldParams, Vec<[u32; 2]>);
+
+fn arrangement_cases() -> Vec<ArrangementCase> {
     let all = ScaffoldParams {
         extent: Extent::Box,
         lines: LineSet::All,

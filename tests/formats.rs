@@ -68,11 +68,10 @@ proptest! {
         let heads: [&[u8]; 5] = [b"", b"OFF\n", b"ply\nformat binary_little_endian 1.0\n", b"v 0 0 0\n", b"solid x\n"];
         let bytes = [heads[prefix], &bytes].concat();
         for format in [Format::Off, Format::Obj, Format::Ply, Format::Stl] {
-            if let Ok(m) = read_mesh_bytes(Path::new("x"), format, &bytes) {
-                if let Ok(c) = mesh::clean(&m) {
+            if let Ok(m) = read_mesh_bytes(Path::new("x"), format, &bytes)
+                && let Ok(c) = mesh::clean(&m) {
                     MeshReport::new(&c.mesh, &c.counts);
                 }
-            }
         }
     }
 

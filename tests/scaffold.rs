@@ -232,10 +232,10 @@ fn twice_clipped_area<N: Number>(s: &Scaffold<N>, plane: usize) -> N {
     let mut corners: HashSet<ExactPoint<N>> = HashSet::new();
     for (i, f) in faces.iter().enumerate() {
         for g in &faces[i + 1..] {
-            if let Some(p) = triple_point(a, f, g) {
-                if faces.iter().all(|h| h.side(&p) != Sign::Positive) {
-                    corners.insert(p);
-                }
+            if let Some(p) = triple_point(a, f, g)
+                && faces.iter().all(|h| h.side(&p) != Sign::Positive)
+            {
+                corners.insert(p);
             }
         }
     }

@@ -24,11 +24,11 @@ const CBC: CbcSolver = CbcSolver {
     time_limit_seconds: 30.0,
 };
 
+/// A generator building, the scaffold input of its true planes and each plane's triangles.
+type Building = (Synthetic, ScaffoldInput<Rational>, Vec<Vec<[[f64; 3]; 3]>>);
+
 /// A generator building and the scaffold input of its true planes.
-fn building(
-    kind: Kind,
-    planes: Planes,
-) -> (Synthetic, ScaffoldInput<Rational>, Vec<Vec<[[f64; 3]; 3]>>) {
+fn building(kind: Kind, planes: Planes) -> Building {
     let house = generate(&SynthParams {
         kind,
         seed: 2,

@@ -178,7 +178,7 @@ fn conversion_to_f64_is_correctly_rounded<N: Number>() {
     assert_eq!(r(&tiny), f64::from_bits(1));
     assert_eq!(r(&format!("1/{}", num_pow2(1075))), 0.0);
     assert_eq!(r(&format!("3/{}", num_pow2(1076))), f64::from_bits(1));
-    assert_eq!(r(&format!("{}", num_pow2(1024))), f64::INFINITY);
+    assert_eq!(r(&num_pow2(1024).to_string()), f64::INFINITY);
     assert_eq!(r(&format!("-{}", num_pow2(1023))), -f64::powi(2.0, 1023));
     for x in [
         0.1,

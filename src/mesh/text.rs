@@ -140,7 +140,7 @@ pub fn check_text_capacity(
     tokens_each: u64,
     available: usize,
 ) -> Result<(), ReadErrorKind> {
-    let capacity = (available as u64 + 1) / 2 / tokens_each.max(1);
+    let capacity = (available as u64).div_ceil(2) / tokens_each.max(1);
     if count > capacity {
         return Err(ReadErrorKind::CountTooLarge {
             element: element.to_string(),

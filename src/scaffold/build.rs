@@ -262,10 +262,10 @@ impl<N: Number> Builder<N> {
                 .iter()
                 .max_by(|p, q| line.cmp_along(p, q))
                 .cloned();
-            if let (Some(first), Some(last)) = (first, last) {
-                if first != last {
-                    self.lines[l].extent = Some([self.vertex(first), self.vertex(last)]);
-                }
+            if let (Some(first), Some(last)) = (first, last)
+                && first != last
+            {
+                self.lines[l].extent = Some([self.vertex(first), self.vertex(last)]);
             }
         }
     }
@@ -289,10 +289,10 @@ impl<N: Number> Builder<N> {
                 .iter()
                 .max_by(|p, q| line.cmp_along(at(p), at(q)))
                 .copied();
-            if let (Some(first), Some(last)) = (first, last) {
-                if first != last {
-                    self.lines[l].extent = Some([first, last]);
-                }
+            if let (Some(first), Some(last)) = (first, last)
+                && first != last
+            {
+                self.lines[l].extent = Some([first, last]);
             }
         }
     }

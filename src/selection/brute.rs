@@ -50,10 +50,11 @@ fn complete(program: &BinaryProgram, assignment: &mut [bool]) {
         }
     }
     for c in &program.constraints {
-        if let [(i, _), (j, _), (sharp, -1.0)] = c.terms[..] {
-            if assignment[i] && assignment[j] {
-                assignment[sharp] = true;
-            }
+        if let [(i, _), (j, _), (sharp, -1.0)] = c.terms[..]
+            && assignment[i]
+            && assignment[j]
+        {
+            assignment[sharp] = true;
         }
     }
 }

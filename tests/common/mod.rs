@@ -118,11 +118,14 @@ impl Rng {
     }
 }
 
+/// Planes (normal, offset with `normal · x + offset = 0`) and the index pairs of adjacent ones.
+pub type PlanesAndAdjacency = (Vec<([f64; 3], f64)>, Vec<[u32; 2]>);
+
 /// A flat roof `z = 3` over [0, 10] × [0, 6] with walls, and a chimney over
 /// [4, 5] × [2, 3] rising to `z = 4`: planes (normal, offset with
 /// `normal · x + offset = 0`) and adjacency. In vertices mode the chimney's
 /// trace is an island of the roof plane.
-pub fn roof_with_chimney() -> (Vec<([f64; 3], f64)>, Vec<[u32; 2]>) {
+pub fn roof_with_chimney() -> PlanesAndAdjacency {
     let planes = vec![
         ([0.0, 0.0, 1.0], -3.0),
         ([-1.0, 0.0, 0.0], 0.0),
@@ -153,7 +156,7 @@ pub fn roof_with_chimney() -> (Vec<([f64; 3], f64)>, Vec<[u32; 2]>) {
 /// The gable house of fixtures/gable-house.obj as planes and adjacency:
 /// floor, walls y = 0 / y = 6, gables x = 0 / x = 10, roof slopes meeting at
 /// the ridge z = 5 over y = 3 (planes 0 to 6 in that order).
-pub fn gable_house_planes() -> (Vec<([f64; 3], f64)>, Vec<[u32; 2]>) {
+pub fn gable_house_planes() -> PlanesAndAdjacency {
     let planes = vec![
         ([0.0, 0.0, -1.0], 0.0),
         ([0.0, -1.0, 0.0], 0.0),
