@@ -233,10 +233,11 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
     check_all(&[Kind::Box, Kind::Gable], &[0, 1, 2, 3], &NOISES);
 }
 
-/// The full acceptance test: 34 of 96 cases fail (box 0, gable 0,
-/// hip 2, pair 3, twin 5, t-gable 6, chimney-dormer 9, l-hip 9 of 12),
-/// measured 2026-12-14 with settling. Known failures:
-/// - 13 cases: a patch of 1.0–1.6 % of the area gets no important region.
+/// The full acceptance test: 33 of 96 cases fail (box 0, gable 0,
+/// hip 2, pair 3, twin 5, t-gable 5, chimney-dormer 9, l-hip 9 of 12),
+/// measured 2026-12-14 with settling and coplanar regularisation. Known
+/// failures:
+/// - 14 cases: a patch of 1.0–1.6 % of the area gets no important region.
 ///   These planes are smaller than what growing resolves: a twin's 0.44 m
 ///   step wall lies within the distance threshold (the mean edge length,
 ///   0.5 m) of its neighbours throughout, and a dormer's top (about
@@ -244,11 +245,21 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
 ///   each vertex), so no face's normal tells it from the roof and the
 ///   roof's region takes it (tried: regrowing sets of faces whose normals
 ///   disagree with their region's plane finds none there).
-/// - 17 cases: at noise σ = a quarter or half of the edge length, small
-///   roof planes (hip ends, a T's cross roof) come out 3–9° off, tilted by
-///   a band of the neighbouring wall that growing took and that fits the
-///   tilted plane better than the wall's own, so settling keeps it.
-/// - 2 cases: one plane split in two regions; 2: a missing graph edge.
+/// - 16 cases: small roof planes (hip ends, a T's cross roof) come out
+///   3–9° off (one a dormer top 23° off, one an offset), mostly at noise
+///   σ = a quarter or half of the edge length, where a plane fitted to
+///   exactly the true patch's vertices is 0.1–3.3° off (the failure
+///   message prints it). They are tilted by a band of a neighbouring plane
+///   that growing took and that fits the tilted plane better than its
+///   own, so settling keeps it; three at noise 0 take the faces of a
+///   neighbouring plane that got no region.
+/// - 1 case: one plane split in two regions; 2: a missing graph edge,
+///   where a short true border lies inside a band.
+///
+/// The same test with a mesh twice as fine (edge length 0.25 m, and so a
+/// threshold and noise half as large) fails 9 cases: a dormer top and 2
+/// twin step walls lost, 3 dormer tops tilted (for one, the fit to exactly
+/// its vertices is 5.6° off), 1 split and 2 missing edges.
 ///
 /// Run with `--ignored`.
 #[test]
@@ -358,3 +369,4 @@ fn oracle_angle(s: &Synthetic, p: &Patches, patch: usize) -> f64 {
     let truth = nalgebra::Vector3::from(s.model.planes[p.plane[patch]].normal);
     normal.dot(&truth).abs().min(1.0).acos().to_degrees()
 }
+
