@@ -222,7 +222,8 @@ fn normalisation(mesh: &TriangleMesh) -> Normalisation {
 /// a time.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CoverageSource {
-    /// The faces of each region (the structure graph's nodes, in order).
+    /// The faces of each supporting plane (those of its regions), in the
+    /// order of [`crate::structure::Structure::planes`].
     pub faces: Vec<Vec<FaceId>>,
     /// The height of the added ground plane (the last region plane), which
     /// is covered by every face of the mesh projected vertically onto it.
