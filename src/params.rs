@@ -91,6 +91,16 @@ pub enum Ground {
     Auto,
     /// Never.
     None,
+    /// For meshes that include the terrain around a building (MVS meshes
+    /// of a city usually do): the lowest supporting plane within
+    /// `merge_angle_degrees` of horizontal, facing up, that reaches the
+    /// mesh's open boundary is taken as the terrain. It is left out of the
+    /// scaffold and the ground plane is put at its height (at its faces'
+    /// centroid), covered by the vertical projection of every face but the
+    /// terrain's, so the model stands on the terrain instead of enclosing
+    /// a slab of it down to the lowest vertex. Without such a plane, as
+    /// `auto`.
+    Terrain,
     /// Always, at this height.
     At(f64),
 }

@@ -70,6 +70,8 @@ pub struct Simplified {
     pub analysis: Analysis,
     /// Whether a ground plane was added (it is the last region plane).
     pub ground_added: bool,
+    /// The supporting plane taken as terrain and left out ([`Ground::Terrain`]).
+    pub terrain: Option<Terrain>,
     /// The exact scaffold.
     pub scaffold: Scaffold<Rational>,
     /// Candidate faces and edge fans.
@@ -119,6 +121,7 @@ pub fn simplify_with_progress(
         scaffold_input(mesh, &analysis, params.ground, params.merge_angle_degrees)
     })?;
     let ground_added = source.ground.is_some();
+    let terrain = source.terrain.clone();
     let scaffold = timed(&mut times.scaffold, || {
         build_scaffold(&input, &params.scaffold)
     })?;
@@ -152,6 +155,7 @@ pub fn simplify_with_progress(
     Ok(Simplified {
         analysis,
         ground_added,
+        terrain,
         scaffold,
         candidates,
         coverage,
@@ -226,8 +230,23 @@ pub struct CoverageSource {
     /// order of [`crate::structure::Structure::planes`].
     pub faces: Vec<Vec<FaceId>>,
     /// The height of the added ground plane (the last region plane), which
-    /// is covered by every face of the mesh projected vertically onto it.
+    /// is covered by every face of the mesh (but the terrain's) projected
+    /// vertically onto it.
     pub ground: Option<f64>,
+    /// The supporting plane taken as terrain ([`Ground::Terrain`]), left out
+    /// of the scaffold.
+    pub terrain: Option<Terrain>,
+}
+
+/// The terrain a mesh includes, as [`Ground::Terrain`] found it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Terrain {
+    /// Its index in [`crate::structure::Structure::planes`].
+    pub plane: usize,
+    /// Its height at its faces' centroid: where the ground plane goes.
+    pub height: f64,
+    /// Its faces, in increasing id order: not in the ground's coverage.
+    pub faces: Vec<FaceId>,
 }
 
 impl CoverageSource {
@@ -237,7 +256,11 @@ impl CoverageSource {
             Some(faces) => faces.iter().for_each(|&f| visit(mesh.corners(f))),
             None => {
                 let z = self.ground.expect("the ground plane follows the regions");
-                for t in &mesh.triangles {
+                let terrain: &[FaceId] = self.terrain.as_ref().map_or(&[], |t| &t.faces);
+                for (i, t) in mesh.triangles.iter().enumerate() {
+                    if terrain.binary_search(&FaceId(i as u32)).is_ok() {
+                        continue;
+                    }
                     visit(t.map(|v| {
                         let [x, y, _] = mesh.positions[v.index()];
                         [x, y, z]
@@ -255,6 +278,9 @@ impl CoverageSource {
 /// distance threshold of it, covered by the mesh's vertical projection. In
 /// `auto`, no ground plane is added when a region already lies there
 /// (within `merge_angle_degrees` of horizontal and the distance threshold).
+/// With [`Ground::Terrain`], the terrain plane (see there) is left out and
+/// the ground plane goes to its height; its faces stay out of the ground's
+/// coverage.
 /// Returns the scaffold's input and where each of its region planes'
 /// triangles come from.
 ///
@@ -299,12 +325,29 @@ pub fn scaffold_input(
     let topology = &analysis.topology;
     let open = (0..topology.edge_count() as u32)
         .any(|e| topology.edge_faces(crate::mesh::EdgeId(e)).len() == 1);
+    let terrain = match ground {
+        Ground::Terrain if open => find_terrain(mesh, analysis, &faces, merge_angle_degrees),
+        _ => None,
+    };
+    if let Some(t) = &terrain {
+        planes.remove(t.plane);
+        faces.remove(t.plane);
+        let gone = t.plane as u32;
+        let shift = |p: PlaneId| if p.0 > gone { PlaneId(p.0 - 1) } else { p };
+        adjacency.retain(|pair| !pair.contains(&PlaneId(gone)));
+        adjacency
+            .iter_mut()
+            .for_each(|pair| *pair = pair.map(shift));
+    }
     let lowest = bounding_box[0][2];
-    let height = match ground {
-        Ground::Auto if open && !has_floor(mesh, analysis, merge_angle_degrees, lowest) => {
+    let height = match (ground, &terrain) {
+        (_, Some(t)) => Some(t.height),
+        (Ground::Auto | Ground::Terrain, None)
+            if open && !has_floor(mesh, analysis, merge_angle_degrees, lowest) =>
+        {
             Some(lowest)
         }
-        Ground::At(z) => Some(z),
+        (Ground::At(z), _) => Some(z),
         _ => None,
     };
     if let Some(z) = height {
@@ -330,8 +373,51 @@ pub fn scaffold_input(
         CoverageSource {
             faces,
             ground: height,
+            terrain,
         },
     ))
+}
+
+/// The terrain of [`Ground::Terrain`]: the lowest supporting plane (height
+/// at its faces' centroid) within `merge_angle_degrees` of horizontal,
+/// facing up, with a face on the mesh's open boundary.
+fn find_terrain(
+    mesh: &TriangleMesh,
+    analysis: &Analysis,
+    faces: &[Vec<FaceId>],
+    merge_angle_degrees: f64,
+) -> Option<Terrain> {
+    let vertical = merge_angle_degrees.to_radians().cos();
+    let topology = &analysis.topology;
+    let on_boundary = |f: &FaceId| {
+        topology
+            .face_edges(*f)
+            .iter()
+            .any(|&e| topology.edge_faces(e).len() == 1)
+    };
+    let mut best: Option<Terrain> = None;
+    for (i, plane) in analysis.structure.planes.iter().enumerate() {
+        let n = plane.normal;
+        if n[2] < vertical || !faces[i].iter().any(on_boundary) {
+            continue;
+        }
+        let corners = 3.0 * faces[i].len() as f64;
+        let [x, y] = faces[i]
+            .iter()
+            .flat_map(|f| mesh.corners(*f))
+            .fold([0.0; 2], |s, p| {
+                [s[0] + p[0] / corners, s[1] + p[1] / corners]
+            });
+        let height = -(n[0] * x + n[1] * y + plane.offset) / n[2];
+        if best.as_ref().is_none_or(|b| height < b.height) {
+            best = Some(Terrain {
+                plane: i,
+                height,
+                faces: faces[i].clone(),
+            });
+        }
+    }
+    best
 }
 
 /// Whether an important region already lies on the horizontal plane at

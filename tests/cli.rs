@@ -348,6 +348,48 @@ fn simplify_turns_the_demo_mesh_into_a_certified_model() {
 }
 
 #[test]
+fn terrain_ground_gives_easy3d_building_as_one_solid() {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/real/easy3d-building.off");
+    if !path.exists() {
+        eprintln!("notice: {} is absent; skipping", path.display());
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let (out, report) = (dir.path().join("b.obj"), dir.path().join("r.json"));
+    let (out, report) = (out.to_str().unwrap(), report.to_str().unwrap());
+    let components = |ground: &str| {
+        let run = structura(&[
+            "simplify",
+            path.to_str().unwrap(),
+            "-o",
+            out,
+            "--report",
+            report,
+            "--ground",
+            ground,
+            "-q",
+        ]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(report).unwrap()).unwrap();
+        let terrain = json["counts"]["terrain_removed"].as_bool().unwrap();
+        let parts = json["certificate"]["report"]["per_component"]
+            .as_array()
+            .unwrap()
+            .len();
+        (terrain, parts)
+    };
+    // By default the annex is a separate wedge above a slab of terrain.
+    assert_eq!(components("auto"), (false, 2));
+    assert_eq!(components("terrain"), (true, 1));
+}
+
+#[test]
 fn coplanar_regions_share_a_plane_unless_turned_off() {
     // A pair of houses: aligned facades and equal roofs, 11 distinct true planes.
     let dir = tempfile::tempdir().unwrap();
@@ -458,7 +500,10 @@ fn simplify_failures_write_nothing_and_say_why() {
         "below",
     ]);
     assert_eq!(run.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&run.stderr).contains("--ground takes auto, none or z=VALUE"));
+    assert!(
+        String::from_utf8_lossy(&run.stderr)
+            .contains("--ground takes auto, none, terrain or z=VALUE")
+    );
     let run = structura(&["simplify", "/no/such.off", "-o", out.to_str().unwrap()]);
     assert_eq!(run.status.code(), Some(3));
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);

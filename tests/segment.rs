@@ -369,4 +369,3 @@ fn oracle_angle(s: &Synthetic, p: &Patches, patch: usize) -> f64 {
     let truth = nalgebra::Vector3::from(s.model.planes[p.plane[patch]].normal);
     normal.dot(&truth).abs().min(1.0).acos().to_degrees()
 }
-

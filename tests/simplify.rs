@@ -248,3 +248,98 @@ fn no_model_errors_carry_what_was_found() {
         Ok(_) => panic!("a model without fitting or coverage terms"),
     }
 }
+
+/// An open-bottom gable house standing in a flat sheet of terrain (a
+/// separate grid at its base height, 6 m wide around it, with a hole at the
+/// footprint and a rim 3 m lower), as MVS meshes of a city come.
+fn house_in_terrain() -> (structura::mesh::TriangleMesh, f64, f64) {
+    let house = generate(&SynthParams {
+        kind: Kind::Gable,
+        seed: 1,
+        open_bottom: true,
+        dimensions: Some(structura::synth::Dimensions {
+            length: 10.0,
+            width: 6.0,
+            eave: 4.0,
+            ridge: 6.0,
+        }),
+        ..SynthParams::default()
+    })
+    .unwrap();
+    let mut mesh = house.mesh;
+    let (min, max) = bounds(&mesh.positions);
+    let (z, h) = (min[2], 0.5);
+    let (x0, y0) = (min[0] - 6.0, min[1] - 6.0);
+    let (nx, ny) = (
+        ((max[0] - x0 + 6.0) / h) as usize,
+        ((max[1] - y0 + 6.0) / h) as usize,
+    );
+    let base = mesh.positions.len() as u32;
+    for j in 0..=ny {
+        for i in 0..=nx {
+            // The outer rim drops 3 m, an embankment below the base.
+            let rim = i == 0 || j == 0 || i == nx || j == ny;
+            let dip = if rim { 3.0 } else { 0.0 };
+            mesh.positions
+                .push([x0 + i as f64 * h, y0 + j as f64 * h, z - dip]);
+        }
+    }
+    let v = |i: usize, j: usize| structura::mesh::VertexId(base + (j * (nx + 1) + i) as u32);
+    for j in 0..ny {
+        for i in 0..nx {
+            let (cx, cy) = (x0 + (i as f64 + 0.5) * h, y0 + (j as f64 + 0.5) * h);
+            let inside =
+                (min[0] - h..=max[0] + h).contains(&cx) && (min[1] - h..=max[1] + h).contains(&cy);
+            if !inside {
+                mesh.triangles.push([v(i, j), v(i + 1, j), v(i + 1, j + 1)]);
+                mesh.triangles.push([v(i, j), v(i + 1, j + 1), v(i, j + 1)]);
+            }
+        }
+    }
+    (mesh, z, house.model.volume())
+}
+
+#[test]
+fn terrain_ground_models_the_house_without_the_terrain() {
+    let (mesh, base, volume) = house_in_terrain();
+    let params = Params {
+        ground: structura::params::Ground::Terrain,
+        ..Params::default()
+    };
+    let result = simplify(&mesh, &params).unwrap();
+    assert!(result.certificate.is_valid(), "{:?}", result.certificate);
+    let terrain = result.terrain.as_ref().expect("the sheet is the terrain");
+    assert!((terrain.height - base).abs() < 1e-9, "{}", terrain.height);
+    assert!(result.ground_added);
+    let report = MeshReport::new(&result.mesh, &HygieneCounts::default());
+    assert_eq!(report.per_component.len(), 1);
+    let v = report.volume.unwrap();
+    assert!(
+        (v - volume).abs() < 0.05 * volume,
+        "volume {v:.1} vs {volume:.1}"
+    );
+    // Nothing of the terrain is modelled: the model stays on the 10 × 6 footprint.
+    let (min, max) = bounds(&result.mesh.positions);
+    assert!(
+        max[0] - min[0] < 10.5 && max[1] - min[1] < 6.5,
+        "{min:?} {max:?}"
+    );
+    assert!(
+        simplify(&mesh, &Params::default())
+            .unwrap()
+            .terrain
+            .is_none()
+    );
+}
+
+fn bounds(points: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
+    points.iter().fold(
+        ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
+        |(lo, hi), p| {
+            (
+                [0, 1, 2].map(|i| lo[i].min(p[i])),
+                [0, 1, 2].map(|i| hi[i].max(p[i])),
+            )
+        },
+    )
+}

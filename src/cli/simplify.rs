@@ -43,8 +43,9 @@ pub struct SimplifyArgs {
     /// Write triangles instead of polygons.
     #[arg(long)]
     triangulate: bool,
-    /// Ground plane: auto (for open meshes), none, or z=VALUE.
-    #[arg(long, value_name = "auto|none|z=VALUE")]
+    /// Ground plane: auto (for open meshes), none, terrain (at the terrain
+    /// the mesh includes, which is left out), or z=VALUE.
+    #[arg(long, value_name = "auto|none|terrain|z=VALUE")]
     ground: Option<String>,
     /// Line extent: box (default) or vertices (the thesis').
     #[arg(long, value_enum)]
@@ -117,6 +118,7 @@ fn parse_ground(text: &str) -> Option<Ground> {
     match text {
         "auto" => Some(Ground::Auto),
         "none" => Some(Ground::None),
+        "terrain" => Some(Ground::Terrain),
         _ => text
             .strip_prefix("z=")
             .and_then(|z| z.parse().ok())
@@ -129,8 +131,9 @@ impl SimplifyArgs {
     fn params(&self) -> Result<Params, String> {
         let mut p = self.model.params().map_err(|e| e.to_string())?;
         if let Some(g) = &self.ground {
-            p.ground = parse_ground(g)
-                .ok_or_else(|| format!("--ground takes auto, none or z=VALUE, not '{g}'"))?;
+            p.ground = parse_ground(g).ok_or_else(|| {
+                format!("--ground takes auto, none, terrain or z=VALUE, not '{g}'")
+            })?;
         }
         if let Some(e) = self.extent {
             p.scaffold.extent = match e {
@@ -199,6 +202,8 @@ struct Counts {
     supporting_planes: usize,
     graph_edges: usize,
     ground_plane_added: bool,
+    /// Whether a supporting plane was taken as terrain and left out (`--ground terrain`).
+    terrain_removed: bool,
     scaffold_vertices: usize,
     scaffold_edges: usize,
     candidates: usize,
@@ -222,6 +227,7 @@ fn counts(s: &Simplified, input: &structura::mesh::TriangleMesh) -> Counts {
         supporting_planes: s.analysis.structure.planes.len(),
         graph_edges: graph.edge_count(),
         ground_plane_added: s.ground_added,
+        terrain_removed: s.terrain.is_some(),
         scaffold_vertices: s.scaffold.vertices.len(),
         scaffold_edges: s.scaffold.edges.len(),
         candidates: s.candidates.faces.len(),
@@ -374,10 +380,10 @@ fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified) {
         c.regions_important,
         c.supporting_planes,
         c.graph_edges,
-        if c.ground_plane_added {
-            ", ground plane added"
-        } else {
-            ""
+        match (c.ground_plane_added, c.terrain_removed) {
+            (true, true) => ", terrain left out, ground plane added at its height",
+            (true, false) => ", ground plane added",
+            _ => "",
         }
     );
     println!(
