@@ -261,6 +261,21 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
 /// twin step walls lost, 3 dormer tops tilted (for one, the fit to exactly
 /// its vertices is 5.6° off), 1 split and 2 missing edges.
 ///
+/// Tried on 2026-12-14 and not adopted (failures of the 96 after
+/// regularisation, 33 before each):
+/// - a final robust refit of every region (Tukey IRLS over all its
+///   vertices, scale from the residuals' MAD, floored at 1 % of the
+///   threshold): 29, but issue 7's test went from 12 to 13 failures and
+///   easy3d-building's Hausdorff distance from 9.71 to 9.88 m;
+/// - recovering lost planes (faces whose 1-ring normal is more than 12° off
+///   their region's, grouped, refitted, kept when they grow into an
+///   important region after settling): 31, segmentation 2.2× slower;
+/// - sharper face normals (the most planar vertex's k-ring within m rings
+///   of the face): 33 (m = 0) to 41; demoting core faces whose normal is
+///   nearer a neighbouring region's: 33–37; counting a vertex in the fit
+///   only when it is nearer its own plane than every neighbour's: 44–50;
+///   fit angles 15°, 17°, 25°: 32–33.
+///
 /// Run with `--ignored`.
 #[test]
 #[ignore = "known failures on hip, chimney-dormer, l-hip, t-gable, twin and pair; see the doc comment"]
