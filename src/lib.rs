@@ -14,7 +14,13 @@
 //! | exact kernel | [`exact`] | f64 planes → exact planes, plane-triple points, lines, exact sign predicates (two backends) |
 //! | planarity | [`planarity`] | mesh → per-vertex k-ring PCA planarity, per-face mean |
 //! | segmentation | [`segment`] | mesh + planarity → planar regions (region growing, refinement) |
-//! | structure | [`structure`] | regions → important regions + structure graph (petgraph); [`structure::analyse`] runs these three |
+//! | structure | [`structure`] | regions → important regions + structure graph (petgraph) + supporting planes (coplanar regions share one, [`regularise`]); [`structure::analyse`] runs these three |
+//! | scaffold | [`scaffold`] | supporting planes made exact + adjacency → exact scaffold (plane-triple vertices, merged lines, edges) |
+//! | arrangement | [`arrangement`] | scaffold → per-plane candidate faces (with holes) and edge fans |
+//! | coverage | [`coverage`] | candidates + the regions' triangles → covered area and support per candidate |
+//! | selection | [`selection`] | candidates + coverage → binary program solved by CBC → chosen faces |
+//! | assembly | [`assembly`] | chosen faces → merged, outward polygons, exact triangulation, certificate, CityJSON |
+//! | pipeline | [`simplify`] | mesh → every stage above ([`simplify::simplify`]) |
 //! | (test data) | [`synth`] | procedural kind or CityJSON building → dense, perturbed mesh + ground truth ([`synth::Synthetic`]) |
 //!
 //! # Example

@@ -10,16 +10,19 @@
 //! not coincide.
 //!
 //! **The test.** A set of regions is coplanar when one plane fits them all
-//! closely: the plane fitted (principal component analysis) to their
-//! vertices, each projected onto its own region's plane, lies within
-//! [`Params::coplanar`] of each region's plane in root-mean-square distance
-//! over that region's vertices, and agrees with each region's orientation.
-//! Projecting first keeps a region's merged plane as its own fit made it
-//! (the segmentation fits planes to chosen faces only; see
-//! [`crate::segment`]). The RMS distance over a region's own vertices
-//! weighs an offset and a tilt as the region sees them: two planes that
-//! agree within a few centimetres at a house may be metres apart across a
-//! city, and would not merge there.
+//! closely. That plane has the area-weighted mean of the regions' normals
+//! and passes through the centroid of their vertices, each projected onto
+//! its own region's plane; it must lie within [`Params::coplanar`] of each
+//! region's plane in root-mean-square distance over that region's
+//! vertices, and agree with each region's orientation. Projecting first
+//! keeps a region's part as its own fit made it (the segmentation fits
+//! planes to chosen faces only; see [`crate::segment`]). A free fit
+//! (principal component analysis of the projected vertices) would tilt to
+//! pass through parallel planes far apart: two flat roofs 10 m apart and
+//! 0.3 m different in height would become one plane tilted by 1.7°, within
+//! 0.05 of each. The RMS distance over a region's own vertices weighs an
+//! offset and a tilt as the region sees them: two planes 1° apart that
+//! agree at a house are metres apart across a city, and do not merge there.
 //!
 //! The default, a quarter of the mean edge length (a quarter of the
 //! default distance threshold), is below what separates real planes the
