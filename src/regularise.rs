@@ -12,7 +12,7 @@
 //! **The test.** A set of regions is coplanar when one plane fits them all
 //! closely. That plane has the area-weighted mean of the regions' normals
 //! and passes through the centroid of their vertices, each projected onto
-//! its own region's plane; it must lie within [`Params::coplanar`] of each
+//! its own region's plane; it must lie within [`Params::coplanar`](crate::params::Params::coplanar) of each
 //! region's plane in root-mean-square distance over that region's
 //! vertices, and agree with each region's orientation. Projecting first
 //! keeps a region's part as its own fit made it (the segmentation fits
@@ -36,7 +36,7 @@
 //! the class's members and itself from the merged plane) among those that
 //! pass the test with it, or starts a class. Every member is tested against
 //! the class's merged plane, so a class cannot drift by chaining. Each pass
-//! tries the classes whose normal is within [`Params::merge_angle_degrees`]
+//! tries the classes whose normal is within [`Params::merge_angle_degrees`](crate::params::Params::merge_angle_degrees)
 //! of the region's, so the cost is O(R · C · m) for R regions, C classes
 //! and m members a class has.
 

@@ -1,17 +1,17 @@
 //! Stage 3: planar segmentation — region growing and refinement (thesis §3.2.2).
 //!
-//! 1. **Region growing** (thesis Algorithm 1, [`grow`]): the unassigned face
+//! 1. **Region growing** (thesis Algorithm 1, `grow.rs`): the unassigned face
 //!    of highest planarity seeds a region whose plane is fitted to the seed's
 //!    vertex k-ring; the region grows ring by ring over edge-adjacent
 //!    unassigned faces, a face joining when all three of its vertices lie
 //!    within the distance threshold of the plane, and the plane is refitted
 //!    (PCA of the region's distinct vertices) after each ring.
-//! 2. **Refinement** ([`refine`]): two regions are merged when their normals
+//! 2. **Refinement** (`refine.rs`): two regions are merged when their normals
 //!    differ by less than [`Params::merge_angle_degrees`] and at least
 //!    [`Params::merge_fraction`] of one region's faces lie within the
 //!    distance threshold of the other's plane; smallest regions first, the
 //!    plane refitted after each merge.
-//! 3. **Settling** ([`settle`], not in the thesis): faces along region
+//! 3. **Settling** (`settle.rs`, not in the thesis): faces along region
 //!    borders move to the neighbouring region whose plane fits them best,
 //!    undoing the bands of a neighbour's faces that the distance threshold
 //!    lets a region take near an edge; regions are kept edge-connected and
