@@ -10,6 +10,17 @@ fn structura(args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// `../shared/data/real/easy3d-building.off`, or `None` (with a notice) when absent.
+fn easy3d_building() -> Option<std::path::PathBuf> {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/real/easy3d-building.off");
+    if !path.exists() {
+        eprintln!("notice: {} is absent; skipping", path.display());
+        return None;
+    }
+    Some(path)
+}
+
 fn fixture(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("fixtures")
@@ -85,12 +96,9 @@ fn usage_errors_exit_with_2() {
 
 #[test]
 fn easy3d_building_figures_from_the_command_line() {
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/real/easy3d-building.off");
-    if !path.exists() {
-        eprintln!("notice: {} is absent; skipping", path.display());
+    let Some(path) = easy3d_building() else {
         return;
-    }
+    };
     let out = structura(&["info", "--json", path.to_str().unwrap()]);
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(json["hygiene"]["stored_vertices"], 9_708);
@@ -349,12 +357,9 @@ fn simplify_turns_the_demo_mesh_into_a_certified_model() {
 
 #[test]
 fn terrain_ground_gives_easy3d_building_as_one_solid() {
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/real/easy3d-building.off");
-    if !path.exists() {
-        eprintln!("notice: {} is absent; skipping", path.display());
+    let Some(path) = easy3d_building() else {
         return;
-    }
+    };
     let dir = tempfile::tempdir().unwrap();
     let (out, report) = (dir.path().join("b.obj"), dir.path().join("r.json"));
     let (out, report) = (out.to_str().unwrap(), report.to_str().unwrap());
