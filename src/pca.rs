@@ -76,6 +76,23 @@ impl Moments {
         (self.count > 0.0).then(|| self.sum.map(|s| s / self.count))
     }
 
+    /// Adds point `p` with weight `w` ≥ 0 (a weighted fit; [`Moments::count`]
+    /// is then the total weight, and [`Moments::axes`] needs it at least 3).
+    pub fn add_weighted(&mut self, p: Point3, w: f64) {
+        self.count += w;
+        for (s, c) in self.sum.iter_mut().zip(p) {
+            *s += w * c;
+        }
+        let [x, y, z] = p;
+        for (o, v) in self
+            .outer
+            .iter_mut()
+            .zip([x * x, x * y, x * z, y * y, y * z, z * z])
+        {
+            *o += w * v;
+        }
+    }
+
     /// Number of points added.
     pub fn count(&self) -> usize {
         self.count as usize

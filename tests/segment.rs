@@ -233,48 +233,45 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
     check_all(&[Kind::Box, Kind::Gable], &[0, 1, 2, 3], &NOISES);
 }
 
-/// The issue's full acceptance test: 33 of 96 cases fail (box 0, gable 0,
-/// hip 2, pair 3, twin 5, t-gable 5, chimney-dormer 9, l-hip 9 of 12),
-/// measured 2026-12-14 with settling and coplanar regularisation. Known
-/// failures:
-/// - 14 cases: a patch of 1.0–1.6 % of the area gets no important region.
-///   These planes are smaller than what growing resolves: a twin's 0.44 m
-///   step wall lies within the distance threshold (the mean edge length,
-///   0.5 m) of its neighbours throughout, and a dormer's top (about
-///   2 × 2.5 m) is narrower than the k-ring (k = 3, about 1.5 m around
-///   each vertex), so no face's normal tells it from the roof and the
-///   roof's region takes it (tried: regrowing sets of faces whose normals
-///   disagree with their region's plane finds none there).
-/// - 16 cases: small roof planes (hip ends, a T's cross roof) come out
-///   3–9° off (one a dormer top 23° off, one an offset), mostly at noise
-///   σ = a quarter or half of the edge length, where a plane fitted to
-///   exactly the true patch's vertices is 0.1–3.3° off (the failure
-///   message prints it). They are tilted by a band of a neighbouring plane
-///   that growing took and that fits the tilted plane better than its
-///   own, so settling keeps it; three at noise 0 take the faces of a
-///   neighbouring plane that got no region.
+/// The issue's full acceptance test: 29 of 96 cases fail (box 0, gable 0,
+/// hip 2, pair 1, twin 5, t-gable 5, chimney-dormer 8, l-hip 8 of 12),
+/// measured 2026-12-14 with settling, the robust refit and coplanar
+/// regularisation. Known failures:
+/// - 15 cases (3 of them without noise): a patch of 1.0–1.6 % of the area
+///   gets no important region. These planes are smaller than what growing
+///   resolves: a twin's 0.44 m step wall lies within the distance
+///   threshold (the mean edge length, 0.5 m) of its neighbours throughout,
+///   and a dormer's top (about 2 × 2.5 m) is narrower than the k-ring
+///   (k = 3, about 1.5 m around each vertex), so no vertex's k-ring fits
+///   it, it seeds no region, and its neighbours take its faces.
+/// - 11 cases, all at noise σ = a quarter or half of the edge length:
+///   small roof planes (hip ends, a T's cross roof, a dormer top 39° off)
+///   come out 3–12° off where a plane fitted to exactly the true patch's
+///   vertices is 0.6–3.3° off (the failure message prints it). Their
+///   regions hold a band of a neighbouring plane within the biweight's
+///   reach (4.7 σ), or two planes.
 /// - 1 case: one plane split in two regions; 2: a missing graph edge,
 ///   where a short true border lies inside a band.
 ///
 /// The same test with a mesh twice as fine (edge length 0.25 m, and so a
-/// threshold and noise half as large) fails 9 cases: a dormer top and 2
-/// twin step walls lost, 3 dormer tops tilted (for one, the fit to exactly
-/// its vertices is 5.6° off), 1 split and 2 missing edges.
+/// threshold and noise half as large) fails 7 cases: a dormer top and 2
+/// twin step walls lost, a dormer top 5.2° off (a fit to exactly its
+/// vertices is 5.6° off), 1 split and 2 missing edges.
 ///
-/// Tried on 2026-12-14 and not adopted (failures of the 96 after
-/// regularisation, 33 before each):
-/// - a final robust refit of every region (Tukey IRLS over all its
-///   vertices, scale from the residuals' MAD, floored at 1 % of the
-///   threshold): 29, but issue 7's test went from 12 to 13 failures and
-///   easy3d-building's Hausdorff distance from 9.71 to 9.88 m;
+/// Tried on 2026-12-14 and not adopted (failures of the 96 with
+/// regularisation and without the robust refit, 33 before each):
 /// - recovering lost planes (faces whose 1-ring normal is more than 12° off
 ///   their region's, grouped, refitted, kept when they grow into an
 ///   important region after settling): 31, segmentation 2.2× slower;
+/// - the robust refit over the core faces' vertices only: 31 (over all
+///   vertices, as adopted: 29);
 /// - sharper face normals (the most planar vertex's k-ring within m rings
 ///   of the face): 33 (m = 0) to 41; demoting core faces whose normal is
 ///   nearer a neighbouring region's: 33–37; counting a vertex in the fit
 ///   only when it is nearer its own plane than every neighbour's: 44–50;
-///   fit angles 15°, 17°, 25°: 32–33.
+///   fit angles 15°, 17°, 25°: 32–33;
+/// - snapping planes within 3–8° of vertical or horizontal: no change here
+///   or in issue 7's test, CBC 3× slower on easy3d-house.
 ///
 /// Run with `--ignored`.
 #[test]

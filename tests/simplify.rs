@@ -210,9 +210,10 @@ fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
 }
 
 /// Issue 7's full test: the planes of every kind's models correspond one to
-/// one to the true planes. 12 of the 48 cases fail (measured 2026-12-14:
-/// parapet and chimney-dormer 4 each, t-hip 2, t-gable and l-hip 1 each);
-/// the test above prints them. Run with `--ignored`.
+/// one to the true planes. 13 of the 48 cases fail (measured 2026-12-14:
+/// parapet and chimney-dormer 4 each, t-hip and t-gable 2 each, l-hip 1);
+/// the test above prints them. With seeds 0–5 instead of 3, 105 of 288
+/// fail (115 before the robust refit of segmentation). Run with `--ignored`.
 #[test]
 #[ignore = "segmentation loses or splits small planes of several kinds (issue 5)"]
 fn every_kinds_model_planes_correspond_one_to_one_to_the_true_planes() {

@@ -1,4 +1,5 @@
-//! Stage 3: planar segmentation — region growing and refinement (thesis §3.2.2).
+//! Stage 3: planar segmentation — region growing and refinement (thesis
+//! §3.2.2), settling and a robust refit.
 //!
 //! 1. **Region growing** (thesis Algorithm 1, `grow.rs`): the unassigned face
 //!    of highest planarity seeds a region whose plane is fitted to the seed's
@@ -19,6 +20,10 @@
 //!    parts of one plane touch. Measured on the acceptance test of
 //!    `tests/segment.rs` (8 kinds × 4 seeds × 3 noise levels): 34 of 96
 //!    cases fail instead of 54 without it.
+//! 4. **Robust refit** (`refit.rs`, not in the thesis): each region's plane
+//!    is fitted once more to all its vertices by iteratively reweighted
+//!    least squares (Tukey's biweight), starting from its core faces'
+//!    plane: 33 → 29 of the 96 (with coplanar regularisation).
 //!
 //! **Which faces a plane is fitted to (not in the thesis).** The distance
 //! threshold (the mean edge length by default) admits faces of a
@@ -53,6 +58,7 @@
 
 mod grow;
 mod refine;
+mod refit;
 mod settle;
 mod state;
 
@@ -96,8 +102,8 @@ impl FittedPlane {
 /// One planar region: an edge-connected set of faces and its fitted plane.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Region {
-    /// The plane fitted to the region's distinct vertices (or, for a region
-    /// with fewer vertices than its seed's k-ring, to that k-ring).
+    /// The plane fitted robustly (Tukey's biweight) to the region's distinct
+    /// vertices, starting from the fit to its core faces.
     pub plane: FittedPlane,
     /// Its faces, in increasing id order.
     pub faces: Vec<FaceId>,
@@ -171,7 +177,8 @@ pub fn segment(
     let grown_count = grown.len();
     let mut refined = refine::refine(&frame, grown, params);
     settle::settle(&frame, &mut refined);
-    let refined = refine::refine(&frame, refined, params);
+    let mut refined = refine::refine(&frame, refined, params);
+    refit::refit(&frame, &mut refined);
     let (regions, face_region) = refined.into_regions(&frame);
     let segmentation = Segmentation {
         regions,
