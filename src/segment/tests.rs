@@ -2,6 +2,7 @@
 
 use super::grow::{face_normals, grow};
 use super::refine::{MergeTest, refine};
+use super::refit::refit;
 use super::settle;
 use super::state::{Frame, Partition, RegionState};
 use super::*;
@@ -320,4 +321,38 @@ fn regions_are_edge_connected_after_settling() {
             );
         }
     }
+}
+
+#[test]
+fn the_robust_refit_leaves_out_a_band_of_the_neighbouring_plane() {
+    let mesh = sheet(8, true);
+    let topology = Topology::new(&mesh);
+    let frame = Frame::new(&mesh, &topology, 1.5);
+    // The flat region also holds the first row of the upright part (a band
+    // 1 high along its 8 long edge), and its plane, as if fitted to its
+    // core faces, to the flat faces and the band's first two of eight
+    // squares: tilted.
+    let corners = |f: usize| mesh.corners(FaceId(f as u32));
+    let band = |f: usize| corners(f).iter().all(|p| p[2] <= 1.0);
+    let mut partition = two_regions(&mesh, &frame, band);
+    let core: Vec<FaceId> = (0..mesh.face_count())
+        .filter(|&f| band(f) && corners(f).iter().all(|p| p[2] == 0.0 || p[1] <= 2.0))
+        .map(|f| FaceId(f as u32))
+        .collect();
+    partition.regions[0].as_mut().unwrap().plane = region_of(&frame, core).plane;
+    let tilt = |p: &Partition| {
+        let n = p.regions[0].as_ref().unwrap().plane.normal;
+        n[2].abs().min(1.0).acos().to_degrees()
+    };
+    assert!(tilt(&partition) > 1.0, "{}", tilt(&partition));
+    refit(&frame, &mut partition);
+    assert!(tilt(&partition) < 1e-6, "{}", tilt(&partition));
+    let flat = partition.regions[0].as_ref().unwrap().plane;
+    assert!(frame.fitted(&flat).distance([1.0, 1.0, 0.0]).abs() < 1e-9);
+    // The upright region, without a band, keeps its plane x = 4.
+    let upright = frame.fitted(&partition.regions[1].as_ref().unwrap().plane);
+    assert!(
+        (upright.normal[0].abs() - 1.0).abs() < 1e-9
+            && upright.distance([4.0, 0.0, 2.0]).abs() < 1e-9
+    );
 }
