@@ -264,7 +264,9 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
 ///   their region's, grouped, refitted, kept when they grow into an
 ///   important region after settling): 31, segmentation 2.2× slower;
 /// - the robust refit over the core faces' vertices only: 31 (over all
-///   vertices, as adopted: 29);
+///   vertices, as adopted: 29); weighting each vertex in it by the share of
+///   its faces whose normal is within 45° (35°) of the plane: 31 (33), but
+///   issue 7's test 11 instead of 13;
 /// - sharper face normals (the most planar vertex's k-ring within m rings
 ///   of the face): 33 (m = 0) to 41; demoting core faces whose normal is
 ///   nearer a neighbouring region's: 33–37; counting a vertex in the fit
