@@ -32,18 +32,7 @@ pub(crate) struct Axes {
 impl Moments {
     /// Adds point `p` (relative to the origin).
     pub fn add(&mut self, p: Point3) {
-        self.count += 1.0;
-        for (s, c) in self.sum.iter_mut().zip(p) {
-            *s += c;
-        }
-        let [x, y, z] = p;
-        for (o, v) in self
-            .outer
-            .iter_mut()
-            .zip([x * x, x * y, x * z, y * y, y * z, z * z])
-        {
-            *o += v;
-        }
+        self.add_weighted(p, 1.0);
     }
 
     /// The moments of both point sets together.

@@ -355,33 +355,29 @@ fn simplify_turns_the_demo_mesh_into_a_certified_model() {
     }
 }
 
+/// Runs `structura simplify input` with `extra` flags, quietly, and returns its JSON report.
+fn simplify_report(input: &str, extra: &[&str]) -> serde_json::Value {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, report) = (dir.path().join("m.obj"), dir.path().join("r.json"));
+    let (out, report) = (out.to_str().unwrap(), report.to_str().unwrap());
+    let mut args = vec!["simplify", input, "-o", out, "--report", report, "-q"];
+    args.extend_from_slice(extra);
+    let run = structura(&args);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    serde_json::from_str(&std::fs::read_to_string(report).unwrap()).unwrap()
+}
+
 #[test]
 fn terrain_ground_gives_easy3d_building_as_one_solid() {
     let Some(path) = easy3d_building() else {
         return;
     };
-    let dir = tempfile::tempdir().unwrap();
-    let (out, report) = (dir.path().join("b.obj"), dir.path().join("r.json"));
-    let (out, report) = (out.to_str().unwrap(), report.to_str().unwrap());
     let components = |ground: &str| {
-        let run = structura(&[
-            "simplify",
-            path.to_str().unwrap(),
-            "-o",
-            out,
-            "--report",
-            report,
-            "--ground",
-            ground,
-            "-q",
-        ]);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
-        let json: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(report).unwrap()).unwrap();
+        let json = simplify_report(path.to_str().unwrap(), &["--ground", ground]);
         let terrain = json["counts"]["terrain_removed"].as_bool().unwrap();
         let parts = json["certificate"]["report"]["per_component"]
             .as_array()
@@ -411,18 +407,7 @@ fn coplanar_regions_share_a_plane_unless_turned_off() {
     let truth: serde_json::Value = serde_json::from_slice(&std::fs::read(truth).unwrap()).unwrap();
     let true_planes = truth["planes"].as_array().unwrap().len() as u64;
     let counts = |extra: &[&str]| {
-        let (out, report) = (dir.path().join("m.obj"), dir.path().join("r.json"));
-        let (out, report) = (out.to_str().unwrap(), report.to_str().unwrap());
-        let mut args = vec!["simplify", mesh, "-o", out, "--report", report, "-q"];
-        args.extend_from_slice(extra);
-        let run = structura(&args);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
-        let json: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(report).unwrap()).unwrap();
+        let json = simplify_report(mesh, extra);
         let c = &json["counts"];
         (
             c["regions_important"].as_u64().unwrap(),
