@@ -273,7 +273,14 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
 ///   only when it is nearer its own plane than every neighbour's: 44–50;
 ///   fit angles 15°, 17°, 25°: 32–33;
 /// - snapping planes within 3–8° of vertical or horizontal: no change here
-///   or in issue 7's test, CBC 3× slower on easy3d-house.
+///   or in issue 7's test, CBC 3× slower on easy3d-house;
+/// - the robust refit also after settling, before the last refinement:
+///   29 here (seeds 0–11: 80 instead of 82 of 288), issue 7's test 11
+///   instead of 13 (a parapet's top no longer merges with its roof without
+///   noise), but easy3d-building's default model (ground at the lowest
+///   vertex, below its terrain) then encloses a wedge of terrain: mean
+///   distance 1.37 → 1.66 m, 17 → 20 polygons. Worth adopting once the
+///   default ground handles terrain.
 ///
 /// Run with `--ignored`.
 #[test]
