@@ -30,6 +30,15 @@ pub enum Distance {
 }
 
 impl Distance {
+    /// The value, with the first name for a multiple and the second for an
+    /// absolute distance (field names for range errors).
+    fn named(self, names: [&'static str; 2]) -> (&'static str, f64) {
+        match self {
+            Distance::MeanEdgeLength(m) => (names[0], m),
+            Distance::Absolute(d) => (names[1], d),
+        }
+    }
+
     /// The threshold in model units for a mesh of this mean edge length.
     pub fn resolve(self, mean_edge_length: f64) -> f64 {
         match self {
@@ -167,14 +176,12 @@ impl Params {
     /// # Errors
     /// [`ParamsError::OutOfRange`] naming the first bad parameter.
     pub fn validate(&self) -> Result<(), ParamsError> {
-        let (distance_name, distance) = match self.distance {
-            Distance::MeanEdgeLength(m) => ("distance.mean_edge_length", m),
-            Distance::Absolute(d) => ("distance.absolute", d),
-        };
-        let (coplanar_name, coplanar) = match self.coplanar {
-            Distance::MeanEdgeLength(m) => ("coplanar.mean_edge_length", m),
-            Distance::Absolute(d) => ("coplanar.absolute", d),
-        };
+        let (distance_name, distance) = self
+            .distance
+            .named(["distance.mean_edge_length", "distance.absolute"]);
+        let (coplanar_name, coplanar) = self
+            .coplanar
+            .named(["coplanar.mean_edge_length", "coplanar.absolute"]);
         let checks = [
             ("k_ring", self.k_ring as f64, self.k_ring >= 1, ">= 1"),
             (

@@ -215,14 +215,7 @@ fn sharp_edges_are_counted_so_complexity_acts() {
 #[test]
 fn a_face_alone_on_an_edge_cannot_be_chosen() {
     // Box extent: candidates touching the box have box edges with fans of one.
-    let (house, input, triangles) = building(Kind::Gable, Planes::Fitted);
-    let (_, candidates, cover) = stages(&input, &triangles, Extent::Box);
-    let program = BinaryProgram::new(
-        &candidates,
-        &cover,
-        normalisation(&house),
-        &SelectionParams::default(),
-    );
+    let (_, candidates, _, program) = default_program(Kind::Gable, Planes::Fitted);
     let lonely: BTreeSet<usize> = candidates
         .fans
         .iter()
