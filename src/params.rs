@@ -91,25 +91,31 @@ pub struct Params {
 }
 
 /// Whether a horizontal ground plane is added below the mesh (MVS meshes
-/// usually have no floor; without one they cannot be closed).
+/// usually have no floor; without one they cannot be closed), and where.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Ground {
-    /// At the lowest z, when the mesh has boundary edges (the default).
-    #[default]
-    Auto,
-    /// Never.
-    None,
-    /// For meshes that include the terrain around a building (MVS meshes
-    /// of a city usually do): the lowest supporting plane within
+    /// The default: when the mesh has boundary edges, at the terrain's
+    /// height if the mesh includes terrain, else at the lowest z (as
+    /// [`Ground::Lowest`]). MVS meshes of a city usually include the
+    /// terrain around a building: the lowest supporting plane within
     /// `merge_angle_degrees` of horizontal, facing up, that reaches the
     /// mesh's open boundary is taken as the terrain. It is left out of the
     /// scaffold and the ground plane is put at its height (at its faces'
     /// centroid), covered by the vertical projection of every face but the
     /// terrain's, so the model stands on the terrain instead of enclosing
-    /// a slab of it down to the lowest vertex. Without such a plane, as
-    /// `auto`.
-    Terrain,
+    /// a slab of it down to the lowest vertex. A building's own roofs and
+    /// floors do not reach the open boundary of a mesh open at the bottom,
+    /// so they are not taken for terrain. (`terrain`, the name of this
+    /// behaviour when it was not the default, is accepted too.)
+    #[default]
+    #[serde(alias = "terrain")]
+    Auto,
+    /// At the lowest z, when the mesh has boundary edges: issue 7's rule,
+    /// without terrain detection.
+    Lowest,
+    /// Never.
+    None,
     /// Always, at this height.
     At(f64),
 }

@@ -70,7 +70,7 @@ pub struct Simplified {
     pub analysis: Analysis,
     /// Whether a ground plane was added (it is the last region plane).
     pub ground_added: bool,
-    /// The supporting plane taken as terrain and left out ([`Ground::Terrain`]).
+    /// The supporting plane taken as terrain and left out ([`Ground::Auto`]).
     pub terrain: Option<Terrain>,
     /// The exact scaffold.
     pub scaffold: Scaffold<Rational>,
@@ -233,12 +233,12 @@ pub struct CoverageSource {
     /// is covered by every face of the mesh (but the terrain's) projected
     /// vertically onto it.
     pub ground: Option<f64>,
-    /// The supporting plane taken as terrain ([`Ground::Terrain`]), left out
+    /// The supporting plane taken as terrain ([`Ground::Auto`]), left out
     /// of the scaffold.
     pub terrain: Option<Terrain>,
 }
 
-/// The terrain a mesh includes, as [`Ground::Terrain`] found it.
+/// The terrain a mesh includes, as [`Ground::Auto`] found it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Terrain {
     /// Its index in [`crate::structure::Structure::planes`].
@@ -273,14 +273,15 @@ impl CoverageSource {
 
 /// The supporting planes made exact (one per class of coplanar important
 /// regions), the graph's edges between them, where each plane's triangles
-/// come from (its regions'), and the ground plane when asked for (or, in `auto`, when the
-/// mesh is open): `z = lowest`, adjacent to the regions that come within the
-/// distance threshold of it, covered by the mesh's vertical projection. In
-/// `auto`, no ground plane is added when a region already lies there
-/// (within `merge_angle_degrees` of horizontal and the distance threshold).
-/// With [`Ground::Terrain`], the terrain plane (see there) is left out and
-/// the ground plane goes to its height; its faces stay out of the ground's
-/// coverage.
+/// come from (its regions'), and the ground plane when asked for (or, in
+/// `auto` and `lowest`, when the mesh is open): `z = lowest`, adjacent to
+/// the regions that come within the distance threshold of it, covered by
+/// the mesh's vertical projection. In `auto` and `lowest`, no ground plane
+/// is added when a region already lies there (within `merge_angle_degrees`
+/// of horizontal and the distance threshold). In `auto`, when the mesh
+/// includes terrain (see [`Ground::Auto`]), the terrain plane is left out
+/// and the ground plane goes to its height instead; the terrain's faces stay
+/// out of the ground's coverage.
 /// Returns the scaffold's input and where each of its region planes'
 /// triangles come from.
 ///
@@ -326,7 +327,7 @@ pub fn scaffold_input(
     let open = (0..topology.edge_count() as u32)
         .any(|e| topology.edge_faces(crate::mesh::EdgeId(e)).len() == 1);
     let terrain = match ground {
-        Ground::Terrain if open => find_terrain(mesh, analysis, &faces, merge_angle_degrees),
+        Ground::Auto if open => find_terrain(mesh, analysis, &faces, merge_angle_degrees),
         _ => None,
     };
     if let Some(t) = &terrain {
@@ -342,7 +343,7 @@ pub fn scaffold_input(
     let lowest = bounding_box[0][2];
     let height = match (ground, &terrain) {
         (_, Some(t)) => Some(t.height),
-        (Ground::Auto | Ground::Terrain, None)
+        (Ground::Auto | Ground::Lowest, None)
             if open && !has_floor(mesh, analysis, merge_angle_degrees, lowest) =>
         {
             Some(lowest)
@@ -378,7 +379,7 @@ pub fn scaffold_input(
     ))
 }
 
-/// The terrain of [`Ground::Terrain`]: the lowest supporting plane (height
+/// The terrain of [`Ground::Auto`]: the lowest supporting plane (height
 /// at its faces' centroid) within `merge_angle_degrees` of horizontal,
 /// facing up, with a face on the mesh's open boundary.
 fn find_terrain(

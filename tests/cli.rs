@@ -372,7 +372,7 @@ fn simplify_report(input: &str, extra: &[&str]) -> serde_json::Value {
 }
 
 #[test]
-fn terrain_ground_gives_easy3d_building_as_one_solid() {
+fn the_default_ground_leaves_out_easy3d_buildings_terrain() {
     let Some(path) = easy3d_building() else {
         return;
     };
@@ -385,8 +385,9 @@ fn terrain_ground_gives_easy3d_building_as_one_solid() {
             .len();
         (terrain, parts)
     };
-    // By default the annex is a separate wedge above a slab of terrain.
-    assert_eq!(components("auto"), (false, 2));
+    // At the lowest vertex the annex is a separate wedge above a slab of terrain.
+    assert_eq!(components("lowest"), (false, 2));
+    assert_eq!(components("auto"), (true, 1));
     assert_eq!(components("terrain"), (true, 1));
 }
 
@@ -492,7 +493,7 @@ fn simplify_failures_write_nothing_and_say_why() {
     assert_eq!(run.status.code(), Some(2));
     assert!(
         String::from_utf8_lossy(&run.stderr)
-            .contains("--ground takes auto, none, terrain or z=VALUE")
+            .contains("--ground takes auto, lowest, none or z=VALUE")
     );
     let run = structura(&["simplify", "/no/such.off", "-o", out.to_str().unwrap()]);
     assert_eq!(run.status.code(), Some(3));

@@ -235,9 +235,9 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
 
 /// The issue's full acceptance test: 29 of 96 cases fail (box 0, gable 0,
 /// hip 2, pair 1, twin 5, t-gable 5, chimney-dormer 8, l-hip 8 of 12),
-/// measured 2026-12-14 with settling, the robust refit and coplanar
-/// regularisation. Known failures:
-/// - 15 cases (3 of them without noise): a patch of 1.0–1.6 % of the area
+/// measured 2026-12-15 with settling, the robust refit (after settling and
+/// at the end) and coplanar regularisation. Known failures:
+/// - 16 cases (3 of them without noise): a patch of 1.0–1.6 % of the area
 ///   gets no important region. These planes are smaller than what growing
 ///   resolves: a twin's 0.44 m step wall lies within the distance
 ///   threshold (the mean edge length, 0.5 m) of its neighbours throughout,
@@ -250,7 +250,7 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
 ///   vertices is 0.6–3.3° off (the failure message prints it). Their
 ///   regions hold a band of a neighbouring plane within the biweight's
 ///   reach (4.7 σ), or two planes.
-/// - 1 case: one plane split in two regions; 2: a missing graph edge,
+/// - 1 case: one plane split in two regions; 1: a missing graph edge,
 ///   where a short true border lies inside a band.
 ///
 /// The same test with a mesh twice as fine (edge length 0.25 m, and so a
@@ -274,13 +274,10 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
 ///   fit angles 15°, 17°, 25°: 32–33;
 /// - snapping planes within 3–8° of vertical or horizontal: no change here
 ///   or in issue 7's test, CBC 3× slower on easy3d-house;
-/// - the robust refit also after settling, before the last refinement:
-///   29 here (seeds 0–11: 80 instead of 82 of 288), issue 7's test 11
-///   instead of 13 (a parapet's top no longer merges with its roof without
-///   noise), but easy3d-building's default model (ground at the lowest
-///   vertex, below its terrain) then encloses a wedge of terrain: mean
-///   distance 1.37 → 1.66 m, 17 → 20 polygons. Worth adopting once the
-///   default ground handles terrain.
+/// - the robust refit also after settling, before the last refinement,
+///   was measured then and adopted on 2026-12-15, once the default ground
+///   left out terrain: 29 here (seeds 0–11: 80 instead of 82 of 288),
+///   issue 7's test 11 instead of 13.
 ///
 /// Run with `--ignored`.
 #[test]

@@ -210,9 +210,9 @@ fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
 }
 
 /// Issue 7's full test: the planes of every kind's models correspond one to
-/// one to the true planes. 13 of the 48 cases fail (measured 2026-12-14:
-/// parapet and chimney-dormer 4 each, t-hip and t-gable 2 each, l-hip 1);
-/// the test above prints them. With seeds 0–5 instead of 3, 105 of 288
+/// one to the true planes. 11 of the 48 cases fail (measured 2026-12-15:
+/// chimney-dormer 4, parapet (with noise), t-hip and t-gable 2 each, l-hip
+/// 1); the test above prints them. With seeds 0–5 instead of 3, 102 of 288
 /// fail (115 before the robust refit of segmentation). Run with `--ignored`.
 #[test]
 #[ignore = "segmentation loses or splits small planes of several kinds (issue 5)"]
@@ -301,13 +301,9 @@ fn house_in_terrain() -> (structura::mesh::TriangleMesh, f64, f64) {
 }
 
 #[test]
-fn terrain_ground_models_the_house_without_the_terrain() {
+fn the_default_ground_models_the_house_without_the_terrain() {
     let (mesh, base, volume) = house_in_terrain();
-    let params = Params {
-        ground: structura::params::Ground::Terrain,
-        ..Params::default()
-    };
-    let result = simplify(&mesh, &params).unwrap();
+    let result = simplify(&mesh, &Params::default()).unwrap();
     assert!(result.certificate.is_valid(), "{:?}", result.certificate);
     let terrain = result.terrain.as_ref().expect("the sheet is the terrain");
     assert!((terrain.height - base).abs() < 1e-9, "{}", terrain.height);
@@ -325,12 +321,17 @@ fn terrain_ground_models_the_house_without_the_terrain() {
         max[0] - min[0] < 10.5 && max[1] - min[1] < 6.5,
         "{min:?} {max:?}"
     );
-    assert!(
-        simplify(&mesh, &Params::default())
-            .unwrap()
-            .terrain
-            .is_none()
-    );
+    // At the lowest vertex the model encloses the terrain down to its rim.
+    let lowest = Params {
+        ground: structura::params::Ground::Lowest,
+        ..Params::default()
+    };
+    let result = simplify(&mesh, &lowest).unwrap();
+    assert!(result.terrain.is_none());
+    let v = MeshReport::new(&result.mesh, &HygieneCounts::default())
+        .volume
+        .unwrap();
+    assert!(v > 2.0 * volume, "volume {v:.1} vs {volume:.1}");
 }
 
 fn bounds(points: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {

@@ -116,9 +116,9 @@ enum LinesArg {
 
 fn parse_ground(text: &str) -> Option<Ground> {
     match text {
-        "auto" => Some(Ground::Auto),
+        "auto" | "terrain" => Some(Ground::Auto),
+        "lowest" => Some(Ground::Lowest),
         "none" => Some(Ground::None),
-        "terrain" => Some(Ground::Terrain),
         _ => text
             .strip_prefix("z=")
             .and_then(|z| z.parse().ok())
@@ -132,7 +132,7 @@ impl SimplifyArgs {
         let mut p = self.model.params().map_err(|e| e.to_string())?;
         if let Some(g) = &self.ground {
             p.ground = parse_ground(g).ok_or_else(|| {
-                format!("--ground takes auto, none, terrain or z=VALUE, not '{g}'")
+                format!("--ground takes auto, lowest, none or z=VALUE, not '{g}'")
             })?;
         }
         if let Some(e) = self.extent {
@@ -202,7 +202,7 @@ struct Counts {
     supporting_planes: usize,
     graph_edges: usize,
     ground_plane_added: bool,
-    /// Whether a supporting plane was taken as terrain and left out (`--ground terrain`).
+    /// Whether a supporting plane was taken as terrain and left out (`--ground auto`, the default).
     terrain_removed: bool,
     scaffold_vertices: usize,
     scaffold_edges: usize,

@@ -23,7 +23,9 @@
 //! 4. **Robust refit** (`refit.rs`, not in the thesis): each region's plane
 //!    is fitted once more to all its vertices by iteratively reweighted
 //!    least squares (Tukey's biweight), starting from its core faces'
-//!    plane: 33 → 29 of the 96 (with coplanar regularisation).
+//!    plane, after settling (so the last refinement compares settled
+//!    planes) and after the last refinement: 33 → 29 of the 96 (with
+//!    coplanar regularisation).
 //!
 //! **Which faces a plane is fitted to (not in the thesis).** The distance
 //! threshold (the mean edge length by default) admits faces of a
@@ -177,6 +179,7 @@ pub fn segment(
     let grown_count = grown.len();
     let mut refined = refine::refine(&frame, grown, params);
     settle::settle(&frame, &mut refined);
+    refit::refit(&frame, &mut refined);
     let mut refined = refine::refine(&frame, refined, params);
     refit::refit(&frame, &mut refined);
     let (regions, face_region) = refined.into_regions(&frame);

@@ -25,6 +25,12 @@
 //! noise levels): with seeds 0–3, 33 → 29 of 96 cases fail; with seeds
 //! 0–11, 99 → 82 of 288. Issue 7's one-to-one test with seeds 0–5:
 //! 115 → 105 of 288 cases fail.
+//!
+//! The refit runs twice: after settling, so that the last refinement
+//! compares settled planes, and after that refinement. The first run
+//! (measured 2026-12-15): seeds 0–11 of the segmentation test 82 → 80 of
+//! 288; issue 7's test with seed 3, 13 → 11 of 48 (a noise-free parapet's
+//! top no longer merges with its roof), with seeds 0–5 105 → 102 of 288.
 
 use crate::pca::Moments;
 
