@@ -13,7 +13,7 @@
 //! | mesh | [`mesh`] | file → indexed triangle mesh, hygiene counts, adjacency ([`mesh::Topology`]), validity report ([`mesh::MeshReport`]) |
 //! | exact kernel | [`exact`] | f64 planes → exact planes, plane-triple points, lines, exact sign predicates (two backends) |
 //! | planarity | [`planarity`] | mesh → per-vertex k-ring PCA planarity, per-face mean |
-//! | segmentation | [`segment`] | mesh + planarity → planar regions (region growing, refinement) |
+//! | segmentation | [`segment`] | mesh + planarity → planar regions (region growing, refinement, settling, splitting, robust refit) |
 //! | structure | [`structure`] | regions → important regions + structure graph (petgraph) + supporting planes (coplanar regions share one, [`regularise`]); [`structure::analyse`] runs these three |
 //! | scaffold | [`scaffold`] | supporting planes made exact + adjacency → exact scaffold (plane-triple vertices, merged lines, edges) |
 //! | arrangement | [`arrangement`] | scaffold → per-plane candidate faces (with holes) and edge fans |

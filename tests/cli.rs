@@ -468,10 +468,17 @@ fn a_y_up_or_x_up_mesh_gives_the_z_up_model_turned_back() {
 fn simplify_failures_write_nothing_and_say_why() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("m.obj");
-    // A mesh of a few large triangles has no planar structure to find.
+    // A flat open sheet is one plane and its own floor: nothing to close.
+    let inputs = tempfile::tempdir().unwrap();
+    let sheet = inputs.path().join("sheet.off");
+    std::fs::write(
+        &sheet,
+        "OFF\n4 2 0\n0 0 0\n10 0 0\n10 10 0\n0 10 0\n3 0 1 2\n3 0 2 3\n",
+    )
+    .unwrap();
     let run = structura(&[
         "simplify",
-        &fixture("gable-house.obj"),
+        sheet.to_str().unwrap(),
         "-o",
         out.to_str().unwrap(),
     ]);

@@ -233,11 +233,19 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
     check_all(&[Kind::Box, Kind::Gable], &[0, 1, 2, 3], &NOISES);
 }
 
-/// The full acceptance test: 29 of 96 cases fail (box 0, gable 0,
-/// hip 2, pair 1, twin 5, t-gable 5, chimney-dormer 8, l-hip 8 of 12),
-/// measured 2026-12-15 with settling, the robust refit (after settling and
-/// at the end) and coplanar regularisation. Known failures:
-/// - 16 cases (3 of them without noise): a patch of 1.0–1.6 % of the area
+/// Without noise a dormer's top lies within the distance threshold of its
+/// roof, which takes it whole as it grows; splitting gives it back.
+#[test]
+fn noise_free_dormer_tops_are_recovered() {
+    check_all(&[Kind::ChimneyDormer], &[0, 1, 2, 3], &[0.0]);
+}
+
+/// The full acceptance test: 27 of 96 cases fail (box 0, gable 0,
+/// hip 2, pair 1, twin 5, t-gable 5, chimney-dormer 6, l-hip 8 of 12),
+/// measured 2026-12-15 with settling, splitting, the robust refit (after
+/// settling and at the end) and coplanar regularisation; with seeds 0–11,
+/// 73 of 288. Known failures:
+/// - 14 cases (1 of them without noise): a patch of 1.0–1.6 % of the area
 ///   gets no important region. These planes are smaller than what growing
 ///   resolves: a twin's 0.44 m step wall lies within the distance
 ///   threshold (the mean edge length, 0.5 m) of its neighbours throughout,
@@ -245,18 +253,20 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
 ///   (k = 3, about 1.5 m around each vertex), so no vertex's k-ring fits
 ///   it, it seeds no region, and its neighbours take its faces.
 /// - 11 cases, all at noise σ = a quarter or half of the edge length:
-///   small roof planes (hip ends, a T's cross roof, a dormer top 39° off)
-///   come out 3–12° off where a plane fitted to exactly the true patch's
-///   vertices is 0.6–3.3° off (the failure message prints it). Their
-///   regions hold a band of a neighbouring plane within the biweight's
-///   reach (4.7 σ), or two planes.
+///   small roof planes (hip ends, a T's cross roof) come out 3.2–11.8° off
+///   where a plane fitted to exactly the true patch's vertices is 0.6–3.3°
+///   off (the failure message prints it). Their regions hold a band of a
+///   neighbouring plane within the biweight's reach (4.7 σ), or two
+///   planes. One of them (t-gable seed 3, σ = half the edge length) cannot
+///   pass: even that exact fit is 3.3° off, beyond the 3°.
 /// - 1 case: one plane split in two regions; 1: a missing graph edge,
 ///   where a short true border lies inside a band.
 ///
 /// The same test with a mesh twice as fine (edge length 0.25 m, and so a
-/// threshold and noise half as large) fails 7 cases: a dormer top and 2
+/// threshold and noise half as large) fails 6 cases: a dormer top and 2
 /// twin step walls lost, a dormer top 5.2° off (a fit to exactly its
-/// vertices is 5.6° off), 1 split and 2 missing edges.
+/// vertices is 5.6° off, so no segmentation passes), 1 split and 1 missing
+/// edge.
 ///
 /// Tried on 2026-12-14 and not adopted (failures of the 96 with
 /// regularisation and without the robust refit, 33 before each):

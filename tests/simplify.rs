@@ -212,14 +212,39 @@ fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
 /// Issue 7's full test: the planes of every kind's models correspond one to
 /// one to the true planes. 11 of the 48 cases fail (measured 2026-12-15:
 /// chimney-dormer 4, parapet (with noise), t-hip and t-gable 2 each, l-hip
-/// 1); the test above prints them. With seeds 0–5 instead of 3, 102 of 288
-/// fail (115 before the robust refit of segmentation). Run with `--ignored`.
+/// 1); the test above prints them. With seeds 0–5 instead of 3, 94 of 288
+/// fail (115 before the robust refit of segmentation, 102 before
+/// splitting). Run with `--ignored`.
 #[test]
 #[ignore = "segmentation loses or splits small planes of several kinds (issue 5)"]
 fn every_kinds_model_planes_correspond_one_to_one_to_the_true_planes() {
     let (_, planes) = simplify_every_case();
     let all: Vec<&String> = planes.iter().map(|(_, e)| e).collect();
     assert!(all.is_empty(), "{} cases: {all:#?}", all.len());
+}
+
+#[test]
+fn a_coarse_clean_mesh_gives_its_planes() {
+    // fixtures/gable-house.obj: a gable house of 16 large triangles (as
+    // exported from CAD). Every vertex's k-ring is the whole mesh, so
+    // growing makes one region; splitting finds the seven planes in it.
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/gable-house.obj");
+    let mesh = structura::mesh::load(&path).unwrap().cleaned.mesh;
+    let result = simplify(&mesh, &Params::default()).unwrap();
+    assert!(result.certificate.is_valid(), "{:?}", result.certificate);
+    assert_eq!(result.analysis.segmentation.grown_count, 1);
+    assert_eq!(result.analysis.structure.planes.len(), 7);
+    assert_eq!(result.assembled.polygons.len(), 7);
+    let volume = |m| {
+        MeshReport::new(m, &HygieneCounts::default())
+            .volume
+            .unwrap()
+    };
+    let (got, truth) = (volume(&result.mesh), volume(&mesh));
+    assert!(
+        (got - truth).abs() < 1e-6 * truth,
+        "volume {got} vs {truth}"
+    );
 }
 
 #[test]

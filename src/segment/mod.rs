@@ -1,5 +1,5 @@
 //! Stage 3: planar segmentation — region growing and refinement (thesis
-//! §3.2.2), settling and a robust refit.
+//! §3.2.2), settling, splitting and a robust refit.
 //!
 //! 1. **Region growing** (thesis Algorithm 1, `grow.rs`): the unassigned face
 //!    of highest planarity seeds a region whose plane is fitted to the seed's
@@ -16,10 +16,18 @@
 //!    borders move to the neighbouring region whose plane fits them best,
 //!    undoing the bands of a neighbour's faces that the distance threshold
 //!    lets a region take near an edge; regions are kept edge-connected and
-//!    refitted. Refinement then runs once more, as settling can make two
-//!    parts of one plane touch. Measured on the acceptance test of
+//!    refitted. After splitting and the first robust refit (below),
+//!    refinement runs once more, as settling can make two parts of one
+//!    plane touch. Measured on the acceptance test of
 //!    `tests/segment.rs` (8 kinds × 4 seeds × 3 noise levels): 34 of 96
 //!    cases fail instead of 54 without it.
+//!    **Splitting** (`split.rs`, not in the thesis) follows: a plane a
+//!    region took whole (on a clean mesh, a dormer's top within the
+//!    threshold of its roof) becomes a region of its own when it is as
+//!    large as an important region, and settling runs again. With it and
+//!    settling's trust in faces lying on a plane: 29 → 27 of the 96 (both
+//!    noise-free dormer tops found), and a coarse CAD-like gable house of
+//!    16 triangles, one grown region, gives its seven planes.
 //! 4. **Robust refit** (`refit.rs`, not in the thesis): each region's plane
 //!    is fitted once more to all its vertices by iteratively reweighted
 //!    least squares (Tukey's biweight), starting from its core faces'
@@ -62,6 +70,7 @@ mod grow;
 mod refine;
 mod refit;
 mod settle;
+mod split;
 mod state;
 
 use serde::Serialize;
@@ -178,7 +187,16 @@ pub fn segment(
     let grown_face_region = grown.labels();
     let grown_count = grown.len();
     let mut refined = refine::refine(&frame, grown, params);
-    settle::settle(&frame, &mut refined);
+    let min_alignment = params.fit_angle_degrees.to_radians().cos();
+    settle::settle(&frame, &mut refined, min_alignment);
+    // The least area of an important region, as structure computes it.
+    let area: f64 = (0..mesh.face_count() as u32)
+        .map(|f| mesh.face_area(FaceId(f)))
+        .sum();
+    let min_area = params.importance * area;
+    if split::split(&frame, &mut refined, min_area, params.merge_angle_degrees) {
+        settle::settle(&frame, &mut refined, min_alignment);
+    }
     refit::refit(&frame, &mut refined);
     let mut refined = refine::refine(&frame, refined, params);
     refit::refit(&frame, &mut refined);

@@ -35,12 +35,20 @@
 //! small region seeded at a corner can have a plane far from all of its
 //! faces; letting it take faces made it grow across the true plane
 //! (measured: a noisy box roof ended in three important regions).
+//! A region is trusted too when at least half of its faces have their own
+//! normal within the fit angle of its plane: on a clean mesh, the faces of
+//! a narrow plane (a dormer's top, about as wide as a vertex's k-ring) lie
+//! exactly on it, but their k-ring normals blend in the neighbouring
+//! planes, so they do not count in its fit. Measured without splitting (see
+//! `split.rs`) on the acceptance test of `tests/segment.rs`, seeds 0–11:
+//! 80 → 77 of 288 cases fail; issue 7's one-to-one test with seeds 0–5:
+//! 102 → 98 of 288.
 
 use std::collections::VecDeque;
 
 use crate::mesh::FaceId;
 use crate::pca::Moments;
-use crate::synth::geometry::add;
+use crate::synth::geometry::{add, dot, norm};
 
 use super::state::{Frame, LocalPlane, Partition, RegionState};
 
@@ -50,10 +58,10 @@ const ROUNDS: usize = 4;
 const SWEEPS: usize = 64;
 
 /// Moves border faces to their best-fitting neighbouring region (see the module docs).
-pub(super) fn settle(frame: &Frame, partition: &mut Partition) {
+pub(super) fn settle(frame: &Frame, partition: &mut Partition, min_alignment: f64) {
     rebuild(frame, partition);
     for _ in 0..ROUNDS {
-        let trusted = trusted(partition);
+        let trusted = trusted(frame, partition, min_alignment);
         if !sweep_until_still(frame, partition, &trusted) {
             return;
         }
@@ -62,15 +70,25 @@ pub(super) fn settle(frame: &Frame, partition: &mut Partition) {
 }
 
 /// Whether each region's plane may take faces: fitted to its own vertices,
-/// with at least half its faces counting in the fit.
-fn trusted(partition: &Partition) -> Vec<bool> {
+/// with at least half its faces counting in the fit, or at least half of
+/// them with their own normal within the fit angle of the plane's
+/// (cosine `min_alignment`).
+fn trusted(frame: &Frame, partition: &Partition, min_alignment: f64) -> Vec<bool> {
     partition
         .regions
         .iter()
         .map(|r| {
             r.as_ref().is_some_and(|r| {
                 let core = r.faces.iter().filter(|f| partition.core[f.index()]).count();
-                r.support > 0 && 2 * core >= r.faces.len()
+                let aligned = r
+                    .faces
+                    .iter()
+                    .filter(|&&f| {
+                        let a = frame.area_vector(f);
+                        dot(a, r.plane.normal).abs() >= min_alignment * norm(a)
+                    })
+                    .count();
+                r.support > 0 && 2 * core.max(aligned) >= r.faces.len()
             })
         })
         .collect()

@@ -32,6 +32,7 @@ impl LocalPlane {
 
 /// Every face in one region: the state passed from growing to refinement
 /// and settling.
+#[derive(Clone)]
 pub(super) struct Partition {
     /// Regions by label; `None` for labels merged away or emptied.
     pub regions: Vec<Option<RegionState>>,

@@ -4,6 +4,7 @@ use super::grow::{face_normals, grow};
 use super::refine::{MergeTest, refine};
 use super::refit::refit;
 use super::settle;
+use super::split::split;
 use super::state::{Frame, Partition, RegionState};
 use super::*;
 use crate::mesh::{Topology, TriangleMesh, VertexId};
@@ -285,7 +286,7 @@ fn settling_gives_a_band_taken_across_an_edge_back() {
     let band = |f: usize| mesh.corners(FaceId(f as u32)).iter().all(|p| p[2] <= 1.0);
     let mut partition = two_regions(&mesh, &frame, band);
     assert!((0..mesh.face_count()).any(|f| band(f) && !flat(f)));
-    settle::settle(&frame, &mut partition);
+    settle::settle(&frame, &mut partition, 20f64.to_radians().cos());
     let (regions, labels) = partition.into_regions(&frame);
     assert_eq!(regions.len(), 2);
     for f in 0..mesh.face_count() {
@@ -355,4 +356,68 @@ fn the_robust_refit_leaves_out_a_band_of_the_neighbouring_plane() {
         (upright.normal[0].abs() - 1.0).abs() < 1e-9
             && upright.distance([4.0, 0.0, 2.0]).abs() < 1e-9
     );
+}
+
+#[test]
+fn a_plane_a_region_took_whole_is_split_off() {
+    let mesh = sheet(8, true);
+    let topology = Topology::new(&mesh);
+    let frame = Frame::new(&mesh, &topology, 10.0);
+    // One region holds the whole folded sheet with the flat part's plane;
+    // only the flat faces count in its fit.
+    let flat = |f: usize| mesh.corners(FaceId(f as u32)).iter().all(|p| p[2] == 0.0);
+    let faces: Vec<FaceId> = (0..mesh.face_count() as u32).map(FaceId).collect();
+    let mut region = region_of(&frame, faces.clone());
+    region.plane = region_of(
+        &frame,
+        faces.into_iter().filter(|f| flat(f.index())).collect(),
+    )
+    .plane;
+    let mut partition = Partition {
+        regions: vec![Some(region)],
+        label: vec![0; mesh.face_count()],
+        core: (0..mesh.face_count()).map(flat).collect(),
+    };
+    // The upright part has 32 of area: not split off when smaller than an important region.
+    let mut unchanged = partition.clone();
+    assert!(!split(&frame, &mut unchanged, 33.0, 10.0));
+    assert_eq!(unchanged.len(), 1);
+    assert!(split(&frame, &mut partition, 32.0, 10.0));
+    let (regions, labels) = partition.into_regions(&frame);
+    assert_eq!(regions.len(), 2);
+    for f in 0..mesh.face_count() {
+        assert_eq!(labels[f] == labels[0], flat(f) == flat(0), "face {f}");
+    }
+    let upright = regions
+        .iter()
+        .find(|r| r.plane.normal[0].abs() > 0.5)
+        .unwrap();
+    assert!((upright.plane.normal[0].abs() - 1.0).abs() < 1e-12);
+    assert!(upright.plane.distance([4.0, 3.0, 2.0]).abs() < 1e-9);
+}
+
+#[test]
+fn a_region_whose_faces_lie_on_its_plane_is_trusted_though_none_counts() {
+    let mesh = sheet(8, true);
+    let topology = Topology::new(&mesh);
+    let frame = Frame::new(&mesh, &topology, 1.5);
+    let flat = |f: usize| mesh.corners(FaceId(f as u32)).iter().all(|p| p[2] == 0.0);
+    let band = |f: usize| mesh.corners(FaceId(f as u32)).iter().all(|p| p[2] <= 1.0);
+    let mut partition = two_regions(&mesh, &frame, band);
+    // Only a quarter of the upright region's faces count in its fit (as
+    // when the others' k-ring normals blend in the flat part's).
+    let low = |f: usize| mesh.corners(FaceId(f as u32)).iter().all(|p| p[1] <= 2.0);
+    for f in 0..mesh.face_count() {
+        partition.core[f] = partition.label[f] == 0 || low(f);
+    }
+    let settled = |min_alignment: f64| {
+        let mut p = partition.clone();
+        settle::settle(&frame, &mut p, min_alignment);
+        let (_, labels) = p.into_regions(&frame);
+        (0..mesh.face_count()).all(|f| (labels[f] == labels[0]) == flat(f))
+    };
+    // Trusted by its faces' own normals, it takes the band back; with no
+    // face aligned (a cosine above 1), it is not trusted and cannot.
+    assert!(settled(20f64.to_radians().cos()));
+    assert!(!settled(1.5));
 }
