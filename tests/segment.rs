@@ -233,19 +233,20 @@ fn box_and_gable_planes_and_adjacency_are_recovered() {
     check_all(&[Kind::Box, Kind::Gable], &[0, 1, 2, 3], &NOISES);
 }
 
-/// Without noise a dormer's top lies within the distance threshold of its
-/// roof, which takes it whole as it grows; splitting gives it back.
+/// Every kind without noise. (A dormer's top lies within the distance
+/// threshold of its roof, which takes it whole as it grows, and two roofs
+/// take an l-hip's hip end between them; splitting gives them back.)
 #[test]
-fn noise_free_dormer_tops_are_recovered() {
-    check_all(&[Kind::ChimneyDormer], &[0, 1, 2, 3], &[0.0]);
+fn every_kind_without_noise_planes_and_adjacency_are_recovered() {
+    check_all(&KINDS, &[0, 1, 2, 3], &[0.0]);
 }
 
-/// The full acceptance test: 27 of 96 cases fail (box 0, gable 0,
-/// hip 2, pair 1, twin 5, t-gable 5, chimney-dormer 6, l-hip 8 of 12),
-/// measured 2026-12-15 with settling, splitting, the robust refit (after
-/// settling and at the end) and coplanar regularisation; with seeds 0–11,
-/// 73 of 288. Known failures:
-/// - 14 cases (1 of them without noise): a patch of 1.0–1.6 % of the area
+/// The full acceptance test: 26 of 96 cases fail (box 0, gable 0,
+/// hip 2, pair 1, twin 5, t-gable 5, chimney-dormer 6, l-hip 7 of 12; none
+/// without noise), measured 2026-12-15 with settling, splitting, the robust
+/// refit (after settling and at the end) and coplanar regularisation; with
+/// seeds 0–11, 70 of 288. Known failures:
+/// - 13 cases, all with noise: a patch of 1.0–1.6 % of the area
 ///   gets no important region. These planes are smaller than what growing
 ///   resolves: a twin's 0.44 m step wall lies within the distance
 ///   threshold (the mean edge length, 0.5 m) of its neighbours throughout,

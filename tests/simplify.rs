@@ -212,7 +212,7 @@ fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
 /// Issue 7's full test: the planes of every kind's models correspond one to
 /// one to the true planes. 11 of the 48 cases fail (measured 2026-12-15:
 /// chimney-dormer 4, parapet (with noise), t-hip and t-gable 2 each, l-hip
-/// 1); the test above prints them. With seeds 0–5 instead of 3, 94 of 288
+/// 1); the test above prints them. With seeds 0–5 instead of 3, 84 of 288
 /// fail (115 before the robust refit of segmentation, 102 before
 /// splitting). Run with `--ignored`.
 #[test]

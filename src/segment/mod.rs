@@ -23,11 +23,11 @@
 //!    cases fail instead of 54 without it.
 //!    **Splitting** (`split.rs`, not in the thesis) follows: a plane a
 //!    region took whole (on a clean mesh, a dormer's top within the
-//!    threshold of its roof) becomes a region of its own when it is as
-//!    large as an important region, and settling runs again. With it and
-//!    settling's trust in faces lying on a plane: 29 → 27 of the 96 (both
-//!    noise-free dormer tops found), and a coarse CAD-like gable house of
-//!    16 triangles, one grown region, gives its seven planes.
+//!    threshold of its roof) becomes a region of its own when it is at
+//!    least half as large as an important region, and settling runs again.
+//!    With it and settling's trust in faces lying on a plane: 29 → 26 of
+//!    the 96 (no noise-free case fails any more), and a coarse CAD-like
+//!    gable house of 16 triangles, one grown region, gives its seven planes.
 //! 4. **Robust refit** (`refit.rs`, not in the thesis): each region's plane
 //!    is fitted once more to all its vertices by iteratively reweighted
 //!    least squares (Tukey's biweight), starting from its core faces'
@@ -189,11 +189,11 @@ pub fn segment(
     let mut refined = refine::refine(&frame, grown, params);
     let min_alignment = params.fit_angle_degrees.to_radians().cos();
     settle::settle(&frame, &mut refined, min_alignment);
-    // The least area of an important region, as structure computes it.
+    // Half the least area of an important region (see split.rs).
     let area: f64 = (0..mesh.face_count() as u32)
         .map(|f| mesh.face_area(FaceId(f)))
         .sum();
-    let min_area = params.importance * area;
+    let min_area = 0.5 * params.importance * area;
     if split::split(&frame, &mut refined, min_area, params.merge_angle_degrees) {
         settle::settle(&frame, &mut refined, min_alignment);
     }

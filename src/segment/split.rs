@@ -1,5 +1,5 @@
-//! Splitting (not in the thesis): a plane that a region took whole
-//! becomes a region of its own.
+//! Splitting (not in the thesis): a plane that a region took whole, or
+//! most of, becomes a region of its own.
 //!
 //! A small plane lying entirely within the distance threshold of a larger
 //! neighbour is taken by it as it grows. On a generated chimney-dormer
@@ -10,9 +10,17 @@
 //!
 //! Within each region, the faces whose own normal is more than the merge
 //! angle off the region's plane are grouped into edge-connected sets, each
-//! of faces whose normals lie within the merge angle of its first face's.
+//! of faces whose normals lie within 1° of its first face's: on a clean
+//! plane they agree to rounding, and on a curved surface the sets stay
+//! small. (With the merge angle, 10°, instead, a clean but curved mesh of
+//! a pig in `../shared/data/bad` gave 41 planes instead of 22 and a binary
+//! program CBC did not solve within 60 s.)
 //! A set becomes a region of its own when three things hold:
-//! - its area is at least that of an important region;
+//! - its area is at least `min_area`: half that of an important region,
+//!   as `segment` calls it, because settling then gives the new region the
+//!   rest of its plane that other regions hold (a noise-free hip end the
+//!   two roofs beside it took, 3.0 and 1.5 m² of its 5.1 m², where an
+//!   important region needs 3.4 m²);
 //! - its plane, fitted to its vertices, is more than the merge angle off
 //!   the region's;
 //! - it fits that plane clearly better than the region's: the mean squared
@@ -22,6 +30,12 @@
 //! form on clean ones: CAD models and noise-free generated buildings. The
 //! sets are found on the labels before any is split off, so the result does
 //! not depend on the order of regions.
+//!
+//! Measured with settling's trust in faces on their plane (`settle.rs`),
+//! on the acceptance test of `tests/segment.rs`: seeds 0–3, 29 → 26 of 96
+//! cases fail; seeds 0–11, 80 → 70 of 288. Issue 7's one-to-one test with
+//! seeds 0–5: 102 → 84 of 288. With sets at least as large as an important
+//! region (and grouped by the merge angle): 27, 73 and 94.
 
 use std::collections::{BTreeSet, VecDeque};
 
@@ -35,10 +49,14 @@ use super::state::{Frame, Partition, RegionState};
 /// of the mean squared distances of its vertices).
 const BETTER_FIT: f64 = 4.0;
 
+/// Greatest angle between the normals of a set's faces and its first
+/// face's, in degrees.
+const SAME_DEGREES: f64 = 1.0;
+
 /// Splits off the planes that regions took whole (see the module docs).
-/// `min_area` is the least area of an important region; sets are grouped
-/// and compared with the merge angle `merge_angle_degrees`. Returns
-/// whether any region was split.
+/// `min_area` is the least area of a set split off; a set's faces and
+/// plane are compared with the region's by the merge angle
+/// `merge_angle_degrees`. Returns whether any region was split.
 pub(super) fn split(
     frame: &Frame,
     partition: &mut Partition,
@@ -46,6 +64,7 @@ pub(super) fn split(
     merge_angle_degrees: f64,
 ) -> bool {
     let min_alignment = merge_angle_degrees.to_radians().cos();
+    let same = SAME_DEGREES.to_radians().cos();
     let mut seen = vec![false; frame.mesh.face_count()];
     let mut found = Vec::new();
     for (r, region) in partition.regions.iter().enumerate() {
@@ -65,7 +84,7 @@ pub(super) fn split(
                     if !seen[i]
                         && partition.label[i] == r as u32
                         && off(g)
-                        && dot(unit_normal(frame, g), normal) >= min_alignment
+                        && dot(unit_normal(frame, g), normal) >= same
                     {
                         seen[i] = true;
                         set.push(g);
