@@ -276,14 +276,25 @@ fn bad_inputs_are_refused() {
     ));
 }
 
+/// Whether face `f` of a folded `sheet` lies on its flat part.
+fn on_flat_part(mesh: &TriangleMesh, f: usize) -> bool {
+    mesh.corners(FaceId(f as u32)).iter().all(|p| p[2] == 0.0)
+}
+
+/// Whether face `f` of a folded `sheet` lies on its flat part or the first
+/// row of its upright part.
+fn on_flat_part_or_first_row(mesh: &TriangleMesh, f: usize) -> bool {
+    mesh.corners(FaceId(f as u32)).iter().all(|p| p[2] <= 1.0)
+}
+
 #[test]
 fn settling_gives_a_band_taken_across_an_edge_back() {
     let mesh = sheet(8, true);
     let topology = Topology::new(&mesh);
     let frame = Frame::new(&mesh, &topology, 1.5);
-    let flat = |f: usize| mesh.corners(FaceId(f as u32)).iter().all(|p| p[2] == 0.0);
+    let flat = |f: usize| on_flat_part(&mesh, f);
     // The flat region also holds the first row of the upright part.
-    let band = |f: usize| mesh.corners(FaceId(f as u32)).iter().all(|p| p[2] <= 1.0);
+    let band = |f: usize| on_flat_part_or_first_row(&mesh, f);
     let mut partition = two_regions(&mesh, &frame, band);
     assert!((0..mesh.face_count()).any(|f| band(f) && !flat(f)));
     settle::settle(&frame, &mut partition, 20f64.to_radians().cos());
@@ -334,7 +345,7 @@ fn the_robust_refit_leaves_out_a_band_of_the_neighbouring_plane() {
     // core faces, to the flat faces and the band's first two of eight
     // squares: tilted.
     let corners = |f: usize| mesh.corners(FaceId(f as u32));
-    let band = |f: usize| corners(f).iter().all(|p| p[2] <= 1.0);
+    let band = |f: usize| on_flat_part_or_first_row(&mesh, f);
     let mut partition = two_regions(&mesh, &frame, band);
     let core: Vec<FaceId> = (0..mesh.face_count())
         .filter(|&f| band(f) && corners(f).iter().all(|p| p[2] == 0.0 || p[1] <= 2.0))
@@ -365,7 +376,7 @@ fn a_plane_a_region_took_whole_is_split_off() {
     let frame = Frame::new(&mesh, &topology, 10.0);
     // One region holds the whole folded sheet with the flat part's plane;
     // only the flat faces count in its fit.
-    let flat = |f: usize| mesh.corners(FaceId(f as u32)).iter().all(|p| p[2] == 0.0);
+    let flat = |f: usize| on_flat_part(&mesh, f);
     let faces: Vec<FaceId> = (0..mesh.face_count() as u32).map(FaceId).collect();
     let mut region = region_of(&frame, faces.clone());
     region.plane = region_of(
@@ -397,12 +408,12 @@ fn a_plane_a_region_took_whole_is_split_off() {
 }
 
 #[test]
-fn a_region_whose_faces_lie_on_its_plane_is_trusted_though_none_counts() {
+fn a_region_whose_faces_lie_on_its_plane_is_trusted_though_few_count() {
     let mesh = sheet(8, true);
     let topology = Topology::new(&mesh);
     let frame = Frame::new(&mesh, &topology, 1.5);
-    let flat = |f: usize| mesh.corners(FaceId(f as u32)).iter().all(|p| p[2] == 0.0);
-    let band = |f: usize| mesh.corners(FaceId(f as u32)).iter().all(|p| p[2] <= 1.0);
+    let flat = |f: usize| on_flat_part(&mesh, f);
+    let band = |f: usize| on_flat_part_or_first_row(&mesh, f);
     let mut partition = two_regions(&mesh, &frame, band);
     // Only a quarter of the upright region's faces count in its fit (as
     // when the others' k-ring normals blend in the flat part's).
