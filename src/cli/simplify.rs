@@ -43,9 +43,10 @@ pub struct SimplifyArgs {
     /// Write triangles instead of polygons.
     #[arg(long)]
     triangulate: bool,
-    /// Ground plane: auto (for open meshes), none, terrain (at the terrain
-    /// the mesh includes, which is left out), or z=VALUE.
-    #[arg(long, value_name = "auto|none|terrain|z=VALUE")]
+    /// Ground plane for open meshes: auto (default: at the terrain the mesh
+    /// includes, which is left out, else at the lowest z), lowest (at the
+    /// lowest z), none, or z=VALUE (always, at that height).
+    #[arg(long, value_name = "auto|lowest|none|z=VALUE")]
     ground: Option<String>,
     /// Line extent: box (default) or vertices (the thesis').
     #[arg(long, value_enum)]
