@@ -228,9 +228,10 @@ fn check_all(kinds: &[Kind], seeds: &[u64], noises: &[f64]) {
 
 const NOISES: [f64; 3] = [0.0, 0.25 * EDGE_LENGTH, 0.5 * EDGE_LENGTH];
 
+/// Box and gable at both noise levels (without noise, every kind is checked below).
 #[test]
-fn box_and_gable_planes_and_adjacency_are_recovered() {
-    check_all(&[Kind::Box, Kind::Gable], &[0, 1, 2, 3], &NOISES);
+fn box_and_gable_planes_and_adjacency_are_recovered_with_noise() {
+    check_all(&[Kind::Box, Kind::Gable], &[0, 1, 2, 3], &NOISES[1..]);
 }
 
 /// Every kind without noise. (A dormer's top lies within the distance

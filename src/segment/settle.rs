@@ -48,7 +48,7 @@ use std::collections::VecDeque;
 
 use crate::mesh::FaceId;
 use crate::pca::Moments;
-use crate::synth::geometry::{add, dot, norm};
+use crate::synth::geometry::{add, dot};
 
 use super::state::{Frame, LocalPlane, Partition, RegionState};
 
@@ -83,10 +83,7 @@ fn trusted(frame: &Frame, partition: &Partition, min_alignment: f64) -> Vec<bool
                 let aligned = r
                     .faces
                     .iter()
-                    .filter(|&&f| {
-                        let a = frame.area_vector(f);
-                        dot(a, r.plane.normal).abs() >= min_alignment * norm(a)
-                    })
+                    .filter(|&&f| dot(frame.unit_normal(f), r.plane.normal).abs() >= min_alignment)
                     .count();
                 r.support > 0 && 2 * core.max(aligned) >= r.faces.len()
             })

@@ -41,7 +41,7 @@ use std::collections::{BTreeSet, VecDeque};
 
 use crate::mesh::{FaceId, Point3};
 use crate::pca::Moments;
-use crate::synth::geometry::{add, dot, norm, sub};
+use crate::synth::geometry::{add, dot, sub};
 
 use super::state::{Frame, Partition, RegionState};
 
@@ -69,23 +69,23 @@ pub(super) fn split(
     let mut found = Vec::new();
     for (r, region) in partition.regions.iter().enumerate() {
         let Some(region) = region else { continue };
-        let off = |f: FaceId| dot(unit_normal(frame, f), region.plane.normal).abs() < min_alignment;
+        let off = |n: Point3| dot(n, region.plane.normal).abs() < min_alignment;
         for &start in &region.faces {
-            if seen[start.index()] || !off(start) {
+            let normal = frame.unit_normal(start);
+            if seen[start.index()] || !off(normal) {
                 continue;
             }
             seen[start.index()] = true;
-            let normal = unit_normal(frame, start);
             let mut set = vec![start];
             let mut queue = VecDeque::from([start]);
             while let Some(f) = queue.pop_front() {
                 for g in frame.topology.face_neighbours(f) {
                     let i = g.index();
-                    if !seen[i]
-                        && partition.label[i] == r as u32
-                        && off(g)
-                        && dot(unit_normal(frame, g), normal) >= same
-                    {
+                    if seen[i] || partition.label[i] != r as u32 {
+                        continue;
+                    }
+                    let n = frame.unit_normal(g);
+                    if off(n) && dot(n, normal) >= same {
                         seen[i] = true;
                         set.push(g);
                         queue.push_back(g);
@@ -127,17 +127,6 @@ pub(super) fn split(
         partition.regions.push(Some(region));
     }
     any
-}
-
-/// The unit normal of `f` (zero for a degenerate face).
-fn unit_normal(frame: &Frame, f: FaceId) -> Point3 {
-    let a = frame.area_vector(f);
-    let length = norm(a);
-    if length > 0.0 {
-        a.map(|c| c / length)
-    } else {
-        a
-    }
 }
 
 /// `faces` as a region with the plane of its distinct vertices; `None`

@@ -100,6 +100,17 @@ impl<'a> Frame<'a> {
         area_vector(self.mesh, f)
     }
 
+    /// The unit normal of `f` (zero for a degenerate face).
+    pub fn unit_normal(&self, f: FaceId) -> Point3 {
+        let a = self.area_vector(f);
+        let length = norm(a);
+        if length > 0.0 {
+            a.map(|c| c / length)
+        } else {
+            a
+        }
+    }
+
     /// The plane of `moments`, oriented along `area_vector`; `None` when degenerate.
     pub fn fit(&self, moments: &Moments, area_vector: Point3) -> Option<LocalPlane> {
         let axes = moments.axes()?;
