@@ -291,6 +291,33 @@ fn every_kind_without_noise_planes_and_adjacency_are_recovered() {
 ///   left out terrain: 29 here (seeds 0–11: 80 instead of 82 of 288),
 ///   issue 7's test 11 instead of 13.
 ///
+/// Tried on 2026-12-15 (fifth session) and not adopted (failures of the 96,
+/// 26 before each):
+/// - splitting at noise by the faces' k-ring normals instead of their own
+///   (edge-connected sets of faces more than the merge angle off, ungrouped
+///   or within 10° or 15° of the first face, fit ratio 2 or 4): 26–27. A
+///   hip end is narrower than the k-ring, so its faces' normals blend with
+///   the neighbouring roofs', and the sets that do form are bands along
+///   every border;
+/// - growing in which at most d non-core faces in a row may join
+///   (d = 1, 2, 3, 5): 34, 30, 28, 28. It mends t-gable seed 1 at σ = half
+///   the edge length (11.8° → 3.9°) but loses other small planes;
+/// - carving: inside each region, from each face whose 2-ring plane is
+///   more than the merge angle off, a set grows over the faces that fit its
+///   plane better than the region's, and becomes a region when it is at
+///   least half an important region and more than the merge angle off: 31
+///   (2-ring; 1-ring 36, 3-ring 32), noisy box roofs split. No test of
+///   significance separates the real cases: by the gain in mean squared
+///   distance over the region's noise (from the median absolute
+///   residual), an absorbed hip end gains 1.03 σ², random sets on a noisy
+///   box roof up to 0.73 σ², and a dormer at σ = a quarter of the edge
+///   length gives no candidate at all;
+/// - refinement's merge also requiring the smaller region's mean squared
+///   distance to the other's plane to exceed its own by less than
+///   (c × the threshold)² (c = 0.35, 0.5, 0.7): 27, 26, 26, and issue 7's
+///   test 12–13 instead of 11. The parapet's top (0.48 m above its roof,
+///   within the threshold) then gets a 45° plane across its edge.
+///
 /// Run with `--ignored`.
 #[test]
 #[ignore = "known failures on hip, chimney-dormer, l-hip, t-gable, twin and pair; see the doc comment"]
