@@ -291,6 +291,9 @@ fn every_kind_without_noise_planes_and_adjacency_are_recovered() {
 ///   left out terrain: 29 here (seeds 0–11: 80 instead of 82 of 288),
 ///   issue 7's test 11 instead of 13.
 ///
+/// `cargo run --release --example segment_patches -- KIND SEED NOISE`
+/// shows, for one case, which regions hold each true plane.
+///
 /// Tried on 2026-12-15 (fifth session) and not adopted (failures of the 96,
 /// 26 before each):
 /// - splitting at noise by the faces' k-ring normals instead of their own
