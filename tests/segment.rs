@@ -320,6 +320,20 @@ fn every_kind_without_noise_planes_and_adjacency_are_recovered() {
 ///   (c × the threshold)² (c = 0.35, 0.5, 0.7): 27, 26, 26, and issue 7's
 ///   test 12–13 instead of 11. The parapet's top (0.48 m above its roof,
 ///   within the threshold) then gets a 45° plane across its edge.
+/// - a soft refit at the end: each plane fitted to the vertices within
+///   r rings of its faces, each weighted by its responsibility among the
+///   planes of the regions within those rings (Gaussian, the median
+///   scale): 29, 30, 34 for r = 1, 2, 3;
+/// - a refit leaving out vertices nearer a neighbouring region's plane
+///   than their own: 34;
+/// - regrowing inside each region with a threshold of 2.5 or 3 times its
+///   own noise (from the median absolute residual), seeds from k-rings
+///   of k = 1, 2 or 3, touching parts merged by the merge test, and the
+///   parts more than the merge angle off and at least half an important
+///   region split off: 26–27. At σ = a quarter of the edge length a
+///   dormer inside its roof's region regrows as parts of 0.5–1.2 m²
+///   (half an important region is 3.1 m²) that the merge test does not
+///   join.
 ///
 /// Run with `--ignored`.
 #[test]
