@@ -326,6 +326,10 @@ fn every_kind_without_noise_planes_and_adjacency_are_recovered() {
 ///   scale): 29, 30, 34 for r = 1, 2, 3;
 /// - a refit leaving out vertices nearer a neighbouring region's plane
 ///   than their own: 34;
+/// - the robust refit to only the vertices at least e rings from their
+///   region's border (the faces there are the ambiguous ones), falling
+///   back to all when fewer than 30 % remain: 35, 32, 29 for e = 1, 2, 3;
+///   narrow planes lose the lever arm of their edges;
 /// - regrowing inside each region with a threshold of 2.5 or 3 times its
 ///   own noise (from the median absolute residual), seeds from k-rings
 ///   of k = 1, 2 or 3, touching parts merged by the merge test, and the
