@@ -330,6 +330,17 @@ fn every_kind_without_noise_planes_and_adjacency_are_recovered() {
 ///   region's border (the faces there are the ambiguous ones), falling
 ///   back to all when fewer than 30 % remain: 35, 32, 29 for e = 1, 2, 3;
 ///   narrow planes lose the lever arm of their edges;
+/// - outlying sets at the end: in each region, edge-connected faces whose
+///   three vertices all lie more than 2, 2.5 or 3 times its noise off its
+///   plane on one side, split off (then settled and refitted) when at least
+///   half an important region and fitting their own plane 4 times better:
+///   26, the same failures. A dormer within its roof's region at σ = a
+///   quarter of the edge length is found, but as one plane across its top
+///   and front wall (the hypotenuse of its cross-section, 6° off the roof);
+///   split in two by the faces' own normals (2-means from the principal
+///   direction), its top comes out 0.95° off, with 76 % of its faces and
+///   0.87 % of the area: under the importance threshold. Issue 7's test:
+///   11, unchanged;
 /// - regrowing inside each region with a threshold of 2.5 or 3 times its
 ///   own noise (from the median absolute residual), seeds from k-rings
 ///   of k = 1, 2 or 3, touching parts merged by the merge test, and the
