@@ -341,6 +341,12 @@ fn every_kind_without_noise_planes_and_adjacency_are_recovered() {
 ///   direction), its top comes out 0.95° off, with 76 % of its faces and
 ///   0.87 % of the area: under the importance threshold. Issue 7's test:
 ///   11, unchanged;
+/// - a Potts term in settling (λ × the threshold² per edge-neighbour of
+///   another region, λ = 0.02, 0.05, 0.1, 0.2): 27, 26, 26, 30;
+/// - dissolving regions smaller than half an important region (or a
+///   quarter, or a whole one) into the neighbouring large regions that fit
+///   each face best, after splitting: 26, 26, 27 (a noise-free hip end
+///   lost at the largest);
 /// - regrowing inside each region with a threshold of 2.5 or 3 times its
 ///   own noise (from the median absolute residual), seeds from k-rings
 ///   of k = 1, 2 or 3, touching parts merged by the merge test, and the
