@@ -73,7 +73,10 @@ fn run(args: &[String]) -> Result<(), String> {
         }
         by_plane
     };
-    let (now, grown) = (held(&segmentation.face_region), held(&segmentation.grown_face_region));
+    let (now, grown) = (
+        held(&segmentation.face_region),
+        held(&segmentation.grown_face_region),
+    );
     for (&plane, regions) in &now {
         let truth = &s.model.planes[plane];
         let plane_area: f64 = regions.values().sum();
