@@ -340,7 +340,11 @@ fn every_kind_without_noise_planes_and_adjacency_are_recovered() {
 ///   split in two by the faces' own normals (2-means from the principal
 ///   direction), its top comes out 0.95° off, with 76 % of its faces and
 ///   0.87 % of the area: under the importance threshold. Issue 7's test:
-///   11, unchanged;
+///   11, unchanged. Refining the two parts by distance (k-planes) and
+///   counting only a part's robust inliers in its fit does not help: the
+///   part holds only the front metre of the dormer's top, whose plane is
+///   17–19° off while settling, so settling leaves the back of the top to
+///   the roof (the top's region ends with 60–72 % of its faces);
 /// - a Potts term in settling (λ × the threshold² per edge-neighbour of
 ///   another region, λ = 0.02, 0.05, 0.1, 0.2): 27, 26, 26, 30;
 /// - dissolving regions smaller than half an important region (or a
