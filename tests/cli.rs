@@ -556,6 +556,176 @@ fn cityjson_output_reads_back_into_the_same_solid() {
     );
 }
 
+/// The official validator's verdict on a CityJSON file: every check
+/// passed, warnings (duplicate or unused vertices, extra properties)
+/// included; else the failed checks with their messages.
+fn cjval_verdict(path: &Path) -> Result<(), String> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let validator = cjval::CJValidator::from_str(&text);
+    let failed: Vec<String> = validator
+        .validate()
+        .iter()
+        .filter(|(_, summary)| summary.has_errors())
+        .map(|(check, summary)| format!("{check}: {summary}"))
+        .collect();
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(failed.join("\n"))
+    }
+}
+
+#[test]
+fn cityjson_output_passes_the_official_validator_with_and_without_a_reference_system() {
+    let dir = tempfile::tempdir().unwrap();
+    for (crs, expected) in [
+        (None, None),
+        (
+            Some("EPSG:7415"),
+            Some("https://www.opengis.net/def/crs/EPSG/0/7415"),
+        ),
+        (
+            Some("https://www.opengis.net/def/crs/EPSG/0/28992"),
+            Some("https://www.opengis.net/def/crs/EPSG/0/28992"),
+        ),
+    ] {
+        let out = dir.path().join("house.city.json");
+        let mut args = vec![
+            "simplify".to_string(),
+            fixture("noisy-gable.off"),
+            "-o".into(),
+            out.display().to_string(),
+            "-q".into(),
+        ];
+        if let Some(c) = crs {
+            args.extend(["--crs".into(), c.into()]);
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let run = structura(&args);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        cjval_verdict(&out).unwrap_or_else(|e| panic!("--crs {crs:?}: {e}"));
+        let document: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        assert_eq!(
+            document["metadata"]["referenceSystem"].as_str(),
+            expected,
+            "--crs {crs:?}"
+        );
+    }
+}
+
+#[test]
+fn a_model_of_two_components_is_one_building_with_a_solid_per_part() {
+    use structura::synth::read_cityjson;
+    let dir = tempfile::tempdir().unwrap();
+    let (mesh, obj, city) = (
+        dir.path().join("pair.off"),
+        dir.path().join("pair.obj"),
+        dir.path().join("pair.city.json"),
+    );
+    let run = structura(&[
+        "synth",
+        "--kind",
+        "pair",
+        "--seed",
+        "3",
+        "--output",
+        mesh.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    for out in [&obj, &city] {
+        let run = structura(&[
+            "simplify",
+            mesh.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "-q",
+        ]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+    }
+    cjval_verdict(&city).unwrap();
+    let document: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&city).unwrap()).unwrap();
+    let objects = document["CityObjects"].as_object().unwrap();
+    assert_eq!(objects.len(), 3, "{:?}", objects.keys().collect::<Vec<_>>());
+    assert_eq!(objects["pair"]["type"], "Building");
+    assert_eq!(
+        objects["pair"]["children"],
+        serde_json::json!(["pair-1", "pair-2"])
+    );
+    assert!(objects["pair"].get("geometry").is_none());
+    for part in ["pair-1", "pair-2"] {
+        assert_eq!(objects[part]["type"], "BuildingPart");
+        assert_eq!(objects[part]["parents"], serde_json::json!(["pair"]));
+        assert_eq!(objects[part]["geometry"][0]["type"], "Solid");
+        // One shell per solid.
+        assert_eq!(
+            objects[part]["geometry"][0]["boundaries"]
+                .as_array()
+                .unwrap()
+                .len(),
+            1
+        );
+    }
+    // The parts read back as the building's model, with the polygons and
+    // the volume of the OBJ output.
+    let buildings = read_cityjson(&city, 0.01).unwrap();
+    assert_eq!(buildings.len(), 1);
+    let model = buildings[0].model.as_ref().unwrap();
+    let (_, polygons) = structura::mesh::read_mesh(&obj).unwrap();
+    assert_eq!(model.faces.len(), polygons.face_count());
+    let info = structura(&["info", "--json", obj.to_str().unwrap()]);
+    let report: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    assert_eq!(report["components"], 2);
+    let volume = report["volume"].as_f64().unwrap();
+    assert!(
+        (model.volume() - volume).abs() < 1e-3 * volume,
+        "{} vs {volume}",
+        model.volume()
+    );
+}
+
+#[test]
+fn a_bad_reference_system_or_one_for_another_format_is_a_usage_error() {
+    let dir = tempfile::tempdir().unwrap();
+    for (output, crs, message) in [
+        ("house.city.json", "EPSG:", "EPSG:"),
+        ("house.city.json", "EPSG:74a5", "EPSG:74a5"),
+        (
+            "house.city.json",
+            "https://example.com/crs/7415",
+            "https://example.com/crs/7415",
+        ),
+        ("house.obj", "EPSG:7415", "applies to CityJSON output"),
+    ] {
+        let out = dir.path().join(output);
+        let run = structura(&[
+            "simplify",
+            &fixture("noisy-gable.off"),
+            "-o",
+            out.to_str().unwrap(),
+            "--crs",
+            crs,
+        ]);
+        assert_eq!(run.status.code(), Some(2), "{output} --crs {crs}");
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(stderr.contains(message), "{output} --crs {crs}: {stderr}");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+}
+
 #[test]
 fn compare_measures_zero_between_a_mesh_and_itself_and_the_gap_otherwise() {
     let run = structura(&[

@@ -1,17 +1,31 @@
 //! CityJSON 2.0 output: one `Building` with a `Solid` of LoD 2.2 and
 //! semantic surfaces.
 //!
+//! A model of several separate components (two houses side by side) is
+//! one `Building` whose `BuildingPart` children, `ID-1`, `ID-2`, … in
+//! order of their first polygon, each hold the `Solid` of one component:
+//! a solid's shell must be connected (ISO 19107, as val3dity checks), and
+//! CityJSON allows no `MultiSolid` for a building.
+//!
+//! The coordinate reference system, when known, is written as
+//! `metadata.referenceSystem`, an OGC URL ([`ReferenceSystem`]); when it is
+//! not, there is no `metadata` (the schema does not allow a null one).
+//!
 //! Vertices are stored as integers through a `transform`: `translate` is
 //! the model's lowest corner and `scale` is [`CITYJSON_SCALE`] (1 mm for
 //! models in metres) on every axis, so coordinates are rounded to the
 //! nearest millimetre — the one place where the exact model is rounded for
-//! a format. Surfaces are classified by their plane's normal: upward
-//! (`n_z ≥ 0.17`, slopes under 80°) is `RoofSurface`; downward at the
-//! model's lowest height (within the scale) is `GroundSurface`, elsewhere
-//! `OuterCeilingSurface`; the rest `WallSurface`. The shell is oriented
-//! outwards, as CityJSON requires.
+//! a format. Distinct exact vertices that round to the same integers
+//! (where four planes nearly meet in a point) are written once, and a
+//! polygon narrower than the scale is left out. Surfaces are classified
+//! by their plane's normal: upward (`n_z ≥ 0.17`, slopes under 80°) is
+//! `RoofSurface`; downward at the model's lowest height (within the scale)
+//! is `GroundSurface`, elsewhere `OuterCeilingSurface`; the rest
+//! `WallSurface`. The shell is oriented outwards, as CityJSON requires.
 
+use std::collections::HashMap;
 use std::path::Path;
+use std::str::FromStr;
 
 use serde_json::json;
 
@@ -26,7 +40,59 @@ pub const CITYJSON_SCALE: f64 = 0.001;
 /// Least upward normal component of a roof (sin 10°: slopes under 80°).
 const ROOF_MIN_NZ: f64 = 0.17;
 
-/// Writes the model as a CityJSON 2.0 file with one building `id`.
+/// A coordinate reference system as CityJSON names it: an OGC URL
+/// `https://www.opengis.net/def/crs/…`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ReferenceSystem(String);
+
+impl ReferenceSystem {
+    /// The URL written as `metadata.referenceSystem`.
+    pub fn url(&self) -> &str {
+        &self.0
+    }
+}
+
+/// A string that names no reference system (see [`ReferenceSystem`]'s `FromStr`).
+#[derive(Debug, thiserror::Error, PartialEq, Eq)]
+#[error(
+    "{0:?} is no reference system: give EPSG:CODE (such as EPSG:7415) or an OGC URL https://www.opengis.net/def/crs/…"
+)]
+pub struct ReferenceSystemError(pub String);
+
+impl FromStr for ReferenceSystem {
+    type Err = ReferenceSystemError;
+
+    /// `EPSG:CODE` (any case, CODE digits) becomes
+    /// `https://www.opengis.net/def/crs/EPSG/0/CODE`; an OGC URL
+    /// (`http` or `https`, `www.opengis.net/def/crs/` and more) is kept as
+    /// it is.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || ReferenceSystemError(s.to_string());
+        let epsg = s.get(..5).filter(|p| p.eq_ignore_ascii_case("epsg:"));
+        if epsg.is_some() {
+            let code = &s[5..];
+            if code.is_empty() || !code.bytes().all(|b| b.is_ascii_digit()) {
+                return Err(bad());
+            }
+            return Ok(Self(format!(
+                "https://www.opengis.net/def/crs/EPSG/0/{code}"
+            )));
+        }
+        let rest = ["https://", "http://"]
+            .iter()
+            .find_map(|scheme| s.strip_prefix(scheme))
+            .and_then(|r| r.strip_prefix("www.opengis.net/def/crs/"))
+            .ok_or_else(bad)?;
+        if rest.is_empty() || rest.contains(char::is_whitespace) {
+            return Err(bad());
+        }
+        Ok(Self(s.to_string()))
+    }
+}
+
+/// Writes the model as a CityJSON 2.0 file with one building `id` (with a
+/// part per component when there are several) in `reference_system`, if
+/// known.
 ///
 /// # Errors
 /// A [`WriteError`] when the file cannot be written (nothing is left behind).
@@ -35,19 +101,52 @@ pub fn write_cityjson<N: Number>(
     scaffold: &Scaffold<N>,
     assembled: &Assembled,
     id: &str,
+    reference_system: Option<&ReferenceSystem>,
 ) -> Result<(), WriteError> {
-    let text =
-        serde_json::to_string(&document(scaffold, assembled, id)).map_err(|e| WriteError {
+    let text = serde_json::to_string(&document(scaffold, assembled, id, reference_system))
+        .map_err(|e| WriteError {
             path: path.to_path_buf(),
             kind: WriteErrorKind::Io(e.into()),
         })?;
     write_file_atomically(path, text.as_bytes())
 }
 
+/// The component of each polygon (polygons sharing a vertex are in one),
+/// numbered in order of their first polygon, and the number of components.
+fn components(assembled: &Assembled) -> (Vec<usize>, usize) {
+    let n = assembled.polygons.len();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    let mut holder: HashMap<PointId, usize> = HashMap::new();
+    for (i, p) in assembled.polygons.iter().enumerate() {
+        for v in p.outer.iter().chain(p.holes.iter().flatten()) {
+            let j = *holder.entry(*v).or_insert(i);
+            let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+            parent[a.max(b)] = a.min(b);
+        }
+    }
+    let mut number: HashMap<usize, usize> = HashMap::new();
+    let component = (0..n)
+        .map(|i| {
+            let r = root(&mut parent, i);
+            let next = number.len();
+            *number.entry(r).or_insert(next)
+        })
+        .collect();
+    (component, number.len())
+}
+
 fn document<N: Number>(
     scaffold: &Scaffold<N>,
     assembled: &Assembled,
     id: &str,
+    reference_system: Option<&ReferenceSystem>,
 ) -> serde_json::Value {
     let mut order: Vec<PointId> = Vec::new();
     let mut index = std::collections::HashMap::new();
@@ -85,33 +184,115 @@ fn document<N: Number>(
         .iter()
         .map(|p| semantic(scaffold, p, &positions, &index, lowest[2]))
         .collect();
-    json!({
+    let (surfaces, vertices) = weld(&surfaces, &vertices);
+    let (component, count) = components(assembled);
+    let solid = |c: usize| {
+        let mine = |i: &usize| component[*i] == c && surfaces[*i].is_some();
+        let shell: Vec<_> = (0..surfaces.len())
+            .filter(mine)
+            .filter_map(|i| surfaces[i].as_ref())
+            .collect();
+        let kinds: Vec<usize> = (0..values.len()).filter(mine).map(|i| values[i]).collect();
+        json!({
+            "type": "Solid",
+            "lod": "2.2",
+            "boundaries": [shell],
+            "semantics": {
+                "surfaces": [
+                    { "type": "RoofSurface" },
+                    { "type": "WallSurface" },
+                    { "type": "GroundSurface" },
+                    { "type": "OuterCeilingSurface" }
+                ],
+                "values": [kinds]
+            }
+        })
+    };
+    let attributes = json!({ "generator": format!("structura {}", env!("CARGO_PKG_VERSION")) });
+    let mut objects = serde_json::Map::new();
+    if count == 1 {
+        objects.insert(
+            id.to_string(),
+            json!({ "type": "Building", "attributes": attributes, "geometry": [solid(0)] }),
+        );
+    } else {
+        let parts: Vec<String> = (1..=count).map(|k| format!("{id}-{k}")).collect();
+        objects.insert(
+            id.to_string(),
+            json!({ "type": "Building", "attributes": attributes, "children": parts }),
+        );
+        for (c, part) in parts.into_iter().enumerate() {
+            objects.insert(
+                part,
+                json!({ "type": "BuildingPart", "parents": [id], "geometry": [solid(c)] }),
+            );
+        }
+    }
+    let mut document = json!({
         "type": "CityJSON",
         "version": "2.0",
         "transform": { "scale": [CITYJSON_SCALE, CITYJSON_SCALE, CITYJSON_SCALE], "translate": lowest },
-        "metadata": { "referenceSystem": null },
-        "CityObjects": {
-            id: {
-                "type": "Building",
-                "attributes": { "generator": format!("structura {}", env!("CARGO_PKG_VERSION")) },
-                "geometry": [{
-                    "type": "Solid",
-                    "lod": "2.2",
-                    "boundaries": [surfaces],
-                    "semantics": {
-                        "surfaces": [
-                            { "type": "RoofSurface" },
-                            { "type": "WallSurface" },
-                            { "type": "GroundSurface" },
-                            { "type": "OuterCeilingSurface" }
-                        ],
-                        "values": [values]
-                    }
-                }]
-            }
-        },
+        "CityObjects": objects,
         "vertices": vertices
-    })
+    });
+    if let Some(crs) = reference_system {
+        document["metadata"] = json!({ "referenceSystem": crs.url() });
+    }
+    document
+}
+
+/// Welds the vertices that round to the same integer coordinates: distinct
+/// exact vertices less than the scale apart (where four planes nearly meet
+/// in a point) would otherwise be written as duplicates, and a ring would
+/// repeat a point. Rings lose repeated consecutive vertices; a ring left
+/// with fewer than three is dropped, and with its outer ring the whole
+/// polygon (`None`): a sliver narrower than the scale. Returns the rings by
+/// index into the returned vertices, which are numbered in order of first
+/// use, so that none is unused.
+#[allow(clippy::type_complexity)]
+fn weld(
+    surfaces: &[Vec<Vec<usize>>],
+    vertices: &[[i64; 3]],
+) -> (Vec<Option<Vec<Vec<usize>>>>, Vec<[i64; 3]>) {
+    let collapse = |ring: &[usize]| {
+        let mut keys: Vec<[i64; 3]> = Vec::with_capacity(ring.len());
+        for &i in ring {
+            if keys.last() != Some(&vertices[i]) {
+                keys.push(vertices[i]);
+            }
+        }
+        while keys.len() > 1 && keys.first() == keys.last() {
+            keys.pop();
+        }
+        keys
+    };
+    let mut number: HashMap<[i64; 3], usize> = HashMap::new();
+    let mut kept = Vec::new();
+    let welded = surfaces
+        .iter()
+        .map(|rings| {
+            let rings: Vec<Vec<[i64; 3]>> = rings.iter().map(|r| collapse(r)).collect();
+            if rings[0].len() < 3 {
+                return None;
+            }
+            let indexed = rings
+                .into_iter()
+                .filter(|r| r.len() >= 3)
+                .map(|r| {
+                    r.into_iter()
+                        .map(|k| {
+                            *number.entry(k).or_insert_with(|| {
+                                kept.push(k);
+                                kept.len() - 1
+                            })
+                        })
+                        .collect()
+                })
+                .collect();
+            Some(indexed)
+        })
+        .collect();
+    (welded, kept)
 }
 
 /// 0 roof, 1 wall, 2 ground, 3 outer ceiling (indices into the semantic surfaces).
@@ -141,5 +322,68 @@ fn semantic<N: Number>(
         if top - lowest <= CITYJSON_SCALE { 2 } else { 3 }
     } else {
         1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reference_systems_are_read_from_epsg_codes_and_ogc_urls() {
+        let url = |s: &str| s.parse::<ReferenceSystem>().map(|r| r.url().to_string());
+        assert_eq!(
+            url("EPSG:7415").unwrap(),
+            "https://www.opengis.net/def/crs/EPSG/0/7415"
+        );
+        assert_eq!(
+            url("epsg:28992").unwrap(),
+            "https://www.opengis.net/def/crs/EPSG/0/28992"
+        );
+        for kept in [
+            "https://www.opengis.net/def/crs/EPSG/0/7415",
+            "http://www.opengis.net/def/crs/OGC/1.3/CRS84",
+        ] {
+            assert_eq!(url(kept).unwrap(), kept);
+        }
+        for bad in [
+            "",
+            "7415",
+            "EPSG:",
+            "EPSG:74a5",
+            "EPSG: 7415",
+            "https://example.com/def/crs/EPSG/0/7415",
+            "https://www.opengis.net/def/crs/",
+            "https://www.opengis.net/def/crs/EPSG/0/7415 x",
+        ] {
+            assert_eq!(
+                url(bad),
+                Err(ReferenceSystemError(bad.to_string())),
+                "{bad:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn welding_merges_equal_rounded_vertices_and_drops_slivers() {
+        // Vertices 1 and 2 round to the same point; 4 is used by no kept ring.
+        let vertices = [[0, 0, 0], [10, 0, 0], [10, 0, 0], [10, 10, 0], [5, 5, 5]];
+        let surfaces = vec![
+            // A square whose second edge is shorter than the scale: a triangle.
+            vec![vec![0, 1, 2, 3]],
+            // A sliver: two of its three corners weld.
+            vec![vec![1, 2, 4]],
+            // A polygon whose hole degenerates: the hole is dropped.
+            vec![vec![0, 1, 3], vec![1, 2]],
+        ];
+        let (welded, kept) = weld(&surfaces, &vertices);
+        assert_eq!(kept, vec![[0, 0, 0], [10, 0, 0], [10, 10, 0]]);
+        assert_eq!(
+            welded,
+            vec![Some(vec![vec![0, 1, 2]]), None, Some(vec![vec![0, 1, 2]])]
+        );
+        // A ring closing on its first vertex loses the repeat.
+        let (welded, _) = weld(&[vec![vec![0, 1, 3, 0]]], &vertices);
+        assert_eq!(welded, vec![Some(vec![vec![0, 1, 2]])]);
     }
 }

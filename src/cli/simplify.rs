@@ -9,7 +9,7 @@ use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
 use serde::Serialize;
-use structura::assembly::cityjson::write_cityjson;
+use structura::assembly::cityjson::{ReferenceSystem, write_cityjson};
 use structura::mesh::{self, PolygonMesh};
 use structura::params::{Ground, Params};
 use structura::scaffold::debug::write_debug_files;
@@ -60,6 +60,11 @@ pub struct SimplifyArgs {
     /// format requires. Reports and debug files describe the z-up frame.
     #[arg(long, value_enum, default_value_t = UpArg::Z)]
     up: UpArg,
+    /// The coordinate reference system written into CityJSON output:
+    /// EPSG:CODE (such as EPSG:7415) or an OGC URL
+    /// (https://www.opengis.net/def/crs/…). Without it, the file names none.
+    #[arg(long, value_name = "CRS")]
+    crs: Option<ReferenceSystem>,
     /// Solver time limit in seconds (default 60).
     #[arg(long, value_name = "SECONDS")]
     time_limit: Option<f64>,
@@ -263,6 +268,17 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         Ok(p) => p,
         Err(e) => return fail(EXIT_USAGE, &e),
     };
+    let cityjson = args
+        .output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    if args.crs.is_some() && !cityjson {
+        let message = format!(
+            "--crs applies to CityJSON output (.json), not {}",
+            args.output.display()
+        );
+        return fail(EXIT_USAGE, &message);
+    }
     let loaded = match mesh::load_limited(&args.input, args.max_faces.unwrap_or(usize::MAX)) {
         Ok(l) => l,
         Err(e) => return fail(EXIT_BAD_INPUT, &e),
@@ -318,10 +334,6 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         );
         return fail(EXIT_NO_MODEL, &message);
     }
-    let cityjson = args
-        .output
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
     let written = if cityjson {
         let stem = args
             .output
@@ -329,7 +341,13 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
         let id = stem.trim_end_matches(".city");
-        write_cityjson(&args.output, &result.scaffold, &result.assembled, id)
+        write_cityjson(
+            &args.output,
+            &result.scaffold,
+            &result.assembled,
+            id,
+            args.crs.as_ref(),
+        )
     } else {
         let mut out: PolygonMesh = if args.triangulate {
             PolygonMesh::from_triangles(&result.mesh)
