@@ -215,6 +215,16 @@ fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
 /// 1); the test above prints them. With seeds 0–5 instead of 3, 84 of 288
 /// fail (115 before the robust refit of segmentation, 102 before
 /// splitting). Run with `--ignored`.
+///
+/// Tried on 2026-12-15 and not adopted: polishing, where each supporting
+/// plane is refitted (Tukey's biweight) to the input faces whose centroid
+/// lies within the distance threshold of the model's polygons on it
+/// (nearest polygon first) and the exact stages run again: 11 → 9 here
+/// (both t-gable cases pass, an l-hip hip end's faces then tilt its
+/// neighbour's plane), 84 → 82 of 288 with seeds 0–5, for twice the exact
+/// stages' time; a second round gives 11; taking only faces whose k-ring
+/// normal is within 20° (30°) of the plane, 13 (12): the strips lose the
+/// lever arm of their edges.
 #[test]
 #[ignore = "segmentation loses or splits small planes of several kinds (issue 5)"]
 fn every_kinds_model_planes_correspond_one_to_one_to_the_true_planes() {
