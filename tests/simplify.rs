@@ -224,7 +224,12 @@ fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
 /// neighbour's plane), 84 → 82 of 288 with seeds 0–5, for twice the exact
 /// stages' time; a second round gives 11; taking only faces whose k-ring
 /// normal is within 20° (30°) of the plane, 13 (12): the strips lose the
-/// lever arm of their edges.
+/// lever arm of their edges. For the parapet's top (0.66 m wide, 0.48 m
+/// above its roof, so within the distance threshold), outlying sets of
+/// segmentation (see `tests/segment.rs`) at 1.6 times the roof's noise find
+/// it in pieces of 1.3–2.6 m², under half an important region (3.2 m²);
+/// accepted from a quarter, they stay pieces of 0.4–0.8 % of the area, or
+/// the last refinement merges them back into the roof.
 #[test]
 #[ignore = "segmentation loses or splits small planes of several kinds (issue 5)"]
 fn every_kinds_model_planes_correspond_one_to_one_to_the_true_planes() {
