@@ -21,6 +21,29 @@ fn easy3d_building() -> Option<std::path::PathBuf> {
     Some(path)
 }
 
+/// Runs structura, failing with its stderr unless it exits successfully.
+fn succeed(args: &[&str]) -> Output {
+    let run = structura(args);
+    assert!(
+        run.status.success(),
+        "structura {}: {}",
+        args.join(" "),
+        String::from_utf8_lossy(&run.stderr)
+    );
+    run
+}
+
+/// `structura info --json` of a mesh file.
+fn info_json(path: &Path) -> serde_json::Value {
+    let run = succeed(&["info", "--json", path.to_str().unwrap()]);
+    serde_json::from_slice(&run.stdout).unwrap()
+}
+
+/// A JSON file's value.
+fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
 fn fixture(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("fixtures")
@@ -99,8 +122,7 @@ fn easy3d_building_figures_from_the_command_line() {
     let Some(path) = easy3d_building() else {
         return;
     };
-    let out = structura(&["info", "--json", path.to_str().unwrap()]);
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let json = info_json(&path);
     assert_eq!(json["hygiene"]["stored_vertices"], 9_708);
     assert_eq!(json["vertices"], 9_699);
     assert_eq!(json["faces"], 19_021);
@@ -137,8 +159,7 @@ fn synth_writes_a_noisy_hip_house_and_its_truth() {
     let planes = json["planes"].as_array().unwrap();
     assert_eq!(planes.len(), 9); // 4 roof slopes, 4 walls, ground
     assert_eq!(planes.iter().filter(|p| p["semantic"] == "roof").count(), 4);
-    let info = structura(&["info", "--json", mesh.to_str().unwrap()]);
-    let report: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    let report = info_json(&mesh);
     assert_eq!(report["watertight"], true);
     assert_eq!(report["manifold"], true);
     assert_eq!(
@@ -309,7 +330,7 @@ fn simplify_turns_the_demo_mesh_into_a_certified_model() {
     let dir = tempfile::tempdir().unwrap();
     let (out, report) = (dir.path().join("house.obj"), dir.path().join("report.json"));
     let debug = dir.path().join("debug");
-    let run = structura(&[
+    let run = succeed(&[
         "simplify",
         &fixture("noisy-gable.off"),
         "-o",
@@ -320,21 +341,14 @@ fn simplify_turns_the_demo_mesh_into_a_certified_model() {
         debug.to_str().unwrap(),
         "-q",
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
     assert!(run.stdout.is_empty(), "-q prints nothing");
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let json: serde_json::Value = read_json(&report);
     assert_eq!(json["counts"]["output_polygons"], 7);
     assert_eq!(json["counts"]["ground_plane_added"], true);
     assert_eq!(json["certificate"]["self_intersections"], 0);
     assert_eq!(json["certificate"]["report"]["watertight"], true);
     assert_eq!(json["params"]["selection"]["lambda_fitting"], 0.43);
-    let info = structura(&["info", "--json", out.to_str().unwrap()]);
-    let model: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    let model = info_json(&out);
     assert_eq!(
         (
             model["watertight"].clone(),
@@ -362,13 +376,8 @@ fn simplify_report(input: &str, extra: &[&str]) -> serde_json::Value {
     let (out, report) = (out.to_str().unwrap(), report.to_str().unwrap());
     let mut args = vec!["simplify", input, "-o", out, "--report", report, "-q"];
     args.extend_from_slice(extra);
-    let run = structura(&args);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    serde_json::from_str(&std::fs::read_to_string(report).unwrap()).unwrap()
+    succeed(&args);
+    read_json(Path::new(report))
 }
 
 #[test]
@@ -397,14 +406,9 @@ fn coplanar_regions_share_a_plane_unless_turned_off() {
     let dir = tempfile::tempdir().unwrap();
     let (mesh, truth) = (dir.path().join("pair.off"), dir.path().join("pair.json"));
     let (mesh, truth) = (mesh.to_str().unwrap(), truth.to_str().unwrap());
-    let run = structura(&[
+    succeed(&[
         "synth", "--kind", "pair", "--seed", "3", "-o", mesh, "--truth", truth,
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
     let truth: serde_json::Value = serde_json::from_slice(&std::fs::read(truth).unwrap()).unwrap();
     let true_planes = truth["planes"].as_array().unwrap().len() as u64;
     let counts = |extra: &[&str]| {
@@ -428,7 +432,7 @@ fn a_y_up_or_x_up_mesh_gives_the_z_up_model_turned_back() {
     let (_, gable) = structura::mesh::read_mesh(Path::new(&fixture("noisy-gable.off"))).unwrap();
     let simplify = |input: &Path, up: &str| {
         let out = dir.path().join(format!("model-{up}.off"));
-        let run = structura(&[
+        succeed(&[
             "simplify",
             input.to_str().unwrap(),
             "-o",
@@ -437,11 +441,6 @@ fn a_y_up_or_x_up_mesh_gives_the_z_up_model_turned_back() {
             up,
             "-q",
         ]);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
         structura::mesh::read_mesh(&out).unwrap().1
     };
     let z_up = simplify(Path::new(&fixture("noisy-gable.off")), "z");
@@ -516,18 +515,13 @@ fn cityjson_output_reads_back_into_the_same_solid() {
         dir.path().join("house.city.json"),
     );
     for out in [&obj, &city] {
-        let run = structura(&[
+        succeed(&[
             "simplify",
             &fixture("noisy-gable.off"),
             "-o",
             out.to_str().unwrap(),
             "-q",
         ]);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
     }
     let buildings = read_cityjson(&city, 0.01).unwrap();
     assert_eq!(buildings.len(), 1);
@@ -536,10 +530,7 @@ fn cityjson_output_reads_back_into_the_same_solid() {
     let model = buildings[0].model.as_ref().unwrap();
     let (_, polygons) = structura::mesh::read_mesh(&obj).unwrap();
     assert_eq!(model.faces.len(), polygons.face_count());
-    let info = structura(&["info", "--json", obj.to_str().unwrap()]);
-    let volume = serde_json::from_slice::<serde_json::Value>(&info.stdout).unwrap()["volume"]
-        .as_f64()
-        .unwrap();
+    let volume = info_json(&obj)["volume"].as_f64().unwrap();
     assert!(
         (model.volume() - volume).abs() < 1e-3 * volume,
         "{} vs {volume}",
@@ -601,15 +592,9 @@ fn cityjson_output_passes_the_official_validator_with_and_without_a_reference_sy
             args.extend(["--crs".into(), c.into()]);
         }
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let run = structura(&args);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
+        succeed(&args);
         cjval_verdict(&out).unwrap_or_else(|e| panic!("--crs {crs:?}: {e}"));
-        let document: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        let document: serde_json::Value = read_json(&out);
         assert_eq!(
             document["metadata"]["referenceSystem"].as_str(),
             expected,
@@ -627,7 +612,7 @@ fn a_model_of_two_components_is_one_building_with_a_solid_per_part() {
         dir.path().join("pair.obj"),
         dir.path().join("pair.city.json"),
     );
-    let run = structura(&[
+    succeed(&[
         "synth",
         "--kind",
         "pair",
@@ -636,28 +621,17 @@ fn a_model_of_two_components_is_one_building_with_a_solid_per_part() {
         "--output",
         mesh.to_str().unwrap(),
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
     for out in [&obj, &city] {
-        let run = structura(&[
+        succeed(&[
             "simplify",
             mesh.to_str().unwrap(),
             "-o",
             out.to_str().unwrap(),
             "-q",
         ]);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
     }
     cjval_verdict(&city).unwrap();
-    let document: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&city).unwrap()).unwrap();
+    let document: serde_json::Value = read_json(&city);
     let objects = document["CityObjects"].as_object().unwrap();
     assert_eq!(objects.len(), 3, "{:?}", objects.keys().collect::<Vec<_>>());
     assert_eq!(objects["pair"]["type"], "Building");
@@ -686,8 +660,7 @@ fn a_model_of_two_components_is_one_building_with_a_solid_per_part() {
     let model = buildings[0].model.as_ref().unwrap();
     let (_, polygons) = structura::mesh::read_mesh(&obj).unwrap();
     assert_eq!(model.faces.len(), polygons.face_count());
-    let info = structura(&["info", "--json", obj.to_str().unwrap()]);
-    let report: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    let report = info_json(&obj);
     assert_eq!(report["components"], 2);
     let volume = report["volume"].as_f64().unwrap();
     assert!(
@@ -781,7 +754,7 @@ fn compare_measures_zero_between_a_mesh_and_itself_and_the_gap_otherwise() {
 fn qem_baseline_writes_a_smaller_mesh_of_input_vertices() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("q.off");
-    let run = structura(&[
+    succeed(&[
         "baseline",
         "qem",
         &fixture("noisy-gable.off"),
@@ -790,11 +763,6 @@ fn qem_baseline_writes_a_smaller_mesh_of_input_vertices() {
         "-o",
         out.to_str().unwrap(),
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
     let (_, q) = structura::mesh::read_mesh(&out).unwrap();
     assert!(
         q.face_count() <= 260 && q.face_count() >= 150,

@@ -160,7 +160,7 @@ fn document<N: Number>(
             })
             .collect()
     };
-    let surfaces: Vec<Vec<Vec<usize>>> = assembled
+    let surfaces: Vec<Rings> = assembled
         .polygons
         .iter()
         .map(|p| {
@@ -241,6 +241,9 @@ fn document<N: Number>(
     document
 }
 
+/// A polygon's rings (outer first, then holes) as vertex indices.
+type Rings = Vec<Vec<usize>>;
+
 /// Welds the vertices that round to the same integer coordinates: distinct
 /// exact vertices less than the scale apart (where four planes nearly meet
 /// in a point) would otherwise be written as duplicates, and a ring would
@@ -249,11 +252,7 @@ fn document<N: Number>(
 /// polygon (`None`): a sliver narrower than the scale. Returns the rings by
 /// index into the returned vertices, which are numbered in order of first
 /// use, so that none is unused.
-#[allow(clippy::type_complexity)]
-fn weld(
-    surfaces: &[Vec<Vec<usize>>],
-    vertices: &[[i64; 3]],
-) -> (Vec<Option<Vec<Vec<usize>>>>, Vec<[i64; 3]>) {
+fn weld(surfaces: &[Rings], vertices: &[[i64; 3]]) -> (Vec<Option<Rings>>, Vec<[i64; 3]>) {
     let collapse = |ring: &[usize]| {
         let mut keys: Vec<[i64; 3]> = Vec::with_capacity(ring.len());
         for &i in ring {
