@@ -64,6 +64,7 @@ fn easy3d() -> Case {
             planes: Vec::new(),
             adjacency: Vec::new(),
             bounding_box: [[0.0; 3], [1.0; 3]],
+            zones: Vec::new(),
         };
         return Case {
             input,
@@ -73,13 +74,7 @@ fn easy3d() -> Case {
     let mesh = &loaded.cleaned.mesh;
     let params = structura::params::Params::default();
     let analysis = structura::structure::analyse(mesh, &params).unwrap();
-    let (input, source) = structura::simplify::scaffold_input(
-        mesh,
-        &analysis,
-        params.ground,
-        params.merge_angle_degrees,
-    )
-    .unwrap();
+    let (input, source) = structura::simplify::scaffold_input(mesh, &analysis, &params).unwrap();
     let triangles = (0..input.planes.len())
         .map(|p| {
             let mut triangles = Vec::new();

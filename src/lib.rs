@@ -71,6 +71,7 @@ pub mod exact;
 pub mod mesh;
 pub mod metrics;
 pub mod params;
+pub mod partition;
 mod pca;
 pub mod planarity;
 pub mod reference;

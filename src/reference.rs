@@ -12,12 +12,12 @@
 
 use std::fmt::Write;
 
-use crate::arrangement::{Candidates, arrange};
+use crate::arrangement::Candidates;
 use crate::exact::{ExactPlane, Number};
 use crate::mesh::TriangleMesh;
 use crate::params::Params;
-use crate::scaffold::{PlaneKind, PointId, Scaffold, ScaffoldInput, build_scaffold};
-use crate::simplify::{Simplified, scaffold_input, simplify};
+use crate::scaffold::{PlaneKind, PointId, Scaffold, ScaffoldInput};
+use crate::simplify::{Simplified, scaffold_and_candidates, scaffold_input, simplify};
 use crate::structure::analyse;
 
 /// The first line of every document: the format and its version.
@@ -40,6 +40,7 @@ pub fn convert_input<M: Number, N: Number>(input: &ScaffoldInput<M>) -> Scaffold
         planes: input.planes.iter().map(convert).collect(),
         adjacency: input.adjacency.clone(),
         bounding_box: input.bounding_box,
+        zones: input.zones.clone(),
     }
 }
 
@@ -58,11 +59,10 @@ pub fn document<N: Number>(
 ) -> Result<String, crate::Error> {
     let analysis = analyse(mesh, params)?;
     let (input, support) =
-        scaffold_input(mesh, &analysis, params.ground, params.merge_angle_degrees)?;
+        scaffold_input(mesh, &analysis, params)?;
     let ground = support.ground.is_some();
     let input: ScaffoldInput<N> = convert_input(&input);
-    let scaffold = build_scaffold(&input, &params.scaffold)?;
-    let candidates = arrange(&scaffold);
+    let (scaffold, candidates) = scaffold_and_candidates(&input, &params.scaffold)?;
     let mut out = format!("{FORMAT}\nsource {source}\n");
     let _ = writeln!(
         out,

@@ -17,7 +17,8 @@ use crate::coverage::{Coverage, coverage_with};
 use crate::exact::{ExactPlane, Rational};
 use crate::mesh::{FaceId, HygieneCounts, MeshReport, Point3, TriangleMesh};
 use crate::params::{Ground, Params};
-use crate::scaffold::{PlaneId, Scaffold, ScaffoldError, ScaffoldInput, build_scaffold};
+use crate::partition::{Basis, PartitionFigures, Zone, ZonePolygon, partition};
+use crate::scaffold::{Extent, PlaneId, Scaffold, ScaffoldError, ScaffoldInput, build_scaffold};
 use crate::selection::{
     BinaryProgram, CbcSolver, Normalisation, Selection, SelectionError, select,
 };
@@ -74,6 +75,8 @@ pub struct Simplified {
     pub terrain: Option<Terrain>,
     /// The exact scaffold.
     pub scaffold: Scaffold<Rational>,
+    /// The partition's figures ([`Extent::Local`] only).
+    pub partition: Option<PartitionFigures>,
     /// Candidate faces and edge fans.
     pub candidates: Candidates,
     /// Coverage of each candidate.
@@ -118,15 +121,26 @@ pub fn simplify_with_progress(
     let analysis = timed(&mut times.analysis, || analyse(mesh, params))?;
     progress("exact scaffold");
     let (input, source) = timed(&mut times.scaffold, || {
-        scaffold_input(mesh, &analysis, params.ground, params.merge_angle_degrees)
+        scaffold_input(mesh, &analysis, params)
     })?;
     let ground_added = source.ground.is_some();
     let terrain = source.terrain.clone();
-    let scaffold = timed(&mut times.scaffold, || {
-        build_scaffold(&input, &params.scaffold)
-    })?;
-    progress("arrangements");
-    let candidates = timed(&mut times.arrangement, || arrange(&scaffold));
+    let (scaffold, candidates, partition) = match params.scaffold.extent {
+        Extent::Local => {
+            let (scaffold, candidates, figures) = timed(&mut times.scaffold, || {
+                partition(&input, &params.scaffold)
+            })?;
+            (scaffold, candidates, Some(figures))
+        }
+        Extent::Box | Extent::Vertices => {
+            let scaffold = timed(&mut times.scaffold, || {
+                build_scaffold(&input, &params.scaffold)
+            })?;
+            progress("arrangements");
+            let candidates = timed(&mut times.arrangement, || arrange(&scaffold));
+            (scaffold, candidates, None)
+        }
+    };
     progress("coverage");
     let coverage = timed(&mut times.coverage, || {
         coverage_with(&scaffold, &candidates, |p, visit| {
@@ -157,6 +171,7 @@ pub fn simplify_with_progress(
         ground_added,
         terrain,
         scaffold,
+        partition,
         candidates,
         coverage,
         program_size: (program.variables.len(), program.constraints.len()),
@@ -166,6 +181,26 @@ pub fn simplify_with_progress(
         certificate,
         times,
     })
+}
+
+/// The scaffold and candidates of `input` for any exact backend, by the
+/// extent's method: the adaptive partition ([`Extent::Local`]) or the
+/// scaffold of lines and its per-plane arrangements.
+///
+/// # Errors
+/// The scaffold's or partition's [`ScaffoldError`].
+pub fn scaffold_and_candidates<N: crate::exact::Number>(
+    input: &ScaffoldInput<N>,
+    params: &crate::scaffold::ScaffoldParams,
+) -> Result<(Scaffold<N>, Candidates), ScaffoldError> {
+    match params.extent {
+        Extent::Local => partition(input, params).map(|(s, c, _)| (s, c)),
+        Extent::Box | Extent::Vertices => {
+            let scaffold = build_scaffold(input, params)?;
+            let candidates = arrange(&scaffold);
+            Ok((scaffold, candidates))
+        }
+    }
 }
 
 /// No model could be selected: what the pipeline had found, for diagnosis.
@@ -291,9 +326,9 @@ impl CoverageSource {
 pub fn scaffold_input(
     mesh: &TriangleMesh,
     analysis: &Analysis,
-    ground: Ground,
-    merge_angle_degrees: f64,
+    params: &Params,
 ) -> Result<(ScaffoldInput<Rational>, CoverageSource), ScaffoldError> {
+    let (ground, merge_angle_degrees) = (params.ground, params.merge_angle_degrees);
     let structure = &analysis.structure;
     let graph = &structure.graph;
     let mut planes: Vec<ExactPlane<Rational>> = Vec::new();
@@ -309,6 +344,8 @@ pub fn scaffold_input(
         faces[region.support].extend_from_slice(&region.faces);
     }
     faces.iter_mut().for_each(|f| f.sort_unstable());
+    let margin = params.scaffold.zone_margin * analysis.segmentation.distance;
+    let mut zones = zones(mesh, structure, margin);
     let support = |n: petgraph::graph::NodeIndex| PlaneId(graph[n].support as u32);
     let mut adjacency: Vec<[PlaneId; 2]> = graph
         .edge_indices()
@@ -333,6 +370,7 @@ pub fn scaffold_input(
     if let Some(t) = &terrain {
         planes.remove(t.plane);
         faces.remove(t.plane);
+        zones.remove(t.plane);
         let gone = t.plane as u32;
         let shift = |p: PlaneId| if p.0 > gone { PlaneId(p.0 - 1) } else { p };
         adjacency.retain(|pair| !pair.contains(&PlaneId(gone)));
@@ -355,6 +393,7 @@ pub fn scaffold_input(
         let id = PlaneId(planes.len() as u32);
         planes
             .push(ExactPlane::from_f64([0.0, 0.0, -1.0], z).ok_or(ScaffoldError::BadPlane(id.0))?);
+        zones.push(Zone::Everywhere);
         let reach = analysis.segmentation.distance;
         for (i, plane_faces) in faces.iter().enumerate() {
             let touches = plane_faces
@@ -370,6 +409,7 @@ pub fn scaffold_input(
             planes,
             adjacency,
             bounding_box,
+            zones,
         },
         CoverageSource {
             faces,
@@ -377,6 +417,22 @@ pub fn scaffold_input(
             terrain,
         },
     ))
+}
+
+/// Each supporting plane's zone: for each of its regions, the convex hull
+/// of the region's vertices on the plane, dilated by `margin`.
+fn zones(mesh: &TriangleMesh, structure: &crate::structure::Structure, margin: f64) -> Vec<Zone> {
+    let mut polygons: Vec<Vec<ZonePolygon>> = vec![Vec::new(); structure.planes.len()];
+    for region in structure.graph.node_weights() {
+        let plane = &structure.planes[region.support];
+        let corners: Vec<Point3> = region.faces.iter().flat_map(|f| mesh.corners(*f)).collect();
+        let Some(&near) = corners.first() else {
+            continue;
+        };
+        let basis = Basis::of(plane.normal, plane.offset, near);
+        polygons[region.support].extend(ZonePolygon::dilated_hull(basis, &corners, margin));
+    }
+    polygons.into_iter().map(Zone::Polygons).collect()
 }
 
 /// The terrain of [`Ground::Auto`]: the lowest supporting plane (height

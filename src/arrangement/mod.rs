@@ -70,6 +70,14 @@ pub struct Candidates {
     pub fans: Vec<Vec<CandidateId>>,
     /// The figures of each region plane's arrangement.
     pub arrangements: Vec<PlaneArrangement>,
+    /// For candidates from a partition ([`crate::partition`]): the two
+    /// cells each candidate separates (empty for arrangements).
+    pub cells: Vec<[u32; 2]>,
+    /// The partition's cells that touch its boxes' sides (they lie outside
+    /// every closed model, since the box's sides are no candidates).
+    pub boundary_cells: Vec<u32>,
+    /// The partition's number of cells (0 for arrangements).
+    pub cell_count: u32,
 }
 
 /// Builds the arrangement of every region plane of `scaffold` and returns
@@ -80,6 +88,9 @@ pub fn arrange<N: Number>(scaffold: &Scaffold<N>) -> Candidates {
         faces: Vec::new(),
         fans: vec![Vec::new(); scaffold.edges.len()],
         arrangements: Vec::new(),
+        cells: Vec::new(),
+        boundary_cells: Vec::new(),
+        cell_count: 0,
     };
     for (p, kind) in scaffold.kinds.iter().enumerate() {
         if !matches!(kind, PlaneKind::Region(_)) {

@@ -81,6 +81,7 @@ pub struct SimplifyArgs {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum ExtentArg {
+    Local,
     Box,
     Vertices,
 }
@@ -143,6 +144,7 @@ impl SimplifyArgs {
         }
         if let Some(e) = self.extent {
             p.scaffold.extent = match e {
+                ExtentArg::Local => Extent::Local,
                 ExtentArg::Box => Extent::Box,
                 ExtentArg::Vertices => Extent::Vertices,
             };

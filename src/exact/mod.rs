@@ -47,8 +47,9 @@ mod rug_backend;
 pub use frame::{Frame, cmp_angle, inside_polygon, orient2d, segments_meet};
 pub use line::Line;
 pub use number::{Number, Sign};
-pub use plane::{ExactPlane, Quantisation};
+pub use plane::{ApproxPlane, ExactPlane, Quantisation};
 pub use point::{ExactPoint, triple_point};
+pub(crate) use point::det3;
 pub use region::{BoxSide, ExactBox};
 
 #[cfg(feature = "num-rational")]

@@ -15,6 +15,45 @@ pub struct ExactPlane<N> {
     coefficients: [N; 4],
 }
 
+/// A plane's coefficients rounded to f64, for a filter in front of
+/// [`ExactPlane::contains`]: [`ApproxPlane::may_contain`] answers `false`
+/// only when the exact value at the point is provably non-zero.
+///
+/// The bound: every coefficient and coordinate is the correctly rounded
+/// f64 of the exact value (relative error at most `u = 2^-53`), and the
+/// evaluation `a·x + b·y + c·z + d` takes three products and three sums,
+/// so the computed value differs from the exact one by at most
+/// `8u · (|a·x| + |b·y| + |c·z| + |d|)` (the standard bound
+/// `γ_5 · Σ|terms|` with room to spare), plus `(|a| + |b| + |c| + 1) ·
+/// 2^-1000` for coordinates and products below the normal range (whose
+/// rounding error is absolute, at most `2^-1075`). A value beyond that bound has the exact value's sign.
+/// Non-finite intermediate values never decide.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ApproxPlane {
+    coefficients: [f64; 4],
+}
+
+impl ApproxPlane {
+    /// The f64 rounding of `plane`'s coefficients.
+    pub fn of<N: Number>(plane: &ExactPlane<N>) -> ApproxPlane {
+        ApproxPlane {
+            coefficients: plane.coefficients.clone().map(|c| c.to_f64()),
+        }
+    }
+
+    /// Whether the point whose coordinates round to `p` may lie on the
+    /// plane: false only when it certainly does not.
+    pub fn may_contain(&self, p: [f64; 3]) -> bool {
+        let [a, b, c, d] = self.coefficients;
+        let terms = [a * p[0], b * p[1], c * p[2], d];
+        let value = terms[0] + terms[1] + terms[2] + terms[3];
+        let magnitude: f64 = terms.iter().map(|t| t.abs()).sum();
+        let tiny = (a.abs() + b.abs() + c.abs() + 1.0) * f64::powi(2.0, -1000);
+        let bound = 4.0 * f64::EPSILON * magnitude + tiny;
+        !(value.is_finite() && bound.is_finite()) || value.abs() <= bound
+    }
+}
+
 /// Quantisation of fitted planes to a grid, so exact numbers stay small.
 ///
 /// The plane is scaled to a unit normal; each normal component is rounded

@@ -5,7 +5,8 @@ use std::collections::{BTreeSet, HashMap};
 use super::*;
 use crate::exact::{BoxSide, ExactBox, Sign, triple_point};
 
-/// Builds the scaffold of `input`.
+/// Builds the scaffold of `input` (for [`Extent::Local`], the partition's,
+/// whose candidates come with it from [`crate::partition::partition`]).
 ///
 /// # Errors
 /// [`ScaffoldError`] for a degenerate box, a bad margin or an adjacency
@@ -14,6 +15,9 @@ pub fn build_scaffold<N: Number>(
     input: &ScaffoldInput<N>,
     params: &ScaffoldParams,
 ) -> Result<Scaffold<N>, ScaffoldError> {
+    if params.extent == Extent::Local {
+        return crate::partition::partition(input, params).map(|(scaffold, _, _)| scaffold);
+    }
     validate(input, params)?;
     // 1. The enlarged box and all planes.
     let bounding_box = enlarged_box(input.bounding_box, params.box_margin);
@@ -30,6 +34,7 @@ pub fn build_scaffold<N: Number>(
     match params.extent {
         Extent::Box => builder.box_extents(),
         Extent::Vertices => builder.vertex_extents(&cliques),
+        Extent::Local => unreachable!("the partition builds its own scaffold"),
     }
     // 4. Cross-splits, one pass over each region plane.
     for a in 0..input.planes.len() {
@@ -39,7 +44,7 @@ pub fn build_scaffold<N: Number>(
     Ok(builder.finish())
 }
 
-fn validate<N: Number>(
+pub(crate) fn validate<N: Number>(
     input: &ScaffoldInput<N>,
     params: &ScaffoldParams,
 ) -> Result<(), ScaffoldError> {

@@ -19,8 +19,10 @@ pub mod debug;
 use serde::{Deserialize, Serialize};
 
 use crate::exact::{ExactPlane, ExactPoint, Line, Number};
+use crate::partition::Zone;
 
 pub use build::build_scaffold;
+pub(crate) use build::{enlarged_box, validate};
 
 /// Index of a plane of the scaffold: region planes first, then the six box planes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
@@ -49,10 +51,16 @@ pub enum Extent {
     /// neighbour on some side gets no closed face there.
     Vertices,
     /// The whole line clipped to the box, with the box's traces on every
-    /// region plane: every region plane is cut into closed faces (the
-    /// default, so a missing neighbour does not leave a hole).
+    /// region plane: every region plane is cut into closed faces, by every
+    /// other plane (with [`LineSet::All`]), so the candidates grow with the
+    /// cube of the plane count.
     #[default]
     Box,
+    /// An adaptive convex partition ([`crate::partition`]): each plane cuts
+    /// only the cells that meet its zone (its regions' hull, dilated by
+    /// [`ScaffoldParams::zone_margin`]), and the facets are the candidates.
+    /// Lines reach as far as the cells they cut; [`LineSet`] does not apply.
+    Local,
 }
 
 /// Which plane pairs make lines.
@@ -80,8 +88,14 @@ pub struct ScaffoldParams {
     pub box_margin: f64,
     /// How far lines reach (default [`Extent::Box`]).
     pub extent: Extent,
-    /// Which plane pairs make lines (default [`LineSet::All`]).
+    /// Which plane pairs make lines (default [`LineSet::All`]; not used by
+    /// [`Extent::Local`]).
     pub lines: LineSet,
+    /// How far each plane's zone reaches beyond its regions' convex hull,
+    /// as a multiple of the segmentation's distance threshold (default 2;
+    /// [`Extent::Local`] only): a modelling margin for what the data
+    /// misses near the edges of a plane.
+    pub zone_margin: f64,
 }
 
 impl Default for ScaffoldParams {
@@ -90,6 +104,7 @@ impl Default for ScaffoldParams {
             box_margin: 0.05,
             extent: Extent::Box,
             lines: LineSet::All,
+            zone_margin: 2.0,
         }
     }
 }
@@ -104,6 +119,10 @@ pub struct ScaffoldInput<N> {
     pub adjacency: Vec<[PlaneId; 2]>,
     /// The mesh's bounding box, `[min, max]`.
     pub bounding_box: [[f64; 3]; 2],
+    /// Where each region plane cuts the partition of the local extent
+    /// ([`Extent::Local`]): one zone per region plane, or none at all (then
+    /// every plane cuts every cell it crosses). The other extents ignore it.
+    pub zones: Vec<Zone>,
 }
 
 /// What a scaffold plane is.
@@ -184,6 +203,9 @@ pub enum ScaffoldError {
     /// An adjacency pair names a plane that does not exist.
     #[error("adjacency names plane {0}, but there are {1} planes")]
     UnknownPlane(u32, usize),
+    /// The zones do not match the planes: give one per region plane, or none.
+    #[error("{0} zones given for {1} planes: give one per plane, or none")]
+    Zones(usize, usize),
 }
 
 impl<N: Number> Scaffold<N> {

@@ -39,6 +39,7 @@ pub fn scaffold_input<N: Number>(model: &PolygonalModel, planes: Planes) -> Scaf
         planes,
         adjacency: adjacency_by_corner(model),
         bounding_box: [min, max],
+        zones: Vec::new(),
     }
 }
 
@@ -199,6 +200,7 @@ pub fn exact_input<N: Number>(
             .collect(),
         adjacency: adjacency.iter().map(|p| p.map(PlaneId)).collect(),
         bounding_box,
+        zones: Vec::new(),
     }
 }
 
