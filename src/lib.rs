@@ -126,4 +126,7 @@ pub enum Error {
     /// The chosen faces could not be assembled (see [`assembly::AssemblyError`]).
     #[error(transparent)]
     Assembly(#[from] assembly::AssemblyError),
+    /// The run's time limit passed before a model was found (see [`simplify::TimeLimit`]).
+    #[error(transparent)]
+    TimeLimit(#[from] simplify::TimeLimit),
 }

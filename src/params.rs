@@ -67,8 +67,10 @@ pub struct Params {
     /// otherwise tilt the plane, and on noisy meshes the region then grows
     /// across shallow edges (see [`crate::segment`]).
     pub fit_angle_degrees: f64,
-    /// Least area of an important region, as a share of the mesh's surface
-    /// area, in [0, 1) (default 0.01 = 1 %; thesis §3.2.3).
+    /// Least area of an important region, as a share of the surface area
+    /// of its building (its mesh component; a component under this share of
+    /// the largest one counts against the largest), in [0, 1) (default
+    /// 0.01 = 1 %; thesis §3.2.3, where the mesh is one building).
     pub importance: f64,
     /// Refinement merges two regions only when their normals differ by less
     /// than this angle, in degrees, in (0, 90] (default 10; thesis §3.2.2).

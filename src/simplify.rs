@@ -6,7 +6,7 @@
 //! certificate. Each stage's output is kept in [`Simplified`], so a caller can
 //! inspect it or re-solve with other weights.
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
@@ -17,10 +17,10 @@ use crate::coverage::{Coverage, coverage_with};
 use crate::exact::{ExactPlane, Rational};
 use crate::mesh::{FaceId, HygieneCounts, MeshReport, Point3, TriangleMesh};
 use crate::params::{Ground, Params};
-use crate::partition::{Basis, PartitionFigures, Zone, ZonePolygon, partition};
+use crate::partition::{Basis, PartitionFigures, Zone, ZonePolygon, partition, partition_within};
 use crate::scaffold::{Extent, PlaneId, Scaffold, ScaffoldError, ScaffoldInput, build_scaffold};
 use crate::selection::{
-    BinaryProgram, CbcSolver, Normalisation, Selection, SelectionError, select,
+    BinaryProgram, CbcSolver, Normalisation, Selection, SelectionError, select_within,
 };
 use crate::structure::{Analysis, analyse, timed};
 
@@ -117,8 +117,10 @@ pub fn simplify_with_progress(
     progress: &mut dyn FnMut(&'static str),
 ) -> Result<Simplified, crate::Error> {
     let mut times = Times::default();
+    let budget = Budget::start(params.selection.time_limit_seconds);
     progress("segmentation");
     let analysis = timed(&mut times.analysis, || analyse(mesh, params))?;
+    budget.check("segmentation")?;
     progress("exact scaffold");
     let (input, source) = timed(&mut times.scaffold, || {
         scaffold_input(mesh, &analysis, params)
@@ -128,8 +130,9 @@ pub fn simplify_with_progress(
     let (scaffold, candidates, partition) = match params.scaffold.extent {
         Extent::Local => {
             let (scaffold, candidates, figures) = timed(&mut times.scaffold, || {
-                partition(&input, &params.scaffold)
-            })?;
+                partition_within(&input, &params.scaffold, Some(budget.deadline))
+            })
+            .map_err(|e| budget.stopped("partition", e))?;
             (scaffold, candidates, Some(figures))
         }
         Extent::Box | Extent::Vertices => {
@@ -141,6 +144,7 @@ pub fn simplify_with_progress(
             (scaffold, candidates, None)
         }
     };
+    budget.check("the scaffold")?;
     progress("coverage");
     let coverage = timed(&mut times.coverage, || {
         coverage_with(&scaffold, &candidates, |p, visit| {
@@ -156,11 +160,19 @@ pub fn simplify_with_progress(
             &params.selection,
         )
     });
+    budget.check("coverage")?;
     let solver = CbcSolver {
         time_limit_seconds: params.selection.time_limit_seconds,
     };
-    let selection = timed(&mut times.selection, || select(&program, &solver))
-        .map_err(|cause| Box::new(NoModel::new(&input, &candidates, cause)))?;
+    let selection = timed(&mut times.selection, || {
+        select_within(
+            &program,
+            Some(&candidates),
+            &solver,
+            Some(budget.for_selection()),
+        )
+    })
+    .map_err(|cause| Box::new(NoModel::new(&input, &candidates, cause)))?;
     progress("assembly and certificate");
     let assembled = timed(&mut times.assembly, || {
         assemble(&scaffold, &candidates, &selection)
@@ -201,6 +213,74 @@ pub fn scaffold_and_candidates<N: crate::exact::Number>(
             Ok((scaffold, candidates))
         }
     }
+}
+
+/// The run's wall-clock budget ([`crate::selection::SelectionParams::time_limit_seconds`]).
+struct Budget {
+    seconds: f64,
+    started: Instant,
+    deadline: Instant,
+}
+
+/// The share of the budget kept for assembly and the certificate after
+/// selection (they take a small, bounded part of a run: under a fifth of
+/// the selection's time on every input of docs/results.md).
+const ASSEMBLY_SHARE: f64 = 0.05;
+
+impl Budget {
+    fn start(seconds: f64) -> Budget {
+        let started = Instant::now();
+        let span = Duration::try_from_secs_f64(seconds).unwrap_or(Duration::MAX / 4);
+        Budget {
+            seconds,
+            started,
+            deadline: started + span,
+        }
+    }
+
+    /// An error when the budget is spent after `stage`.
+    fn check(&self, stage: &'static str) -> Result<(), TimeLimit> {
+        match Instant::now() >= self.deadline {
+            true => Err(self.spent(stage)),
+            false => Ok(()),
+        }
+    }
+
+    fn spent(&self, stage: &'static str) -> TimeLimit {
+        TimeLimit {
+            stage,
+            seconds: self.seconds,
+            elapsed: self.started.elapsed().as_secs_f64(),
+        }
+    }
+
+    /// A stage's error, or the budget's when the stage stopped for it.
+    fn stopped(&self, stage: &'static str, e: ScaffoldError) -> crate::Error {
+        match e {
+            ScaffoldError::TimeLimit => self.spent(stage).into(),
+            other => other.into(),
+        }
+    }
+
+    /// When selection must be done: the deadline, less the share kept for assembly.
+    fn for_selection(&self) -> Instant {
+        let keep = Duration::try_from_secs_f64(self.seconds * ASSEMBLY_SHARE).unwrap_or_default();
+        self.deadline.checked_sub(keep).unwrap_or(self.deadline)
+    }
+}
+
+/// The run's time limit passed before a model was found (`--time-limit`).
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[error(
+    "the time limit of {seconds} s passed in {stage} ({elapsed:.1} s elapsed): raise --time-limit, or raise the importance to model fewer planes"
+)]
+pub struct TimeLimit {
+    /// The stage running when it passed.
+    pub stage: &'static str,
+    /// The limit.
+    pub seconds: f64,
+    /// Seconds elapsed when it was noticed.
+    pub elapsed: f64,
 }
 
 /// No model could be selected: what the pipeline had found, for diagnosis.

@@ -1,7 +1,12 @@
 //! Stage 4: important regions and the structure graph (thesis §3.2.3).
 //!
 //! A region is important when its area is at least [`Params::importance`]
-//! times the mesh's surface area. The structure graph has one node per
+//! times the surface area of its building: its mesh component (faces
+//! joined through edges), so that each house of a district or a city tile
+//! gets its own planes ([`importance_areas`]). A component under
+//! `importance` of the largest component's area is clutter, not a
+//! building, and is measured against the largest component instead (for a
+//! single building with a few stray faces this is the thesis' rule). The structure graph has one node per
 //! important region, in increasing [`RegionId`] order (so node indices are
 //! deterministic), and an edge between two important regions that share at
 //! least one mesh vertex, weighted by the length of their shared border
@@ -77,7 +82,8 @@ pub struct Structure {
     pub planes: Vec<FittedPlane>,
     /// The mesh's surface area.
     pub surface_area: f64,
-    /// The least area of an important region (importance × surface area).
+    /// The least area of an important region in the smallest building
+    /// (importance × that component's area; see [`importance_areas`]).
     pub min_area: f64,
 }
 
@@ -129,11 +135,17 @@ pub fn build(
         });
     }
     let surface_area: f64 = segmentation.regions.iter().map(|r| r.area).sum();
-    let min_area = params.importance * surface_area;
+    let threshold = importance_areas(mesh, topology, params.importance);
+    let region_threshold = |r: &crate::segment::Region| threshold[r.faces[0].index()];
+    let min_area = segmentation
+        .regions
+        .iter()
+        .map(region_threshold)
+        .fold(f64::INFINITY, f64::min);
     let mut graph = UnGraph::default();
     let mut node = vec![None; segmentation.regions.len()];
     for (r, region) in segmentation.regions.iter().enumerate() {
-        if region.area >= min_area {
+        if region.area >= region_threshold(region) {
             node[r] = Some(graph.add_node(ImportantRegion {
                 region: RegionId(r as u32),
                 plane: region.plane,
@@ -184,6 +196,65 @@ pub fn build(
     debug_assert_eq!(structure.sanity_check(), Ok(()));
     Ok(structure)
 }
+
+/// The least area of an important region for each face: `importance`
+/// times the surface area of the face's building, where a building is a
+/// group of mesh components (faces joined through edges) whose bounding
+/// boxes, each enlarged by 5 % of its diagonal, overlap in plan (the parts
+/// of a CAD model, a roof apart from its walls, are one building; houses
+/// apart are not). A building under `importance` of the largest one's area
+/// is clutter and counts against the largest instead.
+pub fn importance_areas(mesh: &TriangleMesh, topology: &Topology, importance: f64) -> Vec<f64> {
+    let faces = mesh.face_count();
+    let mut sets = petgraph::unionfind::UnionFind::<usize>::new(faces);
+    for e in 0..topology.edge_count() as u32 {
+        let around = topology.edge_faces(crate::mesh::EdgeId(e));
+        for pair in around.windows(2) {
+            sets.union(pair[0].index(), pair[1].index());
+        }
+    }
+    let mut component = vec![usize::MAX; faces];
+    let mut boxes: Vec<[[f64; 3]; 2]> = Vec::new();
+    let mut areas: Vec<f64> = Vec::new();
+    for f in 0..faces {
+        let root = sets.find(f);
+        if component[root] == usize::MAX {
+            component[root] = boxes.len();
+            boxes.push([[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]]);
+            areas.push(0.0);
+        }
+        let c = component[root];
+        component[f] = c;
+        areas[c] += mesh.face_area(FaceId(f as u32));
+        for p in mesh.corners(FaceId(f as u32)) {
+            for a in 0..3 {
+                boxes[c][0][a] = boxes[c][0][a].min(p[a]);
+                boxes[c][1][a] = boxes[c][1][a].max(p[a]);
+            }
+        }
+    }
+    let whole = [[f64::NEG_INFINITY; 3], [f64::INFINITY; 3]];
+    let mut building = vec![0; boxes.len()];
+    let mut area = Vec::new();
+    for (b, (members, _)) in crate::partition::parts::group(&boxes, whole, BUILDING_MARGIN)
+        .into_iter()
+        .enumerate()
+    {
+        members.iter().for_each(|&c| building[c] = b);
+        area.push(members.iter().map(|&c| areas[c]).sum::<f64>());
+    }
+    let largest = area.iter().copied().fold(0.0, f64::max);
+    (0..faces)
+        .map(|f| {
+            let own = area[building[component[f]]];
+            importance * if own < importance * largest { largest } else { own }
+        })
+        .collect()
+}
+
+/// How far a component's box is enlarged (a share of its diagonal) when
+/// components are grouped into buildings ([`importance_areas`]).
+const BUILDING_MARGIN: f64 = 0.05;
 
 /// The node of each face: its region's, or for a face of an unimportant
 /// region the nearest node's (breadth-first over edge-adjacent faces from

@@ -65,7 +65,9 @@ pub struct SimplifyArgs {
     /// (https://www.opengis.net/def/crs/…). Without it, the file names none.
     #[arg(long, value_name = "CRS")]
     crs: Option<ReferenceSystem>,
-    /// Solver time limit in seconds (default 60).
+    /// Wall-clock budget of the whole run in seconds (default 60). When it
+    /// runs out during selection, the best certified model found so far is
+    /// written and flagged; before, the run stops with exit code 5.
     #[arg(long, value_name = "SECONDS")]
     time_limit: Option<f64>,
     /// Refuse inputs of more faces (as stored, or triangles after hygiene)
@@ -173,6 +175,10 @@ struct Report<'a> {
     params: &'a Params,
     times_seconds: TimesSeconds,
     counts: Counts,
+    /// The partition's size (`--extent local`).
+    partition: Option<&'a structura::partition::PartitionFigures>,
+    /// The binary program's independent parts and how each was solved.
+    selection_parts: &'a [structura::selection::PartOutcome],
     certificate: &'a Certificate,
 }
 
@@ -218,8 +224,12 @@ struct Counts {
     variables: usize,
     constraints: usize,
     selected_faces: usize,
-    /// False when the solver's time limit left a feasible but unproven selection.
+    /// False when the time limit left a part of the program feasible but unproven, or unsolved.
     selection_proven_optimal: bool,
+    /// Independent parts of the program.
+    selection_parts: usize,
+    /// Parts the time limit left without a solution (they chose nothing).
+    selection_parts_unsolved: usize,
     output_polygons: usize,
     output_triangles: usize,
 }
@@ -243,6 +253,8 @@ fn counts(s: &Simplified, input: &structura::mesh::TriangleMesh) -> Counts {
         constraints: s.program_size.1,
         selected_faces: s.selection.faces.len(),
         selection_proven_optimal: s.selection.optimal,
+        selection_parts: s.selection.parts.len(),
+        selection_parts_unsolved: s.selection.parts.iter().filter(|p| !p.solved).count(),
         output_polygons: s.assembled.polygons.len(),
         output_triangles: s.mesh.triangles.len(),
     }
@@ -304,6 +316,7 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         Err(structura::Error::NoModel(e)) if matches!(e.cause, SelectionError::TimeOut { .. }) => {
             return fail(EXIT_TIME_OUT, &e);
         }
+        Err(e @ structura::Error::TimeLimit(_)) => return fail(EXIT_TIME_OUT, &e),
         Err(e @ structura::Error::NoModel(_)) => return fail(EXIT_NO_MODEL, &e),
         Err(e @ (structura::Error::Params(_) | structura::Error::Structure(_))) => {
             return fail(EXIT_BAD_INPUT, &e);
@@ -372,6 +385,8 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
             params: &params,
             times_seconds: (&result.times).into(),
             counts,
+            partition: result.partition.as_ref(),
+            selection_parts: &result.selection.parts,
             certificate: &result.certificate,
         };
         let text = serde_json::to_string_pretty(&report).expect("reports serialise");
@@ -412,16 +427,18 @@ fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified) {
         c.scaffold_vertices, c.scaffold_edges
     );
     println!(
-        "  candidates        {} ({} variables, {} constraints)",
-        c.candidates, c.variables, c.constraints
+        "  candidates        {} ({} variables, {} constraints, {} independent part(s))",
+        c.candidates, c.variables, c.constraints, c.selection_parts
     );
     println!(
         "  output            {} faces selected{}, {} polygons, {} triangles",
         c.selected_faces,
-        if c.selection_proven_optimal {
-            ""
-        } else {
-            " (the best found in the time limit, not proven optimal)"
+        match (c.selection_proven_optimal, c.selection_parts_unsolved) {
+            (true, _) => String::new(),
+            (false, 0) => " (the best found in the time limit, not proven optimal)".into(),
+            (false, n) => format!(
+                " (the best found in the time limit, not proven optimal; {n} part(s) left out unsolved)"
+            ),
         },
         c.output_polygons,
         c.output_triangles

@@ -15,9 +15,14 @@ const EXIT_BAD_INPUT: u8 = 3;
 /// Arguments of `structura synth`.
 #[derive(Args)]
 pub struct SynthArgs {
-    /// Procedural building kind.
+    /// Procedural building kind: box, gable, hip, shed, l-gable, l-hip,
+    /// t-gable, t-hip, parapet, chimney-dormer, twin, pair, or district
+    /// (--count houses of those kinds placed apart on flat ground).
     #[arg(long, default_value = "gable", value_parser = parse_kind, conflicts_with = "cityjson")]
     kind: Kind,
+    /// Number of houses of a district (--kind district).
+    #[arg(long, default_value_t = 1)]
+    count: usize,
     /// Take the true shape from a CityJSON file (.json, or CityJSONSeq .jsonl).
     #[arg(long, value_name = "FILE")]
     cityjson: Option<PathBuf>,
@@ -79,7 +84,11 @@ pub struct SynthArgs {
 
 fn parse_kind(s: &str) -> Result<Kind, String> {
     s.parse::<Kind>().map_err(|e| {
-        let names: Vec<&str> = Kind::ALL.iter().map(|k| k.name()).collect();
+        let names: Vec<&str> = Kind::ALL
+            .iter()
+            .chain(&[Kind::District])
+            .map(|k| k.name())
+            .collect();
         format!("{e} (one of: {})", names.join(", "))
     })
 }
@@ -102,6 +111,7 @@ impl SynthArgs {
     fn params(&self) -> SynthParams {
         SynthParams {
             kind: self.kind,
+            count: self.count,
             dimensions: self
                 .dimensions
                 .map(|[length, width, eave, ridge]| Dimensions {

@@ -27,7 +27,7 @@
 //! leaves a valid partition.
 
 mod complex;
-mod parts;
+pub(crate) mod parts;
 mod zone;
 
 use std::collections::HashMap;
@@ -71,6 +71,19 @@ pub fn partition<N: Number>(
     input: &ScaffoldInput<N>,
     params: &ScaffoldParams,
 ) -> Result<(Scaffold<N>, Candidates, PartitionFigures), ScaffoldError> {
+    partition_within(input, params, None)
+}
+
+/// As [`partition`], stopping with [`ScaffoldError::TimeLimit`] once
+/// `deadline` has passed (checked before each plane goes in).
+///
+/// # Errors
+/// As [`partition`], and [`ScaffoldError::TimeLimit`].
+pub fn partition_within<N: Number>(
+    input: &ScaffoldInput<N>,
+    params: &ScaffoldParams,
+    deadline: Option<std::time::Instant>,
+) -> Result<(Scaffold<N>, Candidates, PartitionFigures), ScaffoldError> {
     crate::scaffold::validate(input, params)?;
     let regions = input.planes.len();
     if !input.zones.is_empty() && input.zones.len() != regions {
@@ -84,7 +97,7 @@ pub fn partition<N: Number>(
     let parts = parts::parts(regions, &zone, bounding_box, params.box_margin);
     let built: Vec<(Complex<N>, usize)> = parts
         .par_iter()
-        .map(|part| build_part(input, part, &zone))
+        .map(|part| build_part(input, part, &zone, deadline))
         .collect::<Result<_, _>>()?;
     let figures = PartitionFigures {
         parts: parts.len(),
@@ -103,6 +116,7 @@ fn build_part<'z, N: Number>(
     input: &ScaffoldInput<N>,
     part: &Part,
     zone: &impl Fn(usize) -> &'z Zone,
+    deadline: Option<std::time::Instant>,
 ) -> Result<(Complex<N>, usize), ScaffoldError> {
     let exact_box = ExactBox::<N>::from_f64(part.bounds[0], part.bounds[1])
         .ok_or(ScaffoldError::BadBox(part.bounds))?;
@@ -114,6 +128,9 @@ fn build_part<'z, N: Number>(
     let mut complex = Complex::new(planes, boxes, [exact_box.min, exact_box.max]);
     let mut splits = 0;
     for (local, &p) in part.planes.iter().enumerate() {
+        if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            return Err(ScaffoldError::TimeLimit);
+        }
         let polygons: Vec<&ZonePolygon> = match zone(p) {
             Zone::Everywhere => Vec::new(),
             Zone::Polygons(all) => part.polygons_of(p).map(|k| &all[k]).collect(),

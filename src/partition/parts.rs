@@ -86,7 +86,7 @@ pub(super) fn parts<'z>(
 /// Groups boxes whose enlarged boxes overlap in plan until no two groups'
 /// boxes do; returns each group's members (in increasing order) and box,
 /// groups ordered by their first member.
-fn group(
+pub(crate) fn group(
     boxes: &[[[f64; 3]; 2]],
     whole: [[f64; 3]; 2],
     margin: f64,

@@ -92,7 +92,7 @@ fn the_complex_tiles_its_box_and_stays_convex() {
     let input = cube(0.25);
     let part = parts::parts(6, &|p| &input.zones[p], input.bounding_box, 0.05);
     let zone = |p: usize| &input.zones[p];
-    let (complex, splits) = build_part(&input, &part[0], &zone).unwrap();
+    let (complex, splits) = build_part(&input, &part[0], &zone, None).unwrap();
     let volume = (0..3).fold(Q::from_i64(6), |v, i| v.mul(&exact_side::<Q>(part[0].bounds, i)));
     complex.sanity_check(&volume);
     assert!(splits >= 6);

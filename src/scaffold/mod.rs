@@ -203,6 +203,9 @@ pub enum ScaffoldError {
     /// An adjacency pair names a plane that does not exist.
     #[error("adjacency names plane {0}, but there are {1} planes")]
     UnknownPlane(u32, usize),
+    /// The time limit passed while the partition was built.
+    #[error("the time limit passed while the partition was built")]
+    TimeLimit,
     /// The zones do not match the planes: give one per region plane, or none.
     #[error("{0} zones given for {1} planes: give one per plane, or none")]
     Zones(usize, usize),

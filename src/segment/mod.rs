@@ -190,11 +190,11 @@ pub fn segment(
     let min_alignment = params.fit_angle_degrees.to_radians().cos();
     settle::settle(&frame, &mut refined, min_alignment);
     // Half the least area of an important region (see split.rs).
-    let area: f64 = (0..mesh.face_count() as u32)
-        .map(|f| mesh.face_area(FaceId(f)))
-        .sum();
-    let min_area = 0.5 * params.importance * area;
-    if split::split(&frame, &mut refined, min_area, params.merge_angle_degrees) {
+    let min_area: Vec<f64> = crate::structure::importance_areas(mesh, topology, params.importance)
+        .into_iter()
+        .map(|a| 0.5 * a)
+        .collect();
+    if split::split(&frame, &mut refined, &min_area, params.merge_angle_degrees) {
         settle::settle(&frame, &mut refined, min_alignment);
     }
     refit::refit(&frame, &mut refined);

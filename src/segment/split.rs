@@ -54,13 +54,13 @@ const BETTER_FIT: f64 = 4.0;
 const SAME_DEGREES: f64 = 1.0;
 
 /// Splits off the planes that regions took whole (see the module docs).
-/// `min_area` is the least area of a set split off; a set's faces and
+/// `min_area[f]` is the least area of a set split off that holds face `f`; a set's faces and
 /// plane are compared with the region's by the merge angle
 /// `merge_angle_degrees`. Returns whether any region was split.
 pub(super) fn split(
     frame: &Frame,
     partition: &mut Partition,
-    min_area: f64,
+    min_area: &[f64],
     merge_angle_degrees: f64,
 ) -> bool {
     let min_alignment = merge_angle_degrees.to_radians().cos();
@@ -93,7 +93,7 @@ pub(super) fn split(
                 }
             }
             let area: f64 = set.iter().map(|&f| frame.mesh.face_area(f)).sum();
-            if area < min_area {
+            if area < min_area[start.index()] {
                 continue;
             }
             let Some(own) = own_region(frame, set) else {

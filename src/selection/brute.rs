@@ -29,9 +29,10 @@ impl Solver for BruteForce {
                 }
             }
         }
-        best.map(|(_, assignment)| Solved {
+        best.map(|(value, assignment)| Solved {
             assignment,
             optimal: true,
+            bound: Some(value),
         })
         .ok_or_else(|| SelectionError::Solver("no feasible assignment".into()))
     }

@@ -15,6 +15,19 @@ pub struct CbcSolver {
 
 impl Solver for CbcSolver {
     fn solve(&self, program: &BinaryProgram) -> Result<Solved, SelectionError> {
+        self.solve_within(program, self.time_limit_seconds)
+    }
+
+    /// Solves within the smaller of `seconds` and the solver's own limit.
+    fn solve_within(
+        &self,
+        program: &BinaryProgram,
+        seconds: f64,
+    ) -> Result<Solved, SelectionError> {
+        let limit = seconds.min(self.time_limit_seconds);
+        if limit <= 0.0 {
+            return Err(self.time_out(program, limit));
+        }
         let mut model = Model::default();
         let columns: Vec<_> = program
             .variables
@@ -46,7 +59,7 @@ impl Solver for CbcSolver {
         model.set_parameter("threads", "1");
         model.set_parameter("randomSeed", "1");
         model.set_parameter("randomCbcSeed", "1");
-        model.set_parameter("sec", &format!("{}", self.time_limit_seconds));
+        model.set_parameter("sec", &format!("{limit}"));
         // Primal heuristics and the Gomory, knapsack, flow cover, mixed
         // integer rounding and two-step MIR cuts cost more than they save on
         // these programs (clique and probing cuts stay). Measured
@@ -67,13 +80,16 @@ impl Solver for CbcSolver {
         }
         let started = std::time::Instant::now();
         let solution = model.solve();
-        let ran_out = started.elapsed().as_secs_f64() >= self.time_limit_seconds;
+        let ran_out = started.elapsed().as_secs_f64() >= limit;
         let raw = solution.raw();
         let assignment: Vec<bool> = columns.iter().map(|c| solution.col(*c) > 0.5).collect();
+        let bound = raw.best_possible_value() + program.constant;
         if raw.is_proven_optimal() {
+            let value = program.value(&assignment);
             return Ok(Solved {
                 assignment,
                 optimal: true,
+                bound: Some(value),
             });
         }
         // At the limit CBC may hand back a point that is no solution (its
@@ -87,18 +103,25 @@ impl Solver for CbcSolver {
                 return Ok(Solved {
                     assignment,
                     optimal: false,
+                    bound: bound.is_finite().then_some(bound),
                 });
             }
-            return Err(SelectionError::TimeOut {
-                seconds: self.time_limit_seconds,
-                variables: program.variables.len(),
-                constraints: program.constraints.len(),
-            });
+            return Err(self.time_out(program, limit));
         }
         Err(SelectionError::Solver(format!(
             "status {:?}, secondary {:?}",
             raw.status(),
             raw.secondary_status()
         )))
+    }
+}
+
+impl CbcSolver {
+    fn time_out(&self, program: &BinaryProgram, seconds: f64) -> SelectionError {
+        SelectionError::TimeOut {
+            seconds,
+            variables: program.variables.len(),
+            constraints: program.constraints.len(),
+        }
     }
 }

@@ -40,7 +40,10 @@ pub struct SelectionParams {
     pub lambda_coverage: f64,
     /// λ_m, weight of model complexity (default 0.30).
     pub lambda_complexity: f64,
-    /// Time limit of the solver in seconds (default 60).
+    /// Wall-clock budget of the whole run (`simplify`), in seconds (default
+    /// 60): stages check it as they go, and selection shares what is left
+    /// among the program's independent parts. [`CbcSolver`] used on its
+    /// own takes it as its limit per program.
     pub time_limit_seconds: f64,
 }
 
@@ -183,6 +186,72 @@ impl BinaryProgram {
         }
     }
 
+    /// The program's independent parts: the connected components of the
+    /// variables linked by constraints, in order of their first variable.
+    /// Each part is a program of its own (its variables renumbered, the
+    /// constant only in the first part), with the original index of each
+    /// of its variables; variables fixed to zero and in no constraint belong
+    /// to no part. The parts' optimal objectives add up to the whole's.
+    pub fn parts(&self) -> Vec<ProgramPart> {
+        let n = self.variables.len();
+        let mut sets = petgraph::unionfind::UnionFind::<usize>::new(n);
+        let mut constrained = vec![false; n];
+        for c in &self.constraints {
+            for w in c.terms.windows(2) {
+                sets.union(w[0].0, w[1].0);
+            }
+            c.terms.iter().for_each(|(v, _)| constrained[*v] = true);
+        }
+        let mut fixed = vec![false; n];
+        self.fixed_to_zero.iter().for_each(|&v| fixed[v] = true);
+        let mut part_of = vec![usize::MAX; n];
+        let mut parts: Vec<ProgramPart> = Vec::new();
+        for v in 0..n {
+            if fixed[v] && !constrained[v] {
+                continue;
+            }
+            let root = sets.find(v);
+            if part_of[root] == usize::MAX {
+                part_of[root] = parts.len();
+                parts.push(ProgramPart {
+                    program: BinaryProgram {
+                        variables: Vec::new(),
+                        objective: Vec::new(),
+                        fixed_to_zero: Vec::new(),
+                        constraints: Vec::new(),
+                        constant: if parts.is_empty() { self.constant } else { 0.0 },
+                    },
+                    variables: Vec::new(),
+                });
+            }
+            let part = &mut parts[part_of[root]];
+            if fixed[v] {
+                part.program.fixed_to_zero.push(part.variables.len());
+            }
+            part.variables.push(v);
+            part.program.variables.push(self.variables[v]);
+            part.program.objective.push(self.objective[v]);
+        }
+        let mut local = vec![0; n];
+        for part in &parts {
+            for (i, &v) in part.variables.iter().enumerate() {
+                local[v] = i;
+            }
+        }
+        for c in &self.constraints {
+            let Some(&(first, _)) = c.terms.first() else {
+                continue;
+            };
+            let part = &mut parts[part_of[sets.find(first)]];
+            part.program.constraints.push(Constraint {
+                terms: c.terms.iter().map(|&(v, k)| (local[v], k)).collect(),
+                lower: c.lower,
+                upper: c.upper,
+            });
+        }
+        parts
+    }
+
     /// The objective's value for an assignment (the constant included).
     pub fn value(&self, assignment: &[bool]) -> f64 {
         self.constant
@@ -208,6 +277,15 @@ impl BinaryProgram {
                 sum >= c.lower - 1e-9 && sum <= c.upper + 1e-9
             })
     }
+}
+
+/// One independent part of a program ([`BinaryProgram::parts`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProgramPart {
+    /// The part as a program of its own.
+    pub program: BinaryProgram,
+    /// The index in the whole program of each of its variables.
+    pub variables: Vec<usize>,
 }
 
 /// Why no model could be selected; each variant says what to do.
@@ -248,6 +326,20 @@ pub trait Solver {
     /// # Errors
     /// [`SelectionError`] when no feasible assignment was found.
     fn solve(&self, program: &BinaryProgram) -> Result<Solved, SelectionError>;
+
+    /// As [`Solver::solve`], stopping after at most `seconds` of wall-clock
+    /// time (the default ignores the limit: for solvers that always finish fast).
+    ///
+    /// # Errors
+    /// As [`Solver::solve`].
+    fn solve_within(
+        &self,
+        program: &BinaryProgram,
+        seconds: f64,
+    ) -> Result<Solved, SelectionError> {
+        let _ = seconds;
+        self.solve(program)
+    }
 }
 
 /// A solver's answer.
@@ -258,6 +350,31 @@ pub struct Solved {
     /// Whether the assignment is proven optimal (false when the time limit
     /// stopped the solver at the best feasible point it had found).
     pub optimal: bool,
+    /// A lower bound on the optimal objective (the constant included) when
+    /// the solver knows one; equal to the assignment's value when optimal.
+    pub bound: Option<f64>,
+}
+
+/// How one independent part of the program was solved.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PartOutcome {
+    /// Its variables.
+    pub variables: usize,
+    /// Its constraints (the cuts against pinched vertices included).
+    pub constraints: usize,
+    /// The faces it chose.
+    pub faces: usize,
+    /// Whether its selection is proven optimal.
+    pub optimal: bool,
+    /// Its objective minus the solver's lower bound (0 when optimal; None
+    /// when the solver gave no bound, or found nothing in time).
+    pub gap: Option<f64>,
+    /// Whether a solution was found in time (false: the part chose nothing).
+    pub solved: bool,
+    /// Cuts added against vertices where the chosen faces pinched.
+    pub pinch_cuts: usize,
+    /// Wall-clock seconds spent on it.
+    pub seconds: f64,
 }
 
 /// The chosen faces.
@@ -272,19 +389,199 @@ pub struct Selection {
     /// Whether the solver proved the selection optimal (false after a
     /// time-out that left a feasible but unproven selection).
     pub optimal: bool,
+    /// The independent parts the program fell into, in order of their
+    /// first variable, and how each was solved.
+    pub parts: Vec<PartOutcome>,
 }
 
-/// Solves the program and reads out the chosen faces.
+/// Solves the program part by part ([`BinaryProgram::parts`]) without a
+/// time budget and reads out the chosen faces.
 ///
 /// # Errors
-/// The solver's [`SelectionError`], [`SelectionError::Empty`] when nothing
-/// is chosen, and [`SelectionError::Solver`] for an infeasible answer.
+/// As [`select_within`].
 pub fn select(program: &BinaryProgram, solver: &dyn Solver) -> Result<Selection, SelectionError> {
-    let Solved {
-        assignment,
-        optimal,
-    } = solver.solve(program)?;
-    if !program.feasible(&assignment) {
+    select_within(program, None, solver, None)
+}
+
+/// The most rounds of cuts against pinched vertices per part.
+const PINCH_ROUNDS: usize = 32;
+
+/// Solves the program's independent parts one by one and reads out the
+/// chosen faces. With `candidates`, a part whose chosen faces pinch at a
+/// vertex (two fans of faces meeting only there, which the edge
+/// constraints allow) gets a cut forbidding exactly that configuration
+/// of faces round the vertex and is solved again (lazily, up to
+/// [`PINCH_ROUNDS`] times), so the result is 2-manifold at vertices too.
+/// With a `deadline`, each part gets the time left shared by the parts'
+/// sizes (a part done early leaves its time to the rest); a part that
+/// finds nothing in time chooses nothing and is flagged.
+///
+/// # Errors
+/// The solver's [`SelectionError`] for a part (other than a time-out),
+/// [`SelectionError::TimeOut`] when no part found a solution in time,
+/// [`SelectionError::Empty`] when nothing is chosen, and
+/// [`SelectionError::Solver`] for an infeasible answer.
+pub fn select_within(
+    program: &BinaryProgram,
+    candidates: Option<&Candidates>,
+    solver: &dyn Solver,
+    deadline: Option<std::time::Instant>,
+) -> Result<Selection, SelectionError> {
+    let parts = program.parts();
+    let mut assignment = vec![false; program.variables.len()];
+    let mut outcomes = Vec::with_capacity(parts.len());
+    let mut left: usize = parts.iter().map(|p| p.program.variables.len()).sum();
+    for part in parts {
+        let share = part.program.variables.len() as f64 / left.max(1) as f64;
+        left -= part.program.variables.len();
+        let (solved, outcome) = solve_part(part.program, candidates, solver, deadline, share)?;
+        if let Some(solved) = solved {
+            for (local, &global) in part.variables.iter().enumerate() {
+                assignment[global] = solved.assignment[local];
+            }
+        }
+        outcomes.push(outcome);
+    }
+    if !outcomes.is_empty() && outcomes.iter().all(|o| !o.solved) {
+        return Err(SelectionError::TimeOut {
+            seconds: outcomes.iter().map(|o| o.seconds).sum(),
+            variables: program.variables.len(),
+            constraints: program.constraints.len(),
+        });
+    }
+    read_out(program, &assignment, outcomes)
+}
+
+/// One part: solved, its pinched vertices cut off and solved again.
+fn solve_part(
+    mut program: BinaryProgram,
+    candidates: Option<&Candidates>,
+    solver: &dyn Solver,
+    deadline: Option<std::time::Instant>,
+    share: f64,
+) -> Result<(Option<Solved>, PartOutcome), SelectionError> {
+    let started = std::time::Instant::now();
+    let seconds = deadline.map_or(f64::INFINITY, |d| {
+        d.saturating_duration_since(started).as_secs_f64() * share
+    });
+    let mut cuts = 0;
+    let mut solved = None;
+    for _ in 0..=PINCH_ROUNDS {
+        let spent = started.elapsed().as_secs_f64();
+        let attempt = match solver.solve_within(&program, (seconds - spent).max(0.0)) {
+            Ok(s) => s,
+            Err(SelectionError::TimeOut { .. }) => break,
+            Err(e) => return Err(e),
+        };
+        if !program.feasible(&attempt.assignment) {
+            return Err(SelectionError::Solver(
+                "the assignment breaks a constraint".into(),
+            ));
+        }
+        let pinches = candidates.map_or_else(Vec::new, |c| pinch_cuts(&program, c, &attempt.assignment));
+        solved = Some(attempt);
+        if pinches.is_empty() {
+            break;
+        }
+        cuts += pinches.len();
+        program.constraints.extend(pinches);
+    }
+    let outcome = PartOutcome {
+        variables: program.variables.len(),
+        constraints: program.constraints.len(),
+        faces: solved.as_ref().map_or(0, |s| {
+            program
+                .variables
+                .iter()
+                .zip(&s.assignment)
+                .filter(|(v, x)| matches!(v, Variable::Face(_)) && **x)
+                .count()
+        }),
+        optimal: solved.as_ref().is_some_and(|s| s.optimal),
+        gap: solved.as_ref().and_then(|s| {
+            let value = program.value(&s.assignment);
+            if s.optimal { Some(0.0) } else { s.bound.map(|b| (value - b).max(0.0)) }
+        }),
+        solved: solved.is_some(),
+        pinch_cuts: cuts,
+        seconds: started.elapsed().as_secs_f64(),
+    };
+    Ok((solved, outcome))
+}
+
+/// For every vertex where the chosen faces of `assignment` form more than
+/// one fan (edge-connected round the vertex), the cut `Σ_{chosen} x −
+/// Σ_{others round it} x ≤ |chosen| − 1`, which forbids exactly that
+/// configuration round the vertex and no other.
+fn pinch_cuts(program: &BinaryProgram, candidates: &Candidates, assignment: &[bool]) -> Vec<Constraint> {
+    use std::collections::BTreeMap;
+    let mut round: BTreeMap<crate::scaffold::PointId, Vec<(usize, CandidateId)>> = BTreeMap::new();
+    for (v, variable) in program.variables.iter().enumerate() {
+        if let Variable::Face(f) = variable {
+            let face = &candidates.faces[f.index()];
+            for ring in std::iter::once(&face.outer).chain(&face.holes) {
+                for &p in ring {
+                    round.entry(p).or_default().push((v, *f));
+                }
+            }
+        }
+    }
+    let mut cuts = Vec::new();
+    for (p, faces) in round {
+        let chosen: Vec<(usize, CandidateId)> =
+            faces.iter().copied().filter(|(v, _)| assignment[*v]).collect();
+        if chosen.len() < 2 || fans_round(candidates, p, &chosen) < 2 {
+            continue;
+        }
+        let mut terms: Vec<(usize, f64)> = faces
+            .iter()
+            .map(|(v, _)| (*v, if assignment[*v] { 1.0 } else { -1.0 }))
+            .collect();
+        terms.sort_by_key(|t| t.0);
+        terms.dedup_by_key(|t| t.0);
+        cuts.push(Constraint {
+            terms,
+            lower: f64::NEG_INFINITY,
+            upper: chosen.len() as f64 - 1.0,
+        });
+    }
+    cuts
+}
+
+/// How many edge-connected fans the faces `chosen` form round vertex `p`.
+fn fans_round(candidates: &Candidates, p: crate::scaffold::PointId, chosen: &[(usize, CandidateId)]) -> usize {
+    let mut sets = petgraph::unionfind::UnionFind::<usize>::new(chosen.len());
+    let mut by_neighbour: std::collections::BTreeMap<crate::scaffold::PointId, usize> = Default::default();
+    for (i, (_, f)) in chosen.iter().enumerate() {
+        let face = &candidates.faces[f.index()];
+        for ring in std::iter::once(&face.outer).chain(&face.holes) {
+            let n = ring.len();
+            for k in 0..n {
+                if ring[k] == p {
+                    for w in [ring[(k + n - 1) % n], ring[(k + 1) % n]] {
+                        match by_neighbour.get(&w) {
+                            Some(&j) => {
+                                sets.union(i, j);
+                            }
+                            None => {
+                                by_neighbour.insert(w, i);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    (0..chosen.len()).filter(|&i| sets.find(i) == i).count()
+}
+
+/// The selection of a complete, feasible assignment.
+fn read_out(
+    program: &BinaryProgram,
+    assignment: &[bool],
+    parts: Vec<PartOutcome>,
+) -> Result<Selection, SelectionError> {
+    if !program.feasible(assignment) {
         return Err(SelectionError::Solver(
             "the assignment breaks a constraint".into(),
         ));
@@ -292,7 +589,7 @@ pub fn select(program: &BinaryProgram, solver: &dyn Solver) -> Result<Selection,
     let faces: Vec<CandidateId> = program
         .variables
         .iter()
-        .zip(&assignment)
+        .zip(assignment)
         .filter_map(|(v, &x)| match v {
             Variable::Face(f) if x => Some(*f),
             _ => None,
@@ -309,13 +606,14 @@ pub fn select(program: &BinaryProgram, solver: &dyn Solver) -> Result<Selection,
     let sharp_edges = program
         .variables
         .iter()
-        .zip(&assignment)
+        .zip(assignment)
         .filter(|(v, x)| matches!(v, Variable::Sharp(_)) && **x)
         .count();
     Ok(Selection {
         faces,
-        energy: program.value(&assignment),
+        energy: program.value(assignment),
         sharp_edges,
-        optimal,
+        optimal: parts.iter().all(|p| p.optimal),
+        parts,
     })
 }

@@ -41,7 +41,7 @@ use serde::{Deserialize, Serialize};
 pub use cityjson::{CityBuilding, Unusable, read_cityjson, read_cityjson_bytes};
 pub use error::{ModelError, SynthError};
 pub use model::{ModelFace, Plane, PlaneId, Polygon3, PolygonalModel, Semantic};
-pub use procedural::{Dimensions, Kind, build};
+pub use procedural::{DISTRICT_PLOT, Dimensions, DistrictHouse, Kind, build, district};
 pub use truth::{Truth, write_truth};
 
 use crate::mesh::{Point3, TriangleMesh};
@@ -57,6 +57,8 @@ use rng::{Purpose, Stream};
 pub struct SynthParams {
     /// The procedural kind (default `gable`); unused for city models.
     pub kind: Kind,
+    /// How many houses a [`Kind::District`] has (default 1; other kinds ignore it).
+    pub count: usize,
     /// The main block's size; `None` (default) draws it from `seed`.
     pub dimensions: Option<Dimensions>,
     /// Seed of every random choice (default 0).
@@ -95,6 +97,7 @@ impl Default for SynthParams {
     fn default() -> Self {
         Self {
             kind: Kind::Gable,
+            count: 1,
             dimensions: None,
             seed: 0,
             edge_length: 0.5,
@@ -167,6 +170,11 @@ pub enum Source {
         /// The main block's size as used.
         dimensions: Dimensions,
     },
+    /// A district of procedural houses ([`district`]).
+    District {
+        /// Its houses, as placed.
+        houses: Vec<DistrictHouse>,
+    },
     /// A building of a CityJSON file.
     CityJson {
         /// The file.
@@ -200,6 +208,10 @@ pub struct Synthetic {
 /// that do not suit the kind.
 pub fn generate(params: &SynthParams) -> Result<Synthetic, SynthError> {
     params.validate()?;
+    if params.kind == Kind::District {
+        let (model, houses) = district(params.count, params.seed)?;
+        return synthesize(&model, Source::District { houses }, params);
+    }
     let dimensions = match params.dimensions {
         Some(d) => d,
         None => Dimensions::random(&mut Stream::new(params.seed, Purpose::Shape)),

@@ -14,7 +14,7 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use super::model::{Polygon3, PolygonalModel};
-use super::rng::Stream;
+use super::rng::{Purpose, Stream};
 use super::{ModelError, SynthError};
 use crate::mesh::Point3;
 
@@ -49,10 +49,14 @@ pub enum Kind {
     Twin,
     /// Two buildings 0.5 width apart: a gable house and a hip house of the same size.
     Pair,
+    /// `count` houses of the other kinds placed apart on flat ground
+    /// ([`district`]); not in [`Kind::ALL`], which lists single buildings.
+    District,
 }
 
 impl Kind {
-    /// Every kind, in the order of the documentation.
+    /// Every single-building kind, in the order of the documentation
+    /// ([`Kind::District`] is made of them).
     pub const ALL: [Kind; 12] = [
         Kind::Box,
         Kind::Gable,
@@ -83,6 +87,7 @@ impl Kind {
             Kind::ChimneyDormer => "chimney-dormer",
             Kind::Twin => "twin",
             Kind::Pair => "pair",
+            Kind::District => "district",
         }
     }
 
@@ -107,6 +112,7 @@ impl FromStr for Kind {
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         Kind::ALL
             .into_iter()
+            .chain([Kind::District])
             .find(|k| k.name() == s)
             .ok_or_else(|| format!("unknown building kind '{s}'"))
     }
@@ -341,7 +347,17 @@ impl Block {
 /// [`SynthError::InvalidParams`] for dimensions that do not suit the kind;
 /// [`SynthError::Model`] would mean a bug in a builder (tests check every kind).
 pub fn build(kind: Kind, d: &Dimensions) -> Result<PolygonalModel, SynthError> {
+    if kind == Kind::District {
+        return Err(SynthError::InvalidParams(
+            "a district is built from a count and a seed (synth::generate, or district)".into(),
+        ));
+    }
     d.validate(kind)?;
+    PolygonalModel::from_polygons(&polygons(kind, d), 1e-9 * d.length).map_err(bug)
+}
+
+/// The loose polygons of one building of `kind` (not a district).
+fn polygons(kind: Kind, d: &Dimensions) -> Vec<Polygon3> {
     let main = |roof| Block {
         x0: 0.0,
         x1: d.length,
@@ -351,7 +367,7 @@ pub fn build(kind: Kind, d: &Dimensions) -> Result<PolygonalModel, SynthError> {
         ridge: d.ridge,
         roof,
     };
-    let polygons = match kind {
+    match kind {
         Kind::Box => main(Roof::Flat).solid(),
         Kind::Gable => main(Roof::GableX).solid(),
         Kind::Hip => main(Roof::HipX).solid(),
@@ -364,8 +380,89 @@ pub fn build(kind: Kind, d: &Dimensions) -> Result<PolygonalModel, SynthError> {
         Kind::ChimneyDormer => chimney_dormer(&main(Roof::GableX)),
         Kind::Twin => twin(&main(Roof::GableX)),
         Kind::Pair => pair(&main(Roof::GableX)),
-    };
-    PolygonalModel::from_polygons(&polygons, 1e-9 * d.length).map_err(bug)
+        Kind::District => Vec::new(),
+    }
+}
+
+/// One house of a district, as placed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DistrictHouse {
+    /// Its kind.
+    pub kind: Kind,
+    /// Its main block's size.
+    pub dimensions: Dimensions,
+    /// Where its footprint's centre stands (x, y).
+    pub centre: [f64; 2],
+    /// Its rotation about z, in degrees.
+    pub rotation_degrees: f64,
+}
+
+/// The kinds a district mixes: single houses with dormers and chimneys,
+/// L and T plans, hip, gable, shed and flat roofs.
+const DISTRICT_KINDS: [Kind; 10] = [
+    Kind::Gable,
+    Kind::Hip,
+    Kind::LGable,
+    Kind::LHip,
+    Kind::TGable,
+    Kind::THip,
+    Kind::ChimneyDormer,
+    Kind::Parapet,
+    Kind::Shed,
+    Kind::Box,
+];
+
+/// Distance between the centres of neighbouring district plots (model
+/// units): the largest house (20 m long, its annex 9.6 m deep) turned any
+/// way fits in a circle of 15 m radius, so neighbours stay at least 15 m apart.
+pub const DISTRICT_PLOT: f64 = 45.0;
+
+/// A district of `count` houses drawn from `seed`: kinds from
+/// [`DISTRICT_KINDS`], random dimensions and rotations, on a square grid
+/// of [`DISTRICT_PLOT`] plots (with up to 3 m of jitter), all standing on
+/// z = 0, so that 1…30 houses have about 10…400 planes.
+///
+/// # Errors
+/// [`SynthError::InvalidParams`] for a count of 0 or above 10,000.
+pub fn district(count: usize, seed: u64) -> Result<(PolygonalModel, Vec<DistrictHouse>), SynthError> {
+    if !(1..=10_000).contains(&count) {
+        return Err(SynthError::InvalidParams(format!(
+            "a district has 1 to 10000 houses, not {count}"
+        )));
+    }
+    let mut rng = Stream::new(seed, Purpose::Shape);
+    let columns = (count as f64).sqrt().ceil() as usize;
+    let mut houses = Vec::with_capacity(count);
+    let mut all = Vec::new();
+    for i in 0..count {
+        let kind = DISTRICT_KINDS[(rng.uniform(0.0, DISTRICT_KINDS.len() as f64) as usize).min(9)];
+        let dimensions = Dimensions::random(&mut rng);
+        let centre = [
+            (i % columns) as f64 * DISTRICT_PLOT + rng.uniform(-3.0, 3.0),
+            (i / columns) as f64 * DISTRICT_PLOT + rng.uniform(-3.0, 3.0),
+        ];
+        let rotation_degrees = rng.uniform(0.0, 360.0);
+        let angle = rotation_degrees.to_radians();
+        let (sin, cos) = (libm::sin(angle), libm::cos(angle));
+        let (cx, cy) = (dimensions.length / 2.0, dimensions.width / 2.0);
+        let place = |q: Point3| {
+            let (x, y) = (q[0] - cx, q[1] - cy);
+            [centre[0] + cos * x - sin * y, centre[1] + sin * x + cos * y, q[2]]
+        };
+        for mut polygon in polygons(kind, &dimensions) {
+            polygon.outer.iter_mut().for_each(|q| *q = place(*q));
+            polygon.holes.iter_mut().flatten().for_each(|q| *q = place(*q));
+            all.push(polygon);
+        }
+        houses.push(DistrictHouse {
+            kind,
+            dimensions,
+            centre,
+            rotation_degrees,
+        });
+    }
+    let model = PolygonalModel::from_polygons(&all, 1e-9 * DISTRICT_PLOT).map_err(bug)?;
+    Ok((model, houses))
 }
 
 fn bug(e: ModelError) -> SynthError {
