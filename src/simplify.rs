@@ -20,7 +20,7 @@ use crate::params::{Ground, Params};
 use crate::partition::{Basis, PartitionFigures, Zone, ZonePolygon, partition, partition_within};
 use crate::scaffold::{Extent, PlaneId, Scaffold, ScaffoldError, ScaffoldInput, build_scaffold};
 use crate::selection::{
-    BinaryProgram, CbcSolver, Normalisation, Selection, SelectionError, select_within,
+    BinaryProgram, CbcSolver, Normalisation, Selection, SelectionError, cut_start, select_within,
 };
 use crate::structure::{Analysis, analyse, timed};
 
@@ -153,12 +153,14 @@ pub fn simplify_with_progress(
     });
     progress("face selection (CBC)");
     let program = timed(&mut times.selection, || {
-        BinaryProgram::new(
+        let mut program = BinaryProgram::new(
             &candidates,
             &coverage,
             normalisation(mesh),
             &params.selection,
-        )
+        );
+        program.start = cut_start(&program, &candidates);
+        program
     });
     budget.check("coverage")?;
     let solver = CbcSolver {
@@ -473,8 +475,8 @@ pub fn scaffold_input(
         let id = PlaneId(planes.len() as u32);
         planes
             .push(ExactPlane::from_f64([0.0, 0.0, -1.0], z).ok_or(ScaffoldError::BadPlane(id.0))?);
-        zones.push(Zone::Everywhere);
         let reach = analysis.segmentation.distance;
+        zones.push(ground_zone(mesh, analysis, terrain.as_ref(), z, params.importance));
         for (i, plane_faces) in faces.iter().enumerate() {
             let touches = plane_faces
                 .iter()
@@ -513,6 +515,34 @@ fn zones(mesh: &TriangleMesh, structure: &crate::structure::Structure, margin: f
         polygons[region.support].extend(ZonePolygon::dilated_hull(basis, &corners, margin));
     }
     polygons.into_iter().map(Zone::Polygons).collect()
+}
+
+/// The ground plane's zone at height `z`: a bound (nothing of the model
+/// below it) unless the faces lying wholly below it, the terrain's aside,
+/// add up to as much as an important region (`importance` of the surface
+/// area): a ground at the terrain's height may have data below it (a
+/// slope, a basement, or a roof taken for terrain), and then cells below it
+/// stay open to the other planes.
+fn ground_zone(
+    mesh: &TriangleMesh,
+    analysis: &Analysis,
+    terrain: Option<&Terrain>,
+    z: f64,
+    importance: f64,
+) -> Zone {
+    let reach = analysis.segmentation.distance;
+    let terrain: &[FaceId] = terrain.map_or(&[], |t| &t.faces);
+    let below: f64 = (0..mesh.triangles.len() as u32)
+        .map(FaceId)
+        .filter(|f| terrain.binary_search(f).is_err())
+        .filter(|&f| mesh.corners(f).iter().all(|p| p[2] < z - reach))
+        .map(|f| mesh.face_area(f))
+        .sum();
+    if below < importance * analysis.structure.surface_area {
+        Zone::Bound
+    } else {
+        Zone::Everywhere
+    }
 }
 
 /// The terrain of [`Ground::Auto`]: the lowest supporting plane (height

@@ -251,6 +251,7 @@ fn arrangement_script<N: Number>(
             .collect(),
         adjacency: adjacency.iter().map(|p| p.map(PlaneId)).collect(),
         bounding_box: [[-10.0; 3], [10.0; 3]],
+        zones: Vec::new(),
     };
     let scaffold = build_scaffold(&input, &params).unwrap();
     let candidates = arrange(&scaffold);

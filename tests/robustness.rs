@@ -79,12 +79,16 @@ fn max_faces_refuses_a_larger_input_with_exit_3_and_writes_nothing() {
 }
 
 #[test]
-fn a_solver_time_out_exits_with_5_and_writes_nothing() {
+fn a_time_out_exits_with_5_and_writes_nothing() {
     let Some(input) = shared("real/easy3d-building.off") else {
         return;
     };
+    // The limit is the whole run's wall-clock budget: it passes in the first stage.
     let stderr = fails_writing_nothing(&input, &["--time-limit", "0.000001"], 5);
-    assert!(stderr.contains("no solution within 0.000001 s"), "{stderr}");
+    assert!(
+        stderr.contains("time limit of 0.000001 s passed in segmentation"),
+        "{stderr}"
+    );
 }
 
 #[test]

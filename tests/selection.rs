@@ -139,6 +139,7 @@ impl Solver for Stopped {
         Ok(Solved {
             assignment: self.0.clone(),
             optimal: false,
+            bound: None,
         })
     }
 }

@@ -48,10 +48,14 @@ pub struct SimplifyArgs {
     /// lowest z), none, or z=VALUE (always, at that height).
     #[arg(long, value_name = "auto|lowest|none|z=VALUE")]
     ground: Option<String>,
-    /// Line extent: box (default) or vertices (the thesis').
+    /// Candidate faces: local (default: an adaptive partition, each plane
+    /// cutting only near its regions), box (every plane cut by every other
+    /// across the box, PolyFit's) or vertices (lines between the structure
+    /// graph's corners, the thesis').
     #[arg(long, value_enum)]
     extent: Option<ExtentArg>,
-    /// Plane pairs making lines: graph (default, the thesis') or all (PolyFit's).
+    /// Plane pairs making lines with --extent box or vertices: all
+    /// (default, PolyFit's) or graph (the thesis').
     #[arg(long, value_enum)]
     lines: Option<LinesArg>,
     /// The input's up axis (default z). A y- or x-up mesh is turned z-up for

@@ -241,6 +241,18 @@ impl<N: Number> Complex<N> {
         section
     }
 
+    /// Whether cell `c` lies on the positive side of plane `p` (all its
+    /// vertices on it or beyond, exactly).
+    pub fn positive_side(&self, c: u32, p: u32) -> bool {
+        let plane = &self.planes[p as usize];
+        let sides: Vec<Sign> = self
+            .cell_vertices(c)
+            .iter()
+            .map(|&v| plane.side(&self.points[v as usize]))
+            .collect();
+        sides.contains(&Sign::Positive) && !sides.contains(&Sign::Negative)
+    }
+
     /// Splits cell `c` by plane `p` when the plane crosses its interior;
     /// returns whether it did.
     pub fn split(&mut self, c: u32, p: u32) -> bool {

@@ -127,23 +127,33 @@ fn build_part<'z, N: Number>(
     let boxes = [0, 1, 2, 3, 4, 5].map(|f| first_box + f);
     let mut complex = Complex::new(planes, boxes, [exact_box.min, exact_box.max]);
     let mut splits = 0;
+    // Cells beyond a bounding plane: cut by no later plane.
+    let mut beyond = vec![false; complex.cells.len()];
     for (local, &p) in part.planes.iter().enumerate() {
         if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
             return Err(ScaffoldError::TimeLimit);
         }
         let polygons: Vec<&ZonePolygon> = match zone(p) {
-            Zone::Everywhere => Vec::new(),
+            Zone::Everywhere | Zone::Bound => Vec::new(),
             Zone::Polygons(all) => part.polygons_of(p).map(|k| &all[k]).collect(),
         };
         let approx = complex.planes[local].to_f64();
         let alive: Vec<u32> = (0..complex.cells.len() as u32)
             .filter(|&c| complex.cells[c as usize].alive)
             .collect();
-        for c in alive {
-            let wanted = matches!(zone(p), Zone::Everywhere)
+        let before = complex.cells.len() as u32;
+        for c in alive.into_iter().filter(|&c| !beyond[c as usize]) {
+            let wanted = matches!(zone(p), Zone::Everywhere | Zone::Bound)
                 || meets_zone(&complex, c, approx, &polygons);
             if wanted && complex.split(c, local as u32) {
                 splits += 1;
+            }
+        }
+        beyond.resize(complex.cells.len(), false);
+        if matches!(zone(p), Zone::Bound) {
+            // The cells made by this plane on its positive side stay whole.
+            for c in before..complex.cells.len() as u32 {
+                beyond[c as usize] |= complex.positive_side(c, local as u32);
             }
         }
     }

@@ -31,8 +31,8 @@ impl Part {
 
 /// The parts of `regions` planes with these zones: zone polygons whose
 /// enlarged boxes overlap (in plan, x and y) are in one part, merged until
-/// no two parts' boxes overlap. Planes whose zone is everywhere are in
-/// every part; with no zone polygon at all, one part spans the whole box.
+/// no two parts' boxes overlap. Planes whose zone is everywhere (or a
+/// bound) are in every part, first; with no zone polygon at all, one part spans the whole box.
 pub(super) fn parts<'z>(
     regions: usize,
     zone: &impl Fn(usize) -> &'z Zone,
@@ -40,11 +40,11 @@ pub(super) fn parts<'z>(
     margin: f64,
 ) -> Vec<Part> {
     let everywhere: Vec<usize> = (0..regions)
-        .filter(|&p| matches!(zone(p), Zone::Everywhere))
+        .filter(|&p| matches!(zone(p), Zone::Everywhere | Zone::Bound))
         .collect();
     let units: Vec<(usize, usize, [[f64; 3]; 2], f64)> = (0..regions)
         .flat_map(|p| match zone(p) {
-            Zone::Everywhere => Vec::new(),
+            Zone::Everywhere | Zone::Bound => Vec::new(),
             Zone::Polygons(all) => all
                 .iter()
                 .enumerate()

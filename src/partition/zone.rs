@@ -9,8 +9,13 @@ use serde::Serialize;
 /// Where a plane cuts the partition.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum Zone {
-    /// Every cell the plane crosses (the ground plane).
+    /// Every cell the plane crosses.
     Everywhere,
+    /// Every cell the plane crosses, and the model lies on its negative
+    /// side (the ground plane, whose normal points down): the cells beyond
+    /// it are cut by no later plane, so no candidate lies beyond it but
+    /// its own facets.
+    Bound,
     /// The cells whose cross-section with the plane meets one of these
     /// convex polygons.
     Polygons(Vec<ZonePolygon>),

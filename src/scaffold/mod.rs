@@ -53,13 +53,14 @@ pub enum Extent {
     /// The whole line clipped to the box, with the box's traces on every
     /// region plane: every region plane is cut into closed faces, by every
     /// other plane (with [`LineSet::All`]), so the candidates grow with the
-    /// cube of the plane count.
-    #[default]
+    /// cube of the plane count (PolyFit's complete candidate set).
     Box,
     /// An adaptive convex partition ([`crate::partition`]): each plane cuts
     /// only the cells that meet its zone (its regions' hull, dilated by
     /// [`ScaffoldParams::zone_margin`]), and the facets are the candidates.
     /// Lines reach as far as the cells they cut; [`LineSet`] does not apply.
+    /// The default: the candidates grow with the structure.
+    #[default]
     Local,
 }
 
@@ -86,7 +87,7 @@ pub struct ScaffoldParams {
     /// its diagonal (default 0.05), rounded down to a power of two; the box
     /// moves with the mesh when it is translated.
     pub box_margin: f64,
-    /// How far lines reach (default [`Extent::Box`]).
+    /// How far lines reach (default [`Extent::Local`]).
     pub extent: Extent,
     /// Which plane pairs make lines (default [`LineSet::All`]; not used by
     /// [`Extent::Local`]).
@@ -102,7 +103,7 @@ impl Default for ScaffoldParams {
     fn default() -> Self {
         Self {
             box_margin: 0.05,
-            extent: Extent::Box,
+            extent: Extent::Local,
             lines: LineSet::All,
             zone_margin: 2.0,
         }

@@ -40,7 +40,7 @@ impl Solver for BruteForce {
 
 /// Sets each edge-use variable to half its fan's chosen faces (when that is
 /// 0 or 1) and each sharp variable to 1 exactly when a pair forces it.
-fn complete(program: &BinaryProgram, assignment: &mut [bool]) {
+pub(super) fn complete(program: &BinaryProgram, assignment: &mut [bool]) {
     for c in &program.constraints {
         if let Some(&(used, -2.0)) = c.terms.last() {
             let chosen = c.terms[..c.terms.len() - 1]
@@ -52,6 +52,7 @@ fn complete(program: &BinaryProgram, assignment: &mut [bool]) {
     }
     for c in &program.constraints {
         if let [(i, _), (j, _), (sharp, -1.0)] = c.terms[..]
+            && matches!(program.variables[sharp], Variable::Sharp(_))
             && assignment[i]
             && assignment[j]
         {

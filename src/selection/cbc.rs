@@ -78,18 +78,50 @@ impl Solver for CbcSolver {
         ] {
             model.set_parameter(cut, "off");
         }
+        // On the partition's programs (extent local), strong branching and
+        // scaling cost more than they save: measured 2026-12-16 on the 36
+        // generator buildings and easy3d-building and easy3d-house at
+        // importance 0.01, 0.005 and 0.002, with the cut start, CBC's time
+        // 7.99 s → 4.30 s in all (without them, and with scaling alone
+        // off, 9.0 s). CBC's times on these programs vary by up to 2× with
+        // any change of settings, so only the sum over all is compared.
+        model.set_parameter("strong", "0");
+        model.set_parameter("scaling", "off");
+        // A feasible start is handed over as a cutoff (CBC looks only for
+        // better solutions), not as a MIP start: Debian's Cbc 2.10.8 given
+        // the start as its initial solution returned an assignment that
+        // breaks a constraint, claimed better than the optimum (measured
+        // 2026-12-16 on synth t-gable seed 3, where the start was optimal).
+        let start = program.start.as_ref().filter(|s| program.feasible(s));
+        if let Some(s) = start {
+            let cutoff = program.value(s) - program.constant + CUTOFF_MARGIN;
+            model.set_parameter("cutoff", &format!("{cutoff:e}"));
+        }
         let started = std::time::Instant::now();
         let solution = model.solve();
         let ran_out = started.elapsed().as_secs_f64() >= limit;
         let raw = solution.raw();
         let assignment: Vec<bool> = columns.iter().map(|c| solution.col(*c) > 0.5).collect();
         let bound = raw.best_possible_value() + program.constant;
-        if raw.is_proven_optimal() {
+        let found = program.feasible(&assignment)
+            && start.is_none_or(|s| program.value(&assignment) <= program.value(s));
+        if raw.is_proven_optimal() && found {
             let value = program.value(&assignment);
             return Ok(Solved {
                 assignment,
                 optimal: true,
                 bound: Some(value),
+            });
+        }
+        // Nothing better than the start: the start is optimal.
+        if let Some(s) = start
+            && (raw.is_proven_infeasible() || raw.is_proven_optimal())
+            && !ran_out
+        {
+            return Ok(Solved {
+                assignment: s.clone(),
+                optimal: true,
+                bound: Some(program.value(s)),
             });
         }
         // At the limit CBC may hand back a point that is no solution (its
@@ -99,14 +131,15 @@ impl Solver for CbcSolver {
         // is: all zeros is a solution. So a run that used its whole time is
         // a time-out, whatever the status says.
         if raw.is_seconds_limit_reached() || ran_out {
-            if program.feasible(&assignment) {
-                return Ok(Solved {
+            let best = if found { Some(assignment) } else { start.cloned() };
+            return match best {
+                Some(assignment) => Ok(Solved {
                     assignment,
                     optimal: false,
                     bound: bound.is_finite().then_some(bound),
-                });
-            }
-            return Err(self.time_out(program, limit));
+                }),
+                None => Err(self.time_out(program, limit)),
+            };
         }
         Err(SelectionError::Solver(format!(
             "status {:?}, secondary {:?}",
@@ -115,6 +148,10 @@ impl Solver for CbcSolver {
         )))
     }
 }
+
+/// How far above the start's objective the cutoff lies, so that a solution
+/// as good as the start (up to CBC's tolerances) is still found.
+const CUTOFF_MARGIN: f64 = 1e-7;
 
 impl CbcSolver {
     fn time_out(&self, program: &BinaryProgram, seconds: f64) -> SelectionError {

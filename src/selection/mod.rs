@@ -21,6 +21,7 @@
 
 mod brute;
 mod cbc;
+mod start;
 
 use serde::{Deserialize, Serialize};
 
@@ -29,6 +30,7 @@ use crate::coverage::Coverage;
 
 pub use brute::BruteForce;
 pub use cbc::CbcSolver;
+pub use start::cut_start;
 
 /// Weights of the three energies and the solver's limits.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -102,6 +104,8 @@ pub struct BinaryProgram {
     pub constraints: Vec<Constraint>,
     /// A constant added to the objective (the 1 of `E_f`, times λ_f).
     pub constant: f64,
+    /// A feasible assignment the solver may start from ([`cut_start`]).
+    pub start: Option<Vec<bool>>,
 }
 
 impl BinaryProgram {
@@ -118,6 +122,7 @@ impl BinaryProgram {
             fixed_to_zero: Vec::new(),
             constraints: Vec::new(),
             constant: params.lambda_fitting,
+            start: None,
         };
         let fitting = params.lambda_fitting / scale.input_faces.max(1) as f64;
         let covering = params.lambda_coverage / scale.model_area.max(f64::MIN_POSITIVE);
@@ -220,6 +225,7 @@ impl BinaryProgram {
                         fixed_to_zero: Vec::new(),
                         constraints: Vec::new(),
                         constant: if parts.is_empty() { self.constant } else { 0.0 },
+                        start: self.start.as_ref().map(|_| Vec::new()),
                     },
                     variables: Vec::new(),
                 });
@@ -229,6 +235,9 @@ impl BinaryProgram {
                 part.program.fixed_to_zero.push(part.variables.len());
             }
             part.variables.push(v);
+            if let (Some(start), Some(whole)) = (&mut part.program.start, &self.start) {
+                start.push(whole[v]);
+            }
             part.program.variables.push(self.variables[v]);
             part.program.objective.push(self.objective[v]);
         }
