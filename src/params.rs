@@ -68,9 +68,12 @@ pub struct Params {
     /// across shallow edges (see [`crate::segment`]).
     pub fit_angle_degrees: f64,
     /// Least area of an important region, as a share of the surface area
-    /// of its building (its mesh component; a component under this share of
-    /// the largest one counts against the largest), in [0, 1) (default
-    /// 0.01 = 1 %; thesis §3.2.3, where the mesh is one building).
+    /// of its building (a group of nearby mesh components; one under this
+    /// share of the largest counts against the largest; see
+    /// [`crate::structure::importance_areas`]), in (0, 1) (default
+    /// 0.01 = 1 %; thesis §3.2.3, where the mesh is one building). Not 0:
+    /// every region of noise would be a plane; very small values are
+    /// bounded by the run's time limit instead.
     pub importance: f64,
     /// Refinement merges two regions only when their normals differ by less
     /// than this angle, in degrees, in (0, 90] (default 10; thesis §3.2.2).
@@ -201,8 +204,8 @@ impl Params {
             (
                 "importance",
                 self.importance,
-                (0.0..1.0).contains(&self.importance),
-                "in [0, 1)",
+                self.importance > 0.0 && self.importance < 1.0,
+                "in (0, 1)",
             ),
             (
                 "fit_angle_degrees",

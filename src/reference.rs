@@ -58,8 +58,7 @@ pub fn document<N: Number>(
     params: &Params,
 ) -> Result<String, crate::Error> {
     let analysis = analyse(mesh, params)?;
-    let (input, support) =
-        scaffold_input(mesh, &analysis, params)?;
+    let (input, support) = scaffold_input(mesh, &analysis, params)?;
     let ground = support.ground.is_some();
     let input: ScaffoldInput<N> = convert_input(&input);
     let (scaffold, candidates) = scaffold_and_candidates(&input, &params.scaffold)?;

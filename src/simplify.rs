@@ -476,7 +476,13 @@ pub fn scaffold_input(
         planes
             .push(ExactPlane::from_f64([0.0, 0.0, -1.0], z).ok_or(ScaffoldError::BadPlane(id.0))?);
         let reach = analysis.segmentation.distance;
-        zones.push(ground_zone(mesh, analysis, terrain.as_ref(), z, params.importance));
+        zones.push(ground_zone(
+            mesh,
+            analysis,
+            terrain.as_ref(),
+            z,
+            params.importance,
+        ));
         for (i, plane_faces) in faces.iter().enumerate() {
             let touches = plane_faces
                 .iter()

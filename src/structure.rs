@@ -247,7 +247,12 @@ pub fn importance_areas(mesh: &TriangleMesh, topology: &Topology, importance: f6
     (0..faces)
         .map(|f| {
             let own = area[building[component[f]]];
-            importance * if own < importance * largest { largest } else { own }
+            importance
+                * if own < importance * largest {
+                    largest
+                } else {
+                    own
+                }
         })
         .collect()
 }

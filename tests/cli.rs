@@ -829,3 +829,62 @@ fn bench_measures_every_mesh_and_writes_the_results() {
     assert_eq!(out.status.code(), Some(3));
     assert!(!missing.exists());
 }
+
+#[test]
+fn a_district_gives_one_solid_per_house_and_reports_its_parts() {
+    let dir = tempfile::tempdir().unwrap();
+    let [mesh, model, report] = ["d.off", "m.obj", "r.json"].map(|f| dir.path().join(f));
+    let synth = [
+        "synth",
+        "--kind",
+        "district",
+        "--count",
+        "3",
+        "--seed",
+        "2",
+        "--noise",
+        "0.02",
+        "--open-bottom",
+        "-o",
+    ];
+    succeed(&[&synth[..], &[mesh.to_str().unwrap()]].concat());
+    let args = [
+        "simplify",
+        mesh.to_str().unwrap(),
+        "-o",
+        model.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ];
+    let run = succeed(&args);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(stdout.contains("3 independent part(s)"), "{stdout}");
+    let json = read_json(&report);
+    assert_eq!(json["certificate"]["report"]["components"], 3);
+    assert_eq!(json["partition"]["parts"], 3);
+    let parts = json["selection_parts"].as_array().unwrap();
+    assert_eq!(parts.len(), 3);
+    assert!(
+        parts
+            .iter()
+            .all(|p| p["optimal"] == true && p["gap"] == 0.0)
+    );
+    assert_eq!(json["counts"]["selection_parts_unsolved"], 0);
+}
+
+#[test]
+fn importance_zero_is_a_usage_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("m.obj");
+    let run = structura(&[
+        "simplify",
+        &fixture("noisy-gable.off"),
+        "-o",
+        out.to_str().unwrap(),
+        "--importance",
+        "0",
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("importance"));
+    assert!(!out.exists());
+}

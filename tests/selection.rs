@@ -15,8 +15,8 @@ use structura::coverage::{Coverage, coverage};
 use structura::exact::Rational;
 use structura::scaffold::{Extent, Scaffold, ScaffoldInput, ScaffoldParams, build_scaffold};
 use structura::selection::{
-    BinaryProgram, BruteForce, CbcSolver, Normalisation, SelectionError, SelectionParams, Solved,
-    Solver, select,
+    BinaryProgram, BruteForce, CbcSolver, Constraint, Normalisation, SelectionError,
+    SelectionParams, Solved, Solver, select, select_within,
 };
 use structura::synth::{Kind, SynthParams, Synthetic, generate};
 
@@ -251,4 +251,190 @@ proptest! {
         prop_assert!(program.feasible(&cbc));
         prop_assert!((program.value(&cbc) - program.value(&brute)).abs() < 1e-7, "cbc {} vs brute {}", program.value(&cbc), program.value(&brute));
     }
+}
+
+/// Two programs side by side: `b`'s variables follow `a`'s, its constant dropped.
+fn side_by_side(a: &BinaryProgram, b: &BinaryProgram) -> BinaryProgram {
+    let n = a.variables.len();
+    let mut both = a.clone();
+    both.variables.extend(&b.variables);
+    both.objective.extend(&b.objective);
+    both.fixed_to_zero
+        .extend(b.fixed_to_zero.iter().map(|v| v + n));
+    both.constraints
+        .extend(b.constraints.iter().map(|c| Constraint {
+            terms: c.terms.iter().map(|&(v, k)| (v + n, k)).collect(),
+            ..c.clone()
+        }));
+    both
+}
+
+/// The hip house in vertices mode (15 candidates) with made-up coverage.
+fn made_up_program(supports: &[usize], ratios: &[f64]) -> BinaryProgram {
+    let (house, input, triangles) = building(Kind::Hip, Planes::ThroughCorners);
+    let (_, candidates, _) = stages(&input, &triangles, Extent::Vertices);
+    let cover: Vec<Coverage> = candidates
+        .faces
+        .iter()
+        .enumerate()
+        .map(|(i, f)| Coverage {
+            covered_area: ratios[i] * f.area,
+            support: supports[i],
+        })
+        .collect();
+    BinaryProgram::new(
+        &candidates,
+        &cover,
+        normalisation(&house),
+        &SelectionParams::default(),
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 12,
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct("proptest-regressions/selection.txt"))),
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn the_parts_optimum_is_the_whole_programs(supports in prop::collection::vec(0usize..400, 32), ratios in prop::collection::vec(0.0..1.0f64, 32)) {
+        let (a, b) = (made_up_program(&supports[..16], &ratios[..16]), made_up_program(&supports[16..], &ratios[16..]));
+        let both = side_by_side(&a, &b);
+        let parts = both.parts();
+        prop_assert_eq!(parts.len(), 2);
+        prop_assert_eq!(parts[1].variables[0], a.variables.len());
+        let brute = |p: &BinaryProgram| p.value(&BruteForce.solve(p).unwrap().assignment);
+        let oracle = brute(&a) + brute(&b) - b.constant;
+        let whole = CBC.solve(&both).unwrap();
+        prop_assert!((both.value(&whole.assignment) - oracle).abs() < 1e-7);
+        match select(&both, &CBC) {
+            Ok(split) => {
+                prop_assert!(split.optimal && split.parts.len() == 2);
+                prop_assert!((split.energy - oracle).abs() < 1e-7, "split {} vs oracle {oracle}", split.energy);
+            }
+            Err(SelectionError::Empty { .. }) => prop_assert!((oracle - both.constant).abs() < 1e-12),
+            Err(e) => prop_assert!(false, "{e}"),
+        }
+    }
+}
+
+/// Times out on programs of more than `.0` variables, solves the rest with CBC.
+struct SmallOnly(usize);
+
+impl Solver for SmallOnly {
+    fn solve(&self, program: &BinaryProgram) -> Result<Solved, SelectionError> {
+        if program.variables.len() > self.0 {
+            return Err(SelectionError::TimeOut {
+                seconds: 0.0,
+                variables: program.variables.len(),
+                constraints: program.constraints.len(),
+            });
+        }
+        CBC.solve(program)
+    }
+}
+
+#[test]
+fn a_part_out_of_time_chooses_nothing_and_is_flagged() {
+    let supports = [300; 16];
+    let ratios = [1.0; 16];
+    let small = made_up_program(&supports, &ratios);
+    let large = default_program(Kind::Gable, Planes::ThroughCorners).3;
+    let both = side_by_side(&large, &small);
+    let selection = select(&both, &SmallOnly(small.variables.len())).unwrap();
+    let [first, second] = &selection.parts[..] else {
+        panic!("two parts: {:?}", selection.parts)
+    };
+    assert!(!first.solved && !first.optimal && first.faces == 0 && first.gap.is_none());
+    assert!(second.solved && second.optimal && second.faces > 0);
+    assert!(!selection.optimal);
+    let alone = select(&small, &CBC).unwrap();
+    let expected = alone.energy - small.constant + large.constant;
+    assert!((selection.energy - expected).abs() < 1e-9);
+    // When every part runs out, there is no model.
+    assert!(matches!(
+        select(&both, &SmallOnly(0)),
+        Err(SelectionError::TimeOut { .. })
+    ));
+}
+
+#[test]
+fn a_deadline_already_passed_is_a_time_out() {
+    let (_, candidates, _, program) = default_program(Kind::Gable, Planes::ThroughCorners);
+    let past = std::time::Instant::now();
+    let outcome = select_within(&program, Some(&candidates), &CBC, Some(past));
+    assert!(
+        matches!(outcome, Err(SelectionError::TimeOut { .. })),
+        "{outcome:?}"
+    );
+}
+
+#[test]
+fn faces_that_pinch_at_a_vertex_are_cut_off() {
+    // Two unit cubes meeting at the corner (1, 1, 1), every face of both
+    // fully covered: the best edge-feasible choice is both cubes, which
+    // pinch there; with the candidates given, a cut forbids that.
+    let planes: Vec<([f64; 3], f64)> = (0..3)
+        .flat_map(|axis| {
+            (0..3).map(move |k| {
+                let mut n = [0.0; 3];
+                n[axis] = 1.0;
+                (n, -(k as f64))
+            })
+        })
+        .collect();
+    let input = common::exact_input::<Rational>(&planes, &[], [[-0.5; 3], [2.5; 3]]);
+    let (scaffold, candidates, _) = structura::partition::partition(
+        &input,
+        &ScaffoldParams {
+            extent: Extent::Local,
+            ..ScaffoldParams::default()
+        },
+    )
+    .unwrap();
+    let on_cube = |lo: f64, p: [f64; 3]| {
+        let inside = p.iter().all(|c| (lo..=lo + 1.0).contains(c));
+        inside && p.iter().any(|&c| c == lo || c == lo + 1.0)
+    };
+    let cover: Vec<Coverage> = candidates
+        .faces
+        .iter()
+        .map(|f| {
+            let n = f.outer.len() as f64;
+            let mut c = [0.0; 3];
+            for v in &f.outer {
+                let p = scaffold.vertices[v.index()].point.to_f64();
+                (0..3).for_each(|i| c[i] += p[i] / n);
+            }
+            match on_cube(0.0, c) || on_cube(1.0, c) {
+                true => Coverage {
+                    covered_area: f.area,
+                    support: 50,
+                },
+                false => Coverage::default(),
+            }
+        })
+        .collect();
+    let scale = Normalisation {
+        input_faces: 1000,
+        model_area: 54.0,
+    };
+    let program = BinaryProgram::new(&candidates, &cover, scale, &SelectionParams::default());
+    let report = |selection: &structura::selection::Selection| {
+        let assembled = structura::assembly::assemble(&scaffold, &candidates, selection).unwrap();
+        let mesh = assembled.triangle_mesh(&scaffold);
+        structura::mesh::MeshReport::new(&mesh, &structura::mesh::HygieneCounts::default())
+    };
+    let pinched = select(&program, &CBC).unwrap();
+    assert_eq!(pinched.faces.len(), 12);
+    assert_eq!(report(&pinched).non_manifold_vertices, 1);
+    let cut = select_within(&program, Some(&candidates), &CBC, None).unwrap();
+    assert!(cut.parts[0].pinch_cuts >= 1 && cut.optimal);
+    let r = report(&cut);
+    assert!(
+        r.watertight && r.manifold && r.non_manifold_vertices == 0,
+        "{r:?}"
+    );
+    assert!(cut.energy >= pinched.energy);
 }

@@ -48,8 +48,8 @@ pub use frame::{Frame, cmp_angle, inside_polygon, orient2d, segments_meet};
 pub use line::Line;
 pub use number::{Number, Sign};
 pub use plane::{ApproxPlane, ExactPlane, Quantisation};
-pub use point::{ExactPoint, triple_point};
 pub(crate) use point::det3;
+pub use point::{ExactPoint, triple_point};
 pub use region::{BoxSide, ExactBox};
 
 #[cfg(feature = "num-rational")]

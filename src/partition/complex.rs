@@ -106,7 +106,11 @@ impl<N: Number> Complex<N> {
             for k in 0..ring.len() {
                 let (u, v) = (ring[k], ring[(k + 1) % ring.len()]);
                 let other = (0..6)
-                    .find(|&g| g != f && complex.facets[facets[g]].ring.contains(&u) && complex.facets[facets[g]].ring.contains(&v))
+                    .find(|&g| {
+                        g != f
+                            && complex.facets[facets[g]].ring.contains(&u)
+                            && complex.facets[facets[g]].ring.contains(&v)
+                    })
                     .expect("a box edge lies on two box faces");
                 complex.edges.get_mut(&key(u, v)).expect("registered").line =
                     [boxes[f], boxes[other]];
@@ -276,8 +280,15 @@ impl<N: Number> Complex<N> {
         // 2. Facets crossing the plane are cut in two; the rest go to their side.
         let (mut below, mut above) = (Vec::new(), Vec::new());
         for f in self.cells[c as usize].facets.clone() {
-            let signs: Vec<Sign> = self.facets[f as usize].ring.iter().map(|v| side[v]).collect();
-            match (signs.contains(&Sign::Negative), signs.contains(&Sign::Positive)) {
+            let signs: Vec<Sign> = self.facets[f as usize]
+                .ring
+                .iter()
+                .map(|v| side[v])
+                .collect();
+            match (
+                signs.contains(&Sign::Negative),
+                signs.contains(&Sign::Positive),
+            ) {
                 (true, true) => {
                     let [lower, upper] = self.split_facet(f, p, &signs);
                     below.push(lower);
@@ -363,7 +374,8 @@ impl<N: Number> Complex<N> {
                 .facets
                 .retain(|&g| g != f);
         }
-        let pieces = [lower, upper].map(|ring| self.add_facet(facet.plane, ring, facet.cells) as u32);
+        let pieces =
+            [lower, upper].map(|ring| self.add_facet(facet.plane, ring, facet.cells) as u32);
         let chord = key(facet.ring[zeros[0]], facet.ring[zeros[1]]);
         self.edges.get_mut(&chord).expect("registered").line = [p, facet.plane];
         // The cell beyond keeps both pieces.
@@ -400,7 +412,11 @@ impl<N: Number> Complex<N> {
             ring.push(current);
             let ways = &next[&current];
             debug_assert_eq!(ways.len(), 2, "a cut's corner has two sides");
-            let onward = if ways[0] == previous { ways[1] } else { ways[0] };
+            let onward = if ways[0] == previous {
+                ways[1]
+            } else {
+                ways[0]
+            };
             (previous, current) = (current, onward);
         }
         let frame = Frame::of(&self.planes[p as usize]);
@@ -428,10 +444,15 @@ impl<N: Number> Complex<N> {
             for &f in &cell.facets {
                 let facet = &self.facets[f as usize];
                 assert!(facet.alive, "cell {c} lists split facet {f}");
-                assert!(facet.cells.contains(&(c as u32)), "facet {f} misses cell {c}");
+                assert!(
+                    facet.cells.contains(&(c as u32)),
+                    "facet {f} misses cell {c}"
+                );
                 let ring = &facet.ring;
                 for k in 0..ring.len() {
-                    *count.entry(key(ring[k], ring[(k + 1) % ring.len()])).or_default() += 1;
+                    *count
+                        .entry(key(ring[k], ring[(k + 1) % ring.len()]))
+                        .or_default() += 1;
                 }
             }
             assert!(count.values().all(|&k| k == 2), "cell {c} is not closed");
@@ -445,13 +466,20 @@ impl<N: Number> Complex<N> {
             let n = facet.ring.len();
             for k in 0..n {
                 let v = facet.ring[k];
-                assert!(plane.contains(&self.points[v as usize]), "facet {f} off its plane");
+                assert!(
+                    plane.contains(&self.points[v as usize]),
+                    "facet {f} off its plane"
+                );
                 let turn = crate::exact::orient2d(
                     &at(facet.ring[(k + n - 1) % n]),
                     &at(v),
                     &at(facet.ring[(k + 1) % n]),
                 );
-                assert_ne!(turn, Sign::Negative, "facet {f} is not convex and counter-clockwise");
+                assert_ne!(
+                    turn,
+                    Sign::Negative,
+                    "facet {f} is not convex and counter-clockwise"
+                );
             }
         }
     }
@@ -476,7 +504,11 @@ impl<N: Number> Complex<N> {
                 let rows = [&a, &b, &d].map(|r| [&r[0], &r[1], &r[2]]);
                 part = part.add(&det3(rows));
             }
-            six = six.add(&if part.sign() == Sign::Negative { part.neg() } else { part });
+            six = six.add(&if part.sign() == Sign::Negative {
+                part.neg()
+            } else {
+                part
+            });
         }
         six
     }

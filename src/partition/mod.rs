@@ -38,8 +38,8 @@ use serde::Serialize;
 use crate::arrangement::{CandidateFace, CandidateId, Candidates, PlaneArrangement};
 use crate::exact::{ApproxPlane, ExactBox, ExactPlane, ExactPoint, Frame, Line, Number};
 use crate::scaffold::{
-    LineId, PlaneId, PlaneKind, PointId, Scaffold, ScaffoldEdge, ScaffoldError,
-    ScaffoldInput, ScaffoldLine, ScaffoldParams, ScaffoldVertex,
+    LineId, PlaneId, PlaneKind, PointId, Scaffold, ScaffoldEdge, ScaffoldError, ScaffoldInput,
+    ScaffoldLine, ScaffoldParams, ScaffoldVertex,
 };
 
 use complex::Complex;
@@ -101,8 +101,14 @@ pub fn partition_within<N: Number>(
         .collect::<Result<_, _>>()?;
     let figures = PartitionFigures {
         parts: parts.len(),
-        cells: built.iter().map(|(c, _)| c.cells.iter().filter(|c| c.alive).count()).sum(),
-        facets: built.iter().map(|(c, _)| c.facets.iter().filter(|f| f.alive).count()).sum(),
+        cells: built
+            .iter()
+            .map(|(c, _)| c.cells.iter().filter(|c| c.alive).count())
+            .sum(),
+        facets: built
+            .iter()
+            .map(|(c, _)| c.facets.iter().filter(|f| f.alive).count())
+            .sum(),
         splits: built.iter().map(|(_, s)| s).sum(),
     };
     let complexes: Vec<&Complex<N>> = built.iter().map(|(c, _)| c).collect();
@@ -120,8 +126,11 @@ fn build_part<'z, N: Number>(
 ) -> Result<(Complex<N>, usize), ScaffoldError> {
     let exact_box = ExactBox::<N>::from_f64(part.bounds[0], part.bounds[1])
         .ok_or(ScaffoldError::BadBox(part.bounds))?;
-    let mut planes: Vec<ExactPlane<N>> =
-        part.planes.iter().map(|&p| input.planes[p].clone()).collect();
+    let mut planes: Vec<ExactPlane<N>> = part
+        .planes
+        .iter()
+        .map(|&p| input.planes[p].clone())
+        .collect();
     let first_box = planes.len() as u32;
     planes.extend(exact_box.planes());
     let boxes = [0, 1, 2, 3, 4, 5].map(|f| first_box + f);
@@ -230,8 +239,18 @@ fn extract<N: Number>(
     }
     let mut boundary_cells = Vec::new();
     for (k, c) in complexes.iter().enumerate() {
-        for facet in c.facets.iter().filter(|f| f.alive && f.cells.contains(&complex::OUTSIDE)) {
-            boundary_cells.extend(facet.cells.iter().filter(|&&x| x != complex::OUTSIDE).map(|x| x + first_cell[k]));
+        for facet in c
+            .facets
+            .iter()
+            .filter(|f| f.alive && f.cells.contains(&complex::OUTSIDE))
+        {
+            boundary_cells.extend(
+                facet
+                    .cells
+                    .iter()
+                    .filter(|&&x| x != complex::OUTSIDE)
+                    .map(|x| x + first_cell[k]),
+            );
         }
     }
     boundary_cells.sort_unstable();
@@ -335,7 +354,11 @@ fn area<N: Number>(plane: &ExactPlane<N>, ring: &[PointId], points: &[ExactPoint
     twice.abs() / 2.0 * frame.area_factor()
 }
 
-type EdgesAndFans<N> = (Vec<ScaffoldLine<N>>, Vec<ScaffoldEdge>, Vec<Vec<CandidateId>>);
+type EdgesAndFans<N> = (
+    Vec<ScaffoldLine<N>>,
+    Vec<ScaffoldEdge>,
+    Vec<Vec<CandidateId>>,
+);
 
 /// The distinct lines of the candidates' edges (a line is the set of
 /// planes through both ends), the edges grouped by line in order along
@@ -443,9 +466,7 @@ fn figures_of_plane(plane: PlaneId, faces: &[CandidateFace]) -> PlaneArrangement
     for (u, v) in &edges {
         pieces.union(index(u), index(v));
     }
-    let components = (0..vertices.len())
-        .filter(|&i| pieces.find(i) == i)
-        .count();
+    let components = (0..vertices.len()).filter(|&i| pieces.find(i) == i).count();
     PlaneArrangement {
         plane,
         vertices: vertices.len(),

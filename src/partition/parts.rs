@@ -59,7 +59,11 @@ pub(super) fn parts<'z>(
             polygons: Vec::new(),
         }];
     }
-    let groups = group(&units.iter().map(|u| u.2).collect::<Vec<_>>(), whole, margin);
+    let groups = group(
+        &units.iter().map(|u| u.2).collect::<Vec<_>>(),
+        whole,
+        margin,
+    );
     groups
         .into_iter()
         .map(|(members, bounds)| {
@@ -154,7 +158,12 @@ mod tests {
 
     fn square(x: f64, side: f64) -> ZonePolygon {
         let basis = Basis::of([0.0, 0.0, 1.0], -1.0, [0.0; 3]);
-        let corners = [[x, 0.0, 1.0], [x + side, 0.0, 1.0], [x + side, side, 1.0], [x, side, 1.0]];
+        let corners = [
+            [x, 0.0, 1.0],
+            [x + side, 0.0, 1.0],
+            [x + side, side, 1.0],
+            [x, side, 1.0],
+        ];
         ZonePolygon::dilated_hull(basis, &corners, 0.1).unwrap()
     }
 

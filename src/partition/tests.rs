@@ -70,7 +70,10 @@ fn a_cube_of_local_planes_is_a_union_of_cells() {
     let (scaffold, candidates, figures) = partition(&input, &local()).unwrap();
     scaffold.sanity_check();
     for area in cube_face_area(&scaffold, &candidates) {
-        assert!((area - 1.0).abs() < 1e-12, "a cube face is tiled by facets: {area}");
+        assert!(
+            (area - 1.0).abs() < 1e-12,
+            "a cube face is tiled by facets: {area}"
+        );
     }
     assert_eq!(figures.parts, 1);
     // The cube's faces close: every edge of a candidate inside the cube's
@@ -82,7 +85,11 @@ fn a_cube_of_local_planes_is_a_union_of_cells() {
     for (e, fan) in candidates.fans.iter().enumerate() {
         let ends = scaffold.edges[e].ends;
         if ends.iter().all(on_cube) {
-            assert!(fan.len() >= 2, "edge {e} of the cube has a fan of {}", fan.len());
+            assert!(
+                fan.len() >= 2,
+                "edge {e} of the cube has a fan of {}",
+                fan.len()
+            );
         }
     }
 }
@@ -93,7 +100,9 @@ fn the_complex_tiles_its_box_and_stays_convex() {
     let part = parts::parts(6, &|p| &input.zones[p], input.bounding_box, 0.05);
     let zone = |p: usize| &input.zones[p];
     let (complex, splits) = build_part(&input, &part[0], &zone, None).unwrap();
-    let volume = (0..3).fold(Q::from_i64(6), |v, i| v.mul(&exact_side::<Q>(part[0].bounds, i)));
+    let volume = (0..3).fold(Q::from_i64(6), |v, i| {
+        v.mul(&exact_side::<Q>(part[0].bounds, i))
+    });
     complex.sanity_check(&volume);
     assert!(splits >= 6);
 }

@@ -212,9 +212,18 @@ mod tests {
     fn dilated_square_meets_what_is_within_its_margin() {
         let basis = Basis::of([0.0, 0.0, 1.0], -1.0, [0.0, 0.0, 0.0]);
         assert_eq!(basis.origin, [0.0, 0.0, 1.0]);
-        let square = [[0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]];
+        let square = [
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 1.0],
+            [1.0, 1.0, 1.0],
+            [0.0, 1.0, 1.0],
+        ];
         let zone = ZonePolygon::dilated_hull(basis, &square, 0.5).unwrap();
-        assert_eq!(zone.corners.len(), 12, "the octagon's eight sides and the square's four");
+        assert_eq!(
+            zone.corners.len(),
+            12,
+            "the octagon's eight sides and the square's four"
+        );
         assert!(zone.area() > 2.0 && zone.area() < 4.0);
         let patch = |x: f64| [[x, 0.0, 0.0], [x + 1.0, 0.0, 0.0], [x + 1.0, 1.0, 0.0]];
         assert!(zone.meets(&patch(1.4)), "within the margin");

@@ -391,9 +391,19 @@ fn a_plane_a_region_took_whole_is_split_off() {
     };
     // The upright part has 32 of area: not split off when smaller than an important region.
     let mut unchanged = partition.clone();
-    assert!(!split(&frame, &mut unchanged, &vec![33.0; mesh.face_count()], 10.0));
+    assert!(!split(
+        &frame,
+        &mut unchanged,
+        &vec![33.0; mesh.face_count()],
+        10.0
+    ));
     assert_eq!(unchanged.len(), 1);
-    assert!(split(&frame, &mut partition, &vec![32.0; mesh.face_count()], 10.0));
+    assert!(split(
+        &frame,
+        &mut partition,
+        &vec![32.0; mesh.face_count()],
+        10.0
+    ));
     let (regions, labels) = partition.into_regions(&frame);
     assert_eq!(regions.len(), 2);
     for f in 0..mesh.face_count() {

@@ -131,7 +131,11 @@ impl Solver for CbcSolver {
         // is: all zeros is a solution. So a run that used its whole time is
         // a time-out, whatever the status says.
         if raw.is_seconds_limit_reached() || ran_out {
-            let best = if found { Some(assignment) } else { start.cloned() };
+            let best = if found {
+                Some(assignment)
+            } else {
+                start.cloned()
+            };
             return match best {
                 Some(assignment) => Ok(Solved {
                     assignment,

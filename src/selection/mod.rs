@@ -487,7 +487,8 @@ fn solve_part(
                 "the assignment breaks a constraint".into(),
             ));
         }
-        let pinches = candidates.map_or_else(Vec::new, |c| pinch_cuts(&program, c, &attempt.assignment));
+        let pinches =
+            candidates.map_or_else(Vec::new, |c| pinch_cuts(&program, c, &attempt.assignment));
         solved = Some(attempt);
         if pinches.is_empty() {
             break;
@@ -509,7 +510,11 @@ fn solve_part(
         optimal: solved.as_ref().is_some_and(|s| s.optimal),
         gap: solved.as_ref().and_then(|s| {
             let value = program.value(&s.assignment);
-            if s.optimal { Some(0.0) } else { s.bound.map(|b| (value - b).max(0.0)) }
+            if s.optimal {
+                Some(0.0)
+            } else {
+                s.bound.map(|b| (value - b).max(0.0))
+            }
         }),
         solved: solved.is_some(),
         pinch_cuts: cuts,
@@ -522,7 +527,11 @@ fn solve_part(
 /// one fan (edge-connected round the vertex), the cut `Σ_{chosen} x −
 /// Σ_{others round it} x ≤ |chosen| − 1`, which forbids exactly that
 /// configuration round the vertex and no other.
-fn pinch_cuts(program: &BinaryProgram, candidates: &Candidates, assignment: &[bool]) -> Vec<Constraint> {
+fn pinch_cuts(
+    program: &BinaryProgram,
+    candidates: &Candidates,
+    assignment: &[bool],
+) -> Vec<Constraint> {
     use std::collections::BTreeMap;
     let mut round: BTreeMap<crate::scaffold::PointId, Vec<(usize, CandidateId)>> = BTreeMap::new();
     for (v, variable) in program.variables.iter().enumerate() {
@@ -537,8 +546,11 @@ fn pinch_cuts(program: &BinaryProgram, candidates: &Candidates, assignment: &[bo
     }
     let mut cuts = Vec::new();
     for (p, faces) in round {
-        let chosen: Vec<(usize, CandidateId)> =
-            faces.iter().copied().filter(|(v, _)| assignment[*v]).collect();
+        let chosen: Vec<(usize, CandidateId)> = faces
+            .iter()
+            .copied()
+            .filter(|(v, _)| assignment[*v])
+            .collect();
         if chosen.len() < 2 || fans_round(candidates, p, &chosen) < 2 {
             continue;
         }
@@ -558,9 +570,14 @@ fn pinch_cuts(program: &BinaryProgram, candidates: &Candidates, assignment: &[bo
 }
 
 /// How many edge-connected fans the faces `chosen` form round vertex `p`.
-fn fans_round(candidates: &Candidates, p: crate::scaffold::PointId, chosen: &[(usize, CandidateId)]) -> usize {
+fn fans_round(
+    candidates: &Candidates,
+    p: crate::scaffold::PointId,
+    chosen: &[(usize, CandidateId)],
+) -> usize {
     let mut sets = petgraph::unionfind::UnionFind::<usize>::new(chosen.len());
-    let mut by_neighbour: std::collections::BTreeMap<crate::scaffold::PointId, usize> = Default::default();
+    let mut by_neighbour: std::collections::BTreeMap<crate::scaffold::PointId, usize> =
+        Default::default();
     for (i, (_, f)) in chosen.iter().enumerate() {
         let face = &candidates.faces[f.index()];
         for ring in std::iter::once(&face.outer).chain(&face.holes) {

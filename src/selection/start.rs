@@ -39,12 +39,20 @@ pub fn cut_start(program: &BinaryProgram, candidates: &Candidates) -> Option<Vec
     let mut graph = Graph::<(), f64>::with_capacity(cells + 2, 2 * program.variables.len());
     let nodes: Vec<_> = (0..cells + 2).map(|_| graph.add_node(())).collect();
     let (source, sink) = (nodes[cells], nodes[cells + 1]);
-    let node = |c: u32| if c == u32::MAX { sink } else { nodes[c as usize] };
+    let node = |c: u32| {
+        if c == u32::MAX {
+            sink
+        } else {
+            nodes[c as usize]
+        }
+    };
     for &c in &candidates.boundary_cells {
         graph.add_edge(node(c), sink, infinite(program));
     }
     for (v, variable) in program.variables.iter().enumerate() {
-        let Variable::Face(f) = variable else { continue };
+        let Variable::Face(f) = variable else {
+            continue;
+        };
         let [inner, outer] = candidates.cells[f.index()].map(node);
         let cost = program.objective[v];
         if cost < 0.0 {
@@ -68,7 +76,10 @@ pub fn cut_start(program: &BinaryProgram, candidates: &Candidates) -> Option<Vec
         })
         .collect();
     let mut fixed = vec![false; cells];
-    candidates.boundary_cells.iter().for_each(|&c| fixed[c as usize] = true);
+    candidates
+        .boundary_cells
+        .iter()
+        .for_each(|&c| fixed[c as usize] = true);
     repair(program, &faces, &mut inside, &fixed);
     let mut assignment = vec![false; program.variables.len()];
     for &(v, cells) in &faces {
@@ -93,7 +104,12 @@ const REPAIRS: usize = 256;
 /// Flips cells until every edge has zero or two boundary facets: at an
 /// edge with four (two inside cells touching only along it), the cell
 /// round it whose flip costs least, by the facets' costs, changes side.
-fn repair(program: &BinaryProgram, faces: &[(usize, [u32; 2])], inside: &mut [bool], fixed: &[bool]) {
+fn repair(
+    program: &BinaryProgram,
+    faces: &[(usize, [u32; 2])],
+    inside: &mut [bool],
+    fixed: &[bool],
+) {
     let mut faces_of: Vec<Vec<(usize, [u32; 2])>> = vec![Vec::new(); inside.len()];
     let mut local = vec![usize::MAX; program.variables.len()];
     for (i, &(v, cells)) in faces.iter().enumerate() {
@@ -126,7 +142,10 @@ fn repair(program: &BinaryProgram, faces: &[(usize, [u32; 2])], inside: &mut [bo
                 })
                 .sum()
         };
-        let Some(best) = round.into_iter().min_by(|&a, &b| delta(a).total_cmp(&delta(b)).then(a.cmp(&b))) else {
+        let Some(best) = round
+            .into_iter()
+            .min_by(|&a, &b| delta(a).total_cmp(&delta(b)).then(a.cmp(&b)))
+        else {
             return;
         };
         inside[best as usize] = !inside[best as usize];
@@ -134,7 +153,11 @@ fn repair(program: &BinaryProgram, faces: &[(usize, [u32; 2])], inside: &mut [bo
 }
 
 /// The nodes reachable from `source` in the residual network.
-fn reachable(graph: &Graph<(), f64>, flows: &[f64], source: petgraph::graph::NodeIndex) -> Vec<bool> {
+fn reachable(
+    graph: &Graph<(), f64>,
+    flows: &[f64],
+    source: petgraph::graph::NodeIndex,
+) -> Vec<bool> {
     let mut seen = vec![false; graph.node_count()];
     let mut stack = vec![source];
     seen[source.index()] = true;

@@ -424,7 +424,10 @@ pub const DISTRICT_PLOT: f64 = 45.0;
 ///
 /// # Errors
 /// [`SynthError::InvalidParams`] for a count of 0 or above 10,000.
-pub fn district(count: usize, seed: u64) -> Result<(PolygonalModel, Vec<DistrictHouse>), SynthError> {
+pub fn district(
+    count: usize,
+    seed: u64,
+) -> Result<(PolygonalModel, Vec<DistrictHouse>), SynthError> {
     if !(1..=10_000).contains(&count) {
         return Err(SynthError::InvalidParams(format!(
             "a district has 1 to 10000 houses, not {count}"
@@ -447,11 +450,19 @@ pub fn district(count: usize, seed: u64) -> Result<(PolygonalModel, Vec<District
         let (cx, cy) = (dimensions.length / 2.0, dimensions.width / 2.0);
         let place = |q: Point3| {
             let (x, y) = (q[0] - cx, q[1] - cy);
-            [centre[0] + cos * x - sin * y, centre[1] + sin * x + cos * y, q[2]]
+            [
+                centre[0] + cos * x - sin * y,
+                centre[1] + sin * x + cos * y,
+                q[2],
+            ]
         };
         for mut polygon in polygons(kind, &dimensions) {
             polygon.outer.iter_mut().for_each(|q| *q = place(*q));
-            polygon.holes.iter_mut().flatten().for_each(|q| *q = place(*q));
+            polygon
+                .holes
+                .iter_mut()
+                .flatten()
+                .for_each(|q| *q = place(*q));
             all.push(polygon);
         }
         houses.push(DistrictHouse {
@@ -733,9 +744,34 @@ mod tests {
 
     #[test]
     fn kind_names_round_trip() {
-        for kind in Kind::ALL {
+        for kind in Kind::ALL.into_iter().chain([Kind::District]) {
             assert_eq!(kind.name().parse::<Kind>(), Ok(kind));
         }
         assert!("igloo".parse::<Kind>().is_err());
+    }
+
+    #[test]
+    fn a_district_has_closed_houses_apart_and_planes_growing_with_its_count() {
+        let mut planes = Vec::new();
+        for count in [1, 3, 10, 30] {
+            let (model, houses) = district(count, 4).unwrap();
+            assert_eq!(houses.len(), count);
+            assert!(model.volume() > 0.0, "closed and outward");
+            // Each house within its plot: neighbours at least 15 m apart.
+            for (i, a) in houses.iter().enumerate() {
+                for b in &houses[i + 1..] {
+                    let d = (a.centre[0] - b.centre[0]).hypot(a.centre[1] - b.centre[1]);
+                    assert!(d >= DISTRICT_PLOT - 6.0, "{a:?} and {b:?}");
+                }
+            }
+            planes.push(model.planes.len());
+        }
+        assert!(
+            planes[0] >= 6 && planes[3] >= 200 && planes[3] <= 500,
+            "{planes:?}"
+        );
+        assert!(planes.windows(2).all(|w| w[0] < w[1]));
+        assert_eq!(district(5, 9).unwrap(), district(5, 9).unwrap());
+        assert!(district(0, 1).is_err() && build(Kind::District, &Dimensions::default()).is_err());
     }
 }
