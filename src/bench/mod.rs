@@ -8,6 +8,7 @@
 //! `docs/results.md` with [`results::markdown`].
 
 pub mod memory;
+mod planes;
 pub mod results;
 pub mod run;
 

@@ -28,6 +28,8 @@ pub struct Entry {
     pub name: String,
     /// Where it comes from (a file, or the generator's parameters).
     pub origin: String,
+    /// The importance it ran at (None: the default).
+    pub importance: Option<f64>,
     /// Every run (all give the same outcome).
     pub runs: Vec<Run>,
     /// Accuracy, when a model was made.
@@ -35,7 +37,7 @@ pub struct Entry {
 }
 
 impl Entry {
-    fn summary(&self) -> Option<Summary> {
+    pub(super) fn summary(&self) -> Option<Summary> {
         Summary::of(&self.runs)
     }
 }
@@ -45,7 +47,7 @@ pub const TIME_TARGET: (&str, f64) = ("easy3d-building", 0.2);
 /// Peak memory target: below this multiple of the input file's size.
 pub const MEMORY_TARGET: f64 = 10.0;
 
-fn seconds(s: f64) -> String {
+pub(super) fn seconds(s: f64) -> String {
     if s < 1.0 {
         format!("{:.1} ms", s * 1e3)
     } else {
@@ -53,7 +55,7 @@ fn seconds(s: f64) -> String {
     }
 }
 
-fn megabytes(b: Option<u64>) -> String {
+pub(super) fn megabytes(b: Option<u64>) -> String {
     b.map_or("n/a".into(), |b| format!("{:.1}", b as f64 / 1e6))
 }
 
@@ -69,10 +71,17 @@ fn size(bytes: u64) -> String {
     }
 }
 
-/// The whole file.
-pub fn markdown(header: &Header, entries: &[Entry], scaling: &[Entry]) -> String {
+/// The whole file: the main `entries`, the face-count `scaling` series,
+/// and the plane-count section's `planes` (real meshes at several
+/// importance levels, then the district series).
+pub fn markdown(header: &Header, entries: &[Entry], scaling: &[Entry], planes: &[Entry]) -> String {
     let mut out = String::new();
-    let runs = entries.iter().chain(scaling).map(|e| e.runs.len()).max();
+    let runs = entries
+        .iter()
+        .chain(scaling)
+        .chain(planes)
+        .map(|e| e.runs.len())
+        .max();
     let _ = write!(
         out,
         "# Results\n\nMeasured by `{}` on {} ({}); {}. Each mesh runs {} times, \
@@ -92,7 +101,11 @@ pub fn markdown(header: &Header, entries: &[Entry], scaling: &[Entry]) -> String
     if !scaling.is_empty() {
         out += &scaling_tables(scaling);
     }
+    if !planes.is_empty() {
+        out += &super::planes::tables(planes);
+    }
     out += &targets(entries, scaling);
+    out += &super::planes::targets(planes);
     out += DEFINITIONS;
     out
 }
@@ -231,7 +244,7 @@ fn memory(entries: &[Entry]) -> String {
     out + "\n\"At start\" is the process's resident memory before it reads the mesh (code and libraries).\n\n"
 }
 
-fn distance(d: &Distances) -> String {
+pub(super) fn distance(d: &Distances) -> String {
     let pct = |x: f64| 100.0 * x / d.diagonal;
     format!(
         "{:.3} ({:.2} %) | {:.3} ({:.2} %)",

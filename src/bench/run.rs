@@ -100,6 +100,18 @@ pub struct ModelSummary {
     pub planes: usize,
     /// Candidate faces.
     pub candidates: usize,
+    /// Variables of the binary program.
+    #[serde(default)]
+    pub variables: usize,
+    /// Independent parts of the binary program.
+    #[serde(default)]
+    pub parts: usize,
+    /// Whether every part was proven optimal.
+    #[serde(default)]
+    pub optimal: bool,
+    /// The parts' gaps added up (0 when all are optimal; unsolved parts not counted).
+    #[serde(default)]
+    pub gap: f64,
     /// Chosen faces.
     pub selected: usize,
     /// Connected components of the model.
@@ -208,6 +220,10 @@ fn summarise(result: &Simplified, model: &Path) -> Result<Outcome, crate::Error>
         triangles: Vef::of_triangles(&result.mesh),
         planes: result.scaffold.region_count(),
         candidates: result.candidates.faces.len(),
+        variables: result.program_size.0,
+        parts: result.selection.parts.len(),
+        optimal: result.selection.optimal,
+        gap: result.selection.parts.iter().filter_map(|p| p.gap).sum(),
         selected: result.selection.faces.len(),
         components: c.report.components,
         genus: c.report.genus,

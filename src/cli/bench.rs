@@ -22,6 +22,8 @@ const BUILDING_NOISE: f64 = 0.05;
 /// The scaling series: kind, seed, and noise as a share of the edge length.
 const SCALING_KIND: Kind = Kind::LHip;
 const SCALING_NOISE_SHARE: f64 = 0.1;
+/// Noise of the district series (σ per axis, metres).
+const DISTRICT_NOISE: f64 = 0.05;
 
 /// Arguments of `structura bench`.
 #[derive(Args)]
@@ -39,6 +41,13 @@ pub struct BenchArgs {
     /// Approximate face counts of the scaling series (comma-separated; `none` for none).
     #[arg(long, value_name = "FACES", default_value = "10000,100000,1000000")]
     scaling: String,
+    /// House counts of the district series (comma-separated; `none` for none).
+    #[arg(long, value_name = "COUNTS", default_value = "1,3,10,30")]
+    districts: String,
+    /// Importance levels at which each real mesh is run again for the
+    /// plane-count section (comma-separated; `none` for none).
+    #[arg(long, value_name = "LEVELS", default_value = "0.01,0.005,0.002,0.001")]
+    importances: String,
     /// Runs per mesh (medians are reported).
     #[arg(long, default_value_t = 5)]
     runs: usize,
@@ -61,6 +70,9 @@ pub struct BenchRunArgs {
     /// Where to write the run's record (JSON).
     #[arg(long)]
     record: PathBuf,
+    /// The importance (default: the parameters' default).
+    #[arg(long)]
+    importance: Option<f64>,
 }
 
 /// One mesh to measure.
@@ -69,6 +81,8 @@ struct Input {
     origin: String,
     path: PathBuf,
     truth: Option<TriangleMesh>,
+    /// The importance to run at (default: the parameters').
+    importance: Option<f64>,
 }
 
 fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
@@ -78,7 +92,11 @@ fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
 
 /// Runs `structura bench-run`.
 pub fn run_one(args: BenchRunArgs) -> ExitCode {
-    let record = match run(&args.input, &args.model, &Params::default()) {
+    let mut params = Params::default();
+    if let Some(importance) = args.importance {
+        params.importance = importance;
+    }
+    let record = match run(&args.input, &args.model, &params) {
         Ok(r) => r,
         Err(e @ structura::Error::Read(_)) => return fail(EXIT_BAD_INPUT, &e),
         Err(e) => return fail(1, &e),
@@ -134,7 +152,27 @@ fn measure(args: &BenchArgs) -> Result<(), Failure> {
         .iter()
         .map(|i| entry(i, args, false))
         .collect::<Result<Vec<_>, _>>()?;
-    let text = markdown(&header(), &entries, &scaling);
+    let mut detail = Vec::new();
+    for level in list::<f64>(&args.importances)? {
+        for mesh in real_meshes(&args.data)? {
+            detail.push(Input {
+                name: format!("{} @ {level}", mesh.name),
+                importance: Some(level),
+                ..mesh
+            });
+        }
+    }
+    detail.sort_by(|a, b| a.path.cmp(&b.path));
+    let districts: Vec<Input> = list(&args.districts)?
+        .into_iter()
+        .map(|count| district(count, &inputs_dir))
+        .collect::<Result<_, _>>()?;
+    let planes = detail
+        .iter()
+        .chain(&districts)
+        .map(|i| entry(i, args, true))
+        .collect::<Result<Vec<_>, _>>()?;
+    let text = markdown(&header(), &entries, &scaling, &planes);
     mesh::write_file_atomically(&args.output, text.as_bytes())?;
     println!("{}", args.output.display());
     Ok(())
@@ -174,6 +212,7 @@ fn real_meshes(dir: &Path) -> Result<Vec<Input>, Failure> {
             origin: format!("`{}`", path.display()),
             path,
             truth: None,
+            importance: None,
         })
         .collect())
 }
@@ -202,6 +241,33 @@ fn building(kind: Kind, dir: &Path) -> Result<Input, Failure> {
         name,
         path,
         truth: Some(triangulate(&house.model)?),
+        importance: None,
+    })
+}
+
+/// A district of `count` houses (seed 1, noise 0.05, edge 0.5, open
+/// bottoms, as MVS meshes of a neighbourhood are), with its truth.
+fn district(count: usize, dir: &Path) -> Result<Input, Failure> {
+    let params = SynthParams {
+        kind: Kind::District,
+        count,
+        seed: 1,
+        noise: DISTRICT_NOISE,
+        open_bottom: true,
+        ..SynthParams::default()
+    };
+    let houses = generate(&params)?;
+    let name = format!("district-{count}");
+    let path = dir.join(format!("{name}.off"));
+    mesh::write_mesh(&path, &PolygonMesh::from_triangles(&houses.mesh))?;
+    Ok(Input {
+        origin: format!(
+            "`structura synth --kind district --count {count} --seed 1 --noise {DISTRICT_NOISE} --open-bottom`"
+        ),
+        name,
+        path,
+        truth: Some(triangulate(&houses.model)?),
+        importance: None,
     })
 }
 
@@ -236,20 +302,22 @@ fn scaling_mesh(faces: usize, dir: &Path) -> Result<Input, Failure> {
         name,
         path,
         truth: None,
+        importance: None,
     })
 }
 
 /// Runs the pipeline `args.runs` times on `input`, each in a fresh
 /// process, and measures accuracy once when asked and a model was made.
 fn entry(input: &Input, args: &BenchArgs, with_accuracy: bool) -> Result<Entry, Failure> {
-    let model = args.work.join(format!("{}.model.obj", input.name));
+    let file = input.name.replace(" @ ", "-at-");
+    let model = args.work.join(format!("{file}.model.obj"));
     let mut runs = Vec::new();
     for k in 0..args.runs {
         eprintln!("bench: {} run {}/{}", input.name, k + 1, args.runs);
         runs.push(child_run(
             input,
             &model,
-            &args.work.join(format!("{}.run{k}.json", input.name)),
+            &args.work.join(format!("{file}.run{k}.json")),
         )?);
     }
     if runs.iter().any(|r| r.outcome != runs[0].outcome) {
@@ -271,20 +339,25 @@ fn entry(input: &Input, args: &BenchArgs, with_accuracy: bool) -> Result<Entry, 
     Ok(Entry {
         name: input.name.clone(),
         origin: input.origin.clone(),
+        importance: input.importance,
         runs,
         accuracy,
     })
 }
 
 fn child_run(input: &Input, model: &Path, record: &Path) -> Result<Run, Failure> {
-    let status = Command::new(std::env::current_exe()?)
+    let mut command = Command::new(std::env::current_exe()?);
+    command
         .arg("bench-run")
         .arg(&input.path)
         .arg("--model")
         .arg(model)
         .arg("--record")
-        .arg(record)
-        .status()?;
+        .arg(record);
+    if let Some(importance) = input.importance {
+        command.arg("--importance").arg(importance.to_string());
+    }
+    let status = command.status()?;
     if !status.success() {
         return Err(Failure {
             code: status.code().map_or(1, |c| c as u8),

@@ -1,0 +1,219 @@
+//! The plane-count section of `docs/results.md`: the real meshes at several
+//! importance levels and the district series — planes, candidates, the
+//! binary program, per-stage times, memory, optimality, accuracy — with
+//! the growth of each stage against P log P and the targets of issue 16.
+
+use std::fmt::Write;
+
+use super::results::{Entry, distance, megabytes, seconds};
+use super::{ModelSummary, Outcome, STAGES, Summary};
+use crate::params::Params;
+
+/// The district series' targets: whole run and peak memory at its largest count.
+const DISTRICT_TARGET: (f64, f64) = (20.0, 1e9);
+/// At most this multiple of the default-importance run at importance 0.002.
+const DETAIL_TARGET: (f64, f64) = (0.002, 3.0);
+
+fn model(e: &Entry) -> Option<&ModelSummary> {
+    match &e.runs[0].outcome {
+        Outcome::Model(m) => Some(m),
+        Outcome::NoModel(_) => None,
+    }
+}
+
+fn importance(e: &Entry) -> f64 {
+    e.importance.unwrap_or(Params::default().importance)
+}
+
+/// The mesh an entry measures, without its importance.
+fn mesh(e: &Entry) -> &str {
+    e.name.split(" @ ").next().unwrap_or(&e.name)
+}
+
+/// The run of the same mesh at the default importance, when measured.
+fn default_run<'a>(planes: &'a [Entry], e: &Entry) -> Option<&'a Entry> {
+    let default = Params::default().importance;
+    planes
+        .iter()
+        .find(|d| mesh(d) == mesh(e) && (importance(d) - default).abs() < 1e-12)
+}
+
+/// The section's tables.
+pub(super) fn tables(planes: &[Entry]) -> String {
+    let mut out = String::from(
+        "## Plane-count scaling\n\nThe real meshes at several importance levels (the least area of a \
+         plane's regions, as a share of the building's surface) and districts of N generated houses. \
+         × default: the whole run against the same mesh's at the default importance, measured beside it.\n\n\
+         | mesh | importance | planes | candidates | variables | parts | analysis | scaffold | coverage | selection | assembly | total | × default | peak MB | optimal (gap) | triangles |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for e in planes {
+        let Some(s) = e.summary() else { continue };
+        let _ = write!(out, "| {} | {} |", mesh(e), importance(e));
+        match model(e) {
+            Some(m) => {
+                let _ = write!(
+                    out,
+                    " {} | {} | {} | {} |",
+                    m.planes, m.candidates, m.variables, m.parts
+                );
+            }
+            None => out += " – | – | – | – |",
+        }
+        for stage in ["analysis", "scaffold", "coverage", "selection", "assembly"] {
+            let i = STAGES.iter().position(|s| *s == stage).expect("a stage");
+            let _ = write!(out, " {} |", seconds(s.stages[i].seconds));
+        }
+        let ratio = default_run(planes, e)
+            .and_then(Entry::summary)
+            .map_or("–".into(), |d| {
+                format!("{:.1}×", s.total_seconds / d.total_seconds)
+            });
+        let verdict = model(e).map_or_else(
+            || "no model".into(),
+            |m| match m.optimal {
+                true => "yes".into(),
+                false => format!("no ({:.2e})", m.gap),
+            },
+        );
+        let _ = writeln!(
+            out,
+            " **{}** | {ratio} | {} | {verdict} | {} |",
+            seconds(s.total_seconds),
+            megabytes(s.peak_bytes),
+            model(e).map_or("–".into(), |m| m.triangles.faces.to_string()),
+        );
+    }
+    out += &detail(planes);
+    out += &growth(planes);
+    out
+}
+
+/// Triangles against distance, beside QEM at the same count: the detail curves.
+fn detail(planes: &[Entry]) -> String {
+    let mut out = String::from(
+        "\n### Detail against accuracy\n\nSymmetric distances to the input (and, for districts, to the \
+         true model), in model units (% of the diagonal), beside QEM at the model's triangle count.\n\n\
+         | mesh | importance | triangles | mean | Hausdorff | QEM triangles | QEM mean | QEM Hausdorff | truth: mean | truth: Hausdorff |\n\
+         |---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for e in planes {
+        let (Some(m), Some(a)) = (model(e), &e.accuracy) else {
+            continue;
+        };
+        let truth = a
+            .truth
+            .as_ref()
+            .map_or("– | –".into(), |t| distance(&t.model));
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} | {truth} |",
+            mesh(e),
+            importance(e),
+            m.triangles.faces,
+            distance(&a.model),
+            a.qem_triangles,
+            distance(&a.qem)
+        );
+    }
+    out
+}
+
+/// `P log P` for `p` planes.
+fn p_log_p(p: usize) -> f64 {
+    let p = p.max(2) as f64;
+    p * p.log2()
+}
+
+fn districts(planes: &[Entry]) -> Vec<(&Entry, usize, Summary)> {
+    planes
+        .iter()
+        .filter(|e| e.name.starts_with("district-"))
+        .filter_map(|e| Some((e, model(e)?.planes, e.summary()?)))
+        .collect()
+}
+
+/// Each district stage's growth against `P log P`, from the smallest.
+fn growth(planes: &[Entry]) -> String {
+    let series = districts(planes);
+    let Some((_, p0, s0)) = series.first() else {
+        return String::new();
+    };
+    let mut out = String::from(
+        "\n### Growth against P log P (districts)\n\nEach entry is (t / t₀) / (P log P / P₀ log P₀) \
+         against the smallest district, P its planes: at most about 1 means the stage grows no faster \
+         than P log P. A district of one house takes milliseconds per stage, so its figures are noisy.\n\n\
+         | mesh | planes | analysis | scaffold | coverage | selection | assembly | total |\n\
+         |---|---|---|---|---|---|---|---|\n",
+    );
+    for (e, p, s) in &series {
+        let scale = p_log_p(*p) / p_log_p(*p0);
+        let _ = write!(out, "| {} | {p} |", e.name);
+        for stage in ["analysis", "scaffold", "coverage", "selection", "assembly"] {
+            let i = STAGES.iter().position(|s| *s == stage).expect("a stage");
+            let _ = write!(
+                out,
+                " {:.2} |",
+                s.stages[i].seconds / s0.stages[i].seconds / scale
+            );
+        }
+        let _ = writeln!(out, " {:.2} |", s.total_seconds / s0.total_seconds / scale);
+    }
+    out + "\n"
+}
+
+/// The targets of issue 16 that these figures decide.
+pub(super) fn targets(planes: &[Entry]) -> String {
+    let mut out = String::new();
+    let (level, limit) = DETAIL_TARGET;
+    for e in planes
+        .iter()
+        .filter(|e| (importance(e) - level).abs() < 1e-12)
+    {
+        let (Some(s), Some(d)) = (e.summary(), default_run(planes, e).and_then(Entry::summary))
+        else {
+            continue;
+        };
+        let ratio = s.total_seconds / d.total_seconds;
+        let optimal = model(e).is_some_and(|m| m.optimal);
+        let met = optimal && ratio <= limit;
+        let _ = writeln!(
+            out,
+            "- {} at importance {level}: certified{}, whole run {ratio:.1}× the default run ({} against {}), \
+             target {limit}×: **{}**.",
+            mesh(e),
+            if optimal {
+                ", proven optimal"
+            } else {
+                ", not proven optimal"
+            },
+            seconds(s.total_seconds),
+            seconds(d.total_seconds),
+            if met { "met" } else { "not met" }
+        );
+    }
+    let series = districts(planes);
+    if let Some((e, p, s)) = series.last() {
+        let (seconds_limit, bytes_limit) = DISTRICT_TARGET;
+        let m = model(e).expect("a district with a model");
+        let memory = s.peak_bytes.map_or(f64::INFINITY, |b| b as f64);
+        let met = s.total_seconds <= seconds_limit && memory <= bytes_limit && m.optimal;
+        let _ = writeln!(
+            out,
+            "- {} ({p} planes): {} component(s), whole run {} (target {seconds_limit} s), peak {} MB \
+             (target {:.0} MB){}: **{}**.",
+            e.name,
+            m.components,
+            seconds(s.total_seconds),
+            megabytes(s.peak_bytes),
+            bytes_limit / 1e6,
+            if m.optimal {
+                ", proven optimal"
+            } else {
+                ", not proven optimal"
+            },
+            if met { "met" } else { "not met" }
+        );
+    }
+    out
+}
