@@ -71,9 +71,9 @@ pub struct Params {
     /// of its building (a group of nearby mesh components; one under this
     /// share of the largest counts against the largest; see
     /// [`crate::structure::importance_areas`]), in (0, 1) (default
-    /// 0.005 = 0.5 %; the thesis' 1 % (§3.2.3, where the mesh is one
-    /// building) leaves out hip ends and annexes of about 0.7 %: see
-    /// docs/results.md, "Plane-count scaling", for the choice). Not 0:
+    /// 0.01 = 1 %; thesis §3.2.3, where the mesh is one building; lower
+    /// levels add detail at a cost in time: docs/results.md, "Plane-count
+    /// scaling"). Not 0:
     /// every region of noise would be a plane; very small values are
     /// bounded by the run's time limit instead.
     pub importance: f64,
@@ -133,7 +133,7 @@ impl Default for Params {
             k_ring: 3,
             distance: Distance::MeanEdgeLength(1.0),
             fit_angle_degrees: 20.0,
-            importance: 0.005,
+            importance: 0.01,
             merge_angle_degrees: 10.0,
             merge_fraction: 0.2,
             coplanar: Distance::MeanEdgeLength(0.25),
@@ -277,14 +277,14 @@ mod tests {
     use super::*;
 
     #[test]
-    fn defaults_are_the_thesis_values_but_importance_and_valid() {
+    fn defaults_are_the_thesis_values_and_valid() {
         let p = Params::default();
         p.validate().unwrap();
         assert_eq!(p.k_ring, 3);
         assert_eq!(p.distance.resolve(0.5), 0.5);
         assert_eq!(
             (p.importance, p.merge_angle_degrees, p.merge_fraction),
-            (0.005, 10.0, 0.2)
+            (0.01, 10.0, 0.2)
         );
         // Not in the thesis: a quarter of the default distance threshold.
         assert_eq!(p.coplanar, Distance::MeanEdgeLength(0.25));

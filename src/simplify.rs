@@ -151,6 +151,7 @@ pub fn simplify_with_progress(
             source.triangles(mesh, p, visit)
         })
     });
+    budget.check("coverage")?;
     progress("face selection (CBC)");
     let program = timed(&mut times.selection, || {
         let mut program = BinaryProgram::new(
@@ -162,7 +163,6 @@ pub fn simplify_with_progress(
         program.start = cut_start(&program, &candidates);
         program
     });
-    budget.check("coverage")?;
     let solver = CbcSolver {
         time_limit_seconds: params.selection.time_limit_seconds,
     };

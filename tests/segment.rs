@@ -1,8 +1,7 @@
 //! Segmentation and structure on generated buildings, against their ground
 //! truth: every true planar patch of at least 1 % of the area is found as
-//! exactly one important region with the right plane (at the thesis'
-//! importance of 1 %), and every pair of truly adjacent patches is an edge
-//! of the structure graph.
+//! exactly one important region with the right plane, and every pair of
+//! truly adjacent patches is an edge of the structure graph.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -121,21 +120,10 @@ fn node_patches(s: &Synthetic, p: &Patches, a: &Analysis) -> Vec<usize> {
         .collect()
 }
 
-/// The thesis' importance (1 %), which this test's one-region-per-patch
-/// rule assumes: at the default 0.5 %, fragments of a plane that high noise
-/// splits become important too (box and gable seed 2 at σ = ½ edge), and
-/// selection leaves them out (the models of those two were unchanged).
-fn thesis_params() -> Params {
-    Params {
-        importance: 0.01,
-        ..Params::default()
-    }
-}
-
 /// Checks one building (panicking with the reason); returns a one-line summary.
 fn check(kind: Kind, seed: u64, noise: f64) -> String {
     let s = building(kind, seed, noise);
-    let a = analyse(&s.mesh, &thesis_params()).unwrap();
+    let a = analyse(&s.mesh, &Params::default()).unwrap();
     a.segmentation.sanity_check(&s.mesh).unwrap();
     a.structure.sanity_check().unwrap();
     let p = patches(&s, &a.topology);

@@ -86,7 +86,56 @@ pub(super) fn tables(planes: &[Entry]) -> String {
     }
     out += &detail(planes);
     out += &growth(planes);
+    out += &default_choice(planes);
     out
+}
+
+/// Why the default importance is what it is, from the figures: each real
+/// mesh at the default against the next level measured below it.
+fn default_choice(planes: &[Entry]) -> String {
+    const LOWER: f64 = 0.005;
+    let default = Params::default().importance;
+    let mut out = format!(
+        "\n### The default importance\n\nThe default stays at the thesis' {default}. Measured here, \
+         the default against {LOWER}:\n\n"
+    );
+    let at = |e: &Entry, level: f64| {
+        planes
+            .iter()
+            .find(|d| mesh(d) == mesh(e) && (importance(d) - level).abs() < 1e-12)
+    };
+    for e in planes
+        .iter()
+        .filter(|e| (importance(e) - default).abs() < 1e-12)
+    {
+        let Some(d) = at(e, LOWER) else { continue };
+        let (Some(a), Some(b), Some(sa), Some(sb)) =
+            (&e.accuracy, &d.accuracy, e.summary(), d.summary())
+        else {
+            continue;
+        };
+        let (Some(ma), Some(mb)) = (model(e), model(d)) else {
+            continue;
+        };
+        let _ = writeln!(
+            out,
+            "- {}: {} → {} triangles, mean distance to the input {:.3} → {:.3}, whole run {} → {} ({:.1}×).",
+            mesh(e),
+            ma.triangles.faces,
+            mb.triangles.faces,
+            a.model.mean,
+            b.model.mean,
+            seconds(sa.total_seconds),
+            seconds(sb.total_seconds),
+            sb.total_seconds / sa.total_seconds
+        );
+    }
+    out + "\nA lower level adds roof parts and annexes (on the generator's l-hip and t-hip, hip ends of \
+           about 0.7 % of the area), but its cost is CBC's and hard to bound: on easy3d-building one \
+           program of 476 candidates takes a second, and a coarse, very noisy mesh (592 faces, σ a \
+           third of the edge length) gets 66 planes and no proven optimum within the 60 s limit at \
+           0.005, against 10 planes and 0.06 s at 0.01 (docs/benchmarks.md, \"Default importance\"). \
+           Ask for detail with `--importance 0.005` or `0.002`.\n\n"
 }
 
 /// Triangles against distance, beside QEM at the same count: the detail curves.

@@ -38,7 +38,7 @@ pub struct ModelArgs {
     /// Distance threshold as a multiple of the mean edge length (default 1).
     #[arg(long, value_name = "M")]
     distance_multiple: Option<f64>,
-    /// Least area of an important region, as a share of its building's surface area (default 0.005).
+    /// Least area of an important region, as a share of its building's surface area (default 0.01).
     #[arg(long)]
     importance: Option<f64>,
     /// Angle (degrees) within which a face counts in its region's plane fit (default 20).

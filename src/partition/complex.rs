@@ -436,8 +436,9 @@ impl<N: Number> Complex<N> {
     /// Every live facet's corners lie on its plane, its ring is strictly
     /// convex but for collinear corners and counter-clockwise, each of its
     /// cells lists it; every live cell's edges are each shared by exactly
-    /// two of its facets; the cells' exact volumes add up to the box's.
-    pub fn sanity_check(&self, box_volume: &N) {
+    /// two of its facets; the cells' exact volumes add up to the box's
+    /// (`six_box_volume`: six times the box's volume).
+    pub fn sanity_check(&self, six_box_volume: &N) {
         let mut total = N::zero();
         for (c, cell) in self.cells.iter().enumerate().filter(|(_, c)| c.alive) {
             let mut count: HashMap<(u32, u32), usize> = HashMap::new();
@@ -458,7 +459,7 @@ impl<N: Number> Complex<N> {
             assert!(count.values().all(|&k| k == 2), "cell {c} is not closed");
             total = total.add(&self.volume(c as u32));
         }
-        assert_eq!(&total, box_volume, "the cells do not tile the box");
+        assert_eq!(&total, six_box_volume, "the cells do not tile the box");
         for (f, facet) in self.facets.iter().enumerate().filter(|(_, f)| f.alive) {
             let plane = &self.planes[facet.plane as usize];
             let frame = Frame::of(plane);

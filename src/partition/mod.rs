@@ -19,7 +19,7 @@
 //! planes — a watertight candidate set — whenever every true face lies in
 //! its plane's zone. The dilation covers what the data misses near edges.
 //!
-//! The complex is face-to-face ([`complex`]): facets of different planes
+//! The complex is face-to-face: facets of different planes
 //! meet only along shared edges or at shared vertices, so any selection
 //! whose edges have zero or two faces is free of self-intersections.
 //! Every vertex is a plane triple; every predicate is exact; only the
@@ -146,31 +146,46 @@ fn build_part<'z, N: Number>(
             Zone::Everywhere | Zone::Bound => Vec::new(),
             Zone::Polygons(all) => part.polygons_of(p).map(|k| &all[k]).collect(),
         };
-        let approx = complex.planes[local].to_f64();
-        let alive: Vec<u32> = (0..complex.cells.len() as u32)
-            .filter(|&c| complex.cells[c as usize].alive)
-            .collect();
-        let before = complex.cells.len() as u32;
-        for c in alive.into_iter().filter(|&c| !beyond[c as usize]) {
-            let wanted = matches!(zone(p), Zone::Everywhere | Zone::Bound)
-                || meets_zone(&complex, c, approx, &polygons);
-            if wanted && complex.split(c, local as u32) {
-                splits += 1;
-            }
-        }
-        beyond.resize(complex.cells.len(), false);
-        if matches!(zone(p), Zone::Bound) {
-            // The cells made by this plane on its positive side stay whole.
-            for c in before..complex.cells.len() as u32 {
-                beyond[c as usize] |= complex.positive_side(c, local as u32);
-            }
-        }
+        splits += insert(&mut complex, local as u32, zone(p), &polygons, &mut beyond);
     }
     if cfg!(debug_assertions) {
         let side = |i: usize| exact_side(part.bounds, i);
         complex.sanity_check(&N::from_i64(6).mul(&side(0)).mul(&side(1)).mul(&side(2)));
     }
     Ok((complex, splits))
+}
+
+/// Cuts every cell of `complex` that plane `local` crosses and its zone
+/// asks for (all of them for [`Zone::Everywhere`] and [`Zone::Bound`]),
+/// but those `beyond` a bounding plane; after a [`Zone::Bound`] plane, the
+/// cells on its positive side are beyond too. Returns the cells split.
+fn insert<N: Number>(
+    complex: &mut Complex<N>,
+    local: u32,
+    zone: &Zone,
+    polygons: &[&ZonePolygon],
+    beyond: &mut Vec<bool>,
+) -> usize {
+    let approx = complex.planes[local as usize].to_f64();
+    let alive: Vec<u32> = (0..complex.cells.len() as u32)
+        .filter(|&c| complex.cells[c as usize].alive && !beyond[c as usize])
+        .collect();
+    let before = complex.cells.len() as u32;
+    let mut splits = 0;
+    for c in alive {
+        let wanted = matches!(zone, Zone::Everywhere | Zone::Bound)
+            || meets_zone(complex, c, approx, polygons);
+        if wanted && complex.split(c, local) {
+            splits += 1;
+        }
+    }
+    beyond.resize(complex.cells.len(), false);
+    if matches!(zone, Zone::Bound) {
+        for c in before..complex.cells.len() as u32 {
+            beyond[c as usize] |= complex.positive_side(c, local);
+        }
+    }
+    splits
 }
 
 /// The exact length of a box's side along `axis`.

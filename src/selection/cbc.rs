@@ -25,8 +25,16 @@ impl Solver for CbcSolver {
         seconds: f64,
     ) -> Result<Solved, SelectionError> {
         let limit = seconds.min(self.time_limit_seconds);
+        let start = program.start.as_ref().filter(|s| program.feasible(s));
         if limit <= 0.0 {
-            return Err(self.time_out(program, limit));
+            // No time at all: the start, if there is one, is the best found.
+            return start
+                .map(|s| Solved {
+                    assignment: s.clone(),
+                    optimal: false,
+                    bound: None,
+                })
+                .ok_or_else(|| self.time_out(program, limit));
         }
         let mut model = Model::default();
         let columns: Vec<_> = program
@@ -92,7 +100,6 @@ impl Solver for CbcSolver {
         // the start as its initial solution returned an assignment that
         // breaks a constraint, claimed better than the optimum (measured
         // 2026-12-16 on synth t-gable seed 3, where the start was optimal).
-        let start = program.start.as_ref().filter(|s| program.feasible(s));
         if let Some(s) = start {
             let cutoff = program.value(s) - program.constant + CUTOFF_MARGIN;
             model.set_parameter("cutoff", &format!("{cutoff:e}"));

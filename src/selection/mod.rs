@@ -17,7 +17,10 @@
 //!
 //! The program is a plain [`BinaryProgram`] value solved by a [`Solver`]:
 //! [`CbcSolver`] in production and [`BruteForce`] for tiny programs, as a
-//! test oracle.
+//! test oracle. [`select_within`] solves its independent parts
+//! ([`BinaryProgram::parts`]) one by one under a shared deadline, cuts
+//! off selections that pinch at a vertex, and reports each part
+//! ([`PartOutcome`]); [`cut_start`] gives the solver a feasible start.
 
 mod brute;
 mod cbc;
@@ -420,7 +423,7 @@ const PINCH_ROUNDS: usize = 32;
 /// vertex (two fans of faces meeting only there, which the edge
 /// constraints allow) gets a cut forbidding exactly that configuration
 /// of faces round the vertex and is solved again (lazily, up to
-/// [`PINCH_ROUNDS`] times), so the result is 2-manifold at vertices too.
+/// 32 times), so the result is 2-manifold at vertices too.
 /// With a `deadline`, each part gets the time left shared by the parts'
 /// sizes (a part done early leaves its time to the rest); a part that
 /// finds nothing in time chooses nothing and is flagged.

@@ -418,7 +418,8 @@ const DISTRICT_KINDS: [Kind; 10] = [
 pub const DISTRICT_PLOT: f64 = 45.0;
 
 /// A district of `count` houses drawn from `seed`: kinds from
-/// [`DISTRICT_KINDS`], random dimensions and rotations, on a square grid
+/// gable, hip, L and T plans of both, chimney-dormer, parapet, shed and
+/// box, random dimensions and rotations, on a square grid
 /// of [`DISTRICT_PLOT`] plots (with up to 3 m of jitter), all standing on
 /// z = 0, so that 1…30 houses have about 10…400 planes.
 ///
