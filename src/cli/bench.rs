@@ -230,19 +230,10 @@ fn building(kind: Kind, dir: &Path) -> Result<Input, Failure> {
         noise: BUILDING_NOISE,
         ..SynthParams::default()
     };
-    let house = generate(&params)?;
-    let name = format!("synth-{kind}");
-    let path = dir.join(format!("{name}.off"));
-    mesh::write_mesh(&path, &PolygonMesh::from_triangles(&house.mesh))?;
-    Ok(Input {
-        origin: format!(
-            "`structura synth --kind {kind} --seed 3 --edge-length {BUILDING_EDGE} --noise {BUILDING_NOISE}`"
-        ),
-        name,
-        path,
-        truth: Some(triangulate(&house.model)?),
-        importance: None,
-    })
+    let origin = format!(
+        "`structura synth --kind {kind} --seed 3 --edge-length {BUILDING_EDGE} --noise {BUILDING_NOISE}`"
+    );
+    generated(&params, format!("synth-{kind}"), origin, dir)
 }
 
 /// A district of `count` houses (seed 1, noise 0.05, edge 0.5, open
@@ -256,17 +247,27 @@ fn district(count: usize, dir: &Path) -> Result<Input, Failure> {
         open_bottom: true,
         ..SynthParams::default()
     };
-    let houses = generate(&params)?;
-    let name = format!("district-{count}");
+    let origin = format!(
+        "`structura synth --kind district --count {count} --seed 1 --noise {DISTRICT_NOISE} --open-bottom`"
+    );
+    generated(&params, format!("district-{count}"), origin, dir)
+}
+
+/// The generator's mesh of `params`, written as `dir/NAME.off`, with its truth.
+fn generated(
+    params: &SynthParams,
+    name: String,
+    origin: String,
+    dir: &Path,
+) -> Result<Input, Failure> {
+    let house = generate(params)?;
     let path = dir.join(format!("{name}.off"));
-    mesh::write_mesh(&path, &PolygonMesh::from_triangles(&houses.mesh))?;
+    mesh::write_mesh(&path, &PolygonMesh::from_triangles(&house.mesh))?;
     Ok(Input {
-        origin: format!(
-            "`structura synth --kind district --count {count} --seed 1 --noise {DISTRICT_NOISE} --open-bottom`"
-        ),
+        origin,
         name,
         path,
-        truth: Some(triangulate(&houses.model)?),
+        truth: Some(triangulate(&house.model)?),
         importance: None,
     })
 }
