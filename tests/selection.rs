@@ -428,6 +428,10 @@ fn faces_that_pinch_at_a_vertex_are_cut_off() {
     };
     let pinched = select(&program, &CBC).unwrap();
     assert_eq!(pinched.faces.len(), 12);
+    // These planes all face +x, +y or +z, so half the cube faces point in:
+    // the cut's start is feasible but no better than the optimum.
+    let start = structura::selection::cut_start(&program, &candidates).unwrap();
+    assert!(program.feasible(&start) && program.value(&start) >= pinched.energy - 1e-12);
     assert_eq!(report(&pinched).non_manifold_vertices, 1);
     let cut = select_within(&program, Some(&candidates), &CBC, None).unwrap();
     assert!(cut.parts[0].pinch_cuts >= 1 && cut.optimal);
@@ -437,4 +441,33 @@ fn faces_that_pinch_at_a_vertex_are_cut_off() {
         "{r:?}"
     );
     assert!(cut.energy >= pinched.energy);
+}
+
+#[test]
+fn the_cut_start_of_a_clean_building_is_its_optimum() {
+    // Fitted planes face out of the building, as the start assumes.
+    for kind in [Kind::Box, Kind::Gable, Kind::Hip, Kind::LHip, Kind::TGable] {
+        let house = generate(&SynthParams {
+            kind,
+            seed: 1,
+            ..SynthParams::default()
+        })
+        .unwrap();
+        let params = structura::params::Params::default();
+        let r = structura::simplify::simplify(&house.mesh, &params).unwrap();
+        let program = BinaryProgram::new(
+            &r.candidates,
+            &r.coverage,
+            normalisation(&house),
+            &params.selection,
+        );
+        let start = structura::selection::cut_start(&program, &r.candidates).unwrap();
+        assert!(program.feasible(&start), "{kind}");
+        let optimum = select(&program, &CBC).unwrap().energy;
+        assert!(
+            (program.value(&start) - optimum).abs() < 1e-9,
+            "{kind}: start {} optimum {optimum}",
+            program.value(&start)
+        );
+    }
 }

@@ -89,10 +89,10 @@ impl Solver for CbcSolver {
         // On the partition's programs (extent local), strong branching and
         // scaling cost more than they save: measured 2026-12-16 on the 36
         // generator buildings and easy3d-building and easy3d-house at
-        // importance 0.01, 0.005 and 0.002, with the cut start, CBC's time
-        // 7.99 s → 4.30 s in all (without them, and with scaling alone
-        // off, 9.0 s). CBC's times on these programs vary by up to 2× with
-        // any change of settings, so only the sum over all is compared.
+        // importance 0.01, 0.005 and 0.002, CBC's time 8.25 s → 4.96 s in
+        // all, with the cut start as a cutoff (docs/benchmarks.md). CBC's
+        // times on these programs vary by up to 2× with any change of
+        // settings, so only the sum over all is compared.
         model.set_parameter("strong", "0");
         model.set_parameter("scaling", "off");
         // A feasible start is handed over as a cutoff (CBC looks only for

@@ -11,10 +11,12 @@
 //! data supports (negative cost) asks its inner cell to be inside and its
 //! outer cell outside, each with its reward; a facet with a positive cost
 //! costs that much when cut; cells touching the box's sides are outside.
-//! Sharp edges are not counted. The boundary is a start when every edge
-//! has zero or two of its facets (a cell set that touches itself along an
-//! edge is not), and its edge and sharp variables are then set to match.
-//! A start only speeds the solver up; it changes no result.
+//! Sharp edges are not counted. Where two inside cells touch only along an
+//! edge (four facets of the boundary there), the cell round it whose flip
+//! costs least changes side, until every edge has zero or two; the edge
+//! and sharp variables are then set to match. A start changes no proven
+//! optimum: it lets the solver prune, and it is the answer only when the
+//! time runs out before the solver finds a better one.
 
 use petgraph::Graph;
 use petgraph::algo::dinics;
