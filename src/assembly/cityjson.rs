@@ -31,7 +31,7 @@ use serde_json::json;
 
 use super::Assembled;
 use crate::exact::Number;
-use crate::mesh::{WriteError, WriteErrorKind, write_file_atomically};
+use crate::mesh::{StagedFile, WriteError, WriteErrorKind, stage_bytes};
 use crate::scaffold::{PointId, Scaffold};
 
 /// The `transform` scale of written CityJSON: 1 mm for models in metres.
@@ -103,12 +103,27 @@ pub fn write_cityjson<N: Number>(
     id: &str,
     reference_system: Option<&ReferenceSystem>,
 ) -> Result<(), WriteError> {
+    stage_cityjson(path, scaffold, assembled, id, reference_system)?.commit()
+}
+
+/// As [`write_cityjson`], but leaves the file under a temporary name until
+/// [`StagedFile::commit`] (or [`crate::mesh::commit_all`]) puts it in place.
+///
+/// # Errors
+/// A [`WriteError`] when the temporary file cannot be written.
+pub fn stage_cityjson<N: Number>(
+    path: &Path,
+    scaffold: &Scaffold<N>,
+    assembled: &Assembled,
+    id: &str,
+    reference_system: Option<&ReferenceSystem>,
+) -> Result<StagedFile, WriteError> {
     let text = serde_json::to_string(&document(scaffold, assembled, id, reference_system))
         .map_err(|e| WriteError {
             path: path.to_path_buf(),
             kind: WriteErrorKind::Io(e.into()),
         })?;
-    write_file_atomically(path, text.as_bytes())
+    stage_bytes(path, text.as_bytes())
 }
 
 /// The component of each polygon (polygons sharing a vertex are in one),

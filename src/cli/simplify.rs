@@ -7,9 +7,10 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use super::say;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
-use structura::assembly::cityjson::{ReferenceSystem, write_cityjson};
+use structura::assembly::cityjson::{ReferenceSystem, stage_cityjson};
 use structura::mesh::{self, PolygonMesh};
 use structura::params::{Ground, Params};
 use structura::scaffold::debug::write_debug_files;
@@ -280,6 +281,45 @@ fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
     ExitCode::from(code)
 }
 
+/// The model formats `-o` takes, by extension.
+const OUTPUT_EXTENSIONS: [&str; 4] = ["off", "obj", "ply", "json"];
+
+/// Checks the output paths before any work, so that a run never fails
+/// after the whole pipeline for a path it could not write: a known model
+/// extension, existing folders, and no file named twice.
+fn check_outputs(args: &SimplifyArgs) -> Result<(), String> {
+    let extension = args
+        .output
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    if !extension
+        .as_deref()
+        .is_some_and(|e| OUTPUT_EXTENSIONS.contains(&e))
+    {
+        return Err(format!(
+            "{}: the model's format comes from its extension: .off, .obj, .ply or .json (CityJSON)",
+            args.output.display()
+        ));
+    }
+    let outputs = std::iter::once(&args.output).chain(&args.report);
+    for path in outputs {
+        let folder = path.parent().filter(|p| !p.as_os_str().is_empty());
+        if folder.is_some_and(|f| !f.is_dir()) {
+            return Err(format!("{}: its folder does not exist", path.display()));
+        }
+        if path.is_dir() {
+            return Err(format!("{}: is a folder, not a file", path.display()));
+        }
+    }
+    if args.report.as_ref() == Some(&args.output) {
+        return Err(format!(
+            "{} is named both as the model (-o) and the report (--report)",
+            args.output.display()
+        ));
+    }
+    Ok(())
+}
+
 /// Runs `structura simplify`.
 pub fn run(args: SimplifyArgs) -> ExitCode {
     let params = match args.params() {
@@ -295,6 +335,9 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
             "--crs applies to CityJSON output (.json), not {}",
             args.output.display()
         );
+        return fail(EXIT_USAGE, &message);
+    }
+    if let Err(message) = check_outputs(&args) {
         return fail(EXIT_USAGE, &message);
     }
     let loaded = match mesh::load_limited(&args.input, args.max_faces.unwrap_or(usize::MAX)) {
@@ -353,14 +396,14 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         );
         return fail(EXIT_NO_MODEL, &message);
     }
-    let written = if cityjson {
+    let staged_model = if cityjson {
         let stem = args
             .output
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
         let id = stem.trim_end_matches(".city");
-        write_cityjson(
+        stage_cityjson(
             &args.output,
             &result.scaffold,
             &result.assembled,
@@ -376,44 +419,49 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         out.positions
             .iter_mut()
             .for_each(|p| *p = args.up.z_to_up(*p));
-        mesh::write_mesh(&args.output, &out)
+        mesh::stage_mesh_with(&args.output, &out, mesh::WriteOptions::default())
     };
-    if let Err(e) = written {
+    let mut staged = match staged_model {
+        Ok(file) => vec![file],
+        Err(e) => return fail(1, &e),
+    };
+    let counts = counts(&result, input);
+    let report = Report {
+        input: args.input.display().to_string(),
+        output: args.output.display().to_string(),
+        params: &params,
+        times_seconds: (&result.times).into(),
+        counts,
+        partition: result.partition.as_ref(),
+        selection_parts: &result.selection.parts,
+        certificate: &result.certificate,
+    };
+    if let Some(path) = &args.report {
+        let text = serde_json::to_string_pretty(&report).expect("reports serialise");
+        match mesh::stage_bytes(path, text.as_bytes()) {
+            Ok(file) => staged.push(file),
+            Err(e) => return fail(1, &e),
+        }
+    }
+    // The model and the report appear together or not at all.
+    if let Err(e) = mesh::commit_all(staged) {
         return fail(1, &e);
     }
-    let counts = counts(&result, input);
-    if let Some(path) = &args.report {
-        let report = Report {
-            input: args.input.display().to_string(),
-            output: args.output.display().to_string(),
-            params: &params,
-            times_seconds: (&result.times).into(),
-            counts,
-            partition: result.partition.as_ref(),
-            selection_parts: &result.selection.parts,
-            certificate: &result.certificate,
-        };
-        let text = serde_json::to_string_pretty(&report).expect("reports serialise");
-        if let Err(e) = mesh::write_file_atomically(path, text.as_bytes()) {
-            return fail(1, &e);
-        }
-        if !args.quiet {
-            print_summary(&args, &report.counts, &result);
-        }
-    } else if !args.quiet {
-        print_summary(&args, &counts, &result);
+    if !args.quiet {
+        print_summary(&args, &report.counts, &result);
     }
     ExitCode::SUCCESS
 }
 
 fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified) {
     let t = &s.times;
-    println!("{} -> {}", args.input.display(), args.output.display());
-    println!(
+    say!("{} -> {}", args.input.display(), args.output.display());
+    say!(
         "  input             {} vertices, {} faces",
-        c.input_vertices, c.input_faces
+        c.input_vertices,
+        c.input_faces
     );
-    println!(
+    say!(
         "  regions           {} grown, {} refined, {} important on {} planes ({} graph edges{})",
         c.regions_grown,
         c.regions_refined,
@@ -426,15 +474,19 @@ fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified) {
             _ => "",
         }
     );
-    println!(
+    say!(
         "  scaffold          {} vertices, {} edges",
-        c.scaffold_vertices, c.scaffold_edges
+        c.scaffold_vertices,
+        c.scaffold_edges
     );
-    println!(
+    say!(
         "  candidates        {} ({} variables, {} constraints, {} independent part(s))",
-        c.candidates, c.variables, c.constraints, c.selection_parts
+        c.candidates,
+        c.variables,
+        c.constraints,
+        c.selection_parts
     );
-    println!(
+    say!(
         "  output            {} faces selected{}, {} polygons, {} triangles",
         c.selected_faces,
         match (c.selection_proven_optimal, c.selection_parts_unsolved) {
@@ -448,12 +500,12 @@ fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified) {
         c.output_triangles
     );
     let r = &s.certificate.report;
-    println!(
+    say!(
         "  certificate       watertight, 2-manifold, outward, no self-intersections; {} component(s), genus {}",
         r.components,
         r.genus.map_or("-".into(), |g| g.to_string())
     );
-    println!(
+    say!(
         "  times             analysis {:.3} s, scaffold {:.3} s, arrangement {:.3} s, coverage {:.3} s, selection {:.3} s, assembly {:.3} s",
         t.analysis.as_secs_f64(),
         t.scaffold.as_secs_f64(),

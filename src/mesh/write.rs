@@ -5,7 +5,7 @@
 //! flushed: a failure leaves nothing behind (and an existing file intact).
 
 use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::error::{WriteError, WriteErrorKind};
 use super::{Format, PlyEncoding, PolygonMesh, obj, off, ply};
@@ -39,6 +39,20 @@ pub fn write_mesh_with(
     mesh: &PolygonMesh,
     options: WriteOptions,
 ) -> Result<(), WriteError> {
+    stage_mesh_with(path, mesh, options)?.commit()
+}
+
+/// Writes `mesh` in full to a temporary file beside `path`, to be put in
+/// place by [`StagedFile::commit`] or [`commit_all`]; dropped uncommitted,
+/// it leaves nothing behind.
+///
+/// # Errors
+/// As [`write_mesh`].
+pub fn stage_mesh_with(
+    path: &Path,
+    mesh: &PolygonMesh,
+    options: WriteOptions,
+) -> Result<StagedFile, WriteError> {
     let fail = |kind| WriteError {
         path: path.to_path_buf(),
         kind,
@@ -58,7 +72,7 @@ pub fn write_mesh_with(
         return Err(fail(WriteErrorKind::UnknownFormat("stl".into())));
     }
     validate(mesh).map_err(|m| fail(WriteErrorKind::InvalidMesh(m)))?;
-    atomic_write(path, |out| match format {
+    stage(path, |out| match format {
         Format::Off => off::write(mesh, out),
         Format::Obj => obj::write(mesh, out),
         Format::Ply => ply::write(mesh, options.ply_encoding, None, out),
@@ -129,10 +143,78 @@ fn validate(mesh: &PolygonMesh) -> Result<(), String> {
 /// # Errors
 /// [`WriteErrorKind::Io`] when the file cannot be written.
 pub fn write_file_atomically(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
-    atomic_write(path, |out| out.write_all(bytes)).map_err(|e| WriteError {
+    stage_bytes(path, bytes)?.commit()
+}
+
+/// Writes `bytes` in full to a temporary file beside `path`, to be put in
+/// place by [`StagedFile::commit`] or [`commit_all`].
+///
+/// # Errors
+/// [`WriteErrorKind::Io`] when the temporary file cannot be written.
+pub fn stage_bytes(path: &Path, bytes: &[u8]) -> Result<StagedFile, WriteError> {
+    stage(path, |out| out.write_all(bytes)).map_err(|e| WriteError {
         path: path.to_path_buf(),
         kind: WriteErrorKind::Io(e),
     })
+}
+
+/// An output written in full and flushed to disk under a temporary name
+/// beside its destination. [`commit`](Self::commit) renames it into place;
+/// dropping it removes the temporary file, so an output that is never
+/// committed leaves nothing behind.
+#[derive(Debug)]
+pub struct StagedFile {
+    file: tempfile::NamedTempFile,
+    path: PathBuf,
+}
+
+impl StagedFile {
+    /// The destination.
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Renames the temporary file to the destination (replacing a file
+    /// there).
+    ///
+    /// # Errors
+    /// [`WriteErrorKind::Io`] when the rename fails; the temporary file is
+    /// then removed.
+    pub fn commit(self) -> Result<(), WriteError> {
+        let path = self.path.clone();
+        self.persist().map_err(|e| WriteError {
+            path,
+            kind: WriteErrorKind::Io(e),
+        })
+    }
+
+    fn persist(self) -> std::io::Result<()> {
+        self.file.persist(&self.path).map(drop).map_err(|e| e.error)
+    }
+}
+
+/// Puts every staged file in place, in order, once all of them are
+/// written: the outputs of one run appear together or not at all. Should
+/// a rename fail (they are renames within a folder, so this is rare), the
+/// files already put in place by this call are removed again and the
+/// others discarded.
+///
+/// # Errors
+/// The first rename that failed.
+pub fn commit_all(files: Vec<StagedFile>) -> Result<(), WriteError> {
+    let mut done: Vec<PathBuf> = Vec::with_capacity(files.len());
+    for file in files {
+        let path = file.path.clone();
+        if let Err(e) = file.commit() {
+            for p in &done {
+                let _ = std::fs::remove_file(p);
+            }
+            return Err(e);
+        }
+        done.push(path);
+    }
+    Ok(())
 }
 
 /// Runs `body` on a buffered temporary file beside `path`, then renames it to `path`.
@@ -140,6 +222,15 @@ pub(crate) fn atomic_write(
     path: &Path,
     body: impl FnOnce(&mut BufWriter<&mut std::fs::File>) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
+    stage(path, body)?.persist()
+}
+
+/// Runs `body` on a buffered temporary file beside `path` and flushes it
+/// to disk, leaving it under its temporary name.
+fn stage(
+    path: &Path,
+    body: impl FnOnce(&mut BufWriter<&mut std::fs::File>) -> std::io::Result<()>,
+) -> std::io::Result<StagedFile> {
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
@@ -161,8 +252,10 @@ pub(crate) fn atomic_write(
         out.flush()?;
     }
     file.as_file().sync_all()?;
-    file.persist(path).map_err(|e| e.error)?;
-    Ok(())
+    Ok(StagedFile {
+        file,
+        path: path.to_path_buf(),
+    })
 }
 
 #[cfg(test)]
@@ -253,6 +346,45 @@ mod tests {
             write_mesh(&missing, &square()).unwrap_err().kind,
             WriteErrorKind::Io(_)
         ));
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+
+    #[test]
+    fn staged_files_appear_together_or_not_at_all() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (dir.path().join("a.off"), dir.path().join("b.json"));
+        let staged = vec![
+            stage_mesh_with(&a, &square(), WriteOptions::default()).unwrap(),
+            stage_bytes(&b, b"{}").unwrap(),
+        ];
+        assert!(
+            !a.exists() && !b.exists(),
+            "nothing is in place before the commit"
+        );
+        commit_all(staged).unwrap();
+        assert_eq!(read_mesh(&a).unwrap().1, square());
+        assert_eq!(std::fs::read(&b).unwrap(), b"{}");
+
+        // The second destination is a folder: its rename fails, and the
+        // first file, already in place, is taken away again.
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (dir.path().join("a.off"), dir.path().join("b"));
+        std::fs::create_dir(&b).unwrap();
+        let staged = vec![
+            stage_mesh_with(&a, &square(), WriteOptions::default()).unwrap(),
+            stage_bytes(&b, b"{}").unwrap(),
+        ];
+        let err = commit_all(staged).unwrap_err();
+        assert_eq!(err.path, b);
+        let left: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(left, vec![std::ffi::OsString::from("b")]);
+
+        // Dropped uncommitted, a staged file leaves nothing.
+        let dir = tempfile::tempdir().unwrap();
+        drop(stage_bytes(&dir.path().join("c"), b"x").unwrap());
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
     }
 }
