@@ -36,6 +36,7 @@ impl Solver for CbcSolver {
                 })
                 .ok_or_else(|| self.time_out(program, limit));
         }
+        let scale = objective_scale(&program.objective)?;
         let mut model = Model::default();
         let columns: Vec<_> = program
             .variables
@@ -43,7 +44,7 @@ impl Solver for CbcSolver {
             .map(|_| model.add_binary())
             .collect();
         for (c, &cost) in columns.iter().zip(&program.objective) {
-            model.set_obj_coeff(*c, cost);
+            model.set_obj_coeff(*c, cost / scale);
         }
         for &v in &program.fixed_to_zero {
             model.set_col_upper(columns[v], 0.0);
@@ -101,7 +102,7 @@ impl Solver for CbcSolver {
         // breaks a constraint, claimed better than the optimum (measured
         // 2026-12-16 on synth t-gable seed 3, where the start was optimal).
         if let Some(s) = start {
-            let cutoff = program.value(s) - program.constant + CUTOFF_MARGIN;
+            let cutoff = (program.value(s) - program.constant) / scale + CUTOFF_MARGIN;
             model.set_parameter("cutoff", &format!("{cutoff:e}"));
         }
         let started = std::time::Instant::now();
@@ -109,7 +110,7 @@ impl Solver for CbcSolver {
         let ran_out = started.elapsed().as_secs_f64() >= limit;
         let raw = solution.raw();
         let assignment: Vec<bool> = columns.iter().map(|c| solution.col(*c) > 0.5).collect();
-        let bound = raw.best_possible_value() + program.constant;
+        let bound = raw.best_possible_value() * scale + program.constant;
         let found = program.feasible(&assignment)
             && start.is_none_or(|s| program.value(&assignment) <= program.value(s));
         if raw.is_proven_optimal() && found {
@@ -160,6 +161,27 @@ impl Solver for CbcSolver {
     }
 }
 
+/// The power of two that the objective is divided by before CBC sees it,
+/// so that no coefficient exceeds 1 in magnitude: Clp aborts the process
+/// on a coefficient of 1e25 or more (seen with an outlier vertex at
+/// x = −1e30, whose enlarged box gives faces of 1e58 m²), and dividing by a
+/// power of two changes no optimum. A coefficient that is not finite is a
+/// bug upstream, refused here rather than handed to the solver.
+fn objective_scale(objective: &[f64]) -> Result<f64, SelectionError> {
+    if let Some(v) = objective.iter().position(|c| !c.is_finite()) {
+        return Err(SelectionError::Solver(format!(
+            "the objective coefficient of variable {v} is {}",
+            objective[v]
+        )));
+    }
+    let largest = objective.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+    Ok(if largest > 1.0 {
+        2f64.powi(largest.log2().ceil() as i32)
+    } else {
+        1.0
+    })
+}
+
 /// How far above the start's objective the cutoff lies, so that a solution
 /// as good as the start (up to CBC's tolerances) is still found.
 const CUTOFF_MARGIN: f64 = 1e-7;
@@ -171,5 +193,20 @@ impl CbcSolver {
             variables: program.variables.len(),
             constraints: program.constraints.len(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::objective_scale;
+
+    #[test]
+    fn the_objective_is_scaled_by_a_power_of_two_to_at_most_one() {
+        assert_eq!(objective_scale(&[0.5, -0.25]).unwrap(), 1.0);
+        let scale = objective_scale(&[6.8e26, -1.0, 1e-30]).unwrap();
+        assert_eq!(scale.log2().fract(), 0.0);
+        assert!(6.8e26 / scale <= 1.0 && 6.8e26 / scale > 0.5);
+        assert!(objective_scale(&[1.0, f64::NAN]).is_err());
+        assert!(objective_scale(&[f64::INFINITY]).is_err());
     }
 }
