@@ -112,6 +112,18 @@ pub enum ReadErrorKind {
         /// 0-based index of the vertex.
         vertex: usize,
     },
+    /// A coordinate lies beyond ±[`COORDINATE_LIMIT`](super::COORDINATE_LIMIT),
+    /// where areas, volumes and plane fits overflow f64: fix or drop the vertex.
+    #[error(
+        "vertex {vertex} has the coordinate {value:e}, beyond ±{:e}, where areas and volumes overflow: fix or drop the vertex",
+        super::COORDINATE_LIMIT
+    )]
+    TooFar {
+        /// 0-based index of the vertex.
+        vertex: usize,
+        /// The coordinate.
+        value: f64,
+    },
     /// A face refers to a vertex that does not exist.
     #[error("face {face} refers to vertex {index}, but the file has {vertices} vertices{}",
         if *one_based { " (indices here are 1-based)" } else { "" })]
@@ -172,6 +184,22 @@ pub enum ReadErrorKind {
         faces: usize,
         /// The limit.
         limit: usize,
+    },
+    /// The file holds more bytes than its face limit allows
+    /// ([`HEADER_ALLOWANCE`](super::HEADER_ALLOWANCE) plus
+    /// [`BYTES_PER_FACE`](super::BYTES_PER_FACE) a face), or a stream or
+    /// device gives more than [`STREAM_LIMIT`](super::STREAM_LIMIT); it was
+    /// not read further. Raise `--max-faces`, or write the stream to a file.
+    #[error("{}", if *stream {
+        format!("more than {limit} bytes from a stream or device, the most read from one (1 GiB, or 64 KiB and 1 KiB a face of --max-faces)")
+    } else {
+        format!("the file holds more than {limit} bytes, more than its face limit allows (64 KiB and 1 KiB a face): raise --max-faces")
+    })]
+    FileTooLarge {
+        /// The limit in bytes.
+        limit: u64,
+        /// Whether the input is a stream or device rather than a file.
+        stream: bool,
     },
     /// More than 2³² − 1 vertices or faces: split the mesh.
     #[error("too many {0}: indices are 32-bit")]

@@ -65,7 +65,7 @@ impl Format {
             .map(|e| e.to_string_lossy().into_owned())
             .unwrap_or_default();
         Format::from_extension(&extension).ok_or_else(|| {
-            let detected = std::fs::read(path).ok().and_then(|bytes| sniff(&bytes));
+            let detected = head(path).and_then(|(bytes, size)| sniff_sized(&bytes, size));
             ReadError::new(
                 path,
                 None,
@@ -78,12 +78,28 @@ impl Format {
     }
 }
 
+/// The first 64 KiB of a file (enough to recognise a format, and safe on
+/// a device without end) and the file's size, if it is a file.
+fn head(path: &Path) -> Option<(Vec<u8>, u64)> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).ok()?;
+    let size = file.metadata().ok().filter(|m| m.is_file())?.len();
+    let mut bytes = Vec::new();
+    file.take(64 * 1024).read_to_end(&mut bytes).ok()?;
+    Some((bytes, size))
+}
+
 /// The format the content looks like, from its first bytes, if any.
 pub fn sniff(bytes: &[u8]) -> Option<Format> {
+    sniff_sized(bytes, bytes.len() as u64)
+}
+
+/// As [`sniff`], from the first bytes of a file of `size` bytes.
+fn sniff_sized(bytes: &[u8], size: u64) -> Option<Format> {
     if bytes.starts_with(b"ply\n") || bytes.starts_with(b"ply\r\n") {
         return Some(Format::Ply);
     }
-    if is_binary_stl(bytes) {
+    if is_binary_stl_sized(bytes, size) {
         return Some(Format::Stl);
     }
     let first = first_statement(bytes)?;
@@ -108,11 +124,17 @@ const OBJ_KEYWORDS: [&[u8]; 11] = [
 
 /// Whether the size matches a binary STL header's triangle count exactly.
 pub fn is_binary_stl(bytes: &[u8]) -> bool {
+    is_binary_stl_sized(bytes, bytes.len() as u64)
+}
+
+/// Whether `size` matches the triangle count of the binary STL header at
+/// the start of `bytes`.
+fn is_binary_stl_sized(bytes: &[u8], size: u64) -> bool {
     if bytes.len() < 84 {
         return false;
     }
     let count = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
-    84 + 50 * count == bytes.len() as u64
+    84 + 50 * count == size
 }
 
 /// The first line that is neither blank nor a `#` comment, trimmed.

@@ -90,12 +90,8 @@ pub fn clean(input: &PolygonMesh) -> Result<Cleaned, ReadErrorKind> {
 }
 
 fn validate(input: &PolygonMesh) -> Result<(), ReadErrorKind> {
-    if let Some(vertex) = input
-        .positions
-        .iter()
-        .position(|p| !p.iter().all(|c| c.is_finite()))
-    {
-        return Err(ReadErrorKind::NonFinite { vertex });
+    for (vertex, p) in input.positions.iter().enumerate() {
+        super::check_position(p, vertex)?;
     }
     if input.positions.len() > u32::MAX as usize {
         return Err(ReadErrorKind::TooLarge("vertices"));

@@ -36,8 +36,28 @@ pub use report::{BoundingBox, ComponentReport, MeshReport};
 pub use topology::{RingWalker, Topology};
 pub(crate) use write::atomic_write;
 pub use write::{
-    WriteOptions, write_file_atomically, write_mesh, write_mesh_with, write_ply_with_face_colours,
+    StagedFile, WriteOptions, commit_all, stage_bytes, stage_mesh_with, write_file_atomically,
+    write_mesh, write_mesh_with, write_ply_with_face_colours,
 };
+
+/// The largest coordinate magnitude the readers accept, 1e100 (in the
+/// file's units). Beyond about 1.4e154 the square of a coordinate
+/// overflows f64, and with it every area, plane fit and volume; 1e100
+/// leaves room for cubes and sums of many squares, and lies far beyond any
+/// physical scale (the observable universe is about 1e27 m across).
+pub const COORDINATE_LIMIT: f64 = 1e100;
+
+/// Checks that a vertex's coordinates are finite and within
+/// ±[`COORDINATE_LIMIT`].
+pub(crate) fn check_position(p: &[f64; 3], vertex: usize) -> Result<(), ReadErrorKind> {
+    if !p.iter().all(|c| c.is_finite()) {
+        return Err(ReadErrorKind::NonFinite { vertex });
+    }
+    match p.iter().find(|c| c.abs() > COORDINATE_LIMIT) {
+        Some(&value) => Err(ReadErrorKind::TooFar { vertex, value }),
+        None => Ok(()),
+    }
+}
 
 /// Index of a vertex in a mesh's position array.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
@@ -172,10 +192,78 @@ pub struct LoadedMesh {
 /// A [`ReadError`] naming the file and, where it applies, the line (text
 /// formats) or byte offset (binary formats) and what is wrong there.
 pub fn read_mesh(path: &Path) -> Result<(Format, PolygonMesh), ReadError> {
+    read_mesh_limited(path, usize::MAX)
+}
+
+/// As [`read_mesh`], reading at most the bytes `max_faces` faces can need
+/// ([`read_bounded`]), so that a huge file or an endless stream is refused
+/// while reading rather than after.
+///
+/// # Errors
+/// As [`read_mesh`], and [`ReadErrorKind::FileTooLarge`].
+pub fn read_mesh_limited(
+    path: &Path,
+    max_faces: usize,
+) -> Result<(Format, PolygonMesh), ReadError> {
     let format = Format::from_path(path)?;
-    let bytes = std::fs::read(path).map_err(|e| ReadError::io(path, e))?;
+    let bytes = read_bounded(path, max_faces)?;
     let mesh = read_mesh_bytes(path, format, &bytes)?;
     Ok((format, mesh))
+}
+
+/// Bytes a mesh file may hold for each face of a face limit, beyond
+/// [`HEADER_ALLOWANCE`]: far more than any format needs (binary STL takes
+/// 50 bytes a face, OBJ with normals and texture coordinates about 150).
+pub const BYTES_PER_FACE: u64 = 1024;
+
+/// Bytes a mesh file may hold whatever its face limit, for headers and
+/// comments: 64 KiB.
+pub const HEADER_ALLOWANCE: u64 = 64 * 1024;
+
+/// The most that is read from a stream or device, whose size is not known
+/// up front (a pipe, `/dev/stdin`, a link to `/dev/zero`): 1 GiB.
+pub const STREAM_LIMIT: u64 = 1 << 30;
+
+/// Reads a whole file, refusing one of more than
+/// [`HEADER_ALLOWANCE`] + `max_faces` × [`BYTES_PER_FACE`] bytes, or a
+/// stream of more than [`STREAM_LIMIT`], without reading past the limit.
+///
+/// # Errors
+/// [`ReadErrorKind::Io`] when the file cannot be read,
+/// [`ReadErrorKind::FileTooLarge`] past the limit.
+pub fn read_bounded(path: &Path, max_faces: usize) -> Result<Vec<u8>, ReadError> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| ReadError::io(path, e))?;
+    let metadata = file.metadata().map_err(|e| ReadError::io(path, e))?;
+    let by_faces = (max_faces != usize::MAX).then(|| {
+        HEADER_ALLOWANCE.saturating_add((max_faces as u64).saturating_mul(BYTES_PER_FACE))
+    });
+    let stream = !metadata.is_file();
+    let limit = if stream {
+        Some(by_faces.unwrap_or(STREAM_LIMIT).min(STREAM_LIMIT))
+    } else {
+        by_faces
+    };
+    let too_large =
+        |limit| ReadError::new(path, None, ReadErrorKind::FileTooLarge { limit, stream });
+    let Some(limit) = limit else {
+        let mut bytes = Vec::with_capacity(metadata.len() as usize);
+        (&file)
+            .read_to_end(&mut bytes)
+            .map_err(|e| ReadError::io(path, e))?;
+        return Ok(bytes);
+    };
+    if !stream && metadata.len() > limit {
+        return Err(too_large(limit));
+    }
+    let mut bytes = Vec::new();
+    file.take(limit.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(|e| ReadError::io(path, e))?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(limit));
+    }
+    Ok(bytes)
 }
 
 /// Parses `bytes` as `format`; `path` is only used to name the file in errors.
@@ -187,6 +275,16 @@ pub fn read_mesh_bytes(
     format: Format,
     bytes: &[u8],
 ) -> Result<PolygonMesh, ReadError> {
+    // Windows editors start text files with a UTF-8 byte-order mark; the
+    // line-based formats skip it (their errors name lines, which it does
+    // not move). A binary STL header may start with any bytes.
+    const BOM: &[u8] = b"\xEF\xBB\xBF";
+    let text = matches!(format, Format::Off | Format::Obj)
+        || (format == Format::Stl && !format::is_binary_stl(bytes));
+    let bytes = match bytes.strip_prefix(BOM) {
+        Some(rest) if text => rest,
+        _ => bytes,
+    };
     format::confirm(path, format, bytes)?;
     let mesh = match format {
         Format::Off => off::read(bytes),
@@ -228,7 +326,7 @@ pub fn load_limited(path: &Path, max_faces: usize) -> Result<LoadedMesh, ReadErr
         };
         ReadError::new(path, None, kind)
     };
-    let (format, polygons) = read_mesh(path)?;
+    let (format, polygons) = read_mesh_limited(path, max_faces)?;
     if polygons.face_count() > max_faces {
         return Err(too_many(polygons.face_count()));
     }

@@ -76,7 +76,7 @@ pub(crate) fn read(bytes: &[u8]) -> Result<PolygonMesh, ParseError> {
             b"f" => read_face(tokens, line, &mut mesh, &mut max)?,
             k if SKIPPED.contains(&k) => {}
             k => {
-                let word: String = String::from_utf8_lossy(k).chars().take(40).collect();
+                let word: String = super::text::shown(k);
                 return Err(ParseError::syntax_at_line(
                     line,
                     format!("unknown OBJ statement '{word}'"),
@@ -119,12 +119,7 @@ fn read_vertex<'a>(
         })?;
         *c = text::parse(token, line)?;
     }
-    if !p.iter().all(|c| c.is_finite()) {
-        return Err(ParseError::at_line(
-            line,
-            ReadErrorKind::NonFinite { vertex },
-        ));
-    }
+    super::check_position(&p, vertex).map_err(|kind| ParseError::at_line(line, kind))?;
     mesh.positions.push(p);
     Ok(())
 }

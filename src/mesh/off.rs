@@ -88,7 +88,7 @@ fn check_keyword(keyword: &[u8], line: usize) -> Result<(), ParseError> {
     }
     let known = prefix.iter().all(|b| b"STCN".contains(b));
     if !known {
-        let word = String::from_utf8_lossy(keyword).into_owned();
+        let word = super::text::shown(keyword);
         return Err(ParseError::syntax_at_line(
             line,
             format!("unknown OFF keyword '{word}'"),
@@ -143,12 +143,7 @@ fn read_vertex(content: &[u8], line: usize, vertex: usize) -> Result<[f64; 3], P
         })?;
         *c = text::parse(token, line)?;
     }
-    if !p.iter().all(|c| c.is_finite()) {
-        return Err(ParseError::at_line(
-            line,
-            ReadErrorKind::NonFinite { vertex },
-        ));
-    }
+    super::check_position(&p, vertex).map_err(|kind| ParseError::at_line(line, kind))?;
     Ok(p)
 }
 
@@ -283,12 +278,21 @@ mod tests {
     #[test]
     fn writes_what_it_reads() {
         let mut mesh = PolygonMesh {
-            positions: vec![[0.0, 0.0, 0.0], [1e-7, 0.0, 0.0], [0.0, 1e300, -0.5]],
+            positions: vec![[0.0, 0.0, 0.0], [1e-7, 0.0, 0.0], [0.0, 1e100, -0.5]],
             ..Default::default()
         };
         mesh.push_face([0, 1, 2].map(VertexId));
         let mut out = Vec::new();
         write(&mesh, &mut out).unwrap();
         assert_eq!(read(&out).unwrap(), mesh);
+        // Beyond the coordinate limit the reader refuses what was written.
+        mesh.positions[2][1] = 1e300;
+        out.clear();
+        write(&mesh, &mut out).unwrap();
+        let e = read(&out).unwrap_err();
+        assert!(
+            matches!(e.kind, ReadErrorKind::TooFar { vertex: 2, .. }),
+            "{e:?}"
+        );
     }
 }

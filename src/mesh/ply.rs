@@ -145,10 +145,7 @@ fn read_header(bytes: &[u8]) -> Result<Header, ParseError> {
                 });
             }
             other => {
-                let word = String::from_utf8_lossy(other)
-                    .chars()
-                    .take(40)
-                    .collect::<String>();
+                let word = super::text::shown(other);
                 return Err(ParseError::syntax_at_line(
                     line,
                     format!("unknown PLY header keyword '{word}'"),
@@ -171,7 +168,7 @@ fn parse_format<'a>(
         b"binary_little_endian" => PlyEncoding::BinaryLittleEndian,
         b"binary_big_endian" => PlyEncoding::BinaryBigEndian,
         other => {
-            let word = String::from_utf8_lossy(other).into_owned();
+            let word = super::text::shown(other);
             return Err(ParseError::syntax_at_line(
                 line,
                 format!("unknown PLY format '{word}'"),
@@ -219,10 +216,7 @@ fn parse_property<'a>(
     let scalar = |tokens: &mut dyn Iterator<Item = &'a [u8]>, what: &str| {
         let token = tokens.next().unwrap_or_default();
         Scalar::parse(token).ok_or_else(|| {
-            let word = String::from_utf8_lossy(token)
-                .chars()
-                .take(40)
-                .collect::<String>();
+            let word = super::text::shown(token);
             ParseError::syntax_at_line(line, format!("unknown PLY {what} type '{word}'"))
         })
     };
@@ -255,7 +249,7 @@ fn check_capacity(header: &Header, available: usize) -> Result<(), ParseError> {
             let before = used - element.count as u128 * min as u128;
             let capacity = ((budget as u128 - before.min(budget as u128)) / min as u128) as u64;
             let kind = ReadErrorKind::CountTooLarge {
-                element: format!("'{}' elements", String::from_utf8_lossy(&element.name)),
+                element: format!("'{}' elements", super::text::shown(&element.name)),
                 count: element.count,
                 available_bytes: available as u64,
                 capacity,
@@ -366,7 +360,7 @@ impl<'h> Plan<'h> {
         vertex_count: usize,
         read_as: Option<&[u8]>,
     ) -> Result<Self, ReadErrorKind> {
-        let what = format!("a '{}' element", String::from_utf8_lossy(&element.name));
+        let what = format!("a '{}' element", super::text::shown(&element.name));
         let mut plan = Plan {
             element,
             xyz: None,
@@ -408,11 +402,8 @@ impl<'h> Plan<'h> {
             }
         }
         if self.xyz.is_some() {
-            if !values.iter().all(|c| c.is_finite()) {
-                return Err(source.error(ReadErrorKind::NonFinite {
-                    vertex: mesh.positions.len(),
-                }));
-            }
+            super::check_position(&values, mesh.positions.len())
+                .map_err(|kind| source.error(kind))?;
             mesh.positions.push(values);
         }
         Ok(())

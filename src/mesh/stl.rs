@@ -65,10 +65,7 @@ fn read_binary(bytes: &[u8]) -> Result<PolygonMesh, ParseError> {
                 f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64
             };
             let p = [c(0), c(1), c(2)];
-            if !p.iter().all(|c| c.is_finite()) {
-                let kind = ReadErrorKind::NonFinite {
-                    vertex: mesh.positions.len(),
-                };
+            if let Err(kind) = super::check_position(&p, mesh.positions.len()) {
                 return Err(ParseError::at_byte(HEADER + triangle * RECORD + at, kind));
             }
             mesh.positions.push(p);
@@ -99,10 +96,7 @@ impl<'a> Tokens<'a> {
         match self.next() {
             Some(t) if t == word.as_bytes() => Ok(()),
             Some(t) => {
-                let found = String::from_utf8_lossy(t)
-                    .chars()
-                    .take(40)
-                    .collect::<String>();
+                let found = super::text::shown(t);
                 Err(ParseError::syntax_at_line(
                     self.line(),
                     format!("expected '{word}', found '{found}'"),
@@ -130,10 +124,7 @@ fn read_ascii(bytes: &[u8]) -> Result<PolygonMesh, ParseError> {
     let mut tokens = Tokens(TokenStream::new(bytes, 0));
     while let Some(first) = tokens.next() {
         if first != b"solid" {
-            let found = String::from_utf8_lossy(first)
-                .chars()
-                .take(40)
-                .collect::<String>();
+            let found = super::text::shown(first);
             return Err(ParseError::syntax_at_line(
                 tokens.line(),
                 format!("expected 'solid', found '{found}'"),
@@ -154,10 +145,7 @@ fn read_solid(tokens: &mut Tokens, mesh: &mut PolygonMesh) -> Result<(), ParseEr
                 return Ok(());
             }
             Some(t) => {
-                let found = String::from_utf8_lossy(t)
-                    .chars()
-                    .take(40)
-                    .collect::<String>();
+                let found = super::text::shown(t);
                 let message = format!("expected 'facet' or 'endsolid', found '{found}'");
                 return Err(ParseError::syntax_at_line(tokens.line(), message));
             }
@@ -184,12 +172,8 @@ fn read_facet(tokens: &mut Tokens, mesh: &mut PolygonMesh) -> Result<(), ParseEr
                     tokens.coordinate()?,
                 ];
                 let vertex = mesh.positions.len();
-                if !p.iter().all(|c| c.is_finite()) {
-                    return Err(ParseError::at_line(
-                        tokens.line(),
-                        ReadErrorKind::NonFinite { vertex },
-                    ));
-                }
+                super::check_position(&p, vertex)
+                    .map_err(|kind| ParseError::at_line(tokens.line(), kind))?;
                 if vertex >= u32::MAX as usize {
                     return Err(ParseError::at_line(
                         tokens.line(),

@@ -127,8 +127,25 @@ pub fn parse<T: FromStr>(token: &[u8], line: usize) -> Result<T, ParseError> {
 
 /// The error for a token that is not a number.
 pub fn malformed(token: &[u8]) -> ReadErrorKind {
-    let text: String = String::from_utf8_lossy(token).chars().take(40).collect();
-    ReadErrorKind::MalformedNumber { token: text }
+    ReadErrorKind::MalformedNumber {
+        token: shown(token),
+    }
+}
+
+/// A token of the file as it may be shown in a message: its first 40
+/// characters (invalid UTF-8 replaced), with control characters escaped,
+/// so that a file's bytes never reach the terminal raw (an escape
+/// sequence in a mesh file must not recolour or retitle it).
+pub fn shown(token: &[u8]) -> String {
+    let mut out = String::new();
+    for c in String::from_utf8_lossy(token).chars().take(40) {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// Fails when `count` elements of `tokens_each` tokens cannot fit in

@@ -215,6 +215,22 @@ impl RingWalker {
         k: usize,
         out: &mut Vec<VertexId>,
     ) {
+        self.vertex_ring_at_most(topology, seeds, k, usize::MAX, out);
+    }
+
+    /// As [`vertex_ring`](Self::vertex_ring), stopping once `out` holds
+    /// `max` vertices (the seeds always count in full): the first `max` in
+    /// breadth-first order, so the work is at most about `max` whatever the
+    /// valences. Near the centre of a fan of 20,000 triangles every 2-ring
+    /// would otherwise hold the whole fan.
+    pub fn vertex_ring_at_most(
+        &mut self,
+        topology: &Topology,
+        seeds: &[VertexId],
+        k: usize,
+        max: usize,
+        out: &mut Vec<VertexId>,
+    ) {
         let stamp = self.next_stamp();
         out.clear();
         for &s in seeds {
@@ -227,6 +243,9 @@ impl RingWalker {
             let end = out.len();
             for i in start..end {
                 for &w in topology.neighbours(out[i]) {
+                    if out.len() >= max {
+                        return;
+                    }
                     if std::mem::replace(&mut self.vertex_mark[w.index()], stamp) != stamp {
                         out.push(w);
                     }
@@ -344,6 +363,11 @@ mod tests {
         assert_eq!(ring, [0, 1, 3, 4].map(VertexId));
         walker.vertex_ring(&t, &[VertexId(0)], 2, &mut ring);
         assert_eq!(ring.len(), 9);
+        let mut first = Vec::new();
+        walker.vertex_ring_at_most(&t, &[VertexId(0)], 2, 5, &mut first);
+        assert_eq!(first, ring[..5]);
+        walker.vertex_ring_at_most(&t, &[VertexId(0), VertexId(8)], 2, 1, &mut first);
+        assert_eq!(first, [0, 8].map(VertexId), "the seeds count in full");
         let mut faces = Vec::new();
         walker.face_ring(&t, &mesh, FaceId(0), 1, &mut faces);
         faces.sort();
