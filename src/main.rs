@@ -10,6 +10,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cli;
+use cli::say;
 use structura::mesh::{self, Format, MeshReport};
 
 #[derive(Parser)]
@@ -128,7 +129,7 @@ fn qem(input: &std::path::Path, faces: usize, output: &std::path::Path) -> ExitC
         eprintln!("error: {e}");
         return ExitCode::FAILURE;
     }
-    println!(
+    say!(
         "{} -> {}: {} triangles, {} vertices",
         input.display(),
         output.display(),
@@ -155,13 +156,13 @@ fn compare(
     };
     let d = structura::metrics::distances(&ma, &mb, samples, seed);
     if json {
-        println!(
+        say!(
             "{}",
             serde_json::to_string_pretty(&d).expect("distances serialise")
         );
     } else {
         let pct = |x: f64| 100.0 * x / d.diagonal;
-        println!(
+        say!(
             "{} <-> {} ({} + {} samples, bounding-box diagonal {})",
             a.display(),
             b.display(),
@@ -170,7 +171,7 @@ fn compare(
             d.diagonal
         );
         for (name, s) in [("a -> b", d.a_to_b), ("b -> a", d.b_to_a)] {
-            println!(
+            say!(
                 "  {name}   max {:.6} ({:.3} %)  mean {:.6} ({:.3} %)  rms {:.6}",
                 s.max,
                 pct(s.max),
@@ -179,7 +180,7 @@ fn compare(
                 s.rms
             );
         }
-        println!(
+        say!(
             "  symmetric  Hausdorff {:.6} ({:.3} %)  mean {:.6} ({:.3} %)  rms {:.6}",
             d.hausdorff,
             pct(d.hausdorff),
@@ -207,15 +208,15 @@ fn info(file: PathBuf, json: bool) -> ExitCode {
             report: &report,
         };
         match serde_json::to_string_pretty(&info) {
-            Ok(text) => println!("{text}"),
+            Ok(text) => say!("{text}"),
             Err(e) => {
                 eprintln!("error: {e}");
                 return ExitCode::FAILURE;
             }
         }
     } else {
-        println!("{} ({})", file.display(), loaded.format);
-        println!("{report}");
+        say!("{} ({})", file.display(), loaded.format);
+        say!("{report}");
     }
     ExitCode::SUCCESS
 }

@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
+use super::say;
 use clap::Args;
 use structura::bench::results::{Entry, Header, markdown};
 use structura::bench::{Outcome, Run, accuracy, run::run};
@@ -174,7 +175,7 @@ fn measure(args: &BenchArgs) -> Result<(), Failure> {
         .collect::<Result<Vec<_>, _>>()?;
     let text = markdown(&header(), &entries, &scaling, &planes);
     mesh::write_file_atomically(&args.output, text.as_bytes())?;
-    println!("{}", args.output.display());
+    say!("{}", args.output.display());
     Ok(())
 }
 

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use super::say;
 use clap::Args;
 use structura::mesh;
 use structura::params::{Distance, Params};
@@ -114,7 +115,7 @@ pub fn run(args: SegmentArgs) -> ExitCode {
         if let Err(e) = structura::debug::write_debug(dir, mesh, &analysis) {
             return fail(1, &e);
         }
-        println!("debug files     {}", dir.display());
+        say!("debug files     {}", dir.display());
     }
     ExitCode::SUCCESS
 }
@@ -122,26 +123,27 @@ pub fn run(args: SegmentArgs) -> ExitCode {
 fn print_report(args: &SegmentArgs, faces: usize, a: &Analysis) {
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
     let (seg, g) = (&a.segmentation, &a.structure.graph);
-    println!("{}", args.file.display());
-    println!("faces           {faces}");
-    println!(
+    say!("{}", args.file.display());
+    say!("faces           {faces}");
+    say!(
         "distance        {:.4} (mean edge length {:.4})",
-        seg.distance, seg.mean_edge_length
+        seg.distance,
+        seg.mean_edge_length
     );
-    println!("grown regions   {}", seg.grown_count);
-    println!("refined regions {}", seg.regions.len());
-    println!(
+    say!("grown regions   {}", seg.grown_count);
+    say!("refined regions {}", seg.regions.len());
+    say!(
         "important       {} (area >= {:.3})",
         g.node_count(),
         a.structure.min_area
     );
-    println!(
+    say!(
         "planes          {} (coplanar regions share one)",
         a.structure.planes.len()
     );
-    println!("graph edges     {}", g.edge_count());
+    say!("graph edges     {}", g.edge_count());
     let t = &a.times;
-    println!(
+    say!(
         "times (ms)      topology {:.1}, planarity {:.1}, segmentation {:.1}, structure {:.1}",
         ms(t.topology),
         ms(t.planarity),

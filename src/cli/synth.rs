@@ -3,8 +3,9 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use super::say;
 use clap::Args;
-use structura::mesh::{PolygonMesh, TriangleMesh, write_mesh};
+use structura::mesh::{self, PolygonMesh, TriangleMesh, write_mesh};
 use structura::synth::{
     self, CityBuilding, Dimensions, Kind, Source, SynthError, SynthParams, Synthetic,
 };
@@ -71,6 +72,9 @@ pub struct SynthArgs {
     /// Modelling tolerance for CityJSON faces: largest corner distance from the fitted plane.
     #[arg(long, default_value_t = 0.01)]
     planarity_tolerance: f64,
+    /// Refuse (exit 3) a dense mesh of more triangles, estimated before any meshing.
+    #[arg(long, value_name = "N", default_value_t = synth::DEFAULT_MAX_FACES)]
+    max_faces: usize,
     /// Output mesh (.off, .obj, .ply), or a directory with --all.
     #[arg(short, long)]
     output: PathBuf,
@@ -131,6 +135,7 @@ impl SynthArgs {
             scale: self.scale,
             translate: self.translate.unwrap_or([0.0; 3]),
             planarity_tolerance: self.planarity_tolerance,
+            max_faces: self.max_faces,
             ..SynthParams::default()
         }
     }
@@ -268,7 +273,7 @@ fn all_buildings(file: &Path, params: &SynthParams, dir: &Path, ext: &str) -> Ex
             Err(e) => eprintln!("skipped: {e}"),
         }
     }
-    println!(
+    say!(
         "{converted} of {total} buildings written to {}",
         dir.display()
     );
@@ -279,25 +284,42 @@ fn write_mesh_file(path: &Path, mesh: &TriangleMesh) -> Result<(), SynthError> {
     Ok(write_mesh(path, &PolygonMesh::from_triangles(mesh))?)
 }
 
+/// Writes the mesh, and the truth and true model when asked, all at once
+/// (staged, then put in place together), then says what was written.
 fn write_outputs(s: &Synthetic, args: &SynthArgs) -> Result<(), SynthError> {
-    write_mesh_file(&args.output, &s.mesh)?;
-    println!(
+    let stage_mesh = |path: &Path, mesh: &TriangleMesh| {
+        mesh::stage_mesh_with(
+            path,
+            &PolygonMesh::from_triangles(mesh),
+            mesh::WriteOptions::default(),
+        )
+    };
+    let mut staged = vec![stage_mesh(&args.output, &s.mesh)?];
+    let mut lines = vec![format!(
         "{}: {} vertices, {} triangles",
         args.output.display(),
         s.mesh.vertex_count(),
         s.mesh.face_count()
-    );
+    )];
     if let Some(path) = &args.truth {
-        synth::write_truth(path, s)?;
-        println!("{}: {} true planes", path.display(), s.model.planes.len());
+        staged.push(synth::stage_truth(path, s)?);
+        lines.push(format!(
+            "{}: {} true planes",
+            path.display(),
+            s.model.planes.len()
+        ));
     }
     if let Some(path) = &args.model {
-        write_mesh_file(path, &synth::triangulate(&s.model)?)?;
-        println!(
+        staged.push(stage_mesh(path, &synth::triangulate(&s.model)?)?);
+        lines.push(format!(
             "{}: the true model ({} faces)",
             path.display(),
             s.model.faces.len()
-        );
+        ));
+    }
+    mesh::commit_all(staged)?;
+    for line in lines {
+        say!("{line}");
     }
     Ok(())
 }

@@ -58,6 +58,28 @@ pub(crate) fn densify(model: &PolygonalModel, h: f64) -> Result<Dense, ModelErro
     Ok(dense)
 }
 
+/// About how many triangles [`densify`] makes of `model` at edge length
+/// `h`, without meshing: a triangular lattice of spacing `h` has
+/// 4 / (√3 h²) ≈ 2.31 / h² triangles per unit area, and the samples along
+/// the model's edges add about one triangle each. Cheap, so it can bound
+/// the work before it starts.
+pub(crate) fn triangle_estimate(model: &PolygonalModel, h: f64) -> f64 {
+    let perimeter: f64 = model
+        .faces
+        .iter()
+        .flat_map(|face| face.rings())
+        .map(|ring| {
+            (0..ring.len())
+                .map(|i| {
+                    let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+                    norm(sub(model.vertices[b.index()], model.vertices[a.index()]))
+                })
+                .sum::<f64>()
+        })
+        .sum();
+    4.0 / 3f64.sqrt() * model.area() / (h * h) + perimeter / h
+}
+
 fn sample_edges(model: &PolygonalModel, h: f64, dense: &mut Dense) -> EdgeSamples {
     let mut samples = EdgeSamples::new();
     for face in &model.faces {

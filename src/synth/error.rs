@@ -103,6 +103,21 @@ pub enum SynthError {
         /// Why.
         reason: super::Unusable,
     },
+    /// The dense mesh would have more triangles than
+    /// [`SynthParams::max_faces`](super::SynthParams::max_faces): raise
+    /// the edge length or the limit, or check the model's units (a CityJSON
+    /// file without `"transform"` stores integers that are not metres).
+    #[error(
+        "the dense mesh would have about {estimate:.3e} triangles, more than the limit of {limit} (--max-faces): raise --edge-length or the limit (the model is {size:.4e} across; check its units)"
+    )]
+    TooLarge {
+        /// The estimated triangle count.
+        estimate: f64,
+        /// The limit.
+        limit: usize,
+        /// The model's bounding-box diagonal, after scaling.
+        size: f64,
+    },
     /// An output file could not be written; nothing was left at the destination.
     #[error(transparent)]
     Write(#[from] WriteError),

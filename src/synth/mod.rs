@@ -42,7 +42,7 @@ pub use cityjson::{CityBuilding, Unusable, read_cityjson, read_cityjson_bytes};
 pub use error::{ModelError, SynthError};
 pub use model::{ModelFace, Plane, PlaneId, Polygon3, PolygonalModel, Semantic};
 pub use procedural::{DISTRICT_PLOT, Dimensions, DistrictHouse, Kind, build, district};
-pub use truth::{Truth, write_truth};
+pub use truth::{Truth, stage_truth, write_truth};
 
 use crate::mesh::{Point3, TriangleMesh};
 use rng::{Purpose, Stream};
@@ -91,6 +91,11 @@ pub struct SynthParams {
     /// Modelling tolerance for city models: the largest distance of a
     /// polygon's corner from its fitted plane (default 0.01, i.e. 1 cm).
     pub planarity_tolerance: f64,
+    /// The most triangles the dense mesh may have (default 2,000,000),
+    /// checked on an estimate before any meshing: a model in millimetres
+    /// read as metres, or a tiny `edge_length`, is refused at once instead
+    /// of filling the memory.
+    pub max_faces: usize,
 }
 
 impl Default for SynthParams {
@@ -113,9 +118,13 @@ impl Default for SynthParams {
             scale: 1.0,
             translate: [0.0; 3],
             planarity_tolerance: 0.01,
+            max_faces: DEFAULT_MAX_FACES,
         }
     }
 }
+
+/// The default of [`SynthParams::max_faces`].
+pub const DEFAULT_MAX_FACES: usize = 2_000_000;
 
 impl SynthParams {
     /// Checks every parameter's range.
@@ -244,6 +253,14 @@ pub fn synthesize(
     let centre = bottom_centre(model);
     let map = perturb::similarity(centre, rotation_degrees, params.scale, params.translate);
     let model = model.transformed(map)?;
+    let estimate = densify::triangle_estimate(&model, params.edge_length);
+    if estimate > params.max_faces as f64 {
+        return Err(SynthError::TooLarge {
+            estimate,
+            limit: params.max_faces,
+            size: model.size(),
+        });
+    }
     let mut dense = densify::densify(&model, params.edge_length)?;
     if params.open_bottom {
         perturb::open_bottom(&mut dense, &model);

@@ -16,7 +16,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::{Plane, PlaneId, PolygonalModel, Source, SynthParams, Synthetic};
-use crate::mesh::{WriteError, WriteErrorKind, atomic_write};
+use crate::mesh::{StagedFile, WriteError, WriteErrorKind, atomic_write, stage_bytes};
 
 /// A plane of the truth file.
 #[derive(Clone, Debug, Serialize)]
@@ -96,6 +96,20 @@ impl<'a> Truth<'a> {
 /// [`WriteError`] when the file cannot be written (nothing is left behind).
 pub fn write_truth(path: &Path, synthetic: &Synthetic) -> Result<(), WriteError> {
     write_json(path, &Truth::new(synthetic))
+}
+
+/// As [`write_truth`], leaving the file under a temporary name until
+/// [`StagedFile::commit`] (or [`crate::mesh::commit_all`]) puts it in place.
+///
+/// # Errors
+/// [`WriteError`] when the temporary file cannot be written.
+pub fn stage_truth(path: &Path, synthetic: &Synthetic) -> Result<StagedFile, WriteError> {
+    let mut text = serde_json::to_vec_pretty(&Truth::new(synthetic)).map_err(|e| WriteError {
+        path: path.to_path_buf(),
+        kind: WriteErrorKind::Io(e.into()),
+    })?;
+    text.push(b'\n');
+    stage_bytes(path, &text)
 }
 
 /// Writes any serialisable value as pretty JSON, atomically.
