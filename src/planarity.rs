@@ -41,6 +41,14 @@ pub struct Planarity {
     pub k_ring: usize,
 }
 
+/// The most vertices a k-ring holds for a planarity or a seed's plane: the
+/// first 512 in breadth-first order. A 3-ring of an ordinary mesh holds
+/// about 40 (up to a few hundred on irregular ones), so this changes
+/// nothing there, and it keeps the cost linear in the faces at the centres
+/// of CAD fans, where every 2-ring would hold the whole fan (a cylinder of
+/// 20,000 sides took 7.9 s in planarity without it).
+pub const MAX_RING_VERTICES: usize = 512;
+
 /// Vertices processed by one ring walker at least (its buffers are O(V)).
 const MIN_VERTICES_PER_JOB: usize = 2048;
 
@@ -81,7 +89,7 @@ fn vertex_planarity(
     v: VertexId,
     k: usize,
 ) -> (f64, Point3) {
-    walker.vertex_ring(topology, &[v], k, ring);
+    walker.vertex_ring_at_most(topology, &[v], k, MAX_RING_VERTICES, ring);
     let origin = mesh.positions[v.index()];
     ring_moments(mesh, ring, origin)
         .axes()

@@ -113,8 +113,13 @@ impl Grower<'_, '_> {
     fn seed_region(&mut self, seed: FaceId, r: u32, k_ring: usize) -> RegionState {
         let frame = self.frame;
         let corners = frame.mesh.triangles[seed.index()];
-        self.walker
-            .vertex_ring(frame.topology, &corners, k_ring, &mut self.ring);
+        self.walker.vertex_ring_at_most(
+            frame.topology,
+            &corners,
+            k_ring,
+            crate::planarity::MAX_RING_VERTICES,
+            &mut self.ring,
+        );
         let ring = ring_moments(frame.mesh, &self.ring, frame.origin);
         let area_vector = frame.area_vector(seed);
         let plane = frame.fit(&ring, area_vector).unwrap_or_else(|| {
