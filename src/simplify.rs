@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
-use crate::arrangement::{Candidates, arrange};
+use crate::arrangement::{Candidates, arrange, arrange_within};
 use crate::assembly::certificate::self_intersections;
 use crate::assembly::{Assembled, assemble};
 use crate::coverage::{Coverage, coverage_with};
@@ -18,7 +18,9 @@ use crate::exact::{ExactPlane, Rational};
 use crate::mesh::{FaceId, HygieneCounts, MeshReport, Point3, TriangleMesh};
 use crate::params::{Ground, Params};
 use crate::partition::{Basis, PartitionFigures, Zone, ZonePolygon, partition, partition_within};
-use crate::scaffold::{Extent, PlaneId, Scaffold, ScaffoldError, ScaffoldInput, build_scaffold};
+use crate::scaffold::{
+    Extent, PlaneId, Scaffold, ScaffoldError, ScaffoldInput, build_scaffold, build_scaffold_within,
+};
 use crate::selection::{
     BinaryProgram, CbcSolver, Normalisation, Selection, SelectionError, cut_start, select_within,
 };
@@ -137,10 +139,14 @@ pub fn simplify_with_progress(
         }
         Extent::Box | Extent::Vertices => {
             let scaffold = timed(&mut times.scaffold, || {
-                build_scaffold(&input, &params.scaffold)
-            })?;
+                build_scaffold_within(&input, &params.scaffold, Some(budget.deadline))
+            })
+            .map_err(|e| budget.stopped("the scaffold", e))?;
             progress("arrangements");
-            let candidates = timed(&mut times.arrangement, || arrange(&scaffold));
+            let candidates = timed(&mut times.arrangement, || {
+                arrange_within(&scaffold, Some(budget.deadline))
+            })
+            .map_err(|e| budget.stopped("the arrangements", e))?;
             (scaffold, candidates, None)
         }
     };

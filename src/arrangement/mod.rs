@@ -18,7 +18,7 @@ mod trace;
 use serde::Serialize;
 
 use crate::exact::Number;
-use crate::scaffold::{EdgeId, PlaneId, PlaneKind, PointId, Scaffold};
+use crate::scaffold::{EdgeId, PlaneId, PlaneKind, PointId, Scaffold, ScaffoldError};
 
 /// Index of a candidate face.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
@@ -83,6 +83,18 @@ pub struct Candidates {
 /// Builds the arrangement of every region plane of `scaffold` and returns
 /// the candidate faces and edge fans.
 pub fn arrange<N: Number>(scaffold: &Scaffold<N>) -> Candidates {
+    arrange_within(scaffold, None).expect("no deadline, no time-out")
+}
+
+/// As [`arrange`], giving up with [`ScaffoldError::TimeLimit`] once
+/// `deadline` has passed (checked before each plane's arrangement).
+///
+/// # Errors
+/// [`ScaffoldError::TimeLimit`].
+pub fn arrange_within<N: Number>(
+    scaffold: &Scaffold<N>,
+    deadline: Option<std::time::Instant>,
+) -> Result<Candidates, ScaffoldError> {
     let edges_by_line = edges_by_line(scaffold);
     let mut candidates = Candidates {
         faces: Vec::new(),
@@ -95,6 +107,9 @@ pub fn arrange<N: Number>(scaffold: &Scaffold<N>) -> Candidates {
     for (p, kind) in scaffold.kinds.iter().enumerate() {
         if !matches!(kind, PlaneKind::Region(_)) {
             continue;
+        }
+        if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            return Err(ScaffoldError::TimeLimit);
         }
         let plane = PlaneId(p as u32);
         let edges: Vec<EdgeId> = scaffold.lines_of_plane[p]
@@ -115,7 +130,7 @@ pub fn arrange<N: Number>(scaffold: &Scaffold<N>) -> Candidates {
         fan.sort_unstable();
         fan.dedup();
     }
-    candidates
+    Ok(candidates)
 }
 
 fn edges_by_line<N: Number>(scaffold: &Scaffold<N>) -> Vec<Vec<EdgeId>> {

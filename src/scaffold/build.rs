@@ -15,8 +15,27 @@ pub fn build_scaffold<N: Number>(
     input: &ScaffoldInput<N>,
     params: &ScaffoldParams,
 ) -> Result<Scaffold<N>, ScaffoldError> {
+    build_scaffold_within(input, params, None)
+}
+
+/// As [`build_scaffold`], giving up with [`ScaffoldError::TimeLimit`] once
+/// `deadline` has passed (checked before each line and each plane's
+/// cross-splits).
+///
+/// # Errors
+/// As [`build_scaffold`], and [`ScaffoldError::TimeLimit`].
+pub fn build_scaffold_within<N: Number>(
+    input: &ScaffoldInput<N>,
+    params: &ScaffoldParams,
+    deadline: Option<std::time::Instant>,
+) -> Result<Scaffold<N>, ScaffoldError> {
+    let check = || match deadline {
+        Some(d) if std::time::Instant::now() >= d => Err(ScaffoldError::TimeLimit),
+        _ => Ok(()),
+    };
     if params.extent == Extent::Local {
-        return crate::partition::partition(input, params).map(|(scaffold, _, _)| scaffold);
+        return crate::partition::partition_within(input, params, deadline)
+            .map(|(scaffold, _, _)| scaffold);
     }
     validate(input, params)?;
     // 1. The enlarged box and all planes.
@@ -26,6 +45,7 @@ pub fn build_scaffold<N: Number>(
     let mut builder = Builder::new(input, bounding_box, exact_box);
     // 2. Lines of the chosen plane pairs, coincident lines merged.
     for [a, b] in plane_pairs(input, params) {
+        check()?;
         builder.add_line(a, b);
     }
     builder.complete_line_planes();
@@ -38,6 +58,7 @@ pub fn build_scaffold<N: Number>(
     }
     // 4. Cross-splits, one pass over each region plane.
     for a in 0..input.planes.len() {
+        check()?;
         builder.cross_split(PlaneId(a as u32));
     }
     // 5. Edges between consecutive vertices of each line.

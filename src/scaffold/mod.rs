@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 use crate::exact::{ExactPlane, ExactPoint, Line, Number};
 use crate::partition::Zone;
 
-pub use build::build_scaffold;
+pub use build::{build_scaffold, build_scaffold_within};
 pub(crate) use build::{enlarged_box, validate};
 
 /// Index of a plane of the scaffold: region planes first, then the six box planes.
@@ -204,8 +204,9 @@ pub enum ScaffoldError {
     /// An adjacency pair names a plane that does not exist.
     #[error("adjacency names plane {0}, but there are {1} planes")]
     UnknownPlane(u32, usize),
-    /// The time limit passed while the partition was built.
-    #[error("the time limit passed while the partition was built")]
+    /// The time limit passed while the scaffold, its arrangements or the
+    /// partition were built.
+    #[error("the time limit passed while the scaffold was built")]
     TimeLimit,
     /// The zones do not match the planes: give one per region plane, or none.
     #[error("{0} zones given for {1} planes: give one per plane, or none")]
