@@ -39,9 +39,11 @@ test: deps
 	$(CARGO) test --doc --all-features
 	$(CARGO) test --lib --no-default-features --features num-rational exact::
 
-# The property tests of simplify with many random cases (docs/robustness.md).
+# The property tests of simplify with many random cases, and 500 hostile
+# inputs through info and simplify (docs/robustness.md).
 test-long: deps
 	PROPTEST_CASES=256 $(CARGO) test --release --features testing --test simplify_properties -- --nocapture
+	$(CARGO) test --release --test hostile -- --ignored --nocapture
 
 # Regenerates the fuzz corpus, fuzz/corpus/ (tests/fuzz_corpus.rs).
 fuzz-corpus:

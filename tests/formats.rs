@@ -13,7 +13,10 @@ fn coordinate() -> impl Strategy<Value = f64> {
     prop_oneof![
         -1e3..1e3f64,
         (-1e6..1e6f64).prop_map(|x| x.round() + 0.25),
-        prop::num::f64::NORMAL | prop::num::f64::SUBNORMAL | prop::num::f64::ZERO,
+        // Readers refuse coordinates beyond mesh::COORDINATE_LIMIT.
+        (prop::num::f64::NORMAL | prop::num::f64::SUBNORMAL | prop::num::f64::ZERO)
+            .prop_filter("within the coordinate limit", |x| x.abs()
+                <= mesh::COORDINATE_LIMIT),
     ]
 }
 

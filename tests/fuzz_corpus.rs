@@ -15,6 +15,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 
 use common::Rng;
+use common::mutate::mutate;
 use fuzz_body::TARGETS;
 use structura::mesh::{PlyEncoding, PolygonMesh, VertexId, WriteOptions, write_mesh_with};
 use structura::synth::{Kind, SynthParams, generate};
@@ -78,89 +79,6 @@ fn the_corpus_kept_crashes_and_shared_seeds_replay_without_panics() {
         }
     }
     assert!(failures.is_empty(), "panics:\n{}", failures.join("\n"));
-}
-
-/// Number tokens that readers must refuse or take.
-const NUMBERS: [&str; 14] = [
-    "nan",
-    "inf",
-    "-inf",
-    "1e309",
-    "-0",
-    "-1",
-    "4294967295",
-    "4294967296",
-    "18446744073709551616",
-    "0x10",
-    "3.",
-    ".5e-400",
-    "1e-320",
-    "99999999999",
-];
-
-/// A mutated copy of `bytes` (`other` is a second seed to splice with).
-fn mutate(bytes: &[u8], other: &[u8], rng: &mut Rng) -> (String, Vec<u8>) {
-    match rng.below(5) {
-        0 => replace_number(bytes, rng),
-        1 => {
-            let (a, b) = (rng.below(bytes.len() + 1), rng.below(other.len() + 1));
-            let mut out = bytes[..a].to_vec();
-            out.extend_from_slice(&other[b..]);
-            (format!("splice at {a} / {b}"), out)
-        }
-        2 | 3 => edit_line(bytes, rng),
-        _ => {
-            let mut out = bytes.to_vec();
-            let at = rng.below(out.len().saturating_sub(3));
-            let word: [u8; 4] = [u32::MAX, 0, 0x7fc0_0000, 0x8000_0000][rng.below(4)].to_le_bytes();
-            let end = (at + 4).min(out.len());
-            out[at..end].copy_from_slice(&word[..end - at]);
-            (format!("word at {at}"), out)
-        }
-    }
-}
-
-/// The `k`-th run of ASCII digits replaced by one of [`NUMBERS`].
-fn replace_number(bytes: &[u8], rng: &mut Rng) -> (String, Vec<u8>) {
-    let starts: Vec<usize> = (0..bytes.len())
-        .filter(|&i| bytes[i].is_ascii_digit() && (i == 0 || !bytes[i - 1].is_ascii_digit()))
-        .collect();
-    if starts.is_empty() {
-        return ("unchanged".into(), bytes.to_vec());
-    }
-    let at = starts[rng.below(starts.len())];
-    let end = (at..bytes.len())
-        .find(|&i| !bytes[i].is_ascii_digit())
-        .unwrap_or(bytes.len());
-    let number = NUMBERS[rng.below(NUMBERS.len())];
-    let mut out = bytes[..at].to_vec();
-    out.extend_from_slice(number.as_bytes());
-    out.extend_from_slice(&bytes[end..]);
-    (format!("number at {at} -> {number}"), out)
-}
-
-/// A line deleted, doubled or swapped with another.
-fn edit_line(bytes: &[u8], rng: &mut Rng) -> (String, Vec<u8>) {
-    let mut lines: Vec<&[u8]> = bytes.split_inclusive(|&b| b == b'\n').collect();
-    if lines.is_empty() {
-        return ("unchanged".into(), bytes.to_vec());
-    }
-    let (i, j) = (rng.below(lines.len()), rng.below(lines.len()));
-    let what = match rng.below(3) {
-        0 => {
-            lines.remove(i);
-            format!("line {i} deleted")
-        }
-        1 => {
-            lines.insert(i, lines[i]);
-            format!("line {i} doubled")
-        }
-        _ => {
-            lines.swap(i, j);
-            format!("lines {i} and {j} swapped")
-        }
-    };
-    (what, lines.concat())
 }
 
 /// Mutations per seed: the large shared meshes get fewer.

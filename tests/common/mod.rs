@@ -4,6 +4,8 @@
 
 #![allow(dead_code)]
 
+pub mod mutate;
+
 use std::collections::{BTreeSet, HashMap};
 
 use structura::exact::{ExactPlane, ExactPoint, Number};

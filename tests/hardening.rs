@@ -1,0 +1,399 @@
+//! Hostile inputs and careless command lines (docs/robustness.md): one test
+//! per way the binary used to abort, panic, run without end or leave a
+//! file behind. Each says what it used to do.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use structura::mesh::{RingWalker, Topology, TriangleMesh, VertexId};
+
+fn structura(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_structura"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn fixture(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fixtures")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+fn stderr(run: &Output) -> String {
+    String::from_utf8_lossy(&run.stderr).into_owned()
+}
+
+fn files_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// The OFF fixture `name` with the x coordinate of its first vertex replaced.
+fn with_first_x(dir: &Path, name: &str, x: &str) -> PathBuf {
+    let text = std::fs::read_to_string(fixture(name)).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    let first = lines
+        .iter()
+        .position(|l| l.split_whitespace().count() == 3 && !l.starts_with("OFF"))
+        .unwrap();
+    // The counts line also has three numbers: the vertex lines follow it.
+    let vertex = first + 1;
+    let mut coordinates: Vec<&str> = lines[vertex].split_whitespace().collect();
+    coordinates[0] = x;
+    lines[vertex] = coordinates.join(" ");
+    let path = dir.join(format!("outlier-{x}.off"));
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    path
+}
+
+/// Item 1: a vertex at x = −1e30 made Clp abort the process (exit 134,
+/// "Assertion `fabs(obj[i]) < 1.0e25' failed"); the objective is now
+/// scaled before the solver sees it, and the outlier gives the same clean
+/// "no model" (exit 4) as outliers of 1e12 do.
+#[test]
+fn an_outlier_vertex_is_a_clean_error_not_a_solver_abort() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = tempfile::tempdir().unwrap();
+    for x in ["-1e30", "1e12"] {
+        let input = with_first_x(dir.path(), "noisy-gable.off", x);
+        let model = out.path().join("m.obj");
+        let run = structura(&[
+            "simplify",
+            "-q",
+            input.to_str().unwrap(),
+            "-o",
+            model.to_str().unwrap(),
+        ]);
+        assert!(
+            matches!(run.status.code(), Some(0 | 4)),
+            "x = {x}: {:?} {}",
+            run.status,
+            stderr(&run)
+        );
+        if run.status.code() == Some(4) {
+            assert!(files_in(out.path()).is_empty(), "x = {x}");
+        }
+    }
+}
+
+/// Items 2 and 8: output paths are checked before the input is read (the
+/// input here does not exist, so a late check would give exit 3), and the
+/// model and report are put in place together. `-o d/m.obj --report
+/// d/nodir/r.json` used to exit 1 with `m.obj` written; `-o x.json
+/// --report x.json` exited 0 with the report over the model; `-o m.stl`
+/// failed after the whole run, naming a temporary file.
+#[test]
+fn bad_output_paths_are_usage_errors_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::create_dir(d.join("folder.obj")).unwrap();
+    let p = |name: &str| d.join(name).display().to_string();
+    let cases: [(Vec<String>, &str); 8] = [
+        (vec!["-o".into(), p("m.stl")], ".json (CityJSON)"),
+        (vec!["-o".into(), p("m.txt")], ".off, .obj, .ply"),
+        (vec!["-o".into(), p("m")], "extension"),
+        (vec!["-o".into(), p("nodir/m.obj")], "folder does not exist"),
+        (
+            vec![
+                "-o".into(),
+                p("m.obj"),
+                "--report".into(),
+                p("nodir/r.json"),
+            ],
+            "folder does not exist",
+        ),
+        (
+            vec!["-o".into(), p("x.json"), "--report".into(), p("x.json")],
+            "both as the model",
+        ),
+        (vec!["-o".into(), p("folder.obj")], "is a folder"),
+        (
+            vec!["-o".into(), p("m.obj"), "--report".into(), p("folder.obj")],
+            "is a folder",
+        ),
+    ];
+    for (outputs, says) in cases {
+        let mut args = vec!["simplify", "/no/such/input.off"];
+        args.extend(outputs.iter().map(String::as_str));
+        let run = structura(&args);
+        let message = stderr(&run);
+        assert_eq!(run.status.code(), Some(2), "{args:?}: {message}");
+        assert!(message.contains(says), "{args:?}: {message}");
+        assert!(!message.contains(".structura-"), "{message}");
+        assert_eq!(files_in(d), ["folder.obj"], "{args:?}");
+    }
+}
+
+/// Runs structura with standard output a pipe whose reading end is closed
+/// before it prints anything.
+fn with_closed_stdout(args: &[&str]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_structura"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    child.wait_with_output().unwrap()
+}
+
+/// Item 3: a closed standard output (`structura info --json F | head -1`)
+/// panicked with exit 101, and `synth … --truth T | true` panicked after
+/// the mesh and before the truth. Now every file is written before
+/// anything is printed, and a closed output ends the run quietly.
+#[test]
+fn a_closed_standard_output_ends_the_run_quietly_with_every_file_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |name: &str| dir.path().join(name).display().to_string();
+    let runs: [Vec<String>; 3] = [
+        vec!["info".into(), "--json".into(), fixture("noisy-gable.off")],
+        vec![
+            "synth".into(),
+            "--kind".into(),
+            "hip".into(),
+            "-o".into(),
+            p("hip.off"),
+            "--truth".into(),
+            p("hip.json"),
+            "--model".into(),
+            p("hip-true.obj"),
+        ],
+        vec![
+            "simplify".into(),
+            fixture("noisy-gable.off"),
+            "-o".into(),
+            p("gable.obj"),
+            "--report".into(),
+            p("gable.json"),
+        ],
+    ];
+    for args in &runs {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let run = with_closed_stdout(&args);
+        assert_eq!(run.status.code(), Some(0), "{args:?}: {}", stderr(&run));
+        assert!(!stderr(&run).contains("panicked"), "{}", stderr(&run));
+    }
+    assert_eq!(
+        files_in(dir.path()),
+        [
+            "gable.json",
+            "gable.obj",
+            "hip-true.obj",
+            "hip.json",
+            "hip.off"
+        ]
+    );
+}
+
+/// Item 4: coordinates beyond about 1.4e154 were read and then failed with
+/// exit 1, "plane 0 is not finite or has a zero normal", naming no file.
+/// They are now refused at reading, with the file and line.
+#[test]
+fn coordinates_beyond_the_limit_are_refused_at_reading_with_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = with_first_x(dir.path(), "noisy-gable.off", "1e155");
+    let out = dir.path().join("m.obj");
+    for args in [
+        vec!["info", input.to_str().unwrap()],
+        vec![
+            "simplify",
+            input.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ],
+    ] {
+        let run = structura(&args);
+        let message = stderr(&run);
+        assert_eq!(run.status.code(), Some(3), "{message}");
+        assert!(
+            message.contains("outlier-1e155.off:line 3:") && message.contains("1e155"),
+            "{message}"
+        );
+    }
+    assert!(!out.exists());
+    // Just inside the limit the coordinate is read (whatever the model).
+    let near = with_first_x(dir.path(), "noisy-gable.off", "1e99");
+    assert!(
+        structura(&["info", near.to_str().unwrap()])
+            .status
+            .success()
+    );
+}
+
+/// Item 5: `synth --edge-length 1e-9`, or a CityJSON model in millimetres
+/// read as metres, meshed for minutes with growing memory. The dense
+/// mesh's size is now estimated first and refused past `--max-faces`.
+#[test]
+fn synth_refuses_a_dense_mesh_past_its_face_limit_before_meshing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("m.off");
+    let run = structura(&[
+        "synth",
+        "--edge-length",
+        "1e-9",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let message = stderr(&run);
+    assert_eq!(run.status.code(), Some(3), "{message}");
+    assert!(message.contains("--max-faces"), "{message}");
+    // The default gable has about 4,000 triangles: a limit of 1,000
+    // refuses it, one of 10,000 does not.
+    let run = structura(&["synth", "--max-faces", "1000", "-o", out.to_str().unwrap()]);
+    assert_eq!(run.status.code(), Some(3), "{}", stderr(&run));
+    assert!(!out.exists());
+    let run = structura(&["synth", "--max-faces", "10000", "-o", out.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
+}
+
+/// A cylinder of `n` sides whose caps are fans from one centre vertex, as
+/// CAD exports make them.
+fn fan_cylinder(n: u32) -> TriangleMesh {
+    let mut positions = Vec::new();
+    for z in [0.0, 3.0] {
+        for i in 0..n {
+            let a = std::f64::consts::TAU * f64::from(i) / f64::from(n);
+            positions.push([5.0 * a.cos(), 5.0 * a.sin(), z]);
+        }
+    }
+    positions.extend([[0.0, 0.0, 0.0], [0.0, 0.0, 3.0]]);
+    let (bottom, top) = (2 * n, 2 * n + 1);
+    let mut triangles = Vec::new();
+    for i in 0..n {
+        let j = (i + 1) % n;
+        triangles.extend([
+            [i, j, n + j],
+            [i, n + j, n + i],
+            [bottom, j, i],
+            [top, n + i, n + j],
+        ]);
+    }
+    TriangleMesh {
+        positions,
+        triangles: triangles.into_iter().map(|t| t.map(VertexId)).collect(),
+    }
+}
+
+/// Item 6: planarity's k-rings held the whole fan next to a fan's centre,
+/// so its cost grew with the square of the valence (a cylinder of 20,000
+/// sides took 7.9 s in planarity). Rings are now capped, so a rim vertex's
+/// ring is bounded whatever the fan; the segmentation of the cylinder
+/// still finds its two caps (timings: docs/benchmarks.md).
+#[test]
+fn rings_next_to_a_fan_centre_are_bounded_and_the_caps_still_segment() {
+    let mesh = fan_cylinder(20_000);
+    let topology = Topology::new(&mesh);
+    let mut walker = RingWalker::new(&topology);
+    let (mut full, mut capped) = (Vec::new(), Vec::new());
+    walker.vertex_ring(&topology, &[VertexId(0)], 3, &mut full);
+    let cap = structura::planarity::MAX_RING_VERTICES;
+    walker.vertex_ring_at_most(&topology, &[VertexId(0)], 3, cap, &mut capped);
+    assert!(full.len() > 20_000, "{}", full.len());
+    assert_eq!(capped.len(), cap);
+    assert_eq!(capped, full[..cap]);
+
+    let analysis =
+        structura::structure::analyse(&mesh, &structura::params::Params::default()).unwrap();
+    let horizontal = analysis
+        .structure
+        .planes
+        .iter()
+        .filter(|p| p.normal[2].abs() > 0.999)
+        .count();
+    assert_eq!(horizontal, 2, "{:?}", analysis.structure.planes);
+}
+
+/// Item 7: with the box or vertices extent, the scaffold and the
+/// arrangements ran to the end whatever the time limit; they now stop at
+/// the deadline (the partition of the local extent already did).
+#[test]
+fn the_scaffold_and_arrangements_stop_at_a_passed_deadline() {
+    use structura::arrangement::{arrange, arrange_within};
+    use structura::scaffold::{Extent, ScaffoldError, build_scaffold, build_scaffold_within};
+    let house = structura::synth::generate(&structura::synth::SynthParams {
+        kind: structura::synth::Kind::Hip,
+        ..Default::default()
+    })
+    .unwrap();
+    let params = structura::params::Params::default();
+    let analysis = structura::structure::analyse(&house.mesh, &params).unwrap();
+    let input = structura::simplify::scaffold_input(&house.mesh, &analysis, &params)
+        .unwrap()
+        .0;
+    let passed = Some(std::time::Instant::now());
+    for extent in [Extent::Box, Extent::Vertices, Extent::Local] {
+        let scaffold_params = structura::scaffold::ScaffoldParams {
+            extent,
+            ..params.scaffold
+        };
+        assert!(matches!(
+            build_scaffold_within(&input, &scaffold_params, passed),
+            Err(ScaffoldError::TimeLimit)
+        ));
+        let scaffold = build_scaffold(&input, &scaffold_params).unwrap();
+        if extent != Extent::Local {
+            assert!(matches!(
+                arrange_within(&scaffold, passed),
+                Err(ScaffoldError::TimeLimit)
+            ));
+            let later = Some(std::time::Instant::now() + std::time::Duration::from_secs(3600));
+            assert_eq!(
+                arrange_within(&scaffold, later).unwrap().faces.len(),
+                arrange(&scaffold).faces.len()
+            );
+        }
+    }
+}
+
+/// Item 9: raw bytes of a file reached the terminal in error messages,
+/// an OBJ starting with a UTF-8 byte-order mark was refused, and a `.stl`
+/// linked to `/dev/zero` was read until the memory ran out.
+#[test]
+fn messages_escape_the_files_bytes_a_bom_is_skipped_and_endless_input_is_bounded() {
+    let dir = tempfile::tempdir().unwrap();
+    let escape = dir.path().join("escape.off");
+    std::fs::write(
+        &escape,
+        b"OFF\n3 1 0\n0 0 0\n1 \x1b[31mred 0\n0 1 0\n3 0 1 2\n",
+    )
+    .unwrap();
+    let run = structura(&["info", escape.to_str().unwrap()]);
+    assert_eq!(run.status.code(), Some(3));
+    assert!(!run.stderr.contains(&0x1b), "{:?}", stderr(&run));
+    assert!(stderr(&run).contains("\\u{1b}[31mred"), "{}", stderr(&run));
+
+    let bom = dir.path().join("bom.obj");
+    let mut file = std::fs::File::create(&bom).unwrap();
+    file.write_all(b"\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+        .unwrap();
+    drop(file);
+    let run = structura(&["info", "--json", bom.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
+
+    #[cfg(unix)]
+    {
+        let zero = dir.path().join("zero.stl");
+        std::os::unix::fs::symlink("/dev/zero", &zero).unwrap();
+        let out = dir.path().join("m.obj");
+        let run = structura(&[
+            "simplify",
+            zero.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--max-faces",
+            "1000",
+        ]);
+        let message = stderr(&run);
+        assert_eq!(run.status.code(), Some(3), "{message}");
+        assert!(message.contains("stream or device"), "{message}");
+        assert!(!out.exists());
+    }
+}
