@@ -397,3 +397,39 @@ fn messages_escape_the_files_bytes_a_bom_is_skipped_and_endless_input_is_bounded
         assert!(!out.exists());
     }
 }
+
+/// Item 10: each earcut triangle was turned on its own to agree with the
+/// polygon's normal, so a sliver whose rounded area had the wrong sign was
+/// flipped and the polygon read back "oriented no". This hexagon (a
+/// tilted, nearly collinear run of corners far from the origin, found by a
+/// random search that hit 3,168 such cases in 200,000) gave the triangles
+/// (1 3 4) and (1 3 2), which share the edge 1 → 3 in one direction.
+#[test]
+fn a_polygon_with_a_sliver_ear_triangulates_consistently_oriented() {
+    use structura::mesh::{MeshReport, PolygonMesh, clean};
+    let positions = vec![
+        [483365.8426096977, 241682.92130484886, 10.0],
+        [483367.7494959279, 241682.96067052378, 9.901184498601987],
+        [483368.28503773414, 241682.9717262251, 9.873432537699241],
+        [483368.8379532798, 241682.98314058917, 9.844780263637217],
+        [483368.89364770934, 241682.61362570152, 10.772334509123027],
+        [483365.8983041273, 241682.5517899612, 10.92755424548581],
+    ];
+    let mut polygon = PolygonMesh {
+        positions,
+        ..PolygonMesh::default()
+    };
+    polygon.push_face((0..6).map(VertexId));
+    let cleaned = clean(&polygon).unwrap();
+    let mut directed = std::collections::HashSet::new();
+    for t in &cleaned.mesh.triangles {
+        for i in 0..3 {
+            assert!(
+                directed.insert((t[i], t[(i + 1) % 3])),
+                "{:?}",
+                cleaned.mesh.triangles
+            );
+        }
+    }
+    assert!(MeshReport::new(&cleaned.mesh, &cleaned.counts).consistently_oriented);
+}

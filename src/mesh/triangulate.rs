@@ -2,8 +2,9 @@
 //!
 //! A polygon is projected onto the coordinate plane that drops the largest
 //! component of its Newell normal and cut into triangles by earcut, which
-//! handles non-convex polygons. Each triangle is then turned to agree with
-//! the Newell normal, so the polygon's orientation is kept. Polygons with a
+//! handles non-convex polygons. The triangulation is then turned as a whole
+//! to agree with the Newell normal, so the polygon's orientation is kept
+//! (slivers included, whose own rounded area may have either sign). Polygons with a
 //! zero Newell normal (fully degenerate) fall back to a fan; hygiene then
 //! drops the degenerate triangles it yields.
 
@@ -47,9 +48,18 @@ impl Triangulator {
             fan(face, triangles);
             return;
         }
+        // Earcut's triangles all turn the same way, so the triangulation is
+        // turned as a whole, by the sign of its total area along the
+        // normal: turning each triangle on its own flips slivers whose
+        // rounded area has the wrong sign, and breaks the orientation.
+        let corners = |t: &[u32]| [t[0], t[1], t[2]].map(|i| face[i as usize]);
+        let turn: f64 = self
+            .out
+            .chunks_exact(3)
+            .map(|t| cross_dot(positions, corners(t), normal))
+            .sum();
         for t in self.out.chunks_exact(3) {
-            let [a, b, c] = [t[0], t[1], t[2]].map(|i| face[i as usize]);
-            let turn = cross_dot(positions, [a, b, c], normal);
+            let [a, b, c] = corners(t);
             triangles.push(if turn < 0.0 { [a, c, b] } else { [a, b, c] });
         }
     }
