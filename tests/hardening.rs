@@ -433,3 +433,94 @@ fn a_polygon_with_a_sliver_ear_triangulates_consistently_oriented() {
     }
     assert!(MeshReport::new(&cleaned.mesh, &cleaned.counts).consistently_oriented);
 }
+
+/// The CityJSON document of `mesh` simplified at the defaults.
+fn cityjson_of(mesh: &TriangleMesh, dir: &Path) -> serde_json::Value {
+    let r = structura::simplify::simplify(mesh, &structura::params::Params::default()).unwrap();
+    assert!(r.certificate.is_valid());
+    let path = dir.join("m.city.json");
+    structura::assembly::cityjson::write_cityjson(&path, &r.scaffold, &r.assembled, "m", None)
+        .unwrap();
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// How many surfaces of each semantic type each solid of `doc` has.
+fn surface_types(doc: &serde_json::Value) -> Vec<std::collections::BTreeMap<String, usize>> {
+    let mut solids = Vec::new();
+    for object in doc["CityObjects"].as_object().unwrap().values() {
+        for geometry in object["geometry"].as_array().into_iter().flatten() {
+            let semantics = &geometry["semantics"];
+            let names: Vec<&str> = semantics["surfaces"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|s| s["type"].as_str().unwrap())
+                .collect();
+            let mut counts = std::collections::BTreeMap::new();
+            for v in semantics["values"][0].as_array().unwrap() {
+                *counts
+                    .entry(names[v.as_u64().unwrap() as usize].to_string())
+                    .or_default() += 1;
+            }
+            solids.push(counts);
+        }
+    }
+    solids
+}
+
+/// Item 11: the bottom of a closed noisy building was labelled
+/// OuterCeilingSurface (15 of 15 round trips at σ = 0.05), because the
+/// rule wanted the whole polygon within 1 mm of the lowest height; and a
+/// part standing on higher ground had no GroundSurface. Ground is now
+/// told by the plane that carries each part's lowest corner.
+#[test]
+fn noisy_bottoms_and_parts_on_higher_ground_are_ground_surfaces() {
+    use structura::synth::{Kind, SynthParams, generate};
+    let dir = tempfile::tempdir().unwrap();
+    for (kind, seed) in [(Kind::Gable, 1), (Kind::Hip, 2), (Kind::LGable, 3)] {
+        let house = generate(&SynthParams {
+            kind,
+            seed,
+            noise: 0.05,
+            ..SynthParams::default()
+        })
+        .unwrap();
+        let solids = surface_types(&cityjson_of(&house.mesh, dir.path()));
+        assert_eq!(solids.len(), 1);
+        assert_eq!(
+            solids[0].get("GroundSurface"),
+            Some(&1),
+            "{kind:?}: {solids:?}"
+        );
+        assert_eq!(solids[0].get("OuterCeilingSurface"), None, "{kind:?}");
+    }
+    // Two boxes 40 m apart, the second standing 6 m higher: two parts,
+    // each with its ground.
+    let boxes: Vec<TriangleMesh> = [[0.0, 0.0, 0.0], [40.0, 0.0, 6.0]]
+        .into_iter()
+        .map(|translate| {
+            generate(&SynthParams {
+                kind: Kind::Box,
+                noise: 0.02,
+                translate,
+                ..SynthParams::default()
+            })
+            .unwrap()
+            .mesh
+        })
+        .collect();
+    let mut both = boxes[0].clone();
+    let offset = both.positions.len() as u32;
+    both.positions.extend(&boxes[1].positions);
+    both.triangles.extend(
+        boxes[1]
+            .triangles
+            .iter()
+            .map(|t| t.map(|v| VertexId(v.0 + offset))),
+    );
+    let solids = surface_types(&cityjson_of(&both, dir.path()));
+    assert_eq!(solids.len(), 2, "{solids:?}");
+    for solid in &solids {
+        assert_eq!(solid.get("GroundSurface"), Some(&1), "{solids:?}");
+    }
+}

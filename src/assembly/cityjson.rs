@@ -19,9 +19,9 @@
 //! (where four planes nearly meet in a point) are written once, and a
 //! polygon narrower than the scale is left out. Surfaces are classified
 //! by their plane's normal: upward (`n_z ≥ 0.17`, slopes under 80°) is
-//! `RoofSurface`; downward at the model's lowest height (within the scale)
-//! is `GroundSurface`, elsewhere `OuterCeilingSurface`; the rest
-//! `WallSurface`. The shell is oriented outwards, as CityJSON requires.
+//! `RoofSurface`; downward on a plane that carries the lowest corner of
+//! its component (house or part) is `GroundSurface`, on other planes
+//! `OuterCeilingSurface`; the rest `WallSurface`. The shell is oriented outwards, as CityJSON requires.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -32,7 +32,7 @@ use serde_json::json;
 use super::Assembled;
 use crate::exact::Number;
 use crate::mesh::{StagedFile, WriteError, WriteErrorKind, stage_bytes};
-use crate::scaffold::{PointId, Scaffold};
+use crate::scaffold::{PlaneId, PointId, Scaffold};
 
 /// The `transform` scale of written CityJSON: 1 mm for models in metres.
 pub const CITYJSON_SCALE: f64 = 0.001;
@@ -194,13 +194,9 @@ fn document<N: Number>(
         .iter()
         .map(|p| [0, 1, 2].map(|i| ((p[i] - lowest[i]) / CITYJSON_SCALE).round() as i64))
         .collect();
-    let values: Vec<usize> = assembled
-        .polygons
-        .iter()
-        .map(|p| semantic(scaffold, p, &positions, &index, lowest[2]))
-        .collect();
-    let (surfaces, vertices) = weld(&surfaces, &vertices);
     let (component, count) = components(assembled);
+    let values = semantics(scaffold, assembled, &component, &positions, &index);
+    let (surfaces, vertices) = weld(&surfaces, &vertices);
     let solid = |c: usize| {
         let mine = |i: &usize| component[*i] == c && surfaces[*i].is_some();
         let shell: Vec<_> = (0..surfaces.len())
@@ -309,16 +305,68 @@ fn weld(surfaces: &[Rings], vertices: &[[i64; 3]]) -> (Vec<Option<Rings>>, Vec<[
     (welded, kept)
 }
 
-/// 0 roof, 1 wall, 2 ground, 3 outer ceiling (indices into the semantic surfaces).
-fn semantic<N: Number>(
+/// Each polygon's semantic surface: 0 roof, 1 wall, 2 ground, 3 outer
+/// ceiling (indices into the semantic surfaces). Downward polygons are
+/// ground on the planes that carry their component's lowest corner (so
+/// a noisy, slightly tilted floor is ground whole, and a part standing on
+/// higher ground has its own), outer ceiling elsewhere.
+fn semantics<N: Number>(
+    scaffold: &Scaffold<N>,
+    assembled: &Assembled,
+    component: &[usize],
+    positions: &[[f64; 3]],
+    index: &HashMap<PointId, usize>,
+) -> Vec<usize> {
+    let height = |v: &PointId| positions[index[v]][2];
+    let mut lowest: HashMap<usize, f64> = HashMap::new();
+    for (p, &c) in assembled.polygons.iter().zip(component) {
+        let low = p.outer.iter().map(height).fold(f64::INFINITY, f64::min);
+        let entry = lowest.entry(c).or_insert(f64::INFINITY);
+        *entry = entry.min(low);
+    }
+    let nz: Vec<f64> = assembled
+        .polygons
+        .iter()
+        .map(|p| outward_nz(scaffold, p, positions, index))
+        .collect();
+    let ground: std::collections::HashSet<(usize, PlaneId)> = assembled
+        .polygons
+        .iter()
+        .zip(component)
+        .zip(&nz)
+        .filter(|((p, c), nz)| {
+            **nz <= -ROOF_MIN_NZ && p.outer.iter().any(|v| height(v) == lowest[c])
+        })
+        .map(|((p, &c), _)| (c, p.plane))
+        .collect();
+    assembled
+        .polygons
+        .iter()
+        .zip(component)
+        .zip(nz)
+        .map(|((p, &c), nz)| {
+            if nz >= ROOF_MIN_NZ {
+                0
+            } else if nz > -ROOF_MIN_NZ {
+                1
+            } else if ground.contains(&(c, p.plane)) {
+                2
+            } else {
+                3
+            }
+        })
+        .collect()
+}
+
+/// The vertical component of a polygon's outward unit normal: its plane's
+/// normal, turned to the polygon's orientation (which may be opposite).
+fn outward_nz<N: Number>(
     scaffold: &Scaffold<N>,
     p: &super::OutputPolygon,
     positions: &[[f64; 3]],
-    index: &std::collections::HashMap<PointId, usize>,
-    lowest: f64,
-) -> usize {
+    index: &HashMap<PointId, usize>,
+) -> f64 {
     let (normal, _) = scaffold.planes[p.plane.index()].to_f64();
-    // The polygon's orientation may be opposite to its plane's.
     let ring: Vec<[f64; 3]> = p.outer.iter().map(|v| positions[index[v]]).collect();
     let mut newell = [0.0; 3];
     for k in 0..ring.len() {
@@ -328,15 +376,7 @@ fn semantic<N: Number>(
         newell[2] += (a[0] - b[0]) * (a[1] + b[1]);
     }
     let dot = normal[0] * newell[0] + normal[1] * newell[1] + normal[2] * newell[2];
-    let nz = if dot < 0.0 { -normal[2] } else { normal[2] };
-    let top = ring.iter().map(|q| q[2]).fold(f64::NEG_INFINITY, f64::max);
-    if nz >= ROOF_MIN_NZ {
-        0
-    } else if nz <= -ROOF_MIN_NZ {
-        if top - lowest <= CITYJSON_SCALE { 2 } else { 3 }
-    } else {
-        1
-    }
+    if dot < 0.0 { -normal[2] } else { normal[2] }
 }
 
 #[cfg(test)]
