@@ -233,6 +233,31 @@ impl Params {
                 coplanar.is_finite() && coplanar >= 0.0,
                 ">= 0 and finite",
             ),
+            (
+                "selection.lambda_fitting",
+                self.selection.lambda_fitting,
+                (0.0..=1.0).contains(&self.selection.lambda_fitting),
+                "in [0, 1]",
+            ),
+            (
+                "selection.lambda_coverage",
+                self.selection.lambda_coverage,
+                (0.0..=1.0).contains(&self.selection.lambda_coverage),
+                "in [0, 1]",
+            ),
+            (
+                "selection.lambda_complexity",
+                self.selection.lambda_complexity,
+                (0.0..=1.0).contains(&self.selection.lambda_complexity),
+                "in [0, 1]",
+            ),
+            (
+                "selection.time_limit_seconds",
+                self.selection.time_limit_seconds,
+                self.selection.time_limit_seconds.is_finite()
+                    && self.selection.time_limit_seconds > 0.0,
+                "> 0 and finite",
+            ),
         ];
         match checks.into_iter().find(|c| !c.2) {
             Some((name, value, _, expected)) => Err(ParamsError::OutOfRange {

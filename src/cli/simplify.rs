@@ -75,6 +75,15 @@ pub struct SimplifyArgs {
     /// written and flagged; before, the run stops with exit code 5.
     #[arg(long, value_name = "SECONDS")]
     time_limit: Option<f64>,
+    /// λ_f, weight of data fitting in face selection, in [0, 1] (default 0.43).
+    #[arg(long, value_name = "WEIGHT")]
+    lambda_fitting: Option<f64>,
+    /// λ_c, weight of coverage (area not covered by the input), in [0, 1] (default 0.27).
+    #[arg(long, value_name = "WEIGHT")]
+    lambda_coverage: Option<f64>,
+    /// λ_m, weight of model complexity (sharp edges), in [0, 1] (default 0.30).
+    #[arg(long, value_name = "WEIGHT")]
+    lambda_complexity: Option<f64>,
     /// Refuse inputs of more faces (as stored, or triangles after hygiene)
     /// with exit code 3, before any heavy work (default: no limit).
     #[arg(long, value_name = "N")]
@@ -168,6 +177,11 @@ impl SimplifyArgs {
             }
             p.selection.time_limit_seconds = t;
         }
+        let s = &mut p.selection;
+        s.lambda_fitting = self.lambda_fitting.unwrap_or(s.lambda_fitting);
+        s.lambda_coverage = self.lambda_coverage.unwrap_or(s.lambda_coverage);
+        s.lambda_complexity = self.lambda_complexity.unwrap_or(s.lambda_complexity);
+        p.validate().map_err(|e| e.to_string())?;
         Ok(p)
     }
 }
