@@ -54,7 +54,8 @@ enum Command {
         a: PathBuf,
         /// The second mesh.
         b: PathBuf,
-        /// Samples per direction (default: the larger vertex count).
+        /// Samples per direction (default: the larger vertex count, or one per
+        /// (diagonal / 100)² of the larger surface area, whichever is more).
         #[arg(long)]
         samples: Option<usize>,
         /// Seed of the face samples.

@@ -8,7 +8,10 @@
 //! Reported per direction: maximum (the one-sided Hausdorff distance), mean
 //! and root mean square; and symmetric: the larger maximum, and mean and RMS
 //! over both directions' samples together. The sample count per direction
-//! is at least the larger mesh's vertex count (MeshLab's default).
+//! is at least the larger mesh's vertex count (MeshLab's default) and at
+//! least one sample per (diagonal / 100)² of the larger surface area
+//! ([`default_samples`]), so that two coarse models (LoD2 models have a
+//! few dozen vertices) are still sampled densely.
 
 use rayon::prelude::*;
 use rstar::{AABB, PointDistance, RTree, RTreeObject};
@@ -48,18 +51,19 @@ pub struct Distances {
 }
 
 /// The sampled distances between two meshes (see the module documentation).
-/// `samples` raises the per-direction sample count above the default; the
-/// seed fixes the face samples.
+/// `samples` sets the per-direction sample count (at least the larger
+/// vertex count, as every vertex is a sample; default [`default_samples`]);
+/// the seed fixes the face samples.
 pub fn distances(
     a: &TriangleMesh,
     b: &TriangleMesh,
     samples: Option<usize>,
     seed: u64,
 ) -> Distances {
-    let count = samples
-        .unwrap_or(0)
-        .max(a.positions.len())
-        .max(b.positions.len());
+    let count = match samples {
+        Some(n) => n.max(a.positions.len()).max(b.positions.len()),
+        None => default_samples(a, b),
+    };
     let a_to_b = one_sided(&sample(a, count, seed), b);
     let b_to_a = one_sided(&sample(b, count, seed.wrapping_add(1)), a);
     let n = (a_to_b.samples + b_to_a.samples) as f64;
@@ -74,6 +78,24 @@ pub fn distances(
         rms: (squares / n).sqrt(),
         diagonal: diagonal(a, b),
     }
+}
+
+/// The default sample count per direction: the larger vertex count, or
+/// one sample per (diagonal / 100)² of the larger surface area (at most
+/// 2,000,000), whichever is more.
+pub fn default_samples(a: &TriangleMesh, b: &TriangleMesh) -> usize {
+    let surface = |m: &TriangleMesh| {
+        (0..m.triangles.len())
+            .map(|f| area(&m.corners(crate::mesh::FaceId(f as u32))))
+            .sum::<f64>()
+    };
+    let cell = (diagonal(a, b) / 100.0).powi(2);
+    let by_area = if cell > 0.0 {
+        (surface(a).max(surface(b)) / cell).ceil().min(2e6) as usize
+    } else {
+        0
+    };
+    by_area.max(a.positions.len()).max(b.positions.len())
 }
 
 fn diagonal(a: &TriangleMesh, b: &TriangleMesh) -> f64 {
@@ -305,5 +327,17 @@ mod tests {
         let m = cube(0.0, 1.0);
         assert_eq!(sample(&m, 500, 9), sample(&m, 500, 9));
         assert_ne!(sample(&m, 500, 9), sample(&m, 500, 10));
+    }
+
+    #[test]
+    fn coarse_meshes_are_sampled_by_their_area() {
+        // Two cubes of 8 vertices each: the vertex count alone would give 8
+        // samples; the area (6 m² over a diagonal of 2.6 m) gives about 8,900.
+        let (a, b) = (cube(0.0, 1.0), cube(-0.5, 1.5));
+        let n = default_samples(&a, &b);
+        let expected = (24.0 / (diagonal(&a, &b) / 100.0).powi(2)).ceil() as usize;
+        assert_eq!(n, expected);
+        assert!(n > 1000, "{n}");
+        assert_eq!(distances(&a, &b, None, 1).a_to_b.samples, n);
     }
 }
