@@ -38,6 +38,8 @@ test: deps
 	$(CARGO) test --all-targets --all-features
 	$(CARGO) test --doc --all-features
 	$(CARGO) test --lib --no-default-features --features num-rational exact::
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps --no-default-features --features num-rational
 
 # The property tests of simplify with many random cases, and 500 hostile
 # inputs through info and simplify (docs/robustness.md).

@@ -45,6 +45,34 @@
 //! assert_eq!(report.euler_characteristic, 2);
 //! assert!((report.volume.unwrap() - 1.0).abs() < 1e-12);
 //! ```
+//!
+//! Simplifying a building and writing the model, as `structura simplify`
+//! does:
+//!
+//! ```
+//! use structura::assembly::cityjson::write_cityjson_to;
+//! use structura::mesh::{Format, PlyEncoding, write_mesh_to};
+//! use structura::params::Params;
+//! use structura::synth::{Kind, SynthParams, generate};
+//!
+//! // A dense, noisy hip-roofed house and its true model.
+//! let house = generate(&SynthParams { kind: Kind::Hip, noise: 0.02, ..SynthParams::default() })?;
+//! let result = structura::simplify::simplify(&house.mesh, &Params::default())?;
+//! assert!(result.certificate.is_valid()); // watertight, 2-manifold, outward, no self-intersections
+//!
+//! // Its polygons as OBJ, and as a CityJSON Building with roof, wall and
+//! // ground surfaces (use mesh::write_mesh and
+//! // assembly::cityjson::write_cityjson for files).
+//! let polygons = result.assembled.polygon_mesh(&result.scaffold);
+//! assert_eq!(polygons.face_count(), house.model.faces.len()); // 4 roofs, 4 walls, the ground
+//! let mut obj = Vec::new();
+//! write_mesh_to(&mut obj, &polygons, Format::Obj, PlyEncoding::Ascii)?;
+//! let mut city = Vec::new();
+//! write_cityjson_to(&mut city, &result.scaffold, &result.assembled, "house", None)?;
+//! let doc: serde_json::Value = serde_json::from_slice(&city)?;
+//! assert_eq!(doc["CityObjects"]["house"]["type"], "Building");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![forbid(unsafe_code)]
 #![warn(missing_docs, rustdoc::broken_intra_doc_links)]
 
@@ -59,6 +87,14 @@ macro_rules! id_index {
             }
         }
     )*};
+}
+
+/// Runs `f`, adding its wall-clock time to `time` (the stages' timings).
+pub(crate) fn timed<T>(time: &mut std::time::Duration, f: impl FnOnce() -> T) -> T {
+    let start = std::time::Instant::now();
+    let out = f();
+    *time += start.elapsed();
+    out
 }
 
 pub mod arrangement;
@@ -92,6 +128,7 @@ pub struct ReadmeDoctests;
 
 /// Any error of the library, by the stage that raised it.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A mesh file could not be read; the error names the file and the place.
     #[error(transparent)]

@@ -146,6 +146,7 @@ impl Default for Params {
 
 /// Why parameters could not be loaded or are out of range.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ParamsError {
     /// A parameter is out of range. Remedy: use a value in the documented
     /// range (see [`Params`]).

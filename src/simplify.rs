@@ -24,7 +24,8 @@ use crate::scaffold::{
 use crate::selection::{
     BinaryProgram, CbcSolver, Normalisation, Selection, SelectionError, cut_start, select_within,
 };
-use crate::structure::{Analysis, analyse, timed};
+use crate::structure::{Analysis, analyse};
+use crate::timed;
 
 /// Per-stage wall-clock times.
 #[derive(Clone, Debug, Default, Serialize)]

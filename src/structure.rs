@@ -38,7 +38,7 @@
 //! ```
 
 use std::collections::BTreeMap;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use petgraph::graph::{NodeIndex, UnGraph};
 use serde::Serialize;
@@ -49,6 +49,7 @@ use crate::planarity::{self, Planarity};
 use crate::regularise::{Member, supporting_planes};
 use crate::segment::{self, FittedPlane, RegionId, Segmentation};
 use crate::synth::geometry::{norm, sub};
+use crate::timed;
 
 /// An important region: a node of the structure graph.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -89,6 +90,7 @@ pub struct Structure {
 
 /// Why the structure could not be built.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum StructureError {
     /// The parameters are out of range. Remedy: see [`Params`].
     #[error(transparent)]
@@ -430,14 +432,6 @@ pub fn analyse(mesh: &TriangleMesh, params: &Params) -> Result<Analysis, crate::
         structure,
         times,
     })
-}
-
-/// Runs `f`, adding its wall-clock time to `time`.
-pub(crate) fn timed<T>(time: &mut Duration, f: impl FnOnce() -> T) -> T {
-    let start = Instant::now();
-    let out = f();
-    *time += start.elapsed();
-    out
 }
 
 #[cfg(test)]

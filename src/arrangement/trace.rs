@@ -137,21 +137,11 @@ impl<N: Number> PlaneGraph<N> {
 
     /// The connected piece of every local vertex (a representative vertex).
     fn component_of(&self) -> Vec<usize> {
-        let mut parent: Vec<usize> = (0..self.points.len()).collect();
-        fn find(parent: &mut [usize], mut x: usize) -> usize {
-            while parent[x] != x {
-                parent[x] = parent[parent[x]];
-                x = parent[x];
-            }
-            x
-        }
+        let mut pieces = petgraph::unionfind::UnionFind::<usize>::new(self.points.len());
         for [a, b] in &self.ends {
-            let (ra, rb) = (find(&mut parent, *a), find(&mut parent, *b));
-            parent[ra] = rb;
+            pieces.union(*a, *b);
         }
-        (0..self.points.len())
-            .map(|v| find(&mut parent, v))
-            .collect()
+        (0..self.points.len()).map(|v| pieces.find_mut(v)).collect()
     }
 
     /// Traces every face and turns the bounded ones into candidates.

@@ -106,6 +106,22 @@ pub fn write_cityjson<N: Number>(
     stage_cityjson(path, scaffold, assembled, id, reference_system)?.commit()
 }
 
+/// Writes the model's CityJSON document (as [`write_cityjson`]) into any
+/// writer: a buffer, a socket, standard output.
+///
+/// # Errors
+/// The writer's I/O error.
+pub fn write_cityjson_to<N: Number>(
+    out: impl std::io::Write,
+    scaffold: &Scaffold<N>,
+    assembled: &Assembled,
+    id: &str,
+    reference_system: Option<&ReferenceSystem>,
+) -> std::io::Result<()> {
+    serde_json::to_writer(out, &document(scaffold, assembled, id, reference_system))
+        .map_err(std::io::Error::other)
+}
+
 /// As [`write_cityjson`], but leaves the file under a temporary name until
 /// [`StagedFile::commit`] (or [`crate::mesh::commit_all`]) puts it in place.
 ///
@@ -130,26 +146,17 @@ pub fn stage_cityjson<N: Number>(
 /// numbered in order of their first polygon, and the number of components.
 fn components(assembled: &Assembled) -> (Vec<usize>, usize) {
     let n = assembled.polygons.len();
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn root(parent: &mut [usize], mut i: usize) -> usize {
-        while parent[i] != i {
-            parent[i] = parent[parent[i]];
-            i = parent[i];
-        }
-        i
-    }
+    let mut pieces = petgraph::unionfind::UnionFind::<usize>::new(n);
     let mut holder: HashMap<PointId, usize> = HashMap::new();
     for (i, p) in assembled.polygons.iter().enumerate() {
         for v in p.outer.iter().chain(p.holes.iter().flatten()) {
-            let j = *holder.entry(*v).or_insert(i);
-            let (a, b) = (root(&mut parent, i), root(&mut parent, j));
-            parent[a.max(b)] = a.min(b);
+            pieces.union(i, *holder.entry(*v).or_insert(i));
         }
     }
     let mut number: HashMap<usize, usize> = HashMap::new();
     let component = (0..n)
         .map(|i| {
-            let r = root(&mut parent, i);
+            let r = pieces.find_mut(i);
             let next = number.len();
             *number.entry(r).or_insert(next)
         })

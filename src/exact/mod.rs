@@ -11,8 +11,9 @@
 //! the crossing of `line(a, b)` with `line(a, c)` is the point of `a, b, c`.
 //!
 //! The number type sits behind the [`Number`] trait with two backends,
-//! [`RugRational`] (GMP; feature `rug`, the default) and [`BigRational`]
-//! (pure Rust; feature `num-rational`). Kernel code is generic over it;
+//! `RugRational` (GMP; feature `rug`, the default) and `BigRational`
+//! (pure Rust; feature `num-rational`), each present only with its
+//! feature. Kernel code is generic over it;
 //! [`Rational`] is the default backend.
 //!
 //! # Example

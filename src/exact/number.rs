@@ -40,8 +40,8 @@ impl Sign {
 ///
 /// Values are always in canonical form (reduced, positive denominator), so
 /// `Eq` and `Hash` are equality of values. Two implementations exist:
-/// [`RugRational`](super::RugRational) (GMP, feature `rug`, the default) and
-/// [`BigRational`](super::BigRational) (pure Rust, feature `num-rational`);
+/// `RugRational` (GMP, feature `rug`, the default) and `BigRational` (pure
+/// Rust, feature `num-rational`), each present only with its feature;
 /// they give identical results.
 pub trait Number: Clone + Eq + Ord + Hash + Debug + Display + Send + Sync + 'static {
     /// The backend's name, for reports and benchmarks.

@@ -37,7 +37,7 @@ pub use topology::{RingWalker, Topology};
 pub(crate) use write::atomic_write;
 pub use write::{
     StagedFile, WriteOptions, commit_all, stage_bytes, stage_mesh_with, write_file_atomically,
-    write_mesh, write_mesh_with, write_ply_with_face_colours,
+    write_mesh, write_mesh_to, write_mesh_with, write_ply_with_face_colours,
 };
 
 /// The largest coordinate magnitude the readers accept, 1e100 (in the

@@ -98,29 +98,8 @@ pub struct MeshReport {
     pub per_component: Vec<ComponentReport>,
 }
 
-/// Union–find over `0..n` with path halving.
-struct Dsu(Vec<u32>);
-
-impl Dsu {
-    fn new(n: usize) -> Self {
-        Dsu((0..n as u32).collect())
-    }
-
-    fn find(&mut self, mut x: u32) -> u32 {
-        while self.0[x as usize] != x {
-            self.0[x as usize] = self.0[self.0[x as usize] as usize];
-            x = self.0[x as usize];
-        }
-        x
-    }
-
-    fn union(&mut self, a: u32, b: u32) {
-        let (a, b) = (self.find(a), self.find(b));
-        if a != b {
-            self.0[a.max(b) as usize] = a.min(b);
-        }
-    }
-}
+/// Union–find over `0..n` (petgraph's, with path compression).
+type Dsu = petgraph::unionfind::UnionFind<u32>;
 
 impl MeshReport {
     /// Builds the topology of `mesh` and reports on it.
@@ -244,7 +223,7 @@ fn non_manifold_vertices(mesh: &TriangleMesh, topology: &Topology, fans: &mut Ds
             let mut roots = topology
                 .vertex_faces(v)
                 .iter()
-                .map(|&f| fans.find(corner(mesh, f, v)));
+                .map(|&f| fans.find_mut(corner(mesh, f, v)));
             let first = roots.next();
             roots.any(|r| Some(r) != first)
         })
@@ -265,7 +244,7 @@ fn components(topology: &Topology) -> Vec<u32> {
     let mut next = 0;
     (0..topology.face_count() as u32)
         .map(|f| {
-            let r = dsu.find(f) as usize;
+            let r = dsu.find_mut(f) as usize;
             if id_of_root[r] == u32::MAX {
                 id_of_root[r] = next;
                 next += 1;
@@ -342,7 +321,7 @@ fn count_vertices(
             topology
                 .vertex_faces(v)
                 .iter()
-                .map(|&f| (component[f.index()], fans.find(corner(mesh, f, v)))),
+                .map(|&f| (component[f.index()], fans.find_mut(corner(mesh, f, v)))),
         );
         seen.sort_unstable();
         seen.dedup();
@@ -380,7 +359,7 @@ fn boundary_loops(
     }
     let mut loops = vec![0; count];
     for e in 0..topology.edge_count() as u32 {
-        if is_boundary(EdgeId(e)) && dsu.find(e) == e {
+        if is_boundary(EdgeId(e)) && dsu.find_mut(e) == e {
             loops[edge_component(EdgeId(e)) as usize] += 1;
         }
     }

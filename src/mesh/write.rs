@@ -42,6 +42,42 @@ pub fn write_mesh_with(
     stage_mesh_with(path, mesh, options)?.commit()
 }
 
+/// Writes `mesh` as `format` into any writer (a buffer, a socket, standard
+/// output; wrap a file in a `BufWriter`). The writer is not flushed.
+///
+/// # Errors
+/// [`WriteErrorKind::UnknownFormat`] for STL (not writable),
+/// [`WriteErrorKind::InvalidMesh`] as for [`write_mesh`], and
+/// [`WriteErrorKind::Io`] when the writer fails.
+///
+/// ```
+/// use structura::mesh::{Format, PlyEncoding, PolygonMesh, VertexId, write_mesh_to};
+///
+/// let mut triangle = PolygonMesh {
+///     positions: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+///     ..PolygonMesh::default()
+/// };
+/// triangle.push_face([0, 1, 2].map(VertexId));
+/// let mut bytes = Vec::new();
+/// write_mesh_to(&mut bytes, &triangle, Format::Off, PlyEncoding::Ascii).unwrap();
+/// assert!(bytes.starts_with(b"OFF\n3 1 0\n"));
+/// ```
+pub fn write_mesh_to(
+    mut out: impl Write,
+    mesh: &PolygonMesh,
+    format: Format,
+    ply_encoding: PlyEncoding,
+) -> Result<(), WriteErrorKind> {
+    validate(mesh).map_err(WriteErrorKind::InvalidMesh)?;
+    match format {
+        Format::Off => off::write(mesh, &mut out)?,
+        Format::Obj => obj::write(mesh, &mut out)?,
+        Format::Ply => ply::write(mesh, ply_encoding, None, &mut out)?,
+        Format::Stl => return Err(WriteErrorKind::UnknownFormat("stl".into())),
+    }
+    Ok(())
+}
+
 /// Writes `mesh` in full to a temporary file beside `path`, to be put in
 /// place by [`StagedFile::commit`] or [`commit_all`]; dropped uncommitted,
 /// it leaves nothing behind.
@@ -72,11 +108,11 @@ pub fn stage_mesh_with(
         return Err(fail(WriteErrorKind::UnknownFormat("stl".into())));
     }
     validate(mesh).map_err(|m| fail(WriteErrorKind::InvalidMesh(m)))?;
-    stage(path, |out| match format {
-        Format::Off => off::write(mesh, out),
-        Format::Obj => obj::write(mesh, out),
-        Format::Ply => ply::write(mesh, options.ply_encoding, None, out),
-        Format::Stl => unreachable!("refused above"),
+    stage(path, |out| {
+        write_mesh_to(out, mesh, format, options.ply_encoding).map_err(|e| match e {
+            WriteErrorKind::Io(e) => e,
+            other => std::io::Error::other(other.to_string()),
+        })
     })
     .map_err(|e| fail(WriteErrorKind::Io(e)))
 }

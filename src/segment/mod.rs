@@ -141,6 +141,7 @@ pub struct Segmentation {
 
 /// Why segmentation failed.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum SegmentError {
     /// The parameters are out of range. Remedy: see [`Params`].
     #[error(transparent)]
