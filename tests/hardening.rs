@@ -524,3 +524,86 @@ fn noisy_bottoms_and_parts_on_higher_ground_are_ground_surfaces() {
         assert_eq!(solid.get("GroundSurface"), Some(&1), "{solids:?}");
     }
 }
+
+/// Item 12, the papercuts a user sees: the selection weights are flags
+/// and range-checked (`lambda_fitting = 5` was accepted), `--help` says
+/// the defaults and kinds, `compare` of two coarse models samples by area
+/// (it took 10 samples: the larger vertex count), and a mesh can be
+/// written into any writer.
+#[test]
+fn weights_are_checked_help_is_right_and_coarse_models_are_sampled_densely() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("m.obj");
+    let params = dir.path().join("p.toml");
+    std::fs::write(&params, "[selection]\nlambda_fitting = 5\n").unwrap();
+    for extra in [
+        vec!["--lambda-fitting", "5"],
+        vec!["--lambda-coverage", "-0.1"],
+        vec!["--params", params.to_str().unwrap()],
+    ] {
+        let gable = fixture("noisy-gable.off");
+        let mut args = vec!["simplify", gable.as_str(), "-o", out.to_str().unwrap()];
+        args.extend(&extra);
+        let run = structura(&args);
+        assert_eq!(run.status.code(), Some(2), "{extra:?}: {}", stderr(&run));
+        assert!(
+            stderr(&run).contains("selection.lambda_"),
+            "{}",
+            stderr(&run)
+        );
+    }
+    let run = structura(&[
+        "simplify",
+        &fixture("noisy-gable.off"),
+        "-o",
+        out.to_str().unwrap(),
+        "--lambda-complexity",
+        "0.5",
+        "-q",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+
+    let help = String::from_utf8(structura(&["simplify", "--help"]).stdout).unwrap();
+    assert!(help.contains("all (default, PolyFit's) or graph"), "{help}");
+    assert!(help.contains("--lambda-fitting"), "{help}");
+    let help = String::from_utf8(structura(&["synth", "--help"]).stdout).unwrap();
+    assert!(
+        help.contains("chimney-dormer") && help.contains("district"),
+        "{help}"
+    );
+
+    // Two boxes of 8 corners each, one larger.
+    let cube = |size: f64| {
+        let mut text = String::new();
+        for i in 0..8 {
+            let c = |k: usize| if i >> k & 1 == 1 { size } else { 0.0 };
+            text.push_str(&format!("v {} {} {}\n", c(0), c(1), c(2)));
+        }
+        for f in [
+            [1, 3, 4, 2],
+            [5, 6, 8, 7],
+            [1, 2, 6, 5],
+            [3, 7, 8, 4],
+            [1, 5, 7, 3],
+            [2, 4, 8, 6],
+        ] {
+            text.push_str(&format!("f {} {} {} {}\n", f[0], f[1], f[2], f[3]));
+        }
+        text
+    };
+    let (a, b) = (dir.path().join("a.obj"), dir.path().join("b.obj"));
+    std::fs::write(&a, cube(10.0)).unwrap();
+    std::fs::write(&b, cube(10.5)).unwrap();
+    let run = structura(&[
+        "compare",
+        "--json",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let d: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert!(d["a_to_b"]["samples"].as_u64().unwrap() > 1000, "{d}");
+    // The sampled Hausdorff distance of the two boxes is their corner gap.
+    let gap = (3.0f64 * 0.25).sqrt();
+    assert!((d["hausdorff"].as_f64().unwrap() - gap).abs() < 0.05, "{d}");
+}

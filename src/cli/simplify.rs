@@ -76,13 +76,13 @@ pub struct SimplifyArgs {
     #[arg(long, value_name = "SECONDS")]
     time_limit: Option<f64>,
     /// λ_f, weight of data fitting in face selection, in [0, 1] (default 0.43).
-    #[arg(long, value_name = "WEIGHT")]
+    #[arg(long, value_name = "WEIGHT", allow_negative_numbers = true)]
     lambda_fitting: Option<f64>,
     /// λ_c, weight of coverage (area not covered by the input), in [0, 1] (default 0.27).
-    #[arg(long, value_name = "WEIGHT")]
+    #[arg(long, value_name = "WEIGHT", allow_negative_numbers = true)]
     lambda_coverage: Option<f64>,
     /// λ_m, weight of model complexity (sharp edges), in [0, 1] (default 0.30).
-    #[arg(long, value_name = "WEIGHT")]
+    #[arg(long, value_name = "WEIGHT", allow_negative_numbers = true)]
     lambda_complexity: Option<f64>,
     /// Refuse inputs of more faces (as stored, or triangles after hygiene)
     /// with exit code 3, before any heavy work (default: no limit).
