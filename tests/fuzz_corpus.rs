@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 use common::Rng;
 use common::mutate::mutate;
-use fuzz_body::TARGETS;
+use fuzz_body::{PIPELINE, TARGETS};
 use structura::mesh::{PlyEncoding, PolygonMesh, VertexId, WriteOptions, write_mesh_with};
 use structura::synth::{Kind, SynthParams, generate};
 
@@ -237,4 +237,53 @@ fn bless_the_generated_corpus() {
     }
     write_meshes(&dir);
     write_cityjson_corpus(&dir);
+    let pipeline = dir.join(PIPELINE.0);
+    std::fs::create_dir_all(&pipeline).unwrap();
+    for name in ["box", "gable", "quad"] {
+        let off = format!("{name}.off");
+        std::fs::copy(dir.join("off").join(&off), pipeline.join(&off)).unwrap();
+    }
+}
+
+/// Mutations per seed of the pipeline target (each runs `simplify`).
+const PIPELINE_ROUNDS: usize = 12;
+
+/// The pipeline target (`simplify` on small OFF inputs, fuzz/src/lib.rs)
+/// on its corpus, its kept crashes and mutations of them, extreme
+/// coordinates among them: no input may panic or abort. It found that an
+/// outlier vertex at -1e30 made Clp abort the process.
+#[test]
+fn the_pipeline_target_survives_its_corpus_and_mutations() {
+    let (target, extensions) = PIPELINE;
+    let mut files = files_in(&fuzz_dir().join("corpus").join(target));
+    files.extend(files_in(&fuzz_dir().join("regressions").join(target)));
+    assert!(
+        files.len() >= 3,
+        "fuzz/corpus/{target} has {} files",
+        files.len()
+    );
+    assert!(
+        files
+            .iter()
+            .all(|f| f.extension().is_some_and(|e| e == extensions[0]))
+    );
+    let all: Vec<Vec<u8>> = files.iter().map(|f| std::fs::read(f).unwrap()).collect();
+    let mut rng = Rng(0x51a9);
+    let mut failures = Vec::new();
+    for (file, bytes) in files.iter().zip(&all) {
+        if let Err(e) = survives(target, bytes) {
+            failures.push(format!("{}: {e}", file.display()));
+        }
+        for round in 0..PIPELINE_ROUNDS {
+            let (what, mutated) = match round % 3 {
+                0 => common::mutate::extreme_coordinate(bytes, &mut rng),
+                1 => common::mutate::flip_bytes(bytes, &mut rng),
+                _ => mutate(bytes, &all[rng.below(all.len())], &mut rng),
+            };
+            if let Err(e) = survives(target, &mutated) {
+                failures.push(format!("{}, {what}: {e}", file.display()));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "panics:\n{}", failures.join("\n"));
 }

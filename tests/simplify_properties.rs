@@ -2,10 +2,12 @@
 //! `--features testing`): every kind, noise, holes, open bottom, rotation,
 //! translation up to 1e6 and scale 1e-2 to 1e3 (`synth::testing::wide_params`).
 //!
-//! - It never panics: a certified model or a typed error, and most cases
-//!   give a model.
+//! - Generator buildings get certified models: a result is certified, an
+//!   error is `NoModel` (any other fails the case), and at most 5 % of
+//!   the cases (rounded down: none in `make test`) get none.
 //! - Permuting the input's vertices, faces and each triangle's corners
-//!   gives the same model up to vertex and polygon order, vertices within
+//!   gives the same model (cases whose input gets no model are rejected:
+//!   they say nothing about invariance) up to vertex and polygon order, vertices within
 //!   [`rounding_tolerance`]: the fitted planes sum the same points in
 //!   another order, so they differ in their last bits; nothing else may.
 //! - Translating the input by up to 1e6 and the result back gives the same
@@ -173,16 +175,29 @@ struct Model {
     volume: f64,
 }
 
-/// The outcome of one run: the model, or the error's text.
-fn outcome(mesh: &TriangleMesh, shift: Point3) -> Result<Model, String> {
+/// Why a run gave no model: the pipeline found none (`Error::NoModel`, the
+/// one failure a generator building may have: an extreme one, such as a
+/// coarse open mesh at noise 0.3 edge lengths), or anything else (a bug).
+#[derive(Debug)]
+enum Failure {
+    NoModel(String),
+    Other(String),
+}
+
+/// The outcome of one run: the model, or why there is none.
+fn outcome(mesh: &TriangleMesh, shift: Point3) -> Result<Model, Failure> {
     match simplify(mesh, &Params::default()) {
         Ok(r) if r.certificate.is_valid() => Ok(Model {
             rings: rings(&r, shift),
             mesh: translated(&r.mesh, shift.map(|c| -c)),
             volume: r.certificate.report.volume.unwrap_or(f64::NAN),
         }),
-        Ok(r) => Err(format!("not certified: {:?}", r.certificate)),
-        Err(e) => Err(e.to_string()),
+        Ok(r) => Err(Failure::Other(format!(
+            "not certified: {:?}",
+            r.certificate
+        ))),
+        Err(e @ structura::Error::NoModel(_)) => Err(Failure::NoModel(e.to_string())),
+        Err(e) => Err(Failure::Other(e.to_string())),
     }
 }
 
@@ -216,29 +231,40 @@ fn rounding_tolerance(mesh: &TriangleMesh) -> f64 {
     1e4 * f64::EPSILON * (reach(mesh) + size(mesh))
 }
 
-/// Fails unless two outcomes are the same: both models equal by
-/// [`same_model`] within `tolerance`, or both the same error.
+/// Fails unless two outcomes are the same models: both certified and
+/// equal by [`same_model`] within `tolerance` (an error on either side
+/// fails: generator buildings must get a model).
 fn check_same(
-    a: &Result<Model, String>,
-    b: &Result<Model, String>,
+    a: &Result<Model, Failure>,
+    b: &Result<Model, Failure>,
     tolerance: f64,
 ) -> Result<(), TestCaseError> {
     match (a, b) {
         (Ok(a), Ok(b)) => same_model(&a.rings, &b.rings, tolerance)
             .map(drop)
             .map_err(TestCaseError::fail),
-        (Err(a), Err(b)) if a == b => Ok(()),
         _ => Err(different_outcomes(a, b)),
     }
 }
 
-fn different_outcomes(a: &Result<Model, String>, b: &Result<Model, String>) -> TestCaseError {
+fn different_outcomes(a: &Result<Model, Failure>, b: &Result<Model, Failure>) -> TestCaseError {
     let polygons = |m: &Model| m.rings.len();
     TestCaseError::fail(format!(
-        "different outcomes: {:?} vs {:?}",
+        "not two models: {:?} vs {:?}",
         a.as_ref().map(polygons),
         b.as_ref().map(polygons)
     ))
+}
+
+/// Rejects a case whose untransformed input gets no model (`NoModel`):
+/// it says nothing about invariance (that share is the certified
+/// property's to bound); any other failure fails the case.
+fn require_model(a: &Result<Model, Failure>) -> Result<(), TestCaseError> {
+    match a {
+        Ok(_) => Ok(()),
+        Err(Failure::NoModel(e)) => Err(TestCaseError::reject(format!("no model: {e}"))),
+        Err(Failure::Other(e)) => Err(TestCaseError::fail(e.clone())),
+    }
 }
 
 /// Fails unless two certified models are close as surfaces: mean symmetric
@@ -269,9 +295,16 @@ fn generated(params: &SynthParams) -> Result<TriangleMesh, TestCaseError> {
         .map_err(|e| TestCaseError::fail(format!("generator: {e}")))
 }
 
+/// The share of generator buildings that may get no model (`NoModel`),
+/// rounded down, so none in `make test`'s short run. Measured 2026-12-16:
+/// 295 of 300 `wide_params` cases certified (`PROPTEST_RNG_SEED=5`); the
+/// five are open, coarse meshes at the top of its noise range (up to 0.3
+/// edge lengths).
+const NO_MODEL_SHARE: f64 = 0.05;
+
 #[test]
-fn simplify_gives_a_certified_model_or_a_typed_error_and_mostly_a_model() {
-    let (cases, certified) = (Cell::new(0), Cell::new(0));
+fn generator_buildings_get_certified_models() {
+    let (cases, certified) = (Cell::new(0u32), Cell::new(0u32));
     let mut runner = TestRunner::new(config(CASES, "certified"));
     let run = runner.run(&testing::wide_params(), |params| {
         let mesh = generated(&params)?;
@@ -285,19 +318,18 @@ fn simplify_gives_a_certified_model_or_a_typed_error_and_mostly_a_model() {
                 );
                 certified.set(certified.get() + 1);
             }
-            // A typed error by construction; its message must say something.
-            Err(e) => prop_assert!(!e.to_string().is_empty()),
+            Err(structura::Error::NoModel(_)) => {}
+            Err(e) => prop_assert!(false, "an error other than no model: {e}"),
         }
         Ok(())
     });
     run.unwrap();
-    eprintln!("{} of {} certified", certified.get(), cases.get());
-    // Generator buildings are what the method is for: errors are the exception.
+    let (certified, cases) = (certified.get(), cases.get());
+    eprintln!("{certified} of {cases} certified");
+    let allowed = (NO_MODEL_SHARE * f64::from(cases)).floor();
     assert!(
-        2 * certified.get() >= cases.get(),
-        "{} of {} certified",
-        certified.get(),
-        cases.get()
+        f64::from(cases - certified) <= allowed,
+        "{certified} of {cases} certified"
     );
 }
 
@@ -308,6 +340,7 @@ fn permuting_vertices_faces_and_corners_gives_the_same_model() {
     let run = runner.run(&(testing::wide_params(), any::<u64>()), |(params, seed)| {
         let mesh = generated(&params)?;
         let a = outcome(&mesh, [0.0; 3]);
+        require_model(&a)?;
         let b = outcome(&permuted(&mesh, seed), [0.0; 3]);
         tally.same_or_close(&a, &b, rounding_tolerance(&mesh))
     });
@@ -316,8 +349,10 @@ fn permuting_vertices_faces_and_corners_gives_the_same_model() {
 }
 
 /// Cases of an invariance property whose models may differ beyond the
-/// rounding tolerance: this share of them, or one. Measured: 1 of 151
-/// (permutation) and 0 of 150 (translation) in long runs.
+/// rounding tolerance (while staying close as surfaces): this share of
+/// them, rounded down, so none in `make test`'s short runs. Measured: 1 of
+/// 151 (permutation) and 0 of 150 (translation) in long runs; 9 of 9 and
+/// 8 of 8 the same with `make test`'s seed.
 const DIFFERENT_SHARE: f64 = 0.05;
 
 /// How many cases an invariance property ran, and in how many the models
@@ -336,8 +371,8 @@ impl Tally {
     /// input's last bits, and so may the selected faces.
     fn same_or_close(
         &self,
-        a: &Result<Model, String>,
-        b: &Result<Model, String>,
+        a: &Result<Model, Failure>,
+        b: &Result<Model, Failure>,
         tolerance: f64,
     ) -> Result<(), TestCaseError> {
         self.cases.set(self.cases.get() + 1);
@@ -351,12 +386,12 @@ impl Tally {
         }
     }
 
-    /// Fails when more than [`DIFFERENT_SHARE`] of the cases (or more than
-    /// one, in a short run) were not the same.
+    /// Fails when more than [`DIFFERENT_SHARE`] of the cases (rounded down)
+    /// were not the same.
     fn check(&self) {
         let (same, cases) = (self.same.get(), self.cases.get());
         eprintln!("{same} of {cases} cases the same within the rounding tolerance");
-        let allowed = (DIFFERENT_SHARE * f64::from(cases)).max(1.0);
+        let allowed = (DIFFERENT_SHARE * f64::from(cases)).floor();
         assert!(
             f64::from(cases - same) <= allowed,
             "only {same} of {cases} cases the same within the rounding tolerance"
@@ -377,6 +412,7 @@ fn translating_by_up_to_1e6_gives_the_same_model() {
         let mesh = generated(&params)?;
         let moved = translated(&mesh, t);
         let a = outcome(&mesh, [0.0; 3]);
+        require_model(&a)?;
         let b = outcome(&moved, t);
         tally.same_or_close(&a, &b, rounding_tolerance(&moved))
     });
@@ -471,4 +507,70 @@ fn generator_meshes_a_rotated_scaled_l_gable_at_the_origin() {
         ..SynthParams::default()
     };
     generate(&params).unwrap();
+}
+
+/// The two cases that `tests/simplify_properties.proptest-regressions` (a
+/// file no test read) kept from the translation property: tiny buildings
+/// (scale 0.02 to 0.1) with four-plane corners, far from the origin and
+/// moved by about 1e6. Where fitted planes nearly meet in one point, the
+/// exact scaffold's combinatorics may follow the input's last bits
+/// (docs/robustness.md), so the models must be the same or, at least,
+/// close as surfaces.
+#[test]
+fn tiny_far_buildings_moved_by_1e6_give_the_same_or_close_models() {
+    use structura::synth::{Dimensions, Kind};
+    let cases = [
+        (
+            SynthParams {
+                kind: Kind::TGable,
+                dimensions: Some(Dimensions {
+                    length: 8.0,
+                    width: 3.6,
+                    eave: 2.5,
+                    ridge: 3.13,
+                }),
+                seed: 21817477420074639,
+                edge_length: 0.05370619897477966,
+                noise: 0.003793682732452747,
+                open_bottom: true,
+                holes: 0.038779970464553344,
+                rotation_degrees: 40.6394506079311,
+                scale: 0.09634695940088694,
+                translate: [4594.321319276625, -229779.783384516, 810323.0541055395],
+                ..SynthParams::default()
+            },
+            [694902.2691657284, 732161.8436060786, 657041.3216676709],
+        ),
+        (
+            SynthParams {
+                kind: Kind::THip,
+                dimensions: Some(Dimensions {
+                    length: 8.0,
+                    width: 5.69693392968734,
+                    eave: 4.5577653685386315,
+                    ridge: 6.58026022295569,
+                }),
+                seed: 3929964557987123439,
+                edge_length: 0.014878599715431632,
+                noise: 0.0036462716998691552,
+                open_bottom: true,
+                rotation_degrees: 344.26106122754635,
+                scale: 0.02144587254281025,
+                translate: [-887961.1983913138, -394668.61333818536, -482963.03834807186],
+                ..SynthParams::default()
+            },
+            [-731433.6283571573, 837332.52365308, -916620.612529163],
+        ),
+    ];
+    for (params, t) in cases {
+        let mesh = house(&params);
+        let moved = translated(&mesh, t);
+        let (a, b) = (outcome(&mesh, [0.0; 3]), outcome(&moved, t));
+        if check_same(&a, &b, rounding_tolerance(&moved)).is_err() {
+            match (&a, &b) {
+                (Ok(a), Ok(b)) => check_close(a, b).unwrap(),
+                _ => panic!("{:?}: {}", params.kind, different_outcomes(&a, &b)),
+            }
+        }
+    }
 }

@@ -2,11 +2,14 @@
 //! (tests/fuzz_corpus.rs includes this file): bytes through a reader, and
 //! on success through hygiene and the report (CityJSON: every building's
 //! model). It panics only when an error does not name the file, so that
-//! any other panic is the reader's own.
+//! any other panic is the reader's own. The `simplify` target runs the
+//! whole pipeline on small OFF inputs under a short time limit: any panic
+//! or abort there (a solver handed an objective it cannot take) is a bug.
 
 use std::path::Path;
 
 use structura::mesh::{Format, MeshReport, ReadErrorKind, clean, read_mesh_bytes};
+use structura::params::Params;
 use structura::synth::read_cityjson_bytes;
 
 /// The name errors must carry.
@@ -22,6 +25,13 @@ pub const TARGETS: [(&str, &[&str]); 5] = [
     ("cityjson", &["json", "jsonl"]),
 ];
 
+/// The pipeline target: its name and the extension of its seeds.
+pub const PIPELINE: (&str, &[&str]) = ("simplify", &["off"]);
+
+/// The most triangles the pipeline target simplifies (larger inputs are
+/// only read), so that each run stays short.
+pub const PIPELINE_MAX_FACES: usize = 2_000;
+
 /// Runs target `name` on `data`.
 ///
 /// # Panics
@@ -33,6 +43,7 @@ pub fn run(name: &str, data: &[u8]) {
         "ply" => mesh(Format::Ply, data),
         "stl" => mesh(Format::Stl, data),
         "cityjson" => cityjson(data),
+        "simplify" => simplify(data),
         _ => panic!("no fuzz target {name}"),
     }
 }
@@ -55,5 +66,24 @@ pub fn cityjson(data: &[u8]) {
         if let Err(e) = read_cityjson_bytes(Path::new(name), data, 0.01) {
             assert!(e.to_string().contains(name), "{e}");
         }
+    }
+}
+
+/// Reads `data` as OFF and, when it is small, simplifies it with a time
+/// limit of 2 s: a model or a typed error, never a panic.
+pub fn simplify(data: &[u8]) {
+    let Ok(polygons) = read_mesh_bytes(Path::new(NAME), Format::Off, data) else {
+        return;
+    };
+    let Ok(cleaned) = clean(&polygons) else {
+        return;
+    };
+    if cleaned.mesh.face_count() > PIPELINE_MAX_FACES {
+        return;
+    }
+    let mut params = Params::default();
+    params.selection.time_limit_seconds = 2.0;
+    if let Ok(result) = structura::simplify::simplify(&cleaned.mesh, &params) {
+        drop(result.assembled.polygon_mesh(&result.scaffold));
     }
 }
