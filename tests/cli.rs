@@ -709,8 +709,10 @@ fn compare_measures_zero_between_a_mesh_and_itself_and_the_gap_otherwise() {
     ]);
     assert!(run.status.success());
     let d: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
-    assert_eq!(d["hausdorff"], 0.0);
-    assert_eq!(d["a_to_b"]["samples"], 8);
+    // Points sampled on a face are on it up to rounding.
+    assert!(d["hausdorff"].as_f64().unwrap() < 1e-12, "{d}");
+    // 8 vertices, but sampled by area: one sample per (diagonal / 100)².
+    assert_eq!(d["a_to_b"]["samples"], 20_000);
     // The demo's model against its open-bottomed input: the input lies close
     // to the model; the model's floor is far from the missing input floor.
     let dir = tempfile::tempdir().unwrap();
