@@ -79,42 +79,11 @@ fn large() -> Option<&'static Input> {
     }))
 }
 
-/// A cylinder of `n` sides (radius 5, height 3) whose caps are fans from
-/// one centre vertex: 4n triangles, two vertices of valence n + 2.
-fn fan_cylinder(n: u32) -> TriangleMesh {
-    use structura::mesh::VertexId;
-    let mut positions = Vec::new();
-    for z in [0.0, 3.0] {
-        for i in 0..n {
-            let a = std::f64::consts::TAU * f64::from(i) / f64::from(n);
-            positions.push([5.0 * a.cos(), 5.0 * a.sin(), z]);
-        }
-    }
-    positions.extend([[0.0, 0.0, 0.0], [0.0, 0.0, 3.0]]);
-    let (bottom, top) = (2 * n, 2 * n + 1);
-    let mut triangles = Vec::new();
-    for i in 0..n {
-        let j = (i + 1) % n;
-        for t in [
-            [i, j, n + j],
-            [i, n + j, n + i],
-            [bottom, j, i],
-            [top, n + i, n + j],
-        ] {
-            triangles.push(t.map(VertexId));
-        }
-    }
-    TriangleMesh {
-        positions,
-        triangles,
-    }
-}
-
 fn fan(n: u32) -> Option<&'static Input> {
     static SMALL: OnceLock<Input> = OnceLock::new();
     static LARGE: OnceLock<Input> = OnceLock::new();
     let cell = if n == 20_000 { &SMALL } else { &LARGE };
-    Some(cell.get_or_init(|| Input::new(fan_cylinder(n))))
+    Some(cell.get_or_init(|| Input::new(structura::synth::fan_cylinder(n))))
 }
 
 const INPUTS: [&str; 4] = ["easy3d-building", "generated-200k", "fan-20k", "fan-40k"];

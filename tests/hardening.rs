@@ -254,34 +254,6 @@ fn synth_refuses_a_dense_mesh_past_its_face_limit_before_meshing() {
     assert!(run.status.success(), "{}", stderr(&run));
 }
 
-/// A cylinder of `n` sides whose caps are fans from one centre vertex, as
-/// CAD exports make them.
-fn fan_cylinder(n: u32) -> TriangleMesh {
-    let mut positions = Vec::new();
-    for z in [0.0, 3.0] {
-        for i in 0..n {
-            let a = std::f64::consts::TAU * f64::from(i) / f64::from(n);
-            positions.push([5.0 * a.cos(), 5.0 * a.sin(), z]);
-        }
-    }
-    positions.extend([[0.0, 0.0, 0.0], [0.0, 0.0, 3.0]]);
-    let (bottom, top) = (2 * n, 2 * n + 1);
-    let mut triangles = Vec::new();
-    for i in 0..n {
-        let j = (i + 1) % n;
-        triangles.extend([
-            [i, j, n + j],
-            [i, n + j, n + i],
-            [bottom, j, i],
-            [top, n + i, n + j],
-        ]);
-    }
-    TriangleMesh {
-        positions,
-        triangles: triangles.into_iter().map(|t| t.map(VertexId)).collect(),
-    }
-}
-
 /// Item 6: planarity's k-rings held the whole fan next to a fan's centre,
 /// so its cost grew with the square of the valence (a cylinder of 20,000
 /// sides took 7.9 s in planarity). Rings are now capped, so a rim vertex's
@@ -289,7 +261,7 @@ fn fan_cylinder(n: u32) -> TriangleMesh {
 /// still finds its two caps (timings: docs/benchmarks.md).
 #[test]
 fn rings_next_to_a_fan_centre_are_bounded_and_the_caps_still_segment() {
-    let mesh = fan_cylinder(20_000);
+    let mesh = structura::synth::fan_cylinder(20_000);
     let topology = Topology::new(&mesh);
     let mut walker = RingWalker::new(&topology);
     let (mut full, mut capped) = (Vec::new(), Vec::new());

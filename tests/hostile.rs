@@ -54,34 +54,18 @@ fn seeds() -> Vec<(String, Vec<u8>)> {
 }
 
 /// A cylinder of `n` sides whose caps are fans from one centre vertex, in OFF.
-fn fan_cylinder(n: usize) -> Vec<u8> {
-    let mut text = format!("OFF\n{} {} 0\n", 2 * n + 2, 4 * n);
-    for z in [0.0, 3.0] {
-        for i in 0..n {
-            let a = std::f64::consts::TAU * i as f64 / n as f64;
-            text.push_str(&format!("{} {} {z}\n", 5.0 * a.cos(), 5.0 * a.sin()));
-        }
-    }
-    text.push_str("0 0 0\n0 0 3\n");
-    let (bottom, top) = (2 * n, 2 * n + 1);
-    for i in 0..n {
-        let j = (i + 1) % n;
-        for [a, b, c] in [
-            [i, j, n + j],
-            [i, n + j, n + i],
-            [bottom, j, i],
-            [top, n + i, n + j],
-        ] {
-            text.push_str(&format!("3 {a} {b} {c}\n"));
-        }
-    }
-    text.into_bytes()
+fn fan_cylinder(n: u32) -> Vec<u8> {
+    use structura::mesh::{Format, PlyEncoding, PolygonMesh, write_mesh_to};
+    let mesh = PolygonMesh::from_triangles(&structura::synth::fan_cylinder(n));
+    let mut bytes = Vec::new();
+    write_mesh_to(&mut bytes, &mesh, Format::Off, PlyEncoding::Ascii).unwrap();
+    bytes
 }
 
 /// The `k`-th hostile input: its description, extension and bytes.
 fn hostile(k: usize, seeds: &[(String, Vec<u8>)], rng: &mut Rng) -> (String, String, Vec<u8>) {
     if k % 25 == 24 {
-        let n = 100 + rng.below(5000);
+        let n = 100 + rng.below(5000) as u32;
         return (
             format!("fan cylinder of {n} sides"),
             "off".into(),

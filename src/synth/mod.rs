@@ -123,6 +123,40 @@ impl Default for SynthParams {
     }
 }
 
+/// A cylinder of `sides` sides (radius 5, height 3) whose caps are fans
+/// from one centre vertex, as CAD exports make them: 4 × `sides`
+/// triangles, and two vertices of valence `sides` + 2. A robustness and
+/// benchmark input (work per vertex must not grow with the valence), not a
+/// building: it has no ground truth.
+pub fn fan_cylinder(sides: u32) -> TriangleMesh {
+    let n = sides.max(3);
+    let mut positions = Vec::with_capacity(2 * n as usize + 2);
+    for z in [0.0, 3.0] {
+        for i in 0..n {
+            let a = std::f64::consts::TAU * f64::from(i) / f64::from(n);
+            positions.push([5.0 * a.cos(), 5.0 * a.sin(), z]);
+        }
+    }
+    positions.extend([[0.0, 0.0, 0.0], [0.0, 0.0, 3.0]]);
+    let (bottom, top) = (2 * n, 2 * n + 1);
+    let mut triangles = Vec::with_capacity(4 * n as usize);
+    for i in 0..n {
+        let j = (i + 1) % n;
+        for t in [
+            [i, j, n + j],
+            [i, n + j, n + i],
+            [bottom, j, i],
+            [top, n + i, n + j],
+        ] {
+            triangles.push(t.map(crate::mesh::VertexId));
+        }
+    }
+    TriangleMesh {
+        positions,
+        triangles,
+    }
+}
+
 /// The default of [`SynthParams::max_faces`].
 pub const DEFAULT_MAX_FACES: usize = 2_000_000;
 
