@@ -89,6 +89,12 @@ pub struct Params {
     /// over their vertices (default: a quarter of the mean edge length; 0
     /// turns it off). Not in the thesis; see [`crate::regularise`].
     pub coplanar: Distance,
+    /// Supporting planes whose normal lies within this angle of horizontal
+    /// (walls) or vertical (flat roofs and floors) are snapped to exactly
+    /// vertical or horizontal planes, with exact zero components, through
+    /// their regions' centroid (default 0: off, until measured on
+    /// accuracy; see [`crate::regularise`]).
+    pub snap_angle_degrees: f64,
     /// The exact scaffold: box margin, line extent, which plane pairs make lines.
     pub scaffold: crate::scaffold::ScaffoldParams,
     /// Face selection: the energies' weights and the solver's time limit.
@@ -137,6 +143,7 @@ impl Default for Params {
             merge_angle_degrees: 10.0,
             merge_fraction: 0.2,
             coplanar: Distance::MeanEdgeLength(0.25),
+            snap_angle_degrees: 0.0,
             scaffold: crate::scaffold::ScaffoldParams::default(),
             selection: crate::selection::SelectionParams::default(),
             ground: Ground::Auto,
@@ -233,6 +240,12 @@ impl Params {
                 coplanar,
                 coplanar.is_finite() && coplanar >= 0.0,
                 ">= 0 and finite",
+            ),
+            (
+                "snap_angle_degrees",
+                self.snap_angle_degrees,
+                (0.0..45.0).contains(&self.snap_angle_degrees),
+                "in [0, 45)",
             ),
             (
                 "selection.lambda_fitting",

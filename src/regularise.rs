@@ -64,13 +64,19 @@ struct Projected {
 
 /// The supporting planes of `members` (one per class, in order of the
 /// class's first member by index) and each member's class. A tolerance of
-/// 0 gives every member a class of its own, with its own plane.
+/// 0 gives every member a class of its own, with its own plane. Then each
+/// plane whose normal is within `snap_degrees` of horizontal (a wall) or of
+/// vertical (a flat roof or floor) is snapped: its normal's vertical
+/// component, or both horizontal ones, become exactly zero, and the plane
+/// passes through the centroid of its regions' projected vertices (0
+/// snaps nothing). Returns how many planes were snapped too.
 pub(crate) fn supporting_planes(
     mesh: &TriangleMesh,
     members: &[Member],
     tolerance: f64,
     merge_angle_degrees: f64,
-) -> (Vec<FittedPlane>, Vec<usize>) {
+    snap_degrees: f64,
+) -> (Vec<FittedPlane>, Vec<usize>, usize) {
     let origin = crate::mesh::bounding_box(&mesh.positions).centre();
     let projected: Vec<Projected> = members.iter().map(|m| project(mesh, m, origin)).collect();
     let near = merge_angle_degrees.to_radians().cos();
@@ -118,12 +124,13 @@ pub(crate) fn supporting_planes(
     }
     classes.sort_by_key(|c| c.0[0]);
     let mut class_of = vec![0; members.len()];
+    let mut snapped = 0;
     let planes = classes
         .iter()
         .enumerate()
         .map(|(c, (list, moments, normal))| {
             list.iter().for_each(|&m| class_of[m] = c);
-            match list.as_slice() {
+            let plane = match list.as_slice() {
                 [single] => members[*single].plane,
                 _ => {
                     let local =
@@ -133,10 +140,41 @@ pub(crate) fn supporting_planes(
                         offset: local.offset - dot(local.normal, origin),
                     }
                 }
+            };
+            let centroid = moments.centroid().map(|c| add(c, origin));
+            match centroid.and_then(|c| snap(&plane, c, snap_degrees)) {
+                Some(s) => {
+                    snapped += 1;
+                    s
+                }
+                None => plane,
             }
         })
         .collect();
-    (planes, class_of)
+    (planes, class_of, snapped)
+}
+
+/// `plane` snapped to a vertical or horizontal plane through `centroid`
+/// when its normal is within `degrees` of horizontal or vertical (and not
+/// already exactly so); `None` otherwise.
+fn snap(plane: &FittedPlane, centroid: Point3, degrees: f64) -> Option<FittedPlane> {
+    if degrees <= 0.0 {
+        return None;
+    }
+    let [x, y, z] = plane.normal;
+    let sine = degrees.to_radians().sin();
+    let normal = if z.abs() <= sine && z != 0.0 {
+        let length = (x * x + y * y).sqrt();
+        [x / length, y / length, 0.0]
+    } else if z.abs() >= degrees.to_radians().cos() && (x != 0.0 || y != 0.0) {
+        [0.0, 0.0, z.signum()]
+    } else {
+        return None;
+    };
+    Some(FittedPlane {
+        normal,
+        offset: -dot(normal, centroid),
+    })
 }
 
 /// A plane in coordinates relative to the origin.
@@ -269,7 +307,76 @@ mod tests {
                 faces: f,
             })
             .collect();
-        supporting_planes(&mesh, &members, tolerance, 10.0)
+        let (planes, class_of, _) = supporting_planes(&mesh, &members, tolerance, 10.0, 0.0);
+        (planes, class_of)
+    }
+
+    #[test]
+    fn near_vertical_and_near_horizontal_planes_snap_to_exact_ones() {
+        let members = |normal: Point3| {
+            let n = (dot(normal, normal)).sqrt();
+            let normal = normal.map(|c| c / n);
+            // Four points on the plane through (1, 2, 3).
+            let mut mesh = TriangleMesh::default();
+            let u = if normal[2].abs() < 0.9 {
+                [0.0, 0.0, 1.0]
+            } else {
+                [1.0, 0.0, 0.0]
+            };
+            let u = sub(u, normal.map(|c| c * dot(u, normal)));
+            let un = dot(u, u).sqrt();
+            let u = u.map(|c| c / un);
+            let v = [
+                normal[1] * u[2] - normal[2] * u[1],
+                normal[2] * u[0] - normal[0] * u[2],
+                normal[0] * u[1] - normal[1] * u[0],
+            ];
+            for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                mesh.positions
+                    .push([0, 1, 2].map(|i| [1.0, 2.0, 3.0][i] + a * u[i] + b * v[i]));
+            }
+            mesh.triangles = vec![[0, 1, 2], [0, 2, 3]]
+                .into_iter()
+                .map(|t: [u32; 3]| t.map(crate::mesh::VertexId))
+                .collect();
+            let plane = FittedPlane {
+                normal,
+                offset: -dot(normal, [1.0, 2.0, 3.0]),
+            };
+            (mesh, plane)
+        };
+        let faces = [FaceId(0), FaceId(1)];
+        for (normal, snaps, expected) in [
+            ([1.0, 0.0, 0.01], true, [1.0, 0.0, 0.0]), // a wall 0.57° off
+            ([0.01, 0.0, -1.0], true, [0.0, 0.0, -1.0]), // a floor 0.57° off
+            ([1.0, 0.0, 0.05], false, [0.0; 3]),       // 2.9° off: left alone
+            ([0.6, 0.8, 0.0], false, [0.0; 3]),        // exactly vertical already
+        ] {
+            let (mesh, plane) = members(normal);
+            let member = Member {
+                plane,
+                area: 4.0,
+                faces: &faces,
+            };
+            let (planes, _, snapped) =
+                supporting_planes(&mesh, std::slice::from_ref(&member), 0.0, 10.0, 1.0);
+            assert_eq!(snapped == 1, snaps, "{normal:?}");
+            if snaps {
+                assert_eq!(planes[0].normal, expected);
+                // Through the centroid (1, 2, 3) of the projected corners.
+                assert!((dot(expected, [1.0, 2.0, 3.0]) + planes[0].offset).abs() < 1e-12);
+            } else {
+                assert_eq!(planes[0], plane);
+            }
+        }
+        // Off by default: nothing snaps at 0°.
+        let (mesh, plane) = members([1.0, 0.0, 0.01]);
+        let member = Member {
+            plane,
+            area: 4.0,
+            faces: &faces,
+        };
+        assert_eq!(supporting_planes(&mesh, &[member], 0.0, 10.0, 0.0).2, 0);
     }
 
     #[test]

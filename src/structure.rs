@@ -81,6 +81,9 @@ pub struct Structure {
     /// (most classes have one region and its fitted plane), in order of
     /// their first node. The scaffold is built on these.
     pub planes: Vec<FittedPlane>,
+    /// How many supporting planes were snapped to exactly vertical or
+    /// horizontal ([`Params::snap_angle_degrees`]).
+    pub snapped_planes: usize,
     /// The mesh's surface area.
     pub surface_area: f64,
     /// The least area of an important region in the smallest building
@@ -180,11 +183,12 @@ pub fn build(
             faces: &n.faces,
         })
         .collect();
-    let (planes, support) = supporting_planes(
+    let (planes, support, snapped_planes) = supporting_planes(
         mesh,
         &members,
         params.coplanar.resolve(segmentation.mean_edge_length),
         params.merge_angle_degrees,
+        params.snap_angle_degrees,
     );
     for (n, s) in graph.node_weights_mut().zip(support) {
         n.support = s;
@@ -192,6 +196,7 @@ pub fn build(
     let structure = Structure {
         graph,
         planes,
+        snapped_planes,
         surface_area,
         min_area,
     };

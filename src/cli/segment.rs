@@ -58,6 +58,10 @@ pub struct ModelArgs {
     /// The same as a multiple of the mean edge length (default 0.25).
     #[arg(long, value_name = "M")]
     coplanar_multiple: Option<f64>,
+    /// Snap supporting planes within this angle (degrees) of vertical or
+    /// horizontal to exactly vertical or horizontal planes (default 0: off).
+    #[arg(long, value_name = "DEGREES")]
+    snap_angle: Option<f64>,
 }
 
 impl ModelArgs {
@@ -84,6 +88,7 @@ impl ModelArgs {
         p.fit_angle_degrees = self.fit_angle.unwrap_or(p.fit_angle_degrees);
         p.merge_angle_degrees = self.merge_angle.unwrap_or(p.merge_angle_degrees);
         p.merge_fraction = self.merge_fraction.unwrap_or(p.merge_fraction);
+        p.snap_angle_degrees = self.snap_angle.unwrap_or(p.snap_angle_degrees);
         p.validate()?;
         Ok(p)
     }

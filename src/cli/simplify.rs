@@ -233,6 +233,8 @@ struct Counts {
     regions_important: usize,
     /// Planes the scaffold is built on: one per class of coplanar important regions.
     supporting_planes: usize,
+    /// Supporting planes snapped to exactly vertical or horizontal (`--snap-angle`).
+    planes_snapped: usize,
     graph_edges: usize,
     ground_plane_added: bool,
     /// Whether a supporting plane was taken as terrain and left out (`--ground auto`, the default).
@@ -262,6 +264,7 @@ fn counts(s: &Simplified, input: &structura::mesh::TriangleMesh) -> Counts {
         regions_refined: s.analysis.segmentation.regions.len(),
         regions_important: graph.node_count(),
         supporting_planes: s.analysis.structure.planes.len(),
+        planes_snapped: s.analysis.structure.snapped_planes,
         graph_edges: graph.edge_count(),
         ground_plane_added: s.ground_added,
         terrain_removed: s.terrain.is_some(),
