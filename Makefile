@@ -33,7 +33,9 @@ demo: deps
 	$(CARGO) run --release --quiet -- info $(DEMO_OUTPUT)
 
 # --all-features runs the kernel's tests on both exact backends (rug and
-# num-rational) and compares them; the last line checks the pure-Rust build.
+# num-rational) and compares them; the third line checks the pure-Rust
+# build; the last two fail on any rustdoc warning (broken links) in the
+# default and the pure-Rust builds.
 test: deps
 	$(CARGO) test --all-targets --all-features
 	$(CARGO) test --doc --all-features
