@@ -104,6 +104,7 @@ pub mod bench;
 pub mod coverage;
 pub mod debug;
 pub mod exact;
+pub mod input;
 pub mod mesh;
 pub mod metrics;
 pub mod params;

@@ -11,7 +11,8 @@ use clap::{Parser, Subcommand};
 
 mod cli;
 use cli::say;
-use structura::mesh::{self, Format, MeshReport};
+use structura::input::{InputError, InputFormat, load_input};
+use structura::mesh::{self, MeshReport};
 
 #[derive(Parser)]
 #[command(
@@ -28,8 +29,11 @@ struct Cli {
 enum Command {
     /// Report a mesh's topology, validity and size (and what input hygiene changed).
     Info {
-        /// Mesh file: .off, .obj, .ply or .stl.
+        /// Mesh file (.off, .obj, .ply, .stl) or CityJSON file (.json, .city.json, .jsonl).
         file: PathBuf,
+        /// The CityJSON building to report on (needed when the file has several).
+        #[arg(long, value_name = "ID")]
+        id: Option<String>,
         /// Print the report as JSON.
         #[arg(long)]
         json: bool,
@@ -50,10 +54,14 @@ enum Command {
     Baseline(Baseline),
     /// Sampled distances between two meshes (Hausdorff, mean, RMS; MeshLab's convention).
     Compare {
-        /// The first mesh.
+        /// The first mesh or CityJSON file.
         a: PathBuf,
-        /// The second mesh.
+        /// The second mesh or CityJSON file.
         b: PathBuf,
+        /// The building to take from a CityJSON file of several buildings
+        /// (a file of one building is that building).
+        #[arg(long, value_name = "ID")]
+        id: Option<String>,
         /// Samples per direction (default: the larger vertex count, or one per
         /// (diagonal / 100)² of the larger surface area, whichever is more).
         #[arg(long)]
@@ -86,7 +94,10 @@ enum Baseline {
 #[derive(serde::Serialize)]
 struct Info<'a> {
     file: String,
-    format: Format,
+    format: InputFormat,
+    /// The CityJSON building reported on.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    building: Option<&'a str>,
     #[serde(flatten)]
     report: &'a MeshReport,
 }
@@ -96,7 +107,7 @@ const EXIT_BAD_INPUT: u8 = 3;
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Info { file, json } => info(file, json),
+        Command::Info { file, id, json } => info(file, id.as_deref(), json),
         Command::Synth(args) => cli::synth::run(*args),
         Command::Segment(args) => cli::segment::run(*args),
         Command::Simplify(args) => cli::simplify::run(*args),
@@ -110,10 +121,11 @@ fn main() -> ExitCode {
         Command::Compare {
             a,
             b,
+            id,
             samples,
             seed,
             json,
-        } => compare(&a, &b, samples, seed, json),
+        } => compare(&a, &b, id.as_deref(), samples, seed, json),
     }
 }
 
@@ -143,11 +155,19 @@ fn qem(input: &std::path::Path, faces: usize, output: &std::path::Path) -> ExitC
 fn compare(
     a: &std::path::Path,
     b: &std::path::Path,
+    id: Option<&str>,
     samples: Option<usize>,
     seed: u64,
     json: bool,
 ) -> ExitCode {
-    let load = |p: &std::path::Path| mesh::load(p).map(|l| l.cleaned.mesh);
+    // --id picks the building of a CityJSON file that has several; a file
+    // of one building (such as simplify's output) is that building.
+    let load = |p: &std::path::Path| match load_input(p, None, usize::MAX) {
+        Err(InputError::Ambiguous { .. }) if id.is_some() => {
+            load_input(p, id, usize::MAX).map(|l| l.cleaned.mesh)
+        }
+        other => other.map(|l| l.cleaned.mesh),
+    };
     let (ma, mb) = match (load(a), load(b)) {
         (Ok(ma), Ok(mb)) => (ma, mb),
         (Err(e), _) | (_, Err(e)) => {
@@ -193,8 +213,8 @@ fn compare(
     ExitCode::SUCCESS
 }
 
-fn info(file: PathBuf, json: bool) -> ExitCode {
-    let loaded = match mesh::load(&file) {
+fn info(file: PathBuf, id: Option<&str>, json: bool) -> ExitCode {
+    let loaded = match load_input(&file, id, usize::MAX) {
         Ok(loaded) => loaded,
         Err(e) => {
             eprintln!("error: {e}");
@@ -206,6 +226,7 @@ fn info(file: PathBuf, json: bool) -> ExitCode {
         let info = Info {
             file: file.display().to_string(),
             format: loaded.format,
+            building: loaded.building.as_deref(),
             report: &report,
         };
         match serde_json::to_string_pretty(&info) {
@@ -216,7 +237,10 @@ fn info(file: PathBuf, json: bool) -> ExitCode {
             }
         }
     } else {
-        say!("{} ({})", file.display(), loaded.format);
+        match &loaded.building {
+            Some(b) => say!("{} ({}, building {b})", file.display(), loaded.format),
+            None => say!("{} ({})", file.display(), loaded.format),
+        }
         say!("{report}");
     }
     ExitCode::SUCCESS

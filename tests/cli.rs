@@ -890,3 +890,75 @@ fn importance_zero_is_a_usage_error() {
     assert!(String::from_utf8_lossy(&run.stderr).contains("importance"));
     assert!(!out.exists());
 }
+
+/// `../shared/data/lod2/NAME`, or `None` (with a notice) when absent.
+fn lod2(name: &str) -> Option<std::path::PathBuf> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/lod2")
+        .join(name);
+    if !path.exists() {
+        eprintln!("notice: {} is absent; skipping", path.display());
+        return None;
+    }
+    Some(path)
+}
+
+#[test]
+fn info_simplify_and_compare_read_cityjson_buildings() {
+    let Some(seq) = lod2("val3dity-3dbag_b2.city.jsonl") else {
+        return;
+    };
+    let seq = seq.to_str().unwrap();
+    // Two buildings: one must be named.
+    let run = structura(&["info", seq]);
+    assert_eq!(run.status.code(), Some(3));
+    let message = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        message.contains("2 buildings") && message.contains("--id"),
+        "{message}"
+    );
+    let id = "NL.IMBAG.Pand.0503100000028341";
+    let info = structura(&["info", "--json", seq, "--id", id]);
+    assert!(
+        info.status.success(),
+        "{}",
+        String::from_utf8_lossy(&info.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    assert_eq!(report["format"], "cityjsonseq");
+    assert_eq!(report["building"], id);
+    assert_eq!(report["watertight"], true);
+    let run = structura(&["info", seq, "--id", "no-such-building"]);
+    assert_eq!(run.status.code(), Some(3));
+    assert!(
+        String::from_utf8_lossy(&run.stderr).contains("no building with id 'no-such-building'")
+    );
+    // An id for a mesh file is a mistake.
+    let run = structura(&["info", &fixture("unit-cube.off"), "--id", id]);
+    assert_eq!(run.status.code(), Some(3));
+
+    // Simplify the building, then read the CityJSON it wrote and compare
+    // it with the input building.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("house.city.json");
+    succeed(&[
+        "simplify",
+        "-q",
+        seq,
+        "--id",
+        id,
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let back = info_json(&out);
+    assert_eq!(back["format"], "cityjson");
+    assert_eq!(back["building"], "house");
+    assert_eq!(back["watertight"], true);
+    let run = succeed(&["compare", "--json", seq, out.to_str().unwrap(), "--id", id]);
+    let d: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    // An LoD2 building simplified from its own surfaces stays close to them.
+    assert!(
+        d["mean"].as_f64().unwrap() < 0.01 * d["diagonal"].as_f64().unwrap(),
+        "{d}"
+    );
+}

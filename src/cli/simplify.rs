@@ -28,8 +28,12 @@ const EXIT_TIME_OUT: u8 = 5;
 /// Arguments of `structura simplify`.
 #[derive(Args)]
 pub struct SimplifyArgs {
-    /// Input mesh: .off, .obj, .ply or .stl.
+    /// Input mesh (.off, .obj, .ply, .stl) or CityJSON file (.json,
+    /// .city.json, .jsonl: its building's surfaces, triangulated).
     input: PathBuf,
+    /// The CityJSON building to simplify (needed when the file has several).
+    #[arg(long, value_name = "ID")]
+    id: Option<String>,
     /// Output model: .off, .obj or .ply (polygons; holes are written as
     /// triangles), or .json / .city.json (CityJSON 2.0, one LoD 2.2 building).
     #[arg(short, long, value_name = "FILE")]
@@ -357,7 +361,8 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
     if let Err(message) = check_outputs(&args) {
         return fail(EXIT_USAGE, &message);
     }
-    let loaded = match mesh::load_limited(&args.input, args.max_faces.unwrap_or(usize::MAX)) {
+    let max_faces = args.max_faces.unwrap_or(usize::MAX);
+    let loaded = match structura::input::load_input(&args.input, args.id.as_deref(), max_faces) {
         Ok(l) => l,
         Err(e) => return fail(EXIT_BAD_INPUT, &e),
     };

@@ -1,0 +1,242 @@
+//! Any input the commands take: a mesh file (OFF, OBJ, PLY, STL) or a
+//! building of a CityJSON file (`.json`, `.city.json`) or CityJSONSeq file
+//! (`.jsonl`).
+//!
+//! A CityJSON building is read as `structura synth --cityjson` reads it
+//! ([`crate::synth::read_cityjson`]: its highest LoD of 2 or more, rings
+//! repaired, faces within the planarity tolerance of 1 cm) and its surfaces
+//! triangulated on their own corners ([`crate::synth::triangulate`]); the
+//! triangles then go through the same hygiene as a mesh file's.
+//!
+//! ```no_run
+//! let input = structura::input::load_input(
+//!     std::path::Path::new("tile.city.json"),
+//!     Some("NL.IMBAG.Pand.0503100000028341"),
+//!     usize::MAX,
+//! )?;
+//! println!("{} triangles", input.cleaned.mesh.face_count());
+//! # Ok::<(), structura::input::InputError>(())
+//! ```
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::mesh::{self, Cleaned, Format, PolygonMesh, ReadError, ReadErrorKind};
+use crate::synth::{self, SynthError};
+
+/// The planarity tolerance CityJSON faces are read with (1 cm, as
+/// `structura synth --planarity-tolerance` defaults to).
+pub const CITYJSON_PLANARITY: f64 = 0.01;
+
+/// What an input file is. Serialised as `off`, `obj`, `ply`, `stl`,
+/// `cityjson` or `cityjsonseq`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InputFormat {
+    /// A mesh file.
+    Mesh(Format),
+    /// A CityJSON file.
+    CityJson,
+    /// A CityJSONSeq file (one feature per line).
+    CityJsonSeq,
+}
+
+impl fmt::Display for InputFormat {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            InputFormat::Mesh(format) => format.fmt(f),
+            InputFormat::CityJson => f.write_str("CityJSON"),
+            InputFormat::CityJsonSeq => f.write_str("CityJSONSeq"),
+        }
+    }
+}
+
+impl Serialize for InputFormat {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self {
+            InputFormat::Mesh(format) => format.serialize(serializer),
+            InputFormat::CityJson => serializer.serialize_str("cityjson"),
+            InputFormat::CityJsonSeq => serializer.serialize_str("cityjsonseq"),
+        }
+    }
+}
+
+impl InputFormat {
+    /// The format a path names: CityJSON for `.json` (`.city.json`),
+    /// CityJSONSeq for `.jsonl`, else a mesh format by its extension.
+    ///
+    /// # Errors
+    /// [`ReadErrorKind::UnknownFormat`] for any other extension.
+    pub fn of(path: &Path) -> Result<InputFormat, ReadError> {
+        let extension = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        match extension.as_deref() {
+            Some("json") => Ok(InputFormat::CityJson),
+            Some("jsonl") => Ok(InputFormat::CityJsonSeq),
+            _ => Format::from_path(path).map(InputFormat::Mesh),
+        }
+    }
+}
+
+/// A loaded input.
+#[derive(Clone, Debug)]
+pub struct Input {
+    /// What the file is.
+    pub format: InputFormat,
+    /// The CityJSON building's id (`None` for a mesh file).
+    pub building: Option<String>,
+    /// The cleaned triangle mesh and what cleaning changed.
+    pub cleaned: Cleaned,
+}
+
+/// Why an input could not be loaded; every variant names the file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum InputError {
+    /// The mesh file cannot be read (see [`ReadErrorKind`]).
+    #[error(transparent)]
+    Mesh(#[from] ReadError),
+    /// The CityJSON file cannot be read, has no such building, or the
+    /// building cannot be used (see [`SynthError`]).
+    #[error(transparent)]
+    CityJson(#[from] SynthError),
+    /// The CityJSON file has several buildings and none was named: pick
+    /// one with `--id` (the message lists the first ids).
+    #[error("{}: {count} buildings ({}{}): pick one with --id", path.display(), first.join(", "), if *count > first.len() { ", …" } else { "" })]
+    Ambiguous {
+        /// The file.
+        path: PathBuf,
+        /// Buildings in the file.
+        count: usize,
+        /// The first few ids.
+        first: Vec<String>,
+    },
+    /// An `--id` was given for a mesh file, which holds no buildings.
+    #[error("{}: --id names a CityJSON building, but this is a {format} mesh", path.display())]
+    IdForMesh {
+        /// The file.
+        path: PathBuf,
+        /// Its format.
+        format: Format,
+    },
+}
+
+/// Loads a mesh file, or the building `building` of a CityJSON file (the
+/// only one when it has one), refusing more than `max_faces` triangles.
+///
+/// # Errors
+/// [`InputError`], naming the file.
+pub fn load_input(
+    path: &Path,
+    building: Option<&str>,
+    max_faces: usize,
+) -> Result<Input, InputError> {
+    let format = InputFormat::of(path)?;
+    let InputFormat::Mesh(mesh_format) = format else {
+        return load_building(path, format, building, max_faces);
+    };
+    if building.is_some() {
+        return Err(InputError::IdForMesh {
+            path: path.to_path_buf(),
+            format: mesh_format,
+        });
+    }
+    let loaded = mesh::load_limited(path, max_faces)?;
+    Ok(Input {
+        format,
+        building: None,
+        cleaned: loaded.cleaned,
+    })
+}
+
+fn load_building(
+    path: &Path,
+    format: InputFormat,
+    id: Option<&str>,
+    max_faces: usize,
+) -> Result<Input, InputError> {
+    let buildings = synth::read_cityjson(path, CITYJSON_PLANARITY)?;
+    let count = buildings.len();
+    let chosen = match id {
+        Some(id) => buildings.into_iter().find(|b| b.id == id).ok_or_else(|| {
+            SynthError::UnknownBuilding {
+                path: path.to_path_buf(),
+                id: id.to_string(),
+                count,
+            }
+        })?,
+        None if count == 1 => buildings.into_iter().next().expect("one building"),
+        None if count == 0 => {
+            return Err(SynthError::CityJson {
+                path: path.to_path_buf(),
+                message: "the file has no building".into(),
+            }
+            .into());
+        }
+        None => {
+            return Err(InputError::Ambiguous {
+                path: path.to_path_buf(),
+                count,
+                first: buildings.iter().take(3).map(|b| b.id.clone()).collect(),
+            });
+        }
+    };
+    let unusable = |reason: synth::Unusable| SynthError::Unusable {
+        path: path.to_path_buf(),
+        id: chosen.id.clone(),
+        reason,
+    };
+    let model = chosen.model.clone().map_err(unusable)?;
+    let triangles = synth::triangulate(&model).map_err(|e| match e {
+        SynthError::Model(m) => unusable(m.into()),
+        other => other,
+    })?;
+    if triangles.face_count() > max_faces {
+        let kind = ReadErrorKind::TooManyFaces {
+            faces: triangles.face_count(),
+            limit: max_faces,
+        };
+        return Err(ReadError {
+            path: path.to_path_buf(),
+            location: None,
+            kind,
+        }
+        .into());
+    }
+    let cleaned =
+        mesh::clean(&PolygonMesh::from_triangles(&triangles)).map_err(|kind| ReadError {
+            path: path.to_path_buf(),
+            location: None,
+            kind,
+        })?;
+    Ok(Input {
+        format,
+        building: Some(chosen.id),
+        cleaned,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_extension_tells_cityjson_from_meshes() {
+        let of = |name: &str| InputFormat::of(Path::new(name));
+        assert_eq!(of("a.json").unwrap(), InputFormat::CityJson);
+        assert_eq!(of("a.city.json").unwrap(), InputFormat::CityJson);
+        assert_eq!(of("a.JSONL").unwrap(), InputFormat::CityJsonSeq);
+        assert_eq!(of("a.obj").unwrap(), InputFormat::Mesh(Format::Obj));
+        assert!(of("a.txt").is_err());
+        assert_eq!(
+            serde_json::to_string(&InputFormat::CityJsonSeq).unwrap(),
+            "\"cityjsonseq\""
+        );
+        assert_eq!(
+            serde_json::to_string(&InputFormat::Mesh(Format::Ply)).unwrap(),
+            "\"ply\""
+        );
+    }
+}
