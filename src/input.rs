@@ -5,8 +5,11 @@
 //! A CityJSON building is read as `structura synth --cityjson` reads it
 //! ([`crate::synth::read_cityjson`]: its highest LoD of 2 or more, rings
 //! repaired, faces within the planarity tolerance of 1 cm) and its surfaces
-//! triangulated on their own corners ([`crate::synth::triangulate`]); the
-//! triangles then go through the same hygiene as a mesh file's.
+//! triangulated on their own corners ([`crate::synth::triangulate`]). A
+//! building whose surfaces make no closed planar model (open, parts that
+//! touch along an edge, faces not planar) is read as its surfaces are, each
+//! triangulated in its own plane, holes included. The triangles then go
+//! through the same hygiene as a mesh file's.
 //!
 //! ```no_run
 //! let input = structura::input::load_input(
@@ -188,11 +191,19 @@ fn load_building(
         id: chosen.id.clone(),
         reason,
     };
-    let model = chosen.model.clone().map_err(unusable)?;
-    let triangles = synth::triangulate(&model).map_err(|e| match e {
-        SynthError::Model(m) => unusable(m.into()),
-        other => other,
-    })?;
+    let triangles = match &chosen.model {
+        Ok(model) => synth::triangulate(model).map_err(|e| match e {
+            SynthError::Model(m) => unusable(m.into()),
+            other => other,
+        })?,
+        // Surfaces that make no closed planar model (open, non-manifold
+        // where parts touch along an edge, or not planar) are read as
+        // they are: a mesh may be all of that.
+        Err(synth::Unusable::Model(_)) if !chosen.surfaces.is_empty() => {
+            surface_triangles(&chosen.surfaces)
+        }
+        Err(reason) => return Err(unusable(reason.clone()).into()),
+    };
     if triangles.face_count() > max_faces {
         let kind = ReadErrorKind::TooManyFaces {
             faces: triangles.face_count(),
@@ -216,6 +227,34 @@ fn load_building(
         building: Some(chosen.id),
         cleaned,
     })
+}
+
+/// The surfaces' triangles, corners with equal coordinates made one
+/// vertex, each surface (holes included) triangulated in its own plane.
+fn surface_triangles(surfaces: &[synth::Polygon3]) -> crate::mesh::TriangleMesh {
+    use crate::mesh::VertexId;
+    let mut mesh = crate::mesh::TriangleMesh::default();
+    let mut index: std::collections::HashMap<[u64; 3], VertexId> = Default::default();
+    let mut id = |p: &[f64; 3], mesh: &mut crate::mesh::TriangleMesh| {
+        *index.entry(p.map(f64::to_bits)).or_insert_with(|| {
+            mesh.positions.push(*p);
+            VertexId(mesh.positions.len() as u32 - 1)
+        })
+    };
+    let mut triangulator = crate::mesh::Triangulator::default();
+    for surface in surfaces {
+        let outer: Vec<VertexId> = surface.outer.iter().map(|p| id(p, &mut mesh)).collect();
+        let holes: Vec<Vec<VertexId>> = surface
+            .holes
+            .iter()
+            .map(|h| h.iter().map(|p| id(p, &mut mesh)).collect())
+            .collect();
+        let holes: Vec<&[VertexId]> = holes.iter().map(Vec::as_slice).collect();
+        let mut triangles = std::mem::take(&mut mesh.triangles);
+        triangulator.triangulate_with_holes(&mesh.positions, &outer, &holes, &mut triangles);
+        mesh.triangles = triangles;
+    }
+    mesh
 }
 
 #[cfg(test)]

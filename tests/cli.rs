@@ -962,3 +962,46 @@ fn info_simplify_and_compare_read_cityjson_buildings() {
         "{d}"
     );
 }
+
+#[test]
+fn a_cityjson_building_of_parts_touching_along_edges_reads_as_its_surfaces() {
+    let Some(den_haag) = lod2("cjio-DH_01_subs.city.json") else {
+        return;
+    };
+    let den_haag = den_haag.to_str().unwrap();
+    let id = "GUID_13974D93-CB4F-4B5A-AB1E-577DD9928CF2";
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("dh.city.json");
+    succeed(&[
+        "simplify",
+        "-q",
+        den_haag,
+        "--id",
+        id,
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    // Written as one Building of several BuildingParts that touch along
+    // edges: no closed model, but its surfaces read as they are.
+    let written = read_json(&out);
+    assert!(
+        written["CityObjects"].as_object().unwrap().len() > 2,
+        "{written}"
+    );
+    let back = info_json(&out);
+    assert_eq!(back["building"], "dh");
+    assert!(back["faces"].as_u64().unwrap() > 10, "{back}");
+    let run = succeed(&[
+        "compare",
+        "--json",
+        den_haag,
+        out.to_str().unwrap(),
+        "--id",
+        id,
+    ]);
+    let d: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert!(
+        d["mean"].as_f64().unwrap() < 0.02 * d["diagonal"].as_f64().unwrap(),
+        "{d}"
+    );
+}

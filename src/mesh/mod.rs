@@ -24,6 +24,7 @@ mod stl;
 mod text;
 mod topology;
 mod triangulate;
+pub(crate) use triangulate::Triangulator;
 mod write;
 
 use std::path::Path;

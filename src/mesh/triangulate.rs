@@ -65,6 +65,64 @@ impl Triangulator {
     }
 }
 
+impl Triangulator {
+    /// Appends the triangles of the polygon with outer ring `outer` and
+    /// holes `holes` (as earcut cuts it in the projection that drops the
+    /// outer ring's largest normal component, turned as a whole to the outer
+    /// ring's orientation). A degenerate outer ring gives a fan of it.
+    pub fn triangulate_with_holes(
+        &mut self,
+        positions: &[Point3],
+        outer: &[VertexId],
+        holes: &[&[VertexId]],
+        triangles: &mut Vec<[VertexId; 3]>,
+    ) {
+        if holes.is_empty() {
+            self.triangulate(positions, outer, triangles);
+            return;
+        }
+        let normal = newell_normal(positions, outer);
+        let Some(axis) = dominant_axis(normal) else {
+            fan(outer, triangles);
+            return;
+        };
+        let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+        let ring: Vec<VertexId> = outer
+            .iter()
+            .chain(holes.iter().flat_map(|h| h.iter()))
+            .copied()
+            .collect();
+        let mut starts = Vec::with_capacity(holes.len());
+        let mut at = outer.len() as u32;
+        for h in holes {
+            starts.push(at);
+            at += h.len() as u32;
+        }
+        self.projected.clear();
+        self.projected.extend(
+            ring.iter()
+                .map(|p| positions[p.index()])
+                .map(|p| [p[u], p[v]]),
+        );
+        self.earcut
+            .earcut(self.projected.iter().copied(), &starts, &mut self.out);
+        if self.out.is_empty() {
+            fan(outer, triangles);
+            return;
+        }
+        let corners = |t: &[u32]| [t[0], t[1], t[2]].map(|i| ring[i as usize]);
+        let turn: f64 = self
+            .out
+            .chunks_exact(3)
+            .map(|t| cross_dot(positions, corners(t), normal))
+            .sum();
+        for t in self.out.chunks_exact(3) {
+            let [a, b, c] = corners(t);
+            triangles.push(if turn < 0.0 { [a, c, b] } else { [a, b, c] });
+        }
+    }
+}
+
 fn fan(face: &[VertexId], triangles: &mut Vec<[VertexId; 3]>) {
     for i in 1..face.len() - 1 {
         triangles.push([face[0], face[i], face[i + 1]]);

@@ -54,6 +54,11 @@ pub struct CityBuilding {
     pub lod: Option<String>,
     /// The true model, or why there is none.
     pub model: Result<PolygonalModel, Unusable>,
+    /// The surfaces of the geometry used, as they are (faces two parts
+    /// share left out): what the model is made of, and what an open or
+    /// non-manifold building still is (empty when the geometry is missing
+    /// or malformed).
+    pub surfaces: Vec<Polygon3>,
 }
 
 /// Reads every building (`Building` city objects) of a CityJSON file, in id order
@@ -252,31 +257,34 @@ fn building(
     let mut all = vec![object];
     all.extend(&parts);
     let lod = sources.iter().map(|(_, l)| l.clone()).max();
-    let model = if sources.is_empty() {
+    let polygons = if sources.is_empty() {
         Err(Unusable::NoLod2 {
             lods: all_lods(&all),
         })
     } else {
-        convert(&sources, vertices, tolerance)
+        collect_surfaces(&sources, vertices)
     };
+    let surfaces = polygons.clone().unwrap_or_default();
+    let model =
+        polygons.and_then(|p| PolygonalModel::from_polygons(&p, tolerance).map_err(Unusable::from));
     CityBuilding {
         id: id.to_string(),
         lod,
         model,
+        surfaces,
     }
 }
 
-fn convert(
+/// The surfaces of every source geometry, faces two parts share left out.
+fn collect_surfaces(
     sources: &[(&Value, String)],
     vertices: &[Point3],
-    tolerance: f64,
-) -> Result<PolygonalModel, Unusable> {
+) -> Result<Vec<Polygon3>, Unusable> {
     let mut polygons = Vec::new();
     for (geometry, _) in sources {
         polygons.extend(surfaces(geometry, vertices)?);
     }
-    let polygons = cancel_shared_faces(polygons);
-    Ok(PolygonalModel::from_polygons(&polygons, tolerance)?)
+    Ok(cancel_shared_faces(polygons))
 }
 
 /// The surfaces of one geometry with their semantics.
