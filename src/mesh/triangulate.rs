@@ -30,46 +30,13 @@ impl Triangulator {
             triangles.push([a, b, c]);
             return;
         }
-        let normal = newell_normal(positions, face);
-        let Some(axis) = dominant_axis(normal) else {
-            fan(face, triangles);
-            return;
-        };
-        let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
-        self.projected.clear();
-        self.projected.extend(
-            face.iter()
-                .map(|p| positions[p.index()])
-                .map(|p| [p[u], p[v]]),
-        );
-        self.earcut
-            .earcut(self.projected.iter().copied(), &[] as &[u32], &mut self.out);
-        if self.out.is_empty() {
-            fan(face, triangles);
-            return;
-        }
-        // Earcut's triangles all turn the same way, so the triangulation is
-        // turned as a whole, by the sign of its total area along the
-        // normal: turning each triangle on its own flips slivers whose
-        // rounded area has the wrong sign, and breaks the orientation.
-        let corners = |t: &[u32]| [t[0], t[1], t[2]].map(|i| face[i as usize]);
-        let turn: f64 = self
-            .out
-            .chunks_exact(3)
-            .map(|t| cross_dot(positions, corners(t), normal))
-            .sum();
-        for t in self.out.chunks_exact(3) {
-            let [a, b, c] = corners(t);
-            triangles.push(if turn < 0.0 { [a, c, b] } else { [a, b, c] });
-        }
+        self.triangulate_with_holes(positions, face, &[], triangles);
     }
-}
 
-impl Triangulator {
     /// Appends the triangles of the polygon with outer ring `outer` and
-    /// holes `holes` (as earcut cuts it in the projection that drops the
-    /// outer ring's largest normal component, turned as a whole to the outer
-    /// ring's orientation). A degenerate outer ring gives a fan of it.
+    /// holes `holes`, as earcut cuts it in the projection that drops the
+    /// outer ring's largest normal component, turned as a whole to the
+    /// outer ring's orientation. A degenerate outer ring gives a fan of it.
     pub fn triangulate_with_holes(
         &mut self,
         positions: &[Point3],
@@ -77,21 +44,23 @@ impl Triangulator {
         holes: &[&[VertexId]],
         triangles: &mut Vec<[VertexId; 3]>,
     ) {
-        if holes.is_empty() {
-            self.triangulate(positions, outer, triangles);
-            return;
-        }
         let normal = newell_normal(positions, outer);
         let Some(axis) = dominant_axis(normal) else {
             fan(outer, triangles);
             return;
         };
         let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
-        let ring: Vec<VertexId> = outer
-            .iter()
-            .chain(holes.iter().flat_map(|h| h.iter()))
-            .copied()
-            .collect();
+        // The rings one after the other, as earcut takes them (no copy
+        // without holes, the common case of mesh files).
+        let ring: std::borrow::Cow<[VertexId]> = if holes.is_empty() {
+            std::borrow::Cow::Borrowed(outer)
+        } else {
+            outer
+                .iter()
+                .chain(holes.iter().flat_map(|h| h.iter()))
+                .copied()
+                .collect()
+        };
         let mut starts = Vec::with_capacity(holes.len());
         let mut at = outer.len() as u32;
         for h in holes {
@@ -110,6 +79,10 @@ impl Triangulator {
             fan(outer, triangles);
             return;
         }
+        // Earcut's triangles all turn the same way, so the triangulation is
+        // turned as a whole, by the sign of its total area along the
+        // normal: turning each triangle on its own flips slivers whose
+        // rounded area has the wrong sign, and breaks the orientation.
         let corners = |t: &[u32]| [t[0], t[1], t[2]].map(|i| ring[i as usize]);
         let turn: f64 = self
             .out
@@ -231,5 +204,36 @@ mod tests {
         let mut triangles = Vec::new();
         Triangulator::default().triangulate(&positions, &ids(&[0, 1, 2, 3]), &mut triangles);
         assert_eq!(triangles.len(), 2);
+    }
+
+    #[test]
+    fn a_square_with_a_hole_keeps_its_area_and_orientation() {
+        // A 4 × 4 square in z = 1, counter-clockwise from +z, with a 2 × 2 hole.
+        let mut positions = Vec::new();
+        for (x, y) in [(0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0)] {
+            positions.push([x, y, 1.0]);
+        }
+        for (x, y) in [(1.0, 1.0), (1.0, 3.0), (3.0, 3.0), (3.0, 1.0)] {
+            positions.push([x, y, 1.0]);
+        }
+        let (outer, hole) = (ids(&[0, 1, 2, 3]), ids(&[4, 5, 6, 7]));
+        let mut triangles = Vec::new();
+        Triangulator::default().triangulate_with_holes(
+            &positions,
+            &outer,
+            &[hole.as_slice()],
+            &mut triangles,
+        );
+        assert_eq!(triangles.len(), 8);
+        let area: f64 = triangles
+            .iter()
+            .map(|&t| cross_dot(&positions, t, [0.0, 0.0, 1.0]) / 2.0)
+            .sum();
+        assert_eq!(area, 12.0);
+        assert!(
+            triangles
+                .iter()
+                .all(|&t| cross_dot(&positions, t, [0.0, 0.0, 1.0]) > 0.0)
+        );
     }
 }
