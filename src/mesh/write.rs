@@ -68,14 +68,26 @@ pub fn write_mesh_to(
     format: Format,
     ply_encoding: PlyEncoding,
 ) -> Result<(), WriteErrorKind> {
-    validate(mesh).map_err(WriteErrorKind::InvalidMesh)?;
-    match format {
-        Format::Off => off::write(mesh, &mut out)?,
-        Format::Obj => obj::write(mesh, &mut out)?,
-        Format::Ply => ply::write(mesh, ply_encoding, None, &mut out)?,
-        Format::Stl => return Err(WriteErrorKind::UnknownFormat("stl".into())),
+    if format == Format::Stl {
+        return Err(WriteErrorKind::UnknownFormat("stl".into()));
     }
-    Ok(())
+    validate(mesh).map_err(WriteErrorKind::InvalidMesh)?;
+    Ok(write_body(&mut out, mesh, format, ply_encoding)?)
+}
+
+/// The bytes of a validated mesh in a writable format (not STL).
+fn write_body(
+    out: &mut impl Write,
+    mesh: &PolygonMesh,
+    format: Format,
+    ply_encoding: PlyEncoding,
+) -> std::io::Result<()> {
+    match format {
+        Format::Off => off::write(mesh, out),
+        Format::Obj => obj::write(mesh, out),
+        Format::Ply => ply::write(mesh, ply_encoding, None, out),
+        Format::Stl => unreachable!("STL is refused before writing"),
+    }
 }
 
 /// Writes `mesh` in full to a temporary file beside `path`, to be put in
@@ -109,10 +121,7 @@ pub fn stage_mesh_with(
     }
     validate(mesh).map_err(|m| fail(WriteErrorKind::InvalidMesh(m)))?;
     stage(path, |out| {
-        write_mesh_to(out, mesh, format, options.ply_encoding).map_err(|e| match e {
-            WriteErrorKind::Io(e) => e,
-            other => std::io::Error::other(other.to_string()),
-        })
+        write_body(out, mesh, format, options.ply_encoding)
     })
     .map_err(|e| fail(WriteErrorKind::Io(e)))
 }

@@ -10,13 +10,12 @@
 //! true `model` (`vertices`, `faces` with `outer`, `holes` and `plane`), and
 //! `triangle_planes`: the true plane of each triangle of the mesh, in order.
 
-use std::io::Write;
 use std::path::Path;
 
 use serde::Serialize;
 
 use super::{Plane, PlaneId, PolygonalModel, Source, SynthParams, Synthetic};
-use crate::mesh::{StagedFile, WriteError, WriteErrorKind, atomic_write, stage_bytes};
+use crate::mesh::{StagedFile, WriteError, WriteErrorKind, stage_bytes};
 
 /// A plane of the truth file.
 #[derive(Clone, Debug, Serialize)]
@@ -95,7 +94,7 @@ impl<'a> Truth<'a> {
 /// # Errors
 /// [`WriteError`] when the file cannot be written (nothing is left behind).
 pub fn write_truth(path: &Path, synthetic: &Synthetic) -> Result<(), WriteError> {
-    write_json(path, &Truth::new(synthetic))
+    stage_truth(path, synthetic)?.commit()
 }
 
 /// As [`write_truth`], leaving the file under a temporary name until
@@ -110,16 +109,4 @@ pub fn stage_truth(path: &Path, synthetic: &Synthetic) -> Result<StagedFile, Wri
     })?;
     text.push(b'\n');
     stage_bytes(path, &text)
-}
-
-/// Writes any serialisable value as pretty JSON, atomically.
-pub(crate) fn write_json(path: &Path, value: &impl Serialize) -> Result<(), WriteError> {
-    atomic_write(path, |out| {
-        serde_json::to_writer_pretty(&mut *out, value).map_err(std::io::Error::other)?;
-        out.write_all(b"\n")
-    })
-    .map_err(|e| WriteError {
-        path: path.to_path_buf(),
-        kind: WriteErrorKind::Io(e),
-    })
 }
