@@ -126,6 +126,18 @@ pub enum InputError {
     },
 }
 
+/// Which building of a CityJSON file to load.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pick<'a> {
+    /// The only one: an error ([`InputError::Ambiguous`]) when there are several.
+    Only,
+    /// The one with this id.
+    Id(&'a str),
+    /// The only one when there is one, else the one with this id (what
+    /// `compare` does, whose two files may hold one building or many).
+    IdIfSeveral(&'a str),
+}
+
 /// Loads a mesh file, or the building `building` of a CityJSON file (the
 /// only one when it has one), refusing more than `max_faces` triangles.
 ///
@@ -136,11 +148,24 @@ pub fn load_input(
     building: Option<&str>,
     max_faces: usize,
 ) -> Result<Input, InputError> {
+    load_input_picking(path, building.map_or(Pick::Only, Pick::Id), max_faces)
+}
+
+/// As [`load_input`], with the building chosen by `pick` (ignored for a
+/// mesh file, but for [`Pick::Id`], which is an error there).
+///
+/// # Errors
+/// As [`load_input`].
+pub fn load_input_picking(
+    path: &Path,
+    pick: Pick<'_>,
+    max_faces: usize,
+) -> Result<Input, InputError> {
     let format = InputFormat::of(path)?;
     let InputFormat::Mesh(mesh_format) = format else {
-        return load_building(path, format, building, max_faces);
+        return load_building(path, format, pick, max_faces);
     };
-    if building.is_some() {
+    if matches!(pick, Pick::Id(_)) {
         return Err(InputError::IdForMesh {
             path: path.to_path_buf(),
             format: mesh_format,
@@ -157,11 +182,16 @@ pub fn load_input(
 fn load_building(
     path: &Path,
     format: InputFormat,
-    id: Option<&str>,
+    pick: Pick<'_>,
     max_faces: usize,
 ) -> Result<Input, InputError> {
     let buildings = synth::read_cityjson(path, CITYJSON_PLANARITY)?;
     let count = buildings.len();
+    let id = match pick {
+        Pick::Id(id) => Some(id),
+        Pick::IdIfSeveral(id) if count > 1 => Some(id),
+        Pick::Only | Pick::IdIfSeveral(_) => None,
+    };
     let chosen = match id {
         Some(id) => buildings.into_iter().find(|b| b.id == id).ok_or_else(|| {
             SynthError::UnknownBuilding {

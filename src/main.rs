@@ -11,7 +11,7 @@ use clap::{Parser, Subcommand};
 
 mod cli;
 use cli::say;
-use structura::input::{InputError, InputFormat, load_input};
+use structura::input::{InputFormat, Pick, load_input, load_input_picking};
 use structura::mesh::{self, MeshReport};
 
 #[derive(Parser)]
@@ -162,12 +162,9 @@ fn compare(
 ) -> ExitCode {
     // --id picks the building of a CityJSON file that has several; a file
     // of one building (such as simplify's output) is that building.
-    let load = |p: &std::path::Path| match load_input(p, None, usize::MAX) {
-        Err(InputError::Ambiguous { .. }) if id.is_some() => {
-            load_input(p, id, usize::MAX).map(|l| l.cleaned.mesh)
-        }
-        other => other.map(|l| l.cleaned.mesh),
-    };
+    let pick = id.map_or(Pick::Only, Pick::IdIfSeveral);
+    let load =
+        |p: &std::path::Path| load_input_picking(p, pick, usize::MAX).map(|l| l.cleaned.mesh);
     let (ma, mb) = match (load(a), load(b)) {
         (Ok(ma), Ok(mb)) => (ma, mb),
         (Err(e), _) | (_, Err(e)) => {

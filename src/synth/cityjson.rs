@@ -54,10 +54,10 @@ pub struct CityBuilding {
     pub lod: Option<String>,
     /// The true model, or why there is none.
     pub model: Result<PolygonalModel, Unusable>,
-    /// The surfaces of the geometry used, as they are (faces two parts
-    /// share left out): what the model is made of, and what an open or
-    /// non-manifold building still is (empty when the geometry is missing
-    /// or malformed).
+    /// When the surfaces make no model: the surfaces of the geometry used,
+    /// as they are (faces two parts share left out), which is what an
+    /// open or non-manifold building still is. Empty when there is a
+    /// model, or when the geometry is missing or malformed.
     pub surfaces: Vec<Polygon3>,
 }
 
@@ -264,9 +264,15 @@ fn building(
     } else {
         collect_surfaces(&sources, vertices)
     };
-    let surfaces = polygons.clone().unwrap_or_default();
-    let model =
-        polygons.and_then(|p| PolygonalModel::from_polygons(&p, tolerance).map_err(Unusable::from));
+    let model = match &polygons {
+        Ok(p) => PolygonalModel::from_polygons(p, tolerance).map_err(Unusable::from),
+        Err(e) => Err(e.clone()),
+    };
+    // The surfaces are kept only where they make no model.
+    let surfaces = match (&model, polygons) {
+        (Err(_), Ok(p)) => p,
+        _ => Vec::new(),
+    };
     CityBuilding {
         id: id.to_string(),
         lod,
