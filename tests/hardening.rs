@@ -368,6 +368,16 @@ fn messages_escape_the_files_bytes_a_bom_is_skipped_and_endless_input_is_bounded
         assert!(message.contains("stream or device"), "{message}");
         assert!(!out.exists());
     }
+
+    // A sparse file claiming 8 TiB: its size hint must not abort the
+    // allocation (it did, with the whole size reserved up front).
+    let sparse = dir.path().join("sparse.off");
+    let file = std::fs::File::create(&sparse).unwrap();
+    if file.set_len(1 << 43).is_ok() {
+        drop(file);
+        let run = structura(&["info", sparse.to_str().unwrap()]);
+        assert_eq!(run.status.code(), Some(3), "{}", stderr(&run));
+    }
 }
 
 /// Item 10: each earcut triangle was turned on its own to agree with the

@@ -248,7 +248,17 @@ pub fn read_bounded(path: &Path, max_faces: usize) -> Result<Vec<u8>, ReadError>
     let too_large =
         |limit| ReadError::new(path, None, ReadErrorKind::FileTooLarge { limit, stream });
     let Some(limit) = limit else {
-        let mut bytes = Vec::with_capacity(metadata.len() as usize);
+        // Reserved with a fallible call: a sparse file claiming a terabyte
+        // is an error here, not an aborted allocation.
+        let mut bytes = Vec::new();
+        bytes
+            .try_reserve_exact(metadata.len() as usize)
+            .map_err(|e| {
+                ReadError::io(
+                    path,
+                    std::io::Error::new(std::io::ErrorKind::OutOfMemory, e),
+                )
+            })?;
         (&file)
             .read_to_end(&mut bytes)
             .map_err(|e| ReadError::io(path, e))?;
