@@ -43,11 +43,9 @@ test: deps
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps --no-default-features --features num-rational
 
-# The property tests of simplify with many random cases, and 500 hostile
-# inputs through info and simplify (docs/robustness.md).
+# The property tests of simplify with many random cases (docs/robustness.md).
 test-long: deps
 	PROPTEST_CASES=256 $(CARGO) test --release --features testing --test simplify_properties -- --nocapture
-	$(CARGO) test --release --test hostile -- --ignored --nocapture
 
 # Regenerates the fuzz corpus, fuzz/corpus/ (tests/fuzz_corpus.rs).
 fuzz-corpus:

@@ -1,5 +1,5 @@
 //! 500 hostile inputs through `structura info` and `structura simplify`
-//! (`make test-long`; ignored in `make test`): the fuzz corpus's meshes and
+//! (in `make test`, about 30 s on 2 cores): the fuzz corpus's meshes and
 //! the fixtures mutated (byte flips, truncations, header counts, extreme
 //! coordinates, number replacements, splices, line edits) and fan
 //! cylinders as CAD exports make them. Every run must end with an exit
@@ -97,7 +97,6 @@ fn run(args: &[&str]) -> (Option<i32>, String, Duration) {
 }
 
 #[test]
-#[ignore = "long: make test-long"]
 fn five_hundred_hostile_inputs_end_with_documented_exit_codes_and_nothing_half_written() {
     let seeds = seeds();
     assert!(seeds.len() >= 10, "{} seeds", seeds.len());
