@@ -216,12 +216,32 @@ fn load_building(
             });
         }
     };
+    let cleaned = building_mesh(path, &chosen, max_faces)?;
+    Ok(Input {
+        format,
+        building: Some(chosen.id),
+        cleaned,
+    })
+}
+
+/// The cleaned triangles of one building read from the CityJSON file
+/// `path` (see the module documentation), refusing more than `max_faces`.
+///
+/// # Errors
+/// [`InputError::CityJson`] when the building has no usable geometry,
+/// [`InputError::Mesh`] when it has too many triangles or none survive
+/// hygiene; both name the file (and the building).
+pub fn building_mesh(
+    path: &Path,
+    building: &synth::CityBuilding,
+    max_faces: usize,
+) -> Result<Cleaned, InputError> {
     let unusable = |reason: synth::Unusable| SynthError::Unusable {
         path: path.to_path_buf(),
-        id: chosen.id.clone(),
+        id: building.id.clone(),
         reason,
     };
-    let triangles = match &chosen.model {
+    let triangles = match &building.model {
         Ok(model) => synth::triangulate(model).map_err(|e| match e {
             SynthError::Model(m) => unusable(m.into()),
             other => other,
@@ -229,8 +249,8 @@ fn load_building(
         // Surfaces that make no closed planar model (open, non-manifold
         // where parts touch along an edge, or not planar) are read as
         // they are: a mesh may be all of that.
-        Err(synth::Unusable::Model(_)) if !chosen.surfaces.is_empty() => {
-            surface_triangles(&chosen.surfaces)
+        Err(synth::Unusable::Model(_)) if !building.surfaces.is_empty() => {
+            surface_triangles(&building.surfaces)
         }
         Err(reason) => return Err(unusable(reason.clone()).into()),
     };
@@ -246,17 +266,13 @@ fn load_building(
         }
         .into());
     }
-    let cleaned =
+    Ok(
         mesh::clean(&PolygonMesh::from_triangles(&triangles)).map_err(|kind| ReadError {
             path: path.to_path_buf(),
             location: None,
             kind,
-        })?;
-    Ok(Input {
-        format,
-        building: Some(chosen.id),
-        cleaned,
-    })
+        })?,
+    )
 }
 
 /// The surfaces' triangles, corners with equal coordinates made one

@@ -100,6 +100,7 @@ pub(crate) fn timed<T>(time: &mut std::time::Duration, f: impl FnOnce() -> T) ->
 pub mod arrangement;
 pub mod assembly;
 pub mod baseline;
+pub mod batch;
 pub mod bench;
 pub mod coverage;
 pub mod debug;

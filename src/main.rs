@@ -2,7 +2,8 @@
 //!
 //! Exit codes: 0 success, 2 usage error, 3 bad input (the file cannot be
 //! read as a mesh, or has more faces than `--max-faces`), 4 no model and
-//! 5 solver time-out (`simplify`), 1 any other failure.
+//! 5 solver time-out (`simplify`), 6 some buildings failed (`batch`), 1
+//! any other failure.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -44,6 +45,8 @@ enum Command {
     Segment(Box<cli::segment::SegmentArgs>),
     /// Simplify a mesh into a certified piecewise-planar model (the whole pipeline).
     Simplify(Box<cli::simplify::SimplifyArgs>),
+    /// Simplify many buildings (a directory, a CityJSON tile, or a mesh split by components or footprints) into one CityJSON.
+    Batch(Box<cli::batch::BatchArgs>),
     /// Measure the whole pipeline (times, peak memory, sizes, accuracy beside QEM) and write docs/results.md.
     Bench(Box<cli::bench::BenchArgs>),
     /// One measured run in this process (what `bench` starts per run).
@@ -111,6 +114,7 @@ fn main() -> ExitCode {
         Command::Synth(args) => cli::synth::run(*args),
         Command::Segment(args) => cli::segment::run(*args),
         Command::Simplify(args) => cli::simplify::run(*args),
+        Command::Batch(args) => cli::batch::run(*args),
         Command::Bench(args) => cli::bench::run_all(*args),
         Command::BenchRun(args) => cli::bench::run_one(*args),
         Command::Baseline(Baseline::Qem {

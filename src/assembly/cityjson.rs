@@ -118,7 +118,8 @@ pub fn write_cityjson_to<N: Number>(
     id: &str,
     reference_system: Option<&ReferenceSystem>,
 ) -> std::io::Result<()> {
-    serde_json::to_writer(out, &document(scaffold, assembled, id, reference_system))
+    let model = BuildingModel::of(scaffold, assembled);
+    serde_json::to_writer(out, &document(&[(id, &model)], reference_system))
         .map_err(std::io::Error::other)
 }
 
@@ -134,12 +135,8 @@ pub fn stage_cityjson<N: Number>(
     id: &str,
     reference_system: Option<&ReferenceSystem>,
 ) -> Result<StagedFile, WriteError> {
-    let text = serde_json::to_string(&document(scaffold, assembled, id, reference_system))
-        .map_err(|e| WriteError {
-            path: path.to_path_buf(),
-            kind: WriteErrorKind::Io(e.into()),
-        })?;
-    stage_bytes(path, text.as_bytes())
+    let model = BuildingModel::of(scaffold, assembled);
+    stage_document(path, &document(&[(id, &model)], reference_system))
 }
 
 /// The component of each polygon (polygons sharing a vertex are in one),
@@ -164,86 +161,213 @@ fn components(assembled: &Assembled) -> (Vec<usize>, usize) {
     (component, number.len())
 }
 
-fn document<N: Number>(
-    scaffold: &Scaffold<N>,
-    assembled: &Assembled,
-    id: &str,
+/// A polygon's semantic surface in CityJSON (see the module documentation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Surface {
+    /// Upward: slopes under 80°.
+    RoofSurface,
+    /// Neither up nor down.
+    WallSurface,
+    /// Downward, on a plane that carries its component's lowest corner.
+    GroundSurface,
+    /// Downward elsewhere.
+    OuterCeilingSurface,
+}
+
+impl Surface {
+    /// Every kind, in the order of the written `semantics.surfaces`.
+    const ALL: [Surface; 4] = [
+        Surface::RoofSurface,
+        Surface::WallSurface,
+        Surface::GroundSurface,
+        Surface::OuterCeilingSurface,
+    ];
+
+    fn index(self) -> usize {
+        Surface::ALL
+            .iter()
+            .position(|s| *s == self)
+            .expect("listed")
+    }
+}
+
+/// One building's model as CityJSON stores it, before rounding to the
+/// file's grid: plain data, so that it can be kept (a batch's report
+/// holds it) and written later with other buildings
+/// ([`write_buildings`]).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BuildingModel {
+    /// The vertices' coordinates (the exact vertices rounded to f64), in
+    /// order of first use.
+    pub positions: Vec<[f64; 3]>,
+    /// Each polygon's rings, outer first, as indices into `positions`.
+    pub polygons: Vec<Vec<Vec<usize>>>,
+    /// Each polygon's semantic surface.
+    pub surfaces: Vec<Surface>,
+    /// Each polygon's component (polygons sharing a vertex are in one),
+    /// numbered from 0 in order of their first polygon.
+    pub components: Vec<usize>,
+}
+
+impl BuildingModel {
+    /// The model of an assembled building on its scaffold.
+    pub fn of<N: Number>(scaffold: &Scaffold<N>, assembled: &Assembled) -> BuildingModel {
+        let mut order: Vec<PointId> = Vec::new();
+        let mut index = HashMap::new();
+        let mut ring = |r: &[PointId]| -> Vec<usize> {
+            r.iter()
+                .map(|v| {
+                    *index.entry(*v).or_insert_with(|| {
+                        order.push(*v);
+                        order.len() - 1
+                    })
+                })
+                .collect()
+        };
+        let polygons: Vec<Rings> = assembled
+            .polygons
+            .iter()
+            .map(|p| {
+                std::iter::once(&p.outer)
+                    .chain(&p.holes)
+                    .map(|r| ring(r))
+                    .collect()
+            })
+            .collect();
+        let positions: Vec<[f64; 3]> = order
+            .iter()
+            .map(|v| scaffold.vertices[v.index()].point.to_f64())
+            .collect();
+        let (components, _) = components(assembled);
+        let surfaces = semantics(scaffold, assembled, &components, &positions, &index);
+        BuildingModel {
+            positions,
+            polygons,
+            surfaces,
+            components,
+        }
+    }
+
+    /// Components: one more than the largest number (0 without polygons).
+    pub fn component_count(&self) -> usize {
+        self.components.iter().max().map_or(0, |c| c + 1)
+    }
+}
+
+/// Writes many buildings, each `(id, model)`, as one CityJSON 2.0 file:
+/// one `Building` per entry in the order given (with a part per
+/// component where a model has several), on one `transform` whose
+/// translate is the lowest corner of them all.
+///
+/// # Errors
+/// A [`WriteError`] when the file cannot be written (nothing is left behind).
+pub fn write_buildings(
+    path: &Path,
+    buildings: &[(String, BuildingModel)],
+    reference_system: Option<&ReferenceSystem>,
+) -> Result<(), WriteError> {
+    stage_buildings(path, buildings, reference_system)?.commit()
+}
+
+/// As [`write_buildings`], leaving the file under a temporary name until
+/// [`StagedFile::commit`].
+///
+/// # Errors
+/// A [`WriteError`] when the temporary file cannot be written.
+pub fn stage_buildings(
+    path: &Path,
+    buildings: &[(String, BuildingModel)],
+    reference_system: Option<&ReferenceSystem>,
+) -> Result<StagedFile, WriteError> {
+    let named: Vec<(&str, &BuildingModel)> =
+        buildings.iter().map(|(id, m)| (id.as_str(), m)).collect();
+    stage_document(path, &document(&named, reference_system))
+}
+
+fn stage_document(path: &Path, document: &serde_json::Value) -> Result<StagedFile, WriteError> {
+    let text = serde_json::to_string(document).map_err(|e| WriteError {
+        path: path.to_path_buf(),
+        kind: WriteErrorKind::Io(e.into()),
+    })?;
+    stage_bytes(path, text.as_bytes())
+}
+
+fn document(
+    buildings: &[(&str, &BuildingModel)],
     reference_system: Option<&ReferenceSystem>,
 ) -> serde_json::Value {
-    let mut order: Vec<PointId> = Vec::new();
-    let mut index = std::collections::HashMap::new();
-    let mut ring = |r: &[PointId]| -> Vec<usize> {
-        r.iter()
-            .map(|v| {
-                *index.entry(*v).or_insert_with(|| {
-                    order.push(*v);
-                    order.len() - 1
-                })
-            })
-            .collect()
-    };
-    let surfaces: Vec<Rings> = assembled
-        .polygons
-        .iter()
-        .map(|p| {
-            std::iter::once(&p.outer)
-                .chain(&p.holes)
-                .map(|r| ring(r))
+    let lowest = [0, 1, 2].map(|i| {
+        let low = buildings
+            .iter()
+            .flat_map(|(_, m)| m.positions.iter().map(move |p| p[i]))
+            .fold(f64::INFINITY, f64::min);
+        if low.is_finite() { low } else { 0.0 }
+    });
+    // Every building's rings by index into one list of rounded vertices.
+    let mut vertices: Vec<[i64; 3]> = Vec::new();
+    let mut surfaces: Vec<Rings> = Vec::new();
+    for (_, model) in buildings {
+        let base = vertices.len();
+        vertices.extend(
+            model
+                .positions
+                .iter()
+                .map(|p| [0, 1, 2].map(|i| ((p[i] - lowest[i]) / CITYJSON_SCALE).round() as i64)),
+        );
+        surfaces.extend(model.polygons.iter().map(|rings| {
+            rings
+                .iter()
+                .map(|r| r.iter().map(|v| v + base).collect())
                 .collect()
-        })
-        .collect();
-    let positions: Vec<[f64; 3]> = order
-        .iter()
-        .map(|v| scaffold.vertices[v.index()].point.to_f64())
-        .collect();
-    let lowest = [0, 1, 2].map(|i| positions.iter().map(|p| p[i]).fold(f64::INFINITY, f64::min));
-    let vertices: Vec<[i64; 3]> = positions
-        .iter()
-        .map(|p| [0, 1, 2].map(|i| ((p[i] - lowest[i]) / CITYJSON_SCALE).round() as i64))
-        .collect();
-    let (component, count) = components(assembled);
-    let values = semantics(scaffold, assembled, &component, &positions, &index);
+        }));
+    }
     let (surfaces, vertices) = weld(&surfaces, &vertices);
-    let solid = |c: usize| {
-        let mine = |i: &usize| component[*i] == c && surfaces[*i].is_some();
-        let shell: Vec<_> = (0..surfaces.len())
-            .filter(mine)
-            .filter_map(|i| surfaces[i].as_ref())
-            .collect();
-        let kinds: Vec<usize> = (0..values.len()).filter(mine).map(|i| values[i]).collect();
-        json!({
-            "type": "Solid",
-            "lod": "2.2",
-            "boundaries": [shell],
-            "semantics": {
-                "surfaces": [
-                    { "type": "RoofSurface" },
-                    { "type": "WallSurface" },
-                    { "type": "GroundSurface" },
-                    { "type": "OuterCeilingSurface" }
-                ],
-                "values": [kinds]
-            }
-        })
-    };
     let attributes = json!({ "generator": format!("structura {}", env!("CARGO_PKG_VERSION")) });
     let mut objects = serde_json::Map::new();
-    if count == 1 {
-        objects.insert(
-            id.to_string(),
-            json!({ "type": "Building", "attributes": attributes, "geometry": [solid(0)] }),
-        );
-    } else {
-        let parts: Vec<String> = (1..=count).map(|k| format!("{id}-{k}")).collect();
-        objects.insert(
-            id.to_string(),
-            json!({ "type": "Building", "attributes": attributes, "children": parts }),
-        );
-        for (c, part) in parts.into_iter().enumerate() {
+    let mut first = 0;
+    for (id, model) in buildings {
+        let welded = &surfaces[first..first + model.polygons.len()];
+        first += model.polygons.len();
+        let solid = |c: usize| {
+            let mine = |i: &usize| model.components[*i] == c && welded[*i].is_some();
+            let shell: Vec<_> = (0..welded.len())
+                .filter(mine)
+                .filter_map(|i| welded[i].as_ref())
+                .collect();
+            let kinds: Vec<usize> = (0..welded.len())
+                .filter(mine)
+                .map(|i| model.surfaces[i].index())
+                .collect();
+            let kinds_named: Vec<_> = Surface::ALL
+                .iter()
+                .map(|s| json!({ "type": format!("{s:?}") }))
+                .collect();
+            json!({
+                "type": "Solid",
+                "lod": "2.2",
+                "boundaries": [shell],
+                "semantics": { "surfaces": kinds_named, "values": [kinds] }
+            })
+        };
+        let count = model.component_count();
+        if count <= 1 {
+            let geometry: Vec<_> = (0..count).map(solid).collect();
             objects.insert(
-                part,
-                json!({ "type": "BuildingPart", "parents": [id], "geometry": [solid(c)] }),
+                id.to_string(),
+                json!({ "type": "Building", "attributes": attributes, "geometry": geometry }),
             );
+        } else {
+            let parts: Vec<String> = (1..=count).map(|k| format!("{id}-{k}")).collect();
+            objects.insert(
+                id.to_string(),
+                json!({ "type": "Building", "attributes": attributes, "children": parts }),
+            );
+            for (c, part) in parts.into_iter().enumerate() {
+                objects.insert(
+                    part,
+                    json!({ "type": "BuildingPart", "parents": [id], "geometry": [solid(c)] }),
+                );
+            }
         }
     }
     let mut document = json!({
@@ -312,8 +436,7 @@ fn weld(surfaces: &[Rings], vertices: &[[i64; 3]]) -> (Vec<Option<Rings>>, Vec<[
     (welded, kept)
 }
 
-/// Each polygon's semantic surface: 0 roof, 1 wall, 2 ground, 3 outer
-/// ceiling (indices into the semantic surfaces). Downward polygons are
+/// Each polygon's semantic surface. Downward polygons are
 /// ground on the planes that carry their component's lowest corner (so
 /// a noisy, slightly tilted floor is ground whole, and a part standing on
 /// higher ground has its own), outer ceiling elsewhere.
@@ -323,7 +446,7 @@ fn semantics<N: Number>(
     component: &[usize],
     positions: &[[f64; 3]],
     index: &HashMap<PointId, usize>,
-) -> Vec<usize> {
+) -> Vec<Surface> {
     let height = |v: &PointId| positions[index[v]][2];
     let mut lowest: HashMap<usize, f64> = HashMap::new();
     for (p, &c) in assembled.polygons.iter().zip(component) {
@@ -353,13 +476,13 @@ fn semantics<N: Number>(
         .zip(nz)
         .map(|((p, &c), nz)| {
             if nz >= ROOF_MIN_NZ {
-                0
+                Surface::RoofSurface
             } else if nz > -ROOF_MIN_NZ {
-                1
+                Surface::WallSurface
             } else if ground.contains(&(c, p.plane)) {
-                2
+                Surface::GroundSurface
             } else {
-                3
+                Surface::OuterCeilingSurface
             }
         })
         .collect()

@@ -1,5 +1,6 @@
 //! Subcommands of the `structura` binary that need more than a few lines.
 
+pub mod batch;
 pub mod bench;
 pub mod segment;
 pub mod simplify;

@@ -48,6 +48,32 @@ pub struct SimplifyArgs {
     /// Write triangles instead of polygons.
     #[arg(long)]
     triangulate: bool,
+    /// The input's up axis (default z). A y- or x-up mesh is turned z-up for
+    /// the pipeline (ground plane, roof and wall semantics) and the model
+    /// turned back for OFF, OBJ and PLY; CityJSON output stays z-up, as the
+    /// format requires. Reports and debug files describe the z-up frame.
+    #[arg(long, value_enum, default_value_t = UpArg::Z)]
+    up: UpArg,
+    /// The coordinate reference system written into CityJSON output:
+    /// EPSG:CODE (such as EPSG:7415) or an OGC URL
+    /// (https://www.opengis.net/def/crs/…). Without it, the file names none.
+    #[arg(long, value_name = "CRS")]
+    crs: Option<ReferenceSystem>,
+    /// Refuse inputs of more faces (as stored, or triangles after hygiene)
+    /// with exit code 3, before any heavy work (default: no limit).
+    #[arg(long, value_name = "N")]
+    max_faces: Option<usize>,
+    /// Print nothing but errors.
+    #[arg(short, long)]
+    quiet: bool,
+    #[command(flatten)]
+    pipeline: PipelineArgs,
+}
+
+/// The pipeline's parameters on the command line (shared by `simplify`
+/// and `batch`).
+#[derive(Args)]
+pub struct PipelineArgs {
     /// Ground plane for open meshes: auto (default: at the terrain the mesh
     /// includes, which is left out, else at the lowest z), lowest (at the
     /// lowest z), none, or z=VALUE (always, at that height).
@@ -63,17 +89,6 @@ pub struct SimplifyArgs {
     /// (default, PolyFit's) or graph (the thesis').
     #[arg(long, value_enum)]
     lines: Option<LinesArg>,
-    /// The input's up axis (default z). A y- or x-up mesh is turned z-up for
-    /// the pipeline (ground plane, roof and wall semantics) and the model
-    /// turned back for OFF, OBJ and PLY; CityJSON output stays z-up, as the
-    /// format requires. Reports and debug files describe the z-up frame.
-    #[arg(long, value_enum, default_value_t = UpArg::Z)]
-    up: UpArg,
-    /// The coordinate reference system written into CityJSON output:
-    /// EPSG:CODE (such as EPSG:7415) or an OGC URL
-    /// (https://www.opengis.net/def/crs/…). Without it, the file names none.
-    #[arg(long, value_name = "CRS")]
-    crs: Option<ReferenceSystem>,
     /// Wall-clock budget of the whole run in seconds (default 60). When it
     /// runs out during selection, the best certified model found so far is
     /// written and flagged; before, the run stops with exit code 5.
@@ -88,13 +103,6 @@ pub struct SimplifyArgs {
     /// λ_m, weight of model complexity (sharp edges), in [0, 1] (default 0.30).
     #[arg(long, value_name = "WEIGHT", allow_negative_numbers = true)]
     lambda_complexity: Option<f64>,
-    /// Refuse inputs of more faces (as stored, or triangles after hygiene)
-    /// with exit code 3, before any heavy work (default: no limit).
-    #[arg(long, value_name = "N")]
-    max_faces: Option<usize>,
-    /// Print nothing but errors.
-    #[arg(short, long)]
-    quiet: bool,
     #[command(flatten)]
     model: ModelArgs,
 }
@@ -154,8 +162,9 @@ fn parse_ground(text: &str) -> Option<Ground> {
     }
 }
 
-impl SimplifyArgs {
-    fn params(&self) -> Result<Params, String> {
+impl PipelineArgs {
+    /// The parameters, validated.
+    pub fn params(&self) -> Result<Params, String> {
         let mut p = self.model.params().map_err(|e| e.to_string())?;
         if let Some(g) = &self.ground {
             p.ground = parse_ground(g).ok_or_else(|| {
@@ -343,7 +352,7 @@ fn check_outputs(args: &SimplifyArgs) -> Result<(), String> {
 
 /// Runs `structura simplify`.
 pub fn run(args: SimplifyArgs) -> ExitCode {
-    let params = match args.params() {
+    let params = match args.pipeline.params() {
         Ok(p) => p,
         Err(e) => return fail(EXIT_USAGE, &e),
     };

@@ -1,0 +1,207 @@
+//! `structura batch`: many buildings per run (see [`structura::batch`]).
+//!
+//! Exit codes: 0 every building modelled, 6 some buildings failed (each
+//! has its error in the report; the others are written), 2 usage, 3 the
+//! input cannot be read, 1 any other failure (the report or the output
+//! cannot be written).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, ValueEnum};
+use structura::assembly::cityjson::ReferenceSystem;
+use structura::batch::{
+    BatchOptions, Output, ReportLine, Split, Status, jobs, run_batch, write_output,
+};
+
+use super::say;
+use super::simplify::PipelineArgs;
+
+const EXIT_USAGE: u8 = 2;
+const EXIT_BAD_INPUT: u8 = 3;
+const EXIT_SOME_FAILED: u8 = 6;
+
+/// Arguments of `structura batch`.
+#[derive(Args)]
+pub struct BatchArgs {
+    /// A directory of meshes (a building per file; CityJSON files give
+    /// their buildings), a CityJSON or CityJSONSeq file of many buildings,
+    /// or one mesh of many buildings (split by --split).
+    input: PathBuf,
+    /// Output: a CityJSON file (.json, .city.json) with a Building per
+    /// modelled building, or an existing directory receiving ID.city.json
+    /// per building.
+    #[arg(short, long, value_name = "FILE|DIR")]
+    output: PathBuf,
+    /// The JSON-lines report, a line per building as it finishes (its
+    /// figures, certificate and model, or its error): the batch's
+    /// manifest for --resume. Default: the output's path with
+    /// `.report.jsonl` appended.
+    #[arg(long, value_name = "FILE")]
+    report: Option<PathBuf>,
+    /// How a mesh file is cut into buildings: auto (a single mesh file by
+    /// connected components, the files of a directory whole), components,
+    /// or none.
+    #[arg(long, value_enum, default_value_t = SplitArg::Auto)]
+    split: SplitArg,
+    /// Cut mesh files by these 2D footprints instead (GeoJSON polygons, or
+    /// a CityJSON file's buildings): each takes the triangles whose
+    /// centroids fall inside it.
+    #[arg(long, value_name = "FILE", conflicts_with = "split")]
+    footprints: Option<PathBuf>,
+    /// Buildings modelled at once (default: one per core). The output does
+    /// not depend on it.
+    #[arg(long, value_name = "N")]
+    jobs: Option<usize>,
+    /// Skip the buildings the report already lists (a batch that was
+    /// stopped), taking their models from it.
+    #[arg(long)]
+    resume: bool,
+    /// The coordinate reference system written into the CityJSON output
+    /// (EPSG:CODE or an OGC URL).
+    #[arg(long, value_name = "CRS")]
+    crs: Option<ReferenceSystem>,
+    /// Refuse buildings of more triangles (each gets exit-code-3 error in
+    /// the report; default: no limit).
+    #[arg(long, value_name = "N")]
+    max_faces: Option<usize>,
+    /// Print nothing but errors.
+    #[arg(short, long)]
+    quiet: bool,
+    #[command(flatten)]
+    pipeline: PipelineArgs,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum SplitArg {
+    Auto,
+    Components,
+    None,
+}
+
+fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(code)
+}
+
+/// The output, the report and usage errors found before any work.
+fn outputs(args: &BatchArgs) -> Result<(Output, PathBuf), String> {
+    let output = if args.output.is_dir() {
+        Output::Directory(args.output.clone())
+    } else {
+        let json = args
+            .output
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        if !json {
+            return Err(format!(
+                "{}: batch writes CityJSON (.json, .city.json) or into an existing directory",
+                args.output.display()
+            ));
+        }
+        Output::File(args.output.clone())
+    };
+    let report = args.report.clone().unwrap_or_else(|| {
+        let mut name = args.output.as_os_str().to_owned();
+        name.push(".report.jsonl");
+        PathBuf::from(name)
+    });
+    for path in std::iter::once(&args.output).chain(std::iter::once(&report)) {
+        let folder = path.parent().filter(|p| !p.as_os_str().is_empty());
+        if folder.is_some_and(|f| !f.is_dir()) {
+            return Err(format!("{}: its folder does not exist", path.display()));
+        }
+    }
+    if report.is_dir() {
+        return Err(format!("{}: is a folder, not a file", report.display()));
+    }
+    if report == args.output {
+        return Err(format!(
+            "{} is named both as the output (-o) and the report (--report)",
+            report.display()
+        ));
+    }
+    if args.jobs == Some(0) {
+        return Err("--jobs must be at least 1".into());
+    }
+    Ok((output, report))
+}
+
+/// Runs `structura batch`.
+pub fn run(args: BatchArgs) -> ExitCode {
+    let params = match args.pipeline.params() {
+        Ok(p) => p,
+        Err(e) => return fail(EXIT_USAGE, &e),
+    };
+    let (output, report) = match outputs(&args) {
+        Ok(o) => o,
+        Err(e) => return fail(EXIT_USAGE, &e),
+    };
+    let split = match (&args.footprints, args.split) {
+        (Some(f), _) => Split::Footprints(f.clone()),
+        (None, SplitArg::Auto) => Split::Auto,
+        (None, SplitArg::Components) => Split::Components,
+        (None, SplitArg::None) => Split::None,
+    };
+    let jobs = match jobs(&args.input, &split) {
+        Ok(j) => j,
+        Err(e) => return fail(EXIT_BAD_INPUT, &e),
+    };
+    let mut options = BatchOptions::new(report.clone());
+    options.params = params;
+    options.jobs = args.jobs.unwrap_or(options.jobs);
+    options.max_faces = args.max_faces.unwrap_or(usize::MAX);
+    options.resume = args.resume;
+    let bar = if args.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(jobs.len() as u64)
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} buildings, {elapsed} {msg}")
+            .expect("a valid template"),
+    );
+    let on_line = |line: &ReportLine| {
+        bar.inc(1);
+        if line.status == Status::Error {
+            bar.set_message(format!("{} failed", line.id));
+        }
+    };
+    let outcomes = match run_batch(&jobs, &options, &on_line) {
+        Ok(o) => o,
+        Err(e) => return fail(1, &e),
+    };
+    bar.finish_and_clear();
+    if let Err(e) = write_output(&output, &jobs, &outcomes, args.crs.as_ref()) {
+        return fail(1, &e);
+    }
+    let failed: Vec<&str> = jobs
+        .iter()
+        .zip(&outcomes)
+        .filter(|(_, o)| o.is_err())
+        .map(|(j, _)| j.id.as_str())
+        .collect();
+    if !args.quiet {
+        let shown = match &output {
+            Output::File(p) | Output::Directory(p) => p.display(),
+        };
+        say!(
+            "{} -> {}: {} of {} buildings modelled (report {})",
+            args.input.display(),
+            shown,
+            jobs.len() - failed.len(),
+            jobs.len(),
+            report.display()
+        );
+        for (job, outcome) in jobs.iter().zip(&outcomes) {
+            if let Err(e) = outcome {
+                say!("  {} failed: {}", job.id, e.message);
+            }
+        }
+    }
+    if failed.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(EXIT_SOME_FAILED)
+    }
+}
