@@ -1,0 +1,551 @@
+//! `structura batch`: a mesh of many buildings split into its buildings,
+//! each as it would be alone; every LoD2 file of ../shared/data; the
+//! same output whatever the threads and after a resumed kill; one
+//! building's failure isolated; footprints.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use structura::batch::{ReportLine, Status, run_one};
+use structura::mesh::{self, PolygonMesh, TriangleMesh, VertexId};
+use structura::params::Params;
+
+fn structura(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_structura"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn ok(args: &[&str]) -> Output {
+    let out = structura(args);
+    assert!(
+        out.status.success(),
+        "structura {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+fn lod2(name: &str) -> Option<PathBuf> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/lod2")
+        .join(name);
+    if path.is_file() {
+        Some(path)
+    } else {
+        eprintln!("notice: {} is absent; skipping", path.display());
+        None
+    }
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn report_lines(path: &Path) -> Vec<ReportLine> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+/// Every `Building` of a CityJSON file: its id and the number of its
+/// surfaces (over its parts).
+fn buildings(path: &Path) -> Vec<(String, usize)> {
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let objects = doc["CityObjects"].as_object().unwrap();
+    let surfaces = |o: &serde_json::Value| -> usize {
+        o["geometry"]
+            .as_array()
+            .map(|g| {
+                g.iter()
+                    .map(|s| s["boundaries"][0].as_array().unwrap().len())
+                    .sum()
+            })
+            .unwrap_or(0)
+    };
+    let mut out: Vec<(String, usize)> = objects
+        .iter()
+        .filter(|(_, o)| o["type"] == "Building")
+        .map(|(id, o)| {
+            let parts = o["children"].as_array().map_or(0, |c| {
+                c.iter()
+                    .map(|p| surfaces(&objects[p.as_str().unwrap()]))
+                    .sum()
+            });
+            (id.clone(), surfaces(o) + parts)
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+fn cjval_verdict(path: &Path) -> Result<(), String> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let validator = cjval::CJValidator::from_str(&text);
+    let failed: Vec<String> = validator
+        .validate()
+        .iter()
+        .filter(|(_, summary)| summary.has_errors())
+        .map(|(check, summary)| format!("{check}: {summary}"))
+        .collect();
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(failed.join("\n"))
+    }
+}
+
+/// One mesh of all the meshes, vertices renumbered, in order.
+fn merged(meshes: &[TriangleMesh]) -> TriangleMesh {
+    let mut out = TriangleMesh::default();
+    for m in meshes {
+        let base = out.positions.len() as u32;
+        out.positions.extend_from_slice(&m.positions);
+        out.triangles
+            .extend(m.triangles.iter().map(|t| t.map(|v| VertexId(v.0 + base))));
+    }
+    out
+}
+
+fn write_off(path: &Path, mesh: &TriangleMesh) {
+    mesh::write_mesh(path, &PolygonMesh::from_triangles(mesh)).unwrap();
+}
+
+/// The dense, noisy meshes of the multi_lod buildings (`synth --all`), in
+/// file-name order.
+fn multi_lod_meshes(dir: &Path) -> Option<Vec<(PathBuf, TriangleMesh)>> {
+    let city = lod2("cjio-multi_lod.city.json")?;
+    let dense = dir.join("dense");
+    std::fs::create_dir(&dense).unwrap();
+    ok(&[
+        "synth",
+        "--cityjson",
+        s(&city),
+        "--all",
+        "--noise",
+        "0.05",
+        "-o",
+        s(&dense),
+    ]);
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dense)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "off"))
+        .collect();
+    files.sort();
+    Some(
+        files
+            .into_iter()
+            .map(|f| {
+                let mesh = mesh::load(&f).unwrap().cleaned.mesh;
+                (f, mesh)
+            })
+            .collect(),
+    )
+}
+
+#[test]
+fn a_merged_mesh_of_ten_buildings_splits_into_each_as_it_is_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(solo) = multi_lod_meshes(dir.path()) else {
+        return;
+    };
+    assert_eq!(solo.len(), 10);
+    let meshes: Vec<TriangleMesh> = solo.iter().map(|(_, m)| m.clone()).collect();
+    let input = dir.path().join("merged.off");
+    write_off(&input, &merged(&meshes));
+    let mut outputs = Vec::new();
+    for jobs in ["1", "2"] {
+        let out = dir.path().join(format!("jobs{jobs}.city.json"));
+        let report = dir.path().join(format!("jobs{jobs}.jsonl"));
+        ok(&[
+            "batch",
+            s(&input),
+            "-o",
+            s(&out),
+            "--report",
+            s(&report),
+            "--jobs",
+            jobs,
+            "-q",
+        ]);
+        outputs.push((std::fs::read(&out).unwrap(), report_lines(&report), out));
+    }
+    assert!(outputs[0].0 == outputs[1].0, "--jobs 1 and 2 differ");
+    let (_, lines, out) = &outputs[1];
+    cjval_verdict(out).unwrap();
+    let written = buildings(out);
+    assert_eq!(written.len(), 10, "{written:?}");
+    let mut lines = lines.clone();
+    lines.sort_by_key(|l| l.index);
+    assert_eq!(lines.len(), 10);
+    for (k, ((file, mesh), line)) in solo.iter().zip(&lines).enumerate() {
+        assert_eq!(line.id, format!("merged-{}", k + 1));
+        assert_eq!(line.status, Status::Ok, "{line:?}");
+        // The CLI on the building's own file.
+        let report = dir.path().join("solo.json");
+        let model = dir.path().join("solo.obj");
+        ok(&[
+            "simplify",
+            s(file),
+            "-o",
+            s(&model),
+            "--report",
+            s(&report),
+            "-q",
+        ]);
+        let alone: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+        let counts = line.counts.as_ref().unwrap();
+        assert_eq!(
+            counts.output_polygons as u64,
+            alone["counts"]["output_polygons"].as_u64().unwrap(),
+            "{}",
+            file.display()
+        );
+        let volume = alone["certificate"]["report"]["volume"].as_f64().unwrap();
+        assert!(
+            (counts.volume - volume).abs() <= 1e-6 * volume.abs(),
+            "{}: {} against {volume}",
+            file.display(),
+            counts.volume
+        );
+        // The library on the building's own mesh: the same model (the
+        // fits sum the vertices in another order, so corners may differ
+        // in the last bits).
+        let done = run_one(mesh, &Params::default()).unwrap();
+        let model = line.model.as_ref().unwrap();
+        assert_eq!(model.polygons, done.model.polygons, "{}", file.display());
+        assert_eq!(model.surfaces, done.model.surfaces, "{}", file.display());
+        for (p, q) in model.positions.iter().zip(&done.model.positions) {
+            let gap = (0..3).map(|i| (p[i] - q[i]).abs()).fold(0.0, f64::max);
+            assert!(gap < 1e-6, "{}: {p:?} against {q:?}", file.display());
+        }
+        let id = format!("merged-{}", k + 1);
+        let surfaces = written.iter().find(|(i, _)| *i == id).unwrap().1;
+        assert_eq!(surfaces, counts.output_polygons, "{id}");
+    }
+}
+
+#[test]
+fn every_lod2_file_gives_valid_cityjson_and_a_line_per_building() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in [
+        "cjio-DH_01_subs.city.json",
+        "cjio-multi_lod.city.json",
+        "cjio-rotterdam_subset.city.json",
+        "val3dity-3dbag_b2.city.jsonl",
+    ] {
+        let Some(input) = lod2(name) else { continue };
+        let out = dir.path().join(format!("{name}.out.city.json"));
+        let report = dir.path().join(format!("{name}.jsonl"));
+        let run = structura(&[
+            "batch",
+            s(&input),
+            "-o",
+            s(&out),
+            "--report",
+            s(&report),
+            "-q",
+        ]);
+        let lines = report_lines(&report);
+        let expected = structura::synth::read_cityjson(&input, 0.01).unwrap();
+        let mut ids: Vec<&str> = lines.iter().map(|l| l.id.as_str()).collect();
+        ids.sort();
+        let mut want: Vec<&str> = expected.iter().map(|b| b.id.as_str()).collect();
+        want.sort();
+        assert_eq!(ids, want, "{name}: a line per building");
+        let failed = lines.iter().filter(|l| l.status == Status::Error).count();
+        assert_eq!(
+            run.status.code(),
+            Some(if failed == 0 { 0 } else { 6 }),
+            "{name}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        for line in lines.iter().filter(|l| l.status == Status::Error) {
+            let e = line.error.as_ref().unwrap();
+            assert!(!e.message.is_empty(), "{name}: {}", line.id);
+        }
+        cjval_verdict(&out).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let written: Vec<String> = buildings(&out).into_iter().map(|(id, _)| id).collect();
+        let mut modelled: Vec<String> = lines
+            .iter()
+            .filter(|l| l.status == Status::Ok)
+            .map(|l| l.id.clone())
+            .collect();
+        modelled.sort();
+        assert_eq!(written, modelled, "{name}");
+        assert!(!modelled.is_empty(), "{name}: no building modelled");
+    }
+}
+
+/// Six generator buildings in a directory.
+fn generated(dir: &Path) -> PathBuf {
+    let input = dir.join("in");
+    std::fs::create_dir(&input).unwrap();
+    for (k, kind) in ["box", "gable", "hip", "shed", "l-gable", "parapet"]
+        .iter()
+        .enumerate()
+    {
+        let seed = (k + 1).to_string();
+        let file = input.join(format!("{kind}.off"));
+        ok(&[
+            "synth",
+            "--kind",
+            kind,
+            "--seed",
+            &seed,
+            "--noise",
+            "0.02",
+            "-o",
+            s(&file),
+        ]);
+    }
+    input
+}
+
+#[test]
+fn a_batch_killed_mid_way_and_resumed_gives_the_same_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = generated(dir.path());
+    let whole = dir.path().join("whole.city.json");
+    let whole_report = dir.path().join("whole.jsonl");
+    ok(&[
+        "batch",
+        s(&input),
+        "-o",
+        s(&whole),
+        "--report",
+        s(&whole_report),
+        "--jobs",
+        "1",
+        "-q",
+    ]);
+    let expected = std::fs::read(&whole).unwrap();
+    let text = std::fs::read_to_string(&whole_report).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 6);
+
+    // Killed after two buildings, in the middle of writing the third line.
+    let out = dir.path().join("resumed.city.json");
+    let report = dir.path().join("resumed.jsonl");
+    let cut = format!(
+        "{}\n{}\n{}",
+        lines[0],
+        lines[1],
+        &lines[2][..lines[2].len() / 2]
+    );
+    std::fs::write(&report, &cut).unwrap();
+    let args = [
+        "batch",
+        s(&input),
+        "-o",
+        s(&out),
+        "--report",
+        s(&report),
+        "--resume",
+        "--jobs",
+        "2",
+        "-q",
+    ];
+    ok(&args);
+    assert!(
+        std::fs::read(&out).unwrap() == expected,
+        "the resumed output differs"
+    );
+    let resumed = report_lines(&report);
+    assert_eq!(
+        resumed.len(),
+        6,
+        "the cut line is dropped, the rest appended"
+    );
+    let mut ids: Vec<&str> = resumed.iter().map(|l| l.id.as_str()).collect();
+    ids.sort();
+    ids.dedup();
+    assert_eq!(ids.len(), 6);
+    let after = std::fs::read_to_string(&report).unwrap();
+    assert!(after.starts_with(&format!("{}\n{}\n", lines[0], lines[1])));
+
+    // The models of the buildings the report lists come from it: a model
+    // moved by 1 m in the report is moved in the output.
+    let mut first: serde_json::Value = serde_json::from_str(lines[0]).unwrap();
+    for p in first["model"]["positions"].as_array_mut().unwrap() {
+        p[0] = (p[0].as_f64().unwrap() + 1.0).into();
+    }
+    std::fs::write(&report, format!("{first}\n")).unwrap();
+    ok(&args);
+    assert!(
+        std::fs::read(&out).unwrap() != expected,
+        "the listed model was run again"
+    );
+
+    // A real kill, whenever it falls, and a resume.
+    let _ = std::fs::remove_file(&report);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_structura"))
+        .args(&args[..args.len() - 3])
+        .args(["--jobs", "1", "-q"])
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while start.elapsed().as_secs() < 60 {
+        let done = std::fs::read_to_string(&report).map_or(0, |t| t.lines().count());
+        if done >= 2 {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().ok();
+    child.wait().unwrap();
+    let _ = std::fs::remove_file(&out);
+    ok(&args);
+    assert!(
+        std::fs::read(&out).unwrap() == expected,
+        "resumed after a kill"
+    );
+
+    // A report of another input is refused.
+    let other = dir.path().join("other");
+    std::fs::create_dir(&other).unwrap();
+    std::fs::copy(input.join("box.off"), other.join("box.off")).unwrap();
+    let run = structura(&[
+        "batch",
+        s(&other),
+        "-o",
+        s(&out),
+        "--report",
+        s(&report),
+        "--resume",
+        "-q",
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("not in this input"), "{stderr}");
+}
+
+#[test]
+fn one_building_failing_leaves_the_others_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("in");
+    std::fs::create_dir(&input).unwrap();
+    ok(&["synth", "--kind", "gable", "-o", s(&input.join("good.off"))]);
+    std::fs::write(input.join("broken.off"), "OFF\n3 1 0\n0 0 0\n1 0 0\n").unwrap();
+    // A single flat triangle: read, but no model.
+    std::fs::write(
+        input.join("flat.off"),
+        "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    let report = dir.path().join("r.jsonl");
+    let run = structura(&["batch", s(&input), "-o", s(&out), "--report", s(&report)]);
+    assert_eq!(run.status.code(), Some(6));
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(stdout.contains("1 of 3 buildings modelled"), "{stdout}");
+    let lines = report_lines(&report);
+    let line = |id: &str| lines.iter().find(|l| l.id == id).unwrap();
+    assert_eq!(line("good").status, Status::Ok);
+    let broken = line("broken").error.clone().unwrap();
+    assert_eq!(broken.kind, structura::batch::FailureKind::BadInput);
+    assert!(broken.message.contains("broken.off"), "{}", broken.message);
+    assert_eq!(line("flat").status, Status::Error);
+    let files: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(files, vec!["good.city.json".to_string()]);
+    cjval_verdict(&out.join("good.city.json")).unwrap();
+}
+
+#[test]
+fn footprints_cut_a_mesh_into_named_buildings_as_components_do() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut meshes = Vec::new();
+    for (kind, x) in [("gable", "0"), ("hip", "40")] {
+        let file = dir.path().join(format!("{kind}.off"));
+        let translate = format!("{x},0,0");
+        ok(&[
+            "synth",
+            "--kind",
+            kind,
+            "--translate",
+            &translate,
+            "-o",
+            s(&file),
+        ]);
+        meshes.push(mesh::load(&file).unwrap().cleaned.mesh);
+    }
+    let input = dir.path().join("two.off");
+    write_off(&input, &merged(&meshes));
+    let footprints = dir.path().join("f.geojson");
+    let square = |x0: f64| {
+        serde_json::json!([[
+            [x0 - 20.0, -20.0],
+            [x0 + 20.0, -20.0],
+            [x0 + 20.0, 20.0],
+            [x0 - 20.0, 20.0],
+            [x0 - 20.0, -20.0]
+        ]])
+    };
+    let geojson = serde_json::json!({
+        "type": "FeatureCollection",
+        "features": [
+            {"type": "Feature", "id": "hip-house", "geometry": {"type": "Polygon", "coordinates": square(40.0)}},
+            {"type": "Feature", "properties": {"identificatie": "gable-house"}, "geometry": {"type": "Polygon", "coordinates": square(0.0)}},
+            {"type": "Feature", "id": "empty", "geometry": {"type": "Polygon", "coordinates": square(200.0)}}
+        ]
+    });
+    std::fs::write(&footprints, geojson.to_string()).unwrap();
+    let by_footprints = dir.path().join("f.city.json");
+    ok(&[
+        "batch",
+        s(&input),
+        "-o",
+        s(&by_footprints),
+        "--footprints",
+        s(&footprints),
+        "-q",
+    ]);
+    let by_components = dir.path().join("c.city.json");
+    ok(&["batch", s(&input), "-o", s(&by_components), "-q"]);
+    let f = buildings(&by_footprints);
+    let c = buildings(&by_components);
+    assert_eq!(
+        f.iter().map(|(id, _)| id.as_str()).collect::<Vec<_>>(),
+        vec!["gable-house", "hip-house"]
+    );
+    assert_eq!(
+        c.iter().map(|(id, _)| id.as_str()).collect::<Vec<_>>(),
+        vec!["two-1", "two-2"]
+    );
+    // The same buildings: gable (two-1) and hip (two-2).
+    assert_eq!(f[0].1, c[0].1);
+    assert_eq!(f[1].1, c[1].1);
+    cjval_verdict(&by_footprints).unwrap();
+}
+
+#[test]
+fn usage_errors_are_found_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("a.off");
+    ok(&["synth", "--kind", "box", "-o", s(&input)]);
+    for (args, needle) in [
+        (vec!["-o", "x.obj"], "CityJSON"),
+        (vec!["-o", "x.json", "--jobs", "0"], "--jobs"),
+        (vec!["-o", "missing/x.json"], "folder does not exist"),
+        (vec!["-o", "x.json", "--report", "x.json"], "both"),
+    ] {
+        let mut all = vec!["batch", s(&input)];
+        all.extend(args.iter().copied());
+        let run = structura(&all);
+        assert_eq!(run.status.code(), Some(2), "{args:?}");
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+    }
+    let run = structura(&["batch", s(&dir.path().join("nothing.off")), "-o", "x.json"]);
+    assert_eq!(run.status.code(), Some(3));
+}
