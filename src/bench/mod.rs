@@ -11,6 +11,7 @@ pub mod memory;
 mod planes;
 pub mod results;
 pub mod run;
+pub mod throughput;
 
 use serde::Serialize;
 

@@ -8,6 +8,7 @@ use std::process::{Command, ExitCode};
 use super::say;
 use clap::Args;
 use structura::bench::results::{Entry, Header, markdown};
+use structura::bench::throughput::{self, Way};
 use structura::bench::{Outcome, Run, accuracy, run::run};
 use structura::exact::{Number, Rational};
 use structura::mesh::{self, Format, PlyEncoding, PolygonMesh, TriangleMesh, WriteOptions};
@@ -49,6 +50,19 @@ pub struct BenchArgs {
     /// plane-count section (comma-separated; `none` for none).
     #[arg(long, value_name = "LEVELS", default_value = "0.01,0.005,0.002,0.001")]
     importances: String,
+    /// Buildings of the throughput section (`structura batch` on one and
+    /// two threads; 0 for none).
+    #[arg(long, value_name = "N", default_value_t = 30)]
+    throughput: usize,
+    /// A Python with structura's module and Dask (`make python-test`
+    /// makes target/python-venv/bin/python): the throughput section then
+    /// also runs python/examples/dask_tile.py on one and two workers.
+    #[arg(long, value_name = "PYTHON")]
+    python: Option<PathBuf>,
+    /// Measure only the throughput section and replace it in the output,
+    /// keeping the rest of the file.
+    #[arg(long)]
+    only_throughput: bool,
     /// Runs per mesh (medians are reported).
     #[arg(long, default_value_t = 5)]
     runs: usize,
@@ -135,6 +149,16 @@ impl<E: std::fmt::Display> From<E> for Failure {
 }
 
 fn measure(args: &BenchArgs) -> Result<(), Failure> {
+    if args.only_throughput {
+        let old = std::fs::read_to_string(&args.output).map_err(|e| Failure {
+            code: EXIT_BAD_INPUT,
+            message: format!("{}: {e}", args.output.display()),
+        })?;
+        let text = throughput::replace_section(&old, &measure_throughput(args)?);
+        mesh::write_file_atomically(&args.output, text.as_bytes())?;
+        say!("{}", args.output.display());
+        return Ok(());
+    }
     let inputs_dir = args.work.join("inputs");
     std::fs::create_dir_all(&inputs_dir)?;
     let mut inputs = real_meshes(&args.data)?;
@@ -173,10 +197,139 @@ fn measure(args: &BenchArgs) -> Result<(), Failure> {
         .chain(&districts)
         .map(|i| entry(i, args, true))
         .collect::<Result<Vec<_>, _>>()?;
-    let text = markdown(&header(), &entries, &scaling, &planes);
+    let mut text = markdown(&header(), &entries, &scaling, &planes);
+    if args.throughput > 0 {
+        text = throughput::replace_section(&text, &measure_throughput(args)?);
+    }
     mesh::write_file_atomically(&args.output, text.as_bytes())?;
     say!("{}", args.output.display());
     Ok(())
+}
+
+/// Kinds of the throughput buildings (three seeds each).
+const THROUGHPUT_KINDS: [Kind; 10] = [
+    Kind::Box,
+    Kind::Gable,
+    Kind::Hip,
+    Kind::Shed,
+    Kind::LGable,
+    Kind::LHip,
+    Kind::TGable,
+    Kind::THip,
+    Kind::Parapet,
+    Kind::ChimneyDormer,
+];
+
+/// The throughput section: `args.throughput` generator buildings in a
+/// directory through `structura batch` on one and two threads (and the
+/// Dask example on one and two workers with `--python`), alternately.
+fn measure_throughput(args: &BenchArgs) -> Result<String, Failure> {
+    let dir = args.work.join("throughput");
+    let input = dir.join("buildings");
+    if input.exists() {
+        std::fs::remove_dir_all(&input)?;
+    }
+    std::fs::create_dir_all(&input)?;
+    for k in 0..args.throughput {
+        let kind = THROUGHPUT_KINDS[k % THROUGHPUT_KINDS.len()];
+        let seed = (k / THROUGHPUT_KINDS.len() + 1) as u64;
+        let params = SynthParams {
+            kind,
+            seed,
+            edge_length: BUILDING_EDGE,
+            noise: BUILDING_NOISE,
+            ..SynthParams::default()
+        };
+        let house = generate(&params)?;
+        let path = input.join(format!("{kind}-{seed}.off"));
+        mesh::write_mesh(&path, &PolygonMesh::from_triangles(&house.mesh))?;
+    }
+    let exe = std::env::current_exe()?;
+    let mut ways = Vec::new();
+    for jobs in [1, 2] {
+        ways.push(Way {
+            command: format!("structura batch DIR -o OUT --jobs {jobs}"),
+            workers: jobs,
+            seconds: Vec::new(),
+        });
+    }
+    if args.python.is_some() {
+        for workers in [1, 2] {
+            ways.push(Way {
+                command: format!(
+                    "python python/examples/dask_tile.py DIR -o OUT --workers {workers}"
+                ),
+                workers,
+                seconds: Vec::new(),
+            });
+        }
+    }
+    for k in 0..args.runs {
+        for way in &mut ways {
+            eprintln!(
+                "bench: throughput, {} run {}/{}",
+                way.command,
+                k + 1,
+                args.runs
+            );
+            let out = dir.join(format!(
+                "out-{}-{}.city.json",
+                way.workers,
+                ways_index(&way.command)
+            ));
+            let timing = dir.join("timing.json");
+            let mut command = match &args.python {
+                Some(python) if way.command.starts_with("python") => {
+                    let mut c = Command::new(python);
+                    c.arg(
+                        Path::new(env!("CARGO_MANIFEST_DIR")).join("python/examples/dask_tile.py"),
+                    )
+                    .arg(&input)
+                    .arg("-o")
+                    .arg(&out)
+                    .args(["--workers", &way.workers.to_string(), "--timing"])
+                    .arg(&timing);
+                    c
+                }
+                _ => {
+                    let mut c = Command::new(&exe);
+                    c.arg("batch").arg(&input).arg("-o").arg(&out).args([
+                        "--jobs",
+                        &way.workers.to_string(),
+                        "-q",
+                    ]);
+                    c
+                }
+            };
+            let start = std::time::Instant::now();
+            let status = command.status()?;
+            let mut seconds = start.elapsed().as_secs_f64();
+            if !status.success() {
+                return Err(format!("throughput: {} failed ({status})", way.command).into());
+            }
+            if way.command.starts_with("python") {
+                let text = std::fs::read_to_string(&timing)?;
+                let value: serde_json::Value = serde_json::from_str(&text)?;
+                seconds = value["seconds"]
+                    .as_f64()
+                    .ok_or_else(|| format!("{}: no seconds", timing.display()))?;
+            }
+            way.seconds.push(seconds);
+        }
+    }
+    let origin = format!(
+        "{} kinds × seeds 1–{} of `structura synth --edge-length {BUILDING_EDGE} --noise {BUILDING_NOISE}`, one OFF file each",
+        THROUGHPUT_KINDS.len().min(args.throughput),
+        args.throughput.div_ceil(THROUGHPUT_KINDS.len())
+    );
+    let h = header();
+    let measured = format!("on {} ({}; {})", h.date, h.machine, h.build);
+    Ok(throughput::section(&origin, args.throughput, &ways, &measured))
+}
+
+/// 0 for `structura batch`, 1 for the Dask example: keeps their outputs apart.
+fn ways_index(command: &str) -> usize {
+    usize::from(command.starts_with("python"))
 }
 
 fn list<T: std::str::FromStr>(text: &str) -> Result<Vec<T>, Failure>
