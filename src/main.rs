@@ -2,8 +2,9 @@
 //!
 //! Exit codes: 0 success, 2 usage error, 3 bad input (the file cannot be
 //! read as a mesh, or has more faces than `--max-faces`), 4 no model and
-//! 5 solver time-out (`simplify`), 6 some buildings failed (`batch`), 1
-//! any other failure.
+//! 5 solver time-out (`simplify`), 6 some buildings failed (`batch`), 7
+//! the model is certified but its file would not be (`simplify`), 1 any
+//! other failure.
 
 use std::path::PathBuf;
 use std::process::ExitCode;

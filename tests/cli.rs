@@ -1005,3 +1005,54 @@ fn a_cityjson_building_of_parts_touching_along_edges_reads_as_its_surfaces() {
         "{d}"
     );
 }
+
+/// What `simplify` writes is certified as written: its bytes, read back
+/// by structura's readers, are watertight, 2-manifold, outward and free of
+/// self-intersections, or nothing is written and the exit code is 7.
+/// Noise-free buildings at national-grid coordinates are the hard case:
+/// four-plane corners come out as two exact points a fraction of a
+/// micrometre apart, which rounding to f64 leaves distinct but degenerate.
+#[test]
+fn what_simplify_writes_is_certified_as_written_or_nothing_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let (mut written, mut refused) = (0, 0);
+    for kind in ["gable", "hip", "l-hip", "t-hip", "pair", "parapet"] {
+        let input = path(&format!("{kind}.off"));
+        succeed(&[
+            "synth", "--kind", kind, "--seed", "3", "--translate", "500000,5800000,10", "-o",
+            &input,
+        ]);
+        for extension in ["obj", "json"] {
+            let output = path(&format!("{kind}.out.{extension}"));
+            let report = path(&format!("{kind}.{extension}.report.json"));
+            let run = structura(&["simplify", &input, "-o", &output, "--report", &report, "-q"]);
+            match run.status.code() {
+                Some(0) => {
+                    written += 1;
+                    let info = info_json(Path::new(&output));
+                    assert_eq!(info["watertight"], true, "{kind}.{extension}");
+                    assert_eq!(info["manifold"], true, "{kind}.{extension}");
+                    let r = read_json(Path::new(&report));
+                    assert_eq!(r["written"]["file"], output.as_str());
+                    assert_eq!(r["written"]["certificate"]["report"]["watertight"], true);
+                    assert_eq!(r["written"]["certificate"]["self_intersections"], 0);
+                }
+                Some(7) => {
+                    refused += 1;
+                    let stderr = String::from_utf8_lossy(&run.stderr);
+                    assert!(stderr.contains("not as written"), "{kind}: {stderr}");
+                    assert!(!Path::new(&output).exists() && !Path::new(&report).exists());
+                }
+                other => panic!(
+                    "{kind}.{extension}: exit {other:?}: {}",
+                    String::from_utf8_lossy(&run.stderr)
+                ),
+            }
+        }
+    }
+    // CityJSON's 1 mm welding writes them all; some OBJ files are refused
+    // until near-concurrent corners merge (the corners issue).
+    assert!(written >= 6, "{written} written, {refused} refused");
+    eprintln!("{written} written, {refused} refused");
+}

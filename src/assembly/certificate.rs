@@ -19,7 +19,8 @@ use rstar::{AABB, RTree};
 
 use super::Assembled;
 use crate::exact::{ExactPlane, Number, Sign, orient2d};
-use crate::scaffold::{PlaneId, PointId, Scaffold};
+use crate::mesh::TriangleMesh;
+use crate::scaffold::{PlaneId, Scaffold};
 
 type P<N> = [N; 3];
 
@@ -45,33 +46,73 @@ pub fn self_intersections<N: Number>(
     scaffold: &Scaffold<N>,
     assembled: &Assembled,
 ) -> Vec<(usize, usize)> {
-    let triangles: Vec<([PointId; 3], PlaneId)> = assembled
+    let triangles: Vec<([u32; 3], PlaneId)> = assembled
         .triangles
         .iter()
         .zip(&assembled.polygons)
-        .flat_map(|(ts, polygon)| ts.iter().map(|t| (*t, polygon.plane)))
+        .flat_map(|(ts, polygon)| ts.iter().map(|t| (t.map(|v| v.0), polygon.plane)))
         .collect();
-    let at = |v: PointId| &scaffold.vertices[v.index()].point.coords;
+    let point = |v: u32| &scaffold.vertices[v as usize].point;
     let supports: Vec<Support<N>> = triangles
         .iter()
-        .map(|(t, plane)| Support::new(t.map(at), &scaffold.planes[plane.index()]))
+        .map(|(t, plane)| {
+            Support::new(t.map(|v| &point(v).coords), &scaffold.planes[plane.index()])
+        })
         .collect();
-    let boxes = triangles.iter().enumerate().map(|(i, (t, _))| {
-        GeomWithData::new(
-            Rectangle::from_aabb(envelope(
-                t.map(|v| scaffold.vertices[v.index()].point.to_f64()),
-            )),
-            i,
-        )
-    });
+    let corners: Vec<[u32; 3]> = triangles.iter().map(|(t, _)| *t).collect();
+    improper_pairs(
+        &corners,
+        &supports,
+        |v| &point(v).coords,
+        |v| point(v).to_f64(),
+    )
+}
+
+/// As [`self_intersections`], for any triangle mesh, its f64 corners taken
+/// as exact rationals: what a reader of a written file gets. Triangles
+/// that share a corner must use the same vertex (as after input hygiene,
+/// which merges equal positions).
+pub fn mesh_self_intersections<N: Number>(mesh: &TriangleMesh) -> Vec<(usize, usize)> {
+    let points: Vec<P<N>> = mesh
+        .positions
+        .iter()
+        .map(|p| p.map(|c| N::from_f64(c).expect("mesh coordinates are finite")))
+        .collect();
+    let corners: Vec<[u32; 3]> = mesh.triangles.iter().map(|t| t.map(|v| v.0)).collect();
+    let supports: Vec<Support<N>> = corners
+        .iter()
+        .map(|t| Support::of_corners(t.map(|v| &points[v as usize])))
+        .collect();
+    improper_pairs(
+        &corners,
+        &supports,
+        |v| &points[v as usize],
+        |v| mesh.positions[v as usize],
+    )
+}
+
+/// The pairs of `triangles` (vertex indices; equal index, equal point)
+/// lying in `supports` that meet other than along what they share: the
+/// candidates from an R-tree of their boxes, rounded outwards, each pair
+/// then decided exactly.
+fn improper_pairs<'a, N: Number + 'a>(
+    triangles: &[[u32; 3]],
+    supports: &[Support<N>],
+    at: impl Fn(u32) -> &'a P<N>,
+    approx: impl Fn(u32) -> [f64; 3],
+) -> Vec<(usize, usize)> {
+    let boxes = triangles
+        .iter()
+        .enumerate()
+        .map(|(i, t)| GeomWithData::new(Rectangle::from_aabb(envelope(t.map(&approx))), i));
     let tree = RTree::bulk_load(boxes.collect());
     let mut found = Vec::new();
-    for (i, (t, _)) in triangles.iter().enumerate() {
-        let query = envelope(t.map(|v| scaffold.vertices[v.index()].point.to_f64()));
+    for (i, t) in triangles.iter().enumerate() {
+        let query = envelope(t.map(&approx));
         for hit in tree.locate_in_envelope_intersecting(&query) {
             let j = hit.data;
-            let (u, s) = (&triangles[j].0, shared(t, &triangles[j].0));
-            if j > i && !meet_properly([t.map(at), u.map(at)], [&supports[i], &supports[j]], s) {
+            let (u, s) = (&triangles[j], shared(t, &triangles[j]));
+            if j > i && !meet_properly([t.map(&at), u.map(&at)], [&supports[i], &supports[j]], s) {
                 found.push((i, j));
             }
         }
@@ -148,7 +189,7 @@ fn envelope(points: [[f64; 3]; 3]) -> AABB<[f64; 3]> {
 }
 
 /// For each corner of `a`, the index of the same corner in `b`.
-fn shared(a: &[PointId; 3], b: &[PointId; 3]) -> [Option<usize>; 3] {
+fn shared(a: &[u32; 3], b: &[u32; 3]) -> [Option<usize>; 3] {
     a.map(|v| b.iter().position(|&w| w == v))
 }
 

@@ -284,6 +284,16 @@ pub fn stage_buildings(
     stage_document(path, &document(&named, reference_system))
 }
 
+/// The bytes [`write_buildings`] writes.
+pub fn buildings_bytes(
+    buildings: &[(String, BuildingModel)],
+    reference_system: Option<&ReferenceSystem>,
+) -> Vec<u8> {
+    let named: Vec<(&str, &BuildingModel)> =
+        buildings.iter().map(|(id, m)| (id.as_str(), m)).collect();
+    serde_json::to_vec(&document(&named, reference_system)).expect("CityJSON documents serialise")
+}
+
 fn stage_document(path: &Path, document: &serde_json::Value) -> Result<StagedFile, WriteError> {
     let text = serde_json::to_string(document).map_err(|e| WriteError {
         path: path.to_path_buf(),

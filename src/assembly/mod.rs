@@ -17,6 +17,7 @@ pub mod cityjson;
 mod merge;
 mod orient;
 mod triangulate;
+pub mod written;
 
 use serde::Serialize;
 

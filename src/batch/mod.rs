@@ -29,7 +29,8 @@
 //! let jobs = jobs(Path::new("tile.city.json"), &Split::Auto)?;
 //! let options = BatchOptions::new("tile.report.jsonl".into());
 //! let outcomes = run_batch(&jobs, &options, &|_line| {})?;
-//! write_output(&Output::File("model.city.json".into()), &jobs, &outcomes, None)?;
+//! let written = write_output(&Output::File("model.city.json".into()), &jobs, &outcomes, None, None)?;
+//! assert_eq!(written.len(), jobs.len());
 //! # Ok::<(), structura::batch::BatchError>(())
 //! ```
 
@@ -44,7 +45,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::assembly::cityjson::{BuildingModel, ReferenceSystem, stage_buildings};
+use crate::assembly::cityjson::{BuildingModel, ReferenceSystem};
 use crate::input::{CITYJSON_PLANARITY, InputError, InputFormat, building_mesh};
 use crate::mesh::{self, PolygonMesh, ReadError, TriangleMesh, VertexId, WriteError};
 use crate::params::Params;
@@ -122,6 +123,15 @@ pub enum BatchError {
     /// The output cannot be written.
     #[error(transparent)]
     Write(#[from] WriteError),
+    /// The output's bytes cannot be read back to be certified (a broken
+    /// invariant: report it).
+    #[error("{}: the output cannot be read back: {message}", path.display())]
+    ReadBack {
+        /// The output file.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
 }
 
 /// One building to model.
@@ -326,6 +336,9 @@ pub enum FailureKind {
     TimeOut,
     /// Anything else (exit 1).
     Failed,
+    /// Certified, but rounding to the output file's coordinates breaks
+    /// the certificate (exit 7).
+    NotCertifiedAsWritten,
 }
 
 impl FailureKind {
@@ -336,6 +349,7 @@ impl FailureKind {
             FailureKind::NoModel => 4,
             FailureKind::TimeOut => 5,
             FailureKind::Failed => 1,
+            FailureKind::NotCertifiedAsWritten => 7,
         }
     }
 }
@@ -694,34 +708,108 @@ pub enum Output {
     Directory(PathBuf),
 }
 
-/// Writes the modelled buildings (failures are left out) in job order:
-/// all files are staged first and put in place together.
+/// Writes the modelled buildings (failures are left out) in job order,
+/// each certified as written: the output's bytes are read back and every
+/// building certified on what the reader gets
+/// ([`crate::assembly::written`]). A building whose certificate rounding
+/// breaks is left out too, as a [`FailureKind::NotCertifiedAsWritten`]
+/// failure with its line appended to `report` (a building's last line is
+/// the one that counts), and the rest is written again without it. All
+/// files are staged first and put in place together. Returns the
+/// outcomes as written.
 ///
 /// # Errors
-/// A [`BatchError::Write`] when a file cannot be written (nothing is left).
+/// A [`BatchError::Write`] when a file cannot be written (nothing is
+/// left), [`BatchError::Report`] when the report cannot be appended to.
 pub fn write_output(
     output: &Output,
     jobs: &[Job],
     outcomes: &[Outcome],
     crs: Option<&ReferenceSystem>,
-) -> Result<(), BatchError> {
-    let done: Vec<(String, BuildingModel)> = jobs
-        .iter()
-        .zip(outcomes)
-        .filter_map(|(job, o)| o.as_ref().ok().map(|m| (job.id.clone(), m.clone())))
-        .collect();
-    let staged = match output {
-        Output::File(path) => vec![stage_buildings(path, &done, crs)?],
-        Output::Directory(dir) => done
-            .into_iter()
-            .map(|(id, model)| {
-                let path = dir.join(format!("{}.city.json", file_name(&id)));
-                stage_buildings(&path, &[(id, model)], crs)
-            })
-            .collect::<Result<_, _>>()?,
+    report: Option<&Path>,
+) -> Result<Vec<Outcome>, BatchError> {
+    let mut outcomes = outcomes.to_vec();
+    let staged = loop {
+        let done: Vec<(usize, (String, BuildingModel))> = jobs
+            .iter()
+            .zip(&outcomes)
+            .enumerate()
+            .filter_map(|(i, (job, o))| o.as_ref().ok().map(|m| (i, (job.id.clone(), m.clone()))))
+            .collect();
+        let files: Vec<(PathBuf, Vec<(String, BuildingModel)>)> = match output {
+            Output::File(path) => {
+                vec![(path.clone(), done.iter().map(|(_, b)| b.clone()).collect())]
+            }
+            Output::Directory(dir) => done
+                .iter()
+                .map(|(_, (id, model))| {
+                    let path = dir.join(format!("{}.city.json", file_name(id)));
+                    (path, vec![(id.clone(), model.clone())])
+                })
+                .collect(),
+        };
+        let mut broken: Vec<(String, String)> = Vec::new();
+        let mut staged = Vec::new();
+        for (path, buildings) in &files {
+            let bytes = crate::assembly::cityjson::buildings_bytes(buildings, crs);
+            let certificates =
+                crate::assembly::written::certify_buildings(path, &bytes).map_err(|e| {
+                    BatchError::Report {
+                        path: path.clone(),
+                        message: format!("the output cannot be read back: {e}"),
+                    }
+                })?;
+            for (id, certificate) in certificates {
+                let why = match certificate {
+                    Ok(c) if c.is_valid() => continue,
+                    Ok(c) => format!(
+                        "watertight {}, 2-manifold {}, oriented {}, outward {}, self-intersections {}",
+                        c.report.watertight,
+                        c.report.manifold,
+                        c.report.consistently_oriented,
+                        c.outward,
+                        c.self_intersections
+                    ),
+                    Err(e) => e.to_string(),
+                };
+                broken.push((id, why));
+            }
+            staged.push(mesh::stage_bytes(path, &bytes)?);
+        }
+        if broken.is_empty() {
+            break staged;
+        }
+        for (id, why) in broken {
+            let Some(&(i, _)) = done.iter().find(|(_, (j, _))| *j == id) else {
+                continue;
+            };
+            let failure = Failure::new(
+                FailureKind::NotCertifiedAsWritten,
+                &format!(
+                    "{id}: the model is certified, but not as written: rounding to the file's 1 mm grid and reading back gives {why}"
+                ),
+            );
+            if let Some(report) = report {
+                let line = line_of(i, &jobs[i], &Err(failure.clone()), 0.0);
+                append_line(report, &line)?;
+            }
+            outcomes[i] = Err(failure);
+        }
     };
     mesh::commit_all(staged)?;
-    Ok(())
+    Ok(outcomes)
+}
+
+fn append_line(path: &Path, line: &ReportLine) -> Result<(), BatchError> {
+    let text = serde_json::to_string(line).expect("report lines serialise");
+    std::fs::OpenOptions::new()
+        .append(true)
+        .open(path)
+        .and_then(|mut f| writeln!(f, "{text}"))
+        .map_err(|e| BatchError::Report {
+            path: path.to_path_buf(),
+            message: format!("cannot append: {e}"),
+        })
 }
 
 /// An id as a file name: characters other than letters, digits, `-`,
@@ -796,5 +884,6 @@ mod tests {
         .map(FailureKind::exit_code)
         .to_vec();
         assert_eq!(codes, vec![3, 4, 5, 1]);
+        assert_eq!(FailureKind::NotCertifiedAsWritten.exit_code(), 7);
     }
 }

@@ -172,9 +172,10 @@ pub fn run(args: BatchArgs) -> ExitCode {
         Err(e) => return fail(1, &e),
     };
     bar.finish_and_clear();
-    if let Err(e) = write_output(&output, &jobs, &outcomes, args.crs.as_ref()) {
-        return fail(1, &e);
-    }
+    let outcomes = match write_output(&output, &jobs, &outcomes, args.crs.as_ref(), Some(&report)) {
+        Ok(o) => o,
+        Err(e) => return fail(1, &e),
+    };
     let failed: Vec<&str> = jobs
         .iter()
         .zip(&outcomes)

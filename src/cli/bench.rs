@@ -324,7 +324,12 @@ fn measure_throughput(args: &BenchArgs) -> Result<String, Failure> {
     );
     let h = header();
     let measured = format!("on {} ({}; {})", h.date, h.machine, h.build);
-    Ok(throughput::section(&origin, args.throughput, &ways, &measured))
+    Ok(throughput::section(
+        &origin,
+        args.throughput,
+        &ways,
+        &measured,
+    ))
 }
 
 /// 0 for `structura batch`, 1 for the Dask example: keeps their outputs apart.

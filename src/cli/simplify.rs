@@ -2,7 +2,9 @@
 //!
 //! Exit codes: 0 success, 2 usage, 3 bad input, 4 no model (nothing
 //! selected, or a result that fails its certificate), 5 solver time-out,
-//! 1 any other failure. On failure nothing is written.
+//! 7 the model is certified but the file would not be (rounding to its
+//! coordinates and reading it back breaks the certificate), 1 any other
+//! failure. On failure nothing is written.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -10,7 +12,8 @@ use std::process::ExitCode;
 use super::say;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
-use structura::assembly::cityjson::{ReferenceSystem, stage_cityjson};
+use structura::assembly::cityjson::{ReferenceSystem, write_cityjson_to};
+use structura::assembly::written;
 use structura::mesh::{self, PolygonMesh};
 use structura::params::{Ground, Params};
 use structura::scaffold::debug::write_debug_files;
@@ -24,6 +27,7 @@ const EXIT_USAGE: u8 = 2;
 const EXIT_BAD_INPUT: u8 = 3;
 const EXIT_NO_MODEL: u8 = 4;
 const EXIT_TIME_OUT: u8 = 5;
+const EXIT_NOT_CERTIFIED_AS_WRITTEN: u8 = 7;
 
 /// Arguments of `structura simplify`.
 #[derive(Args)]
@@ -212,6 +216,31 @@ struct Report<'a> {
     /// The binary program's independent parts and how each was solved.
     selection_parts: &'a [structura::selection::PartOutcome],
     certificate: &'a Certificate,
+    /// The certificate of the file as written and read back.
+    written: Written<'a>,
+}
+
+/// The certificate of the written file.
+#[derive(Serialize)]
+struct Written<'a> {
+    file: String,
+    /// Corners rounding put on one point, welded before writing (OFF, OBJ, PLY).
+    welded: written::Welded,
+    certificate: &'a Certificate,
+}
+
+/// What a certificate says, for messages.
+fn verdict(c: &Certificate) -> String {
+    let r = &c.report;
+    let yes = |b: bool| if b { "yes" } else { "no" };
+    format!(
+        "watertight {}, 2-manifold {}, oriented {}, outward {}, {} self-intersection(s)",
+        yes(r.watertight),
+        yes(r.manifold),
+        yes(r.consistently_oriented),
+        yes(c.outward),
+        c.self_intersections
+    )
 }
 
 #[derive(Serialize)]
@@ -416,33 +445,17 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         }
     }
     if !result.certificate.is_valid() {
-        let r = &result.certificate.report;
         let message = format!(
-            "the result is not certified (watertight {}, 2-manifold {}, oriented {}, outward {}, self-intersections {}); nothing written",
-            r.watertight,
-            r.manifold,
-            r.consistently_oriented,
-            result.certificate.outward,
-            result.certificate.self_intersections
+            "the result is not certified ({}); nothing written",
+            verdict(&result.certificate)
         );
         return fail(EXIT_NO_MODEL, &message);
     }
-    let staged_model = if cityjson {
-        let stem = args
-            .output
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let id = stem.trim_end_matches(".city");
-        stage_cityjson(
-            &args.output,
-            &result.scaffold,
-            &result.assembled,
-            id,
-            args.crs.as_ref(),
-        )
-    } else {
-        let mut out: PolygonMesh = if args.triangulate {
+    // The model's bytes, certified as a reader will read them back
+    // (rounding to the file's coordinates must not break the certificate).
+    // Corners that rounding puts on one point are welded first.
+    let polygons = |triangulate: bool| -> (PolygonMesh, written::Welded) {
+        let mut out: PolygonMesh = if triangulate {
             PolygonMesh::from_triangles(&result.mesh)
         } else {
             result.assembled.polygon_mesh(&result.scaffold)
@@ -450,9 +463,61 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         out.positions
             .iter_mut()
             .for_each(|p| *p = args.up.z_to_up(*p));
-        mesh::stage_mesh_with(&args.output, &out, mesh::WriteOptions::default())
+        written::weld(&out)
     };
-    let mut staged = match staged_model {
+    let (model, welded) = if cityjson {
+        (PolygonMesh::default(), written::Welded::default())
+    } else {
+        polygons(args.triangulate)
+    };
+    let bytes = if cityjson {
+        let stem = args
+            .output
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let id = stem.trim_end_matches(".city");
+        let mut bytes = Vec::new();
+        write_cityjson_to(
+            &mut bytes,
+            &result.scaffold,
+            &result.assembled,
+            id,
+            args.crs.as_ref(),
+        )
+        .map(|()| bytes)
+        .map_err(|e| e.to_string())
+    } else {
+        written::mesh_bytes(&args.output, &model).map_err(|e| e.to_string())
+    };
+    let bytes = match bytes {
+        Ok(b) => b,
+        Err(e) => return fail(1, &e),
+    };
+    let written_certificate = match written::certify_bytes(&args.output, &bytes) {
+        Ok(c) => c,
+        Err(e) => {
+            let message =
+                format!("the model as written cannot be read back ({e}); nothing written");
+            return fail(EXIT_NOT_CERTIFIED_AS_WRITTEN, &message);
+        }
+    };
+    if !written_certificate.is_valid() {
+        // Triangles keep the exact triangulation; say so when they would pass.
+        let hint = (!cityjson && !args.triangulate)
+            .then(|| written::mesh_bytes(&args.output, &polygons(true).0).ok())
+            .flatten()
+            .and_then(|b| written::certify_bytes(&args.output, &b).ok())
+            .filter(Certificate::is_valid)
+            .map_or("", |_| " (with --triangulate it would be)");
+        let message = format!(
+            "{}: the model is certified, but not as written: rounding to the file's coordinates and reading back gives {}; nothing written{hint}",
+            args.output.display(),
+            verdict(&written_certificate)
+        );
+        return fail(EXIT_NOT_CERTIFIED_AS_WRITTEN, &message);
+    }
+    let mut staged = match mesh::stage_bytes(&args.output, &bytes) {
         Ok(file) => vec![file],
         Err(e) => return fail(1, &e),
     };
@@ -466,6 +531,11 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         partition: result.partition.as_ref(),
         selection_parts: &result.selection.parts,
         certificate: &result.certificate,
+        written: Written {
+            file: args.output.display().to_string(),
+            welded,
+            certificate: &written_certificate,
+        },
     };
     if let Some(path) = &args.report {
         let text = serde_json::to_string_pretty(&report).expect("reports serialise");
@@ -532,9 +602,10 @@ fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified) {
     );
     let r = &s.certificate.report;
     say!(
-        "  certificate       watertight, 2-manifold, outward, no self-intersections; {} component(s), genus {}",
+        "  certificate       watertight, 2-manifold, outward, no self-intersections; {} component(s), genus {}; of {} as written and read back",
         r.components,
-        r.genus.map_or("-".into(), |g| g.to_string())
+        r.genus.map_or("-".into(), |g| g.to_string()),
+        args.output.display()
     );
     say!(
         "  times             analysis {:.3} s, scaffold {:.3} s, arrangement {:.3} s, coverage {:.3} s, selection {:.3} s, assembly {:.3} s",

@@ -1,0 +1,251 @@
+//! The certificate of a file as written: what its reader gets.
+//!
+//! The exact certificate ([`crate::simplify::Certificate`]) is about the
+//! model on the scaffold's rational vertices. Writing rounds them: to f64
+//! for OFF, OBJ and PLY, to the 1 mm grid of the CityJSON transform (with
+//! welding and sliver dropping), and a reader then merges equal positions
+//! and triangulates the polygons again. Any of these can break validity
+//! (two corners rounded onto one, a polygon whose rounded corners no
+//! longer triangulate into a closed surface). [`certify_bytes`] reads the
+//! file's bytes back with structura's own readers (the hygiene and
+//! triangulation every command applies, [`crate::input`]) and certifies
+//! what they give, its f64 coordinates taken as exact rationals:
+//! watertight, 2-manifold, consistently and outwardly oriented, and
+//! without self-intersections decided exactly
+//! ([`super::certificate::mesh_self_intersections`]).
+
+use std::path::Path;
+
+use crate::exact::Rational;
+use crate::input::{CITYJSON_PLANARITY, InputError, InputFormat, building_mesh};
+use crate::mesh::{self, HygieneCounts, MeshReport, PolygonMesh, TriangleMesh};
+use crate::simplify::Certificate;
+
+/// The certificate of a triangle mesh, its coordinates taken as exact.
+pub fn certify_mesh(mesh: &TriangleMesh) -> Certificate {
+    let report = MeshReport::new(mesh, &HygieneCounts::default());
+    let outward = report
+        .per_component
+        .iter()
+        .all(|c| c.volume.is_some_and(|v| v > 0.0));
+    let self_intersections = super::certificate::mesh_self_intersections::<Rational>(mesh).len();
+    Certificate {
+        report,
+        outward,
+        self_intersections,
+    }
+}
+
+/// The certificate of the file `path` would hold with these bytes (its
+/// format from its extension), as structura's readers read it back: for
+/// CityJSON, every building on its own (two buildings may share a
+/// corner), the first that fails or else the last.
+///
+/// # Errors
+/// [`InputError`] when the bytes cannot be read back at all.
+pub fn certify_bytes(path: &Path, bytes: &[u8]) -> Result<Certificate, InputError> {
+    match InputFormat::of(path)? {
+        InputFormat::Mesh(format) => {
+            let stored = mesh::read_mesh_bytes(path, format, bytes)?;
+            let cleaned = mesh::clean(&stored).map_err(|kind| mesh::ReadError {
+                path: path.to_path_buf(),
+                location: None,
+                kind,
+            })?;
+            Ok(certify_mesh(&cleaned.mesh))
+        }
+        InputFormat::CityJson | InputFormat::CityJsonSeq => {
+            let mut last = certify_mesh(&TriangleMesh::default());
+            for (_, certificate) in certify_buildings(path, bytes)? {
+                last = certificate?;
+                if !last.is_valid() {
+                    break;
+                }
+            }
+            Ok(last)
+        }
+    }
+}
+
+/// Each building's certificate in CityJSON bytes, read back as
+/// [`certify_bytes`] reads them, or why the building cannot be read.
+///
+/// # Errors
+/// [`InputError`] when the bytes are no CityJSON.
+#[allow(clippy::type_complexity)]
+pub fn certify_buildings(
+    path: &Path,
+    bytes: &[u8],
+) -> Result<Vec<(String, Result<Certificate, InputError>)>, InputError> {
+    let buildings = crate::synth::read_cityjson_bytes(path, bytes, CITYJSON_PLANARITY)?;
+    use rayon::prelude::*;
+    Ok(buildings
+        .par_iter()
+        .map(|b| {
+            let certificate = building_mesh(path, b, usize::MAX).map(|c| certify_mesh(&c.mesh));
+            (b.id.clone(), certificate)
+        })
+        .collect())
+}
+
+/// What [`weld`] changed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Welded {
+    /// Vertices at the position of an earlier one, made one with it.
+    pub vertices_merged: usize,
+    /// Faces left with fewer than three corners, dropped.
+    pub faces_dropped: usize,
+}
+
+/// `mesh` with the vertices at equal positions made one (distinct exact
+/// corners that rounding to f64 put on one point, where four planes
+/// nearly meet), faces losing repeated consecutive corners, and faces left
+/// with fewer than three dropped: the repair of what rounding collapsed,
+/// before the file is certified. Vertices are numbered in order of first
+/// use.
+pub fn weld(mesh: &PolygonMesh) -> (PolygonMesh, Welded) {
+    let mut out = PolygonMesh::default();
+    let mut number: std::collections::HashMap<[u64; 3], mesh::VertexId> = Default::default();
+    let mut welded = Welded::default();
+    let mut seen = vec![false; mesh.positions.len()];
+    for f in 0..mesh.offsets.len() - 1 {
+        let face = &mesh.indices[mesh.offsets[f]..mesh.offsets[f + 1]];
+        let mut ring: Vec<mesh::VertexId> = Vec::with_capacity(face.len());
+        for v in face {
+            let p = mesh.positions[v.index()];
+            let key = p.map(|c| (c + 0.0).to_bits());
+            let next = mesh::VertexId(number.len() as u32);
+            let id = *number.entry(key).or_insert_with(|| {
+                out.positions.push(p);
+                next
+            });
+            if !std::mem::replace(&mut seen[v.index()], true) && id != next {
+                welded.vertices_merged += 1;
+            }
+            if ring.last() != Some(&id) {
+                ring.push(id);
+            }
+        }
+        while ring.len() > 1 && ring.first() == ring.last() {
+            ring.pop();
+        }
+        if ring.len() < 3 {
+            welded.faces_dropped += 1;
+        } else {
+            out.push_face(ring);
+        }
+    }
+    (out, welded)
+}
+
+/// The bytes of `mesh` in the format of `path`'s extension, as
+/// [`mesh::write_mesh`] writes them.
+///
+/// # Errors
+/// The writer's error kind (an unknown or unwritable format, an invalid mesh).
+pub fn mesh_bytes(path: &Path, mesh: &PolygonMesh) -> Result<Vec<u8>, mesh::WriteError> {
+    let fail = |kind| mesh::WriteError {
+        path: path.to_path_buf(),
+        kind,
+    };
+    let extension = path
+        .extension()
+        .map(|e| e.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let format = mesh::Format::from_extension(&extension)
+        .ok_or_else(|| fail(mesh::WriteErrorKind::UnknownFormat(extension)))?;
+    let mut bytes = Vec::new();
+    mesh::write_mesh_to(&mut bytes, mesh, format, mesh::PlyEncoding::default()).map_err(fail)?;
+    Ok(bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::VertexId;
+
+    /// A tetrahedron, outward.
+    fn tetrahedron(apex: [f64; 3]) -> TriangleMesh {
+        TriangleMesh {
+            positions: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], apex],
+            triangles: [[0, 2, 1], [0, 1, 3], [1, 2, 3], [2, 0, 3]]
+                .map(|t| t.map(VertexId))
+                .to_vec(),
+        }
+    }
+
+    #[test]
+    fn a_closed_outward_mesh_is_certified_and_a_flipped_or_crossing_one_is_not() {
+        assert!(certify_mesh(&tetrahedron([0.0, 0.0, 1.0])).is_valid());
+        let mut flipped = tetrahedron([0.0, 0.0, 1.0]);
+        flipped.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+        assert!(!certify_mesh(&flipped).outward);
+        // Two closed tetrahedra through each other: closed and outward,
+        // but their faces cross.
+        let mut two = tetrahedron([0.0, 0.0, 1.0]);
+        let other = tetrahedron([0.0, 0.0, 1.0]);
+        let base = two.positions.len() as u32;
+        two.positions.extend(
+            other
+                .positions
+                .iter()
+                .map(|p| [p[0] + 0.25, p[1] + 0.25, p[2] - 0.25]),
+        );
+        two.triangles.extend(
+            other
+                .triangles
+                .iter()
+                .map(|t| t.map(|v| VertexId(v.0 + base))),
+        );
+        let c = certify_mesh(&two);
+        assert!(c.report.watertight && c.outward);
+        assert!(c.self_intersections > 0);
+    }
+
+    #[test]
+    fn welding_merges_equal_positions_and_drops_collapsed_faces() {
+        let mut mesh = PolygonMesh {
+            positions: vec![
+                [0.0; 3],
+                [1.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0],
+                [-0.0, 0.0, 0.0],
+            ],
+            ..PolygonMesh::default()
+        };
+        mesh.push_face([0, 1, 2, 3].map(VertexId));
+        mesh.push_face([1, 2, 4].map(VertexId));
+        mesh.push_face([4, 2, 3, 0].map(VertexId));
+        let (out, welded) = weld(&mesh);
+        assert_eq!(
+            out.positions,
+            vec![[0.0; 3], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]]
+        );
+        assert_eq!(out.indices, [0, 1, 2, 0, 1, 2].map(VertexId).to_vec());
+        assert_eq!(out.offsets, vec![0, 3, 6]);
+        // Vertex 2 onto 1, and -0 onto 0; the sliver (1, 2, 4) collapses.
+        assert_eq!(
+            welded,
+            Welded {
+                vertices_merged: 2,
+                faces_dropped: 1
+            }
+        );
+    }
+
+    #[test]
+    fn the_bytes_are_certified_as_read_back() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.off");
+        let mesh = PolygonMesh::from_triangles(&tetrahedron([0.0, 0.0, 1.0]));
+        let bytes = mesh_bytes(&path, &mesh).unwrap();
+        assert!(certify_bytes(&path, &bytes).unwrap().is_valid());
+        // The apex rounded onto the base's corner: the reader merges
+        // them, drops the degenerate triangles, and the rest is open.
+        let collapsed = PolygonMesh::from_triangles(&tetrahedron([0.0, 0.0, 0.0]));
+        let bytes = mesh_bytes(&path, &collapsed).unwrap();
+        let c = certify_bytes(&path, &bytes);
+        assert!(c.is_err() || !c.unwrap().is_valid());
+    }
+}
