@@ -102,6 +102,7 @@ pub mod assembly;
 pub mod baseline;
 pub mod batch;
 pub mod bench;
+pub mod corners;
 pub mod coverage;
 pub mod debug;
 pub mod exact;

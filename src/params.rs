@@ -95,6 +95,11 @@ pub struct Params {
     /// their regions' centroid (default 0: off, until measured on
     /// accuracy; see [`crate::regularise`]).
     pub snap_angle_degrees: f64,
+    /// Near-concurrent corners made exactly concurrent: corner points
+    /// within the tolerance are one corner, normals within the angle of
+    /// vertical, horizontal or an adjacent wall are regularised (default:
+    /// a quarter of the mean edge length and 2°; see [`crate::corners`]).
+    pub corners: crate::corners::CornerParams,
     /// The exact scaffold: box margin, line extent, which plane pairs make lines.
     pub scaffold: crate::scaffold::ScaffoldParams,
     /// Face selection: the energies' weights and the solver's time limit.
@@ -144,6 +149,7 @@ impl Default for Params {
             merge_fraction: 0.2,
             coplanar: Distance::MeanEdgeLength(0.25),
             snap_angle_degrees: 0.0,
+            corners: crate::corners::CornerParams::default(),
             scaffold: crate::scaffold::ScaffoldParams::default(),
             selection: crate::selection::SelectionParams::default(),
             ground: Ground::Auto,
@@ -203,7 +209,23 @@ impl Params {
         let (coplanar_name, coplanar) = self
             .coplanar
             .named(["coplanar.mean_edge_length", "coplanar.absolute"]);
+        let (corners_name, corners) = self.corners.tolerance.named([
+            "corners.tolerance.mean_edge_length",
+            "corners.tolerance.absolute",
+        ]);
         let checks = [
+            (
+                corners_name,
+                corners,
+                corners.is_finite() && corners >= 0.0,
+                ">= 0 and finite",
+            ),
+            (
+                "corners.angle_degrees",
+                self.corners.angle_degrees,
+                (0.0..45.0).contains(&self.corners.angle_degrees),
+                "in [0, 45)",
+            ),
             ("k_ring", self.k_ring as f64, self.k_ring >= 1, ">= 1"),
             (
                 distance_name,

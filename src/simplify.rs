@@ -13,6 +13,7 @@ use serde::Serialize;
 use crate::arrangement::{Candidates, arrange, arrange_within};
 use crate::assembly::certificate::self_intersections;
 use crate::assembly::{Assembled, assemble};
+use crate::corners::{CornerFigures, make_concurrent};
 use crate::coverage::{Coverage, coverage_with};
 use crate::exact::{ExactPlane, Rational};
 use crate::mesh::{FaceId, HygieneCounts, MeshReport, Point3, TriangleMesh};
@@ -80,6 +81,8 @@ pub struct Simplified {
     pub scaffold: Scaffold<Rational>,
     /// The partition's figures ([`Extent::Local`] only).
     pub partition: Option<PartitionFigures>,
+    /// What corner merging did ([`Params::corners`]).
+    pub corners: CornerFigures,
     /// Candidate faces and edge fans.
     pub candidates: Candidates,
     /// Coverage of each candidate.
@@ -125,9 +128,24 @@ pub fn simplify_with_progress(
     let analysis = timed(&mut times.analysis, || analyse(mesh, params))?;
     budget.check("segmentation")?;
     progress("exact scaffold");
-    let (input, source) = timed(&mut times.scaffold, || {
+    let (mut input, source) = timed(&mut times.scaffold, || {
         scaffold_input(mesh, &analysis, params)
     })?;
+    let tolerance = params
+        .corners
+        .tolerance
+        .resolve(analysis.segmentation.mean_edge_length);
+    let corners = timed(&mut times.scaffold, || {
+        let regions: Vec<Option<([f64; 3], f64)>> =
+            source.faces.iter().map(|f| centroid(mesh, f)).collect();
+        make_concurrent(
+            &mut input.planes,
+            &input.adjacency,
+            &regions,
+            tolerance,
+            params.corners.angle_degrees,
+        )
+    });
     let ground_added = source.ground.is_some();
     let terrain = source.terrain.clone();
     let (scaffold, candidates, partition) = match params.scaffold.extent {
@@ -193,6 +211,7 @@ pub fn simplify_with_progress(
         terrain,
         scaffold,
         partition,
+        corners,
         candidates,
         coverage,
         program_size: (program.variables.len(), program.constraints.len()),
@@ -512,6 +531,25 @@ pub fn scaffold_input(
             terrain,
         },
     ))
+}
+
+/// The area-weighted centroid of triangles `faces` and their area (None for none).
+fn centroid(mesh: &TriangleMesh, faces: &[FaceId]) -> Option<([f64; 3], f64)> {
+    let (mut sum, mut area) = ([0.0; 3], 0.0);
+    for &f in faces {
+        let [p, q, r] = mesh.corners(f);
+        let u = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+        let v = [r[0] - p[0], r[1] - p[1], r[2] - p[2]];
+        let n = [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ];
+        let a = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        (0..3).for_each(|k| sum[k] += a * (p[k] + q[k] + r[k]) / 3.0);
+        area += a;
+    }
+    (area > 0.0).then(|| (sum.map(|c| c / area), area / 2.0))
 }
 
 /// Each supporting plane's zone: for each of its regions, the convex hull

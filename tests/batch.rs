@@ -252,7 +252,26 @@ fn every_lod2_file_gives_valid_cityjson_and_a_line_per_building() {
             s(&report),
             "-q",
         ]);
-        let lines = report_lines(&report);
+        // A building's last line is the one that counts: a model that
+        // fails its certificate once written gets a second line.
+        let all = report_lines(&report);
+        let mut lines: Vec<ReportLine> = Vec::new();
+        for line in all {
+            match lines.iter_mut().find(|l| l.id == line.id) {
+                Some(earlier) => {
+                    assert_eq!(earlier.status, Status::Ok, "{name}: {}", line.id);
+                    let kind = line.error.as_ref().map(|e| e.kind);
+                    assert_eq!(
+                        kind,
+                        Some(structura::batch::FailureKind::NotCertifiedAsWritten),
+                        "{name}: {}",
+                        line.id
+                    );
+                    *earlier = line;
+                }
+                None => lines.push(line),
+            }
+        }
         let expected = structura::synth::read_cityjson(&input, 0.01).unwrap();
         let mut ids: Vec<&str> = lines.iter().map(|l| l.id.as_str()).collect();
         ids.sort();

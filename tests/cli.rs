@@ -981,16 +981,21 @@ fn a_cityjson_building_of_parts_touching_along_edges_reads_as_its_surfaces() {
         "-o",
         out.to_str().unwrap(),
     ]);
-    // Written as one Building of several BuildingParts that touch along
-    // edges: no closed model, but its surfaces read as they are.
+    // The input's parts touch along edges, so it reads as its surfaces;
+    // the model is one closed solid (with corner merging: without it, it
+    // was parts touching along edges, whose 1 mm rounding the written-file
+    // certificate refuses), and reads back watertight and 2-manifold.
     let written = read_json(&out);
-    assert!(
-        written["CityObjects"].as_object().unwrap().len() > 2,
+    assert_eq!(
+        written["CityObjects"].as_object().unwrap().len(),
+        1,
         "{written}"
     );
     let back = info_json(&out);
     assert_eq!(back["building"], "dh");
     assert!(back["faces"].as_u64().unwrap() > 10, "{back}");
+    assert_eq!(back["watertight"], true, "{back}");
+    assert_eq!(back["manifold"], true, "{back}");
     let run = succeed(&[
         "compare",
         "--json",
@@ -1010,19 +1015,35 @@ fn a_cityjson_building_of_parts_touching_along_edges_reads_as_its_surfaces() {
 /// by structura's readers, are watertight, 2-manifold, outward and free of
 /// self-intersections, or nothing is written and the exit code is 7.
 /// Noise-free buildings at national-grid coordinates are the hard case:
-/// four-plane corners come out as two exact points a fraction of a
-/// micrometre apart, which rounding to f64 leaves distinct but degenerate.
+/// without corner merging (`--corners 0`), four-plane corners come out as
+/// two exact points 1e-10 m apart, which rounding to f64 leaves distinct
+/// but degenerate, and 4 of these 6 OBJ files are refused; with it (the
+/// default) every file is written.
 #[test]
 fn what_simplify_writes_is_certified_as_written_or_nothing_is_written() {
     let dir = tempfile::tempdir().unwrap();
     let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
     let (mut written, mut refused) = (0, 0);
+    let mut refused_without_corners = 0;
     for kind in ["gable", "hip", "l-hip", "t-hip", "pair", "parapet"] {
         let input = path(&format!("{kind}.off"));
         succeed(&[
-            "synth", "--kind", kind, "--seed", "3", "--translate", "500000,5800000,10", "-o",
+            "synth",
+            "--kind",
+            kind,
+            "--seed",
+            "3",
+            "--translate",
+            "500000,5800000,10",
+            "-o",
             &input,
         ]);
+        let plain = path(&format!("{kind}.plain.obj"));
+        let run = structura(&["simplify", &input, "-o", &plain, "--corners", "0", "-q"]);
+        if run.status.code() == Some(7) {
+            refused_without_corners += 1;
+            assert!(!Path::new(&plain).exists());
+        }
         for extension in ["obj", "json"] {
             let output = path(&format!("{kind}.out.{extension}"));
             let report = path(&format!("{kind}.{extension}.report.json"));
@@ -1051,8 +1072,9 @@ fn what_simplify_writes_is_certified_as_written_or_nothing_is_written() {
             }
         }
     }
-    // CityJSON's 1 mm welding writes them all; some OBJ files are refused
-    // until near-concurrent corners merge (the corners issue).
-    assert!(written >= 6, "{written} written, {refused} refused");
-    eprintln!("{written} written, {refused} refused");
+    assert_eq!(refused, 0, "{written} written, {refused} refused");
+    assert!(
+        refused_without_corners > 0,
+        "the check refuses nothing without corner merging either"
+    );
 }

@@ -3,7 +3,7 @@
 //! the fixtures mutated (byte flips, truncations, header counts, extreme
 //! coordinates, number replacements, splices, line edits) and fan
 //! cylinders as CAD exports make them. Every run must end with an exit
-//! code of the documented set (0 and 3 for `info`; 0, 3, 4 and 5 for
+//! code of the documented set (0 and 3 for `info`; 0, 3, 4, 5 and 7 for
 //! `simplify`), never a panic (101) or a signal (abort 134, segfault 139),
 //! within the time limit and a second, with nothing written unless it
 //! succeeded. The inputs are regenerated from a fixed seed on every run;
@@ -135,7 +135,7 @@ fn five_hundred_hostile_inputs_end_with_documented_exit_codes_and_nothing_half_w
             &limit,
         ]);
         *codes.entry(("simplify", code)).or_default() += 1;
-        if !matches!(code, Some(0 | 3 | 4 | 5)) {
+        if !matches!(code, Some(0 | 3 | 4 | 5 | 7)) {
             failures.push(format!("simplify on {label}: exit {code:?}: {stderr}"));
         }
         if stderr.contains("panicked") {

@@ -57,14 +57,28 @@ fn rightmost<N: Number>(ring: &Ring, at: &impl Fn(PointId) -> [N; 2]) -> (usize,
     (best, at(ring[best]))
 }
 
-/// Splices `hole` into `outer` through a segment from the hole's rightmost
-/// vertex to the nearest outer vertex that sees it.
+/// Splices `hole` into `outer` at a vertex they share, or else through a
+/// segment from the hole's rightmost vertex to the nearest outer vertex
+/// that sees it.
 fn bridge<N: Number>(
     outer: Ring,
     hole: &Ring,
     later: &[Ring],
     at: &impl Fn(PointId) -> [N; 2],
 ) -> Option<Ring> {
+    // A hole that touches the ring at a corner (where exactly concurrent
+    // planes make two holes, or a hole and the outer ring, share a
+    // vertex) is spliced in there, without a bridge.
+    let touching = outer
+        .iter()
+        .enumerate()
+        .find_map(|(v, p)| hole.iter().position(|h| h == p).map(|m| (v, m)));
+    if let Some((v, m)) = touching {
+        let mut spliced = outer[..=v].to_vec();
+        spliced.extend(hole[m + 1..].iter().chain(&hole[..=m]));
+        spliced.extend(&outer[v + 1..]);
+        return Some(spliced);
+    }
     let (m, mp) = rightmost(hole, at);
     let distance = |v: PointId| {
         let p = at(v);

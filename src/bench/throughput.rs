@@ -67,12 +67,11 @@ pub fn replace_section(document: &str, section: &str) -> String {
         return format!("{document}\n{section}");
     };
     let rest = &document[start..];
-    let end = if rest.starts_with(TITLE) {
-        rest[TITLE.len()..]
+    let end = match rest.strip_prefix(TITLE) {
+        Some(after) => after
             .find("\n## ")
-            .map_or(document.len(), |i| start + TITLE.len() + i + 1)
-    } else {
-        start
+            .map_or(document.len(), |i| start + TITLE.len() + i + 1),
+        None => start,
     };
     format!("{}{section}{}", &document[..start], &document[end..])
 }

@@ -62,6 +62,18 @@ pub struct ModelArgs {
     /// horizontal to exactly vertical or horizontal planes (default 0: off).
     #[arg(long, value_name = "DEGREES")]
     snap_angle: Option<f64>,
+    /// Make near-concurrent corners exact: corner points of plane triples
+    /// within this distance are one corner, and no plane moves by more
+    /// (model units; 0 turns it off; default 0.25 × the mean edge length).
+    #[arg(long, value_name = "D", conflicts_with = "corners_multiple")]
+    corners: Option<f64>,
+    /// The same as a multiple of the mean edge length.
+    #[arg(long, value_name = "M")]
+    corners_multiple: Option<f64>,
+    /// Normals of corner planes within this angle (degrees) of vertical,
+    /// horizontal or an adjacent wall are regularised (default 2).
+    #[arg(long, value_name = "DEGREES")]
+    corner_angle: Option<f64>,
 }
 
 impl ModelArgs {
@@ -89,6 +101,13 @@ impl ModelArgs {
         p.merge_angle_degrees = self.merge_angle.unwrap_or(p.merge_angle_degrees);
         p.merge_fraction = self.merge_fraction.unwrap_or(p.merge_fraction);
         p.snap_angle_degrees = self.snap_angle.unwrap_or(p.snap_angle_degrees);
+        if let Some(d) = self.corners {
+            p.corners.tolerance = Distance::Absolute(d);
+        }
+        if let Some(m) = self.corners_multiple {
+            p.corners.tolerance = Distance::MeanEdgeLength(m);
+        }
+        p.corners.angle_degrees = self.corner_angle.unwrap_or(p.corners.angle_degrees);
         p.validate()?;
         Ok(p)
     }

@@ -277,6 +277,8 @@ struct Counts {
     supporting_planes: usize,
     /// Supporting planes snapped to exactly vertical or horizontal (`--snap-angle`).
     planes_snapped: usize,
+    /// What corner merging did (`--corners`).
+    corners: structura::corners::CornerFigures,
     graph_edges: usize,
     ground_plane_added: bool,
     /// Whether a supporting plane was taken as terrain and left out (`--ground auto`, the default).
@@ -307,6 +309,7 @@ fn counts(s: &Simplified, input: &structura::mesh::TriangleMesh) -> Counts {
         regions_important: graph.node_count(),
         supporting_planes: s.analysis.structure.planes.len(),
         planes_snapped: s.analysis.structure.snapped_planes,
+        corners: s.corners,
         graph_edges: graph.edge_count(),
         ground_plane_added: s.ground_added,
         terrain_removed: s.terrain.is_some(),

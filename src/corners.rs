@@ -1,0 +1,600 @@
+//! Near-concurrent corners made exactly concurrent: a modelling step
+//! between the fitted planes and the scaffold.
+//!
+//! Planes fitted from a mesh are never exactly concurrent, so where four
+//! or more of them meet (the eave corners of a hip roof: two walls and two
+//! roof planes) the exact scaffold has several corner points a fraction of
+//! a micrometre, or a few centimetres for noisy data, apart: the model
+//! gets tiny edges and extra vertices, and rounding its file can break it.
+//! Here such corners become one exact point:
+//!
+//! 1. **Corners and clusters.** Every triple of pairwise adjacent planes
+//!    whose unit normals are not nearly dependent has an f64 corner point;
+//!    corners within the tolerance of each other (chained) form a cluster,
+//!    and a cluster of four or more planes is a near-concurrent corner.
+//! 2. **Normals.** Each plane of a cluster is regularised within
+//!    [`CornerParams::angle_degrees`]: a wall (normal within the angle of
+//!    horizontal) becomes exactly vertical, a flat roof or floor exactly
+//!    horizontal, and a sloped roof whose horizontal direction is within
+//!    the angle of an adjacent wall's normal gets that direction exactly
+//!    (the roof then meets the wall in an exactly horizontal eave). Normals
+//!    are rounded to multiples of 2^-24 (of a unit normal) so that exact
+//!    numbers stay small, and each plane turns about the centroid of its
+//!    regions, where its fit is best.
+//! 3. **Offsets.** The clusters are visited in breadth-first order through
+//!    shared planes. Each gets one exact point: the least-squares point of
+//!    its planes, held on the planes already settled by earlier clusters
+//!    (their common point, line or plane); every other plane of the
+//!    cluster is moved (normal kept) to pass through it. A cluster whose
+//!    point would move a plane by more than the tolerance, or a settled
+//!    plane at all, is left as it is; otherwise it is merged and its
+//!    planes are settled.
+//!
+//! Round a hip roof the four eave corners form a cycle: with the normals
+//! as fitted, the fourth corner's condition follows from the other three
+//! only approximately, and no small change of offsets makes all four hold
+//! (measured on a noise-free hip: changes of 1–4 m). With walls exactly
+//! vertical and each roof aligned with its wall, each eave is exactly
+//! horizontal, the first corner fixes the eave height, the next two carry
+//! it round along the settled eaves, and the fourth holds exactly.
+//!
+//! The tolerance and the angle are modelling parameters
+//! ([`crate::params::Params::corners`]), used only to choose what to
+//! change; the merged corners are then equal by exact arithmetic, and the
+//! scaffold, the partition and the output give each one vertex.
+
+use serde::{Deserialize, Serialize};
+
+use crate::exact::{ExactPlane, ExactPoint, Number, triple_point};
+use crate::params::Distance;
+use crate::scaffold::PlaneId;
+
+/// Corner merging's parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CornerParams {
+    /// Corner points within this distance of each other are one corner;
+    /// no plane moves by more (default a quarter of the mean edge length;
+    /// 0 turns corner merging off).
+    pub tolerance: Distance,
+    /// Normals within this angle of vertical, horizontal or an adjacent
+    /// wall's direction are regularised (degrees).
+    pub angle_degrees: f64,
+}
+
+impl Default for CornerParams {
+    fn default() -> Self {
+        CornerParams {
+            tolerance: Distance::MeanEdgeLength(0.25),
+            angle_degrees: 2.0,
+        }
+    }
+}
+
+/// What corner merging did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct CornerFigures {
+    /// Near-concurrent corners found (clusters of four or more planes).
+    pub clusters: usize,
+    /// Of them, made exactly concurrent.
+    pub merged: usize,
+    /// Planes whose normal was regularised.
+    pub normals_regularised: usize,
+    /// Planes left with their fitted normal because the regularised one
+    /// would coincide with another plane (exactly, or exactly opposite).
+    pub normals_kept: usize,
+    /// Planes whose offset was moved to pass through a corner.
+    pub planes_moved: usize,
+    /// The largest distance a plane moved at its corners, in model units.
+    pub largest_change: f64,
+}
+
+/// Triples whose unit normals' determinant is below this make no corner.
+const MIN_DETERMINANT: f64 = 1e-3;
+
+/// The grid of regularised unit normals' components: 2^-24.
+const NORMAL_GRID: f64 = 16_777_216.0;
+
+/// A plane as f64: unit normal and offset.
+type Approx = ([f64; 3], f64);
+
+/// Makes the near-concurrent corners of `planes` (see the module
+/// documentation) exactly concurrent. `regions` gives each plane's
+/// regions' centroid and area, when it has regions: a plane whose normal
+/// is regularised turns about that centroid, where its fit is best (else
+/// about the mean of its corners), and a corner's point weighs each plane
+/// by its area, so that large planes move least (planes without regions,
+/// such as an added ground plane, weigh as much as all the others
+/// together). A tolerance of 0 does nothing.
+pub fn make_concurrent<N: Number>(
+    planes: &mut [ExactPlane<N>],
+    adjacency: &[[PlaneId; 2]],
+    regions: &[Option<([f64; 3], f64)>],
+    tolerance: f64,
+    angle_degrees: f64,
+) -> CornerFigures {
+    let mut figures = CornerFigures::default();
+    if tolerance.is_nan() || tolerance <= 0.0 || planes.len() < 4 {
+        return figures;
+    }
+    let approx: Vec<Approx> = planes.iter().map(ExactPlane::to_f64).collect();
+    let adjacent = adjacency_lists(planes.len(), adjacency);
+    let corners = corners(&approx, &adjacent);
+    let clusters: Vec<(Vec<usize>, [f64; 3])> = clusters(&corners, tolerance)
+        .into_iter()
+        .filter_map(|members| {
+            let mut planes: Vec<usize> = members.iter().flat_map(|&k| corners[k].0).collect();
+            planes.sort_unstable();
+            planes.dedup();
+            let n = members.len() as f64;
+            let centre =
+                [0, 1, 2].map(|i| members.iter().map(|&k| corners[k].1[i]).sum::<f64>() / n);
+            (planes.len() >= 4).then_some((planes, centre))
+        })
+        .collect();
+    figures.clusters = clusters.len();
+    if clusters.is_empty() {
+        return figures;
+    }
+    // In an order of their places, not of the planes' numbers (which
+    // follow the input's order): the greedy pass below depends on it.
+    let place = |centre: &[f64; 3]| centre.map(|c| (c / tolerance).floor() as i64);
+    let mut clusters = clusters;
+    clusters.sort_by(|a, b| {
+        place(&a.1)
+            .cmp(&place(&b.1))
+            .then(a.0.len().cmp(&b.0.len()))
+    });
+
+    // Normals, each plane turning about its centre (or the mean of its
+    // cluster corners).
+    let mut pivots: Vec<Option<([f64; 3], f64)>> = vec![None; planes.len()];
+    for (members, centre) in &clusters {
+        for &i in members {
+            let (sum, count) = pivots[i].get_or_insert(([0.0; 3], 0.0));
+            (0..3).for_each(|k| sum[k] += centre[k]);
+            *count += 1.0;
+        }
+    }
+    let sin = angle_degrees.to_radians().sin();
+    let cos = angle_degrees.to_radians().cos();
+    let walls: Vec<Option<[f64; 3]>> = approx
+        .iter()
+        .map(|(n, _)| (n[2].abs() <= sin).then(|| wall_normal(*n)).flatten())
+        .collect();
+    for i in 0..planes.len() {
+        let Some((sum, count)) = pivots[i] else {
+            continue;
+        };
+        let pivot = regions
+            .get(i)
+            .copied()
+            .flatten()
+            .map_or(sum.map(|c| c / count), |(centre, _)| centre);
+        let (n, _) = approx[i];
+        let normal = if let Some(w) = walls[i] {
+            w
+        } else if n[2].abs() >= cos {
+            [0.0, 0.0, n[2].signum()]
+        } else {
+            roof_normal(n, adjacent[i].iter().filter_map(|&j| walls[j]), cos)
+        };
+        if let Some(plane) = through::<N>(normal, pivot) {
+            // A plane made to coincide with another (the two sides of a
+            // thin wall, once both are exactly vertical) keeps its fit:
+            // coincident planes share one set of facets in the partition.
+            let flipped = plane.flipped();
+            let coincides = planes
+                .iter()
+                .enumerate()
+                .any(|(j, q)| j != i && (*q == plane || *q == flipped));
+            if coincides {
+                figures.normals_kept += 1;
+            } else if plane != planes[i] {
+                figures.normals_regularised += 1;
+                planes[i] = plane;
+            }
+        }
+    }
+
+    // Offsets, cluster by cluster in breadth-first order through shared planes.
+    let total: f64 = regions.iter().flatten().map(|(_, a)| a).sum();
+    let weights: Vec<f64> = (0..planes.len())
+        .map(|i| match regions.get(i).copied().flatten() {
+            Some((_, area)) if area > 0.0 => area,
+            _ => total.max(1.0),
+        })
+        .collect();
+    let mut settled = vec![false; planes.len()];
+    for c in breadth_first(&clusters, planes.len()) {
+        let members = &clusters[c].0;
+        let Some(point) = cluster_point(planes, members, &settled, &weights) else {
+            continue;
+        };
+        let mut moves = Vec::new();
+        let mut merged = true;
+        for &i in members {
+            if planes[i].contains(&point) {
+                continue;
+            }
+            let [a, b, c, d] = planes[i].coefficients().clone();
+            let value = planes[i].eval(&point);
+            let norm = [&a, &b, &c]
+                .map(|x| x.to_f64().powi(2))
+                .iter()
+                .sum::<f64>()
+                .sqrt();
+            let change = value.to_f64().abs() / norm;
+            match ExactPlane::from_coefficients([a, b, c, d.sub(&value)]) {
+                Some(moved) if !settled[i] && change <= tolerance => moves.push((i, moved, change)),
+                _ => merged = false,
+            }
+        }
+        // A cluster that cannot merge whole leaves its planes as they are.
+        if !merged {
+            continue;
+        }
+        for (i, plane, change) in moves {
+            planes[i] = plane;
+            figures.planes_moved += 1;
+            figures.largest_change = figures.largest_change.max(change);
+        }
+        members.iter().for_each(|&i| settled[i] = true);
+        figures.merged += 1;
+    }
+    figures
+}
+
+/// The exact point a cluster's planes are to pass through: on every
+/// settled plane (their common point when three of them have independent
+/// normals, else the point of their line or plane nearest the rest),
+/// otherwise where the weighted least squares of the planes' distances
+/// puts it.
+fn cluster_point<N: Number>(
+    planes: &[ExactPlane<N>],
+    members: &[usize],
+    settled: &[bool],
+    weights: &[f64],
+) -> Option<ExactPoint<N>> {
+    let fixed: Vec<usize> = members.iter().copied().filter(|&i| settled[i]).collect();
+    if let Some(t) = independent_triple(planes, &fixed) {
+        return triple_point(&planes[t[0]], &planes[t[1]], &planes[t[2]]);
+    }
+    let approx: Vec<(Approx, f64)> = members
+        .iter()
+        .map(|&i| (planes[i].to_f64(), weights[i]))
+        .collect();
+    let unit = |i: usize| planes[i].to_f64();
+    let free = least_squares(&approx)?;
+    // The settled planes' flat: a line of two independent ones, or one plane.
+    let pair = fixed.iter().enumerate().find_map(|(k, &i)| {
+        fixed[k + 1..]
+            .iter()
+            .find(|&&j| norm(cross(unit(i).0, unit(j).0)) >= MIN_DETERMINANT)
+            .map(|&j| (i, j))
+    });
+    match (pair, fixed.first()) {
+        (Some((i, j)), _) => {
+            // The least-squares point along the line, then exactly on it:
+            // the line meets the plane through that point across it.
+            let (ni, nj) = (unit(i).0, unit(j).0);
+            let u = cross(ni, nj);
+            let on = point(&unit(i), &unit(j), &(u, -dot(u, free)))?;
+            let (mut num, mut den) = (0.0, 0.0);
+            for ((n, d), w) in &approx {
+                let (a, b) = (dot(*n, on) + d, dot(*n, u));
+                num += w * a * b;
+                den += w * b * b;
+            }
+            let t = if den > 0.0 { -num / den } else { 0.0 };
+            let x = [0, 1, 2].map(|k| on[k] + t * u[k]);
+            let across = through::<N>(u, x)?;
+            triple_point(&planes[i], &planes[j], &across)
+        }
+        (None, Some(&i)) => {
+            // The least-squares point projected exactly onto the plane.
+            let x = ExactPoint::<N>::from_f64(free)?;
+            let n = planes[i].normal();
+            let scale = planes[i].eval(&x).div(&dot_exact(&n, &n));
+            Some(ExactPoint {
+                coords: [0, 1, 2].map(|k| x.coords[k].sub(&scale.mul(&n[k]))),
+            })
+        }
+        (None, None) => ExactPoint::from_f64(free),
+    }
+}
+
+/// Three of `members` with independent normals (the most independent).
+fn independent_triple<N: Number>(
+    planes: &[ExactPlane<N>],
+    members: &[usize],
+) -> Option<[usize; 3]> {
+    let unit: Vec<[f64; 3]> = members.iter().map(|&i| planes[i].to_f64().0).collect();
+    let mut best: Option<(f64, [usize; 3])> = None;
+    for x in 0..members.len() {
+        for y in x + 1..members.len() {
+            for z in y + 1..members.len() {
+                let det = determinant(unit[x], unit[y], unit[z]).abs();
+                if det >= MIN_DETERMINANT && best.is_none_or(|(b, _)| det > b) {
+                    best = Some((det, [members[x], members[y], members[z]]));
+                }
+            }
+        }
+    }
+    best.map(|(_, t)| t)
+}
+
+/// The point nearest the planes in weighted least squares (unit
+/// normals), None when they do not fix one.
+fn least_squares(planes: &[(Approx, f64)]) -> Option<[f64; 3]> {
+    let mut m = nalgebra::Matrix3::<f64>::zeros();
+    let mut r = nalgebra::Vector3::<f64>::zeros();
+    for ((n, d), w) in planes {
+        let v = nalgebra::Vector3::from(*n);
+        m += v * v.transpose() * *w;
+        r -= v * (*d * *w);
+    }
+    let x = m.lu().solve(&r)?;
+    let x = [x[0], x[1], x[2]];
+    x.iter().all(|c| c.is_finite()).then_some(x)
+}
+
+fn dot_exact<N: Number>(u: &[N; 3], v: &[N; 3]) -> N {
+    u[0].mul(&v[0]).add(&u[1].mul(&v[1])).add(&u[2].mul(&v[2]))
+}
+
+fn norm(u: [f64; 3]) -> f64 {
+    dot(u, u).sqrt()
+}
+
+/// A wall's normal: horizontal, unit, on the grid; None for a horizontal plane.
+fn wall_normal(n: [f64; 3]) -> Option<[f64; 3]> {
+    let length = n[0].hypot(n[1]);
+    (length > 0.0).then(|| on_grid([n[0] / length, n[1] / length, 0.0]))
+}
+
+/// A sloped roof's normal: its horizontal part turned onto the best
+/// aligned wall's normal within the angle (`cos` its cosine), on the grid.
+fn roof_normal(n: [f64; 3], walls: impl Iterator<Item = [f64; 3]>, cos: f64) -> [f64; 3] {
+    let length = n[0].hypot(n[1]);
+    let horizontal = [n[0] / length, n[1] / length];
+    let best = walls
+        .map(|w| (w[0] * horizontal[0] + w[1] * horizontal[1], w))
+        .filter(|(alignment, _)| *alignment >= cos)
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    match best {
+        // Grid values times grid values are exact in f64, so the roof's
+        // horizontal part is exactly parallel to the wall's normal.
+        Some((_, w)) => {
+            let k = grid(length);
+            [w[0] * k, w[1] * k, grid(n[2])]
+        }
+        None => on_grid(n),
+    }
+}
+
+fn grid(x: f64) -> f64 {
+    (x * NORMAL_GRID).round() / NORMAL_GRID
+}
+
+fn on_grid(n: [f64; 3]) -> [f64; 3] {
+    n.map(grid)
+}
+
+/// The plane of normal `normal` through the f64 point `p`, exactly.
+fn through<N: Number>(normal: [f64; 3], p: [f64; 3]) -> Option<ExactPlane<N>> {
+    let n = normal.map(N::from_f64);
+    let q = p.map(N::from_f64);
+    let [Some(a), Some(b), Some(c)] = n else {
+        return None;
+    };
+    let [Some(x), Some(y), Some(z)] = q else {
+        return None;
+    };
+    let d = a.mul(&x).add(&b.mul(&y)).add(&c.mul(&z)).neg();
+    ExactPlane::from_coefficients([a, b, c, d])
+}
+
+fn adjacency_lists(n: usize, adjacency: &[[PlaneId; 2]]) -> Vec<Vec<usize>> {
+    let mut adjacent = vec![Vec::new(); n];
+    for [a, b] in adjacency {
+        let (a, b) = (a.index(), b.index());
+        if a != b && a < n && b < n {
+            adjacent[a].push(b);
+            adjacent[b].push(a);
+        }
+    }
+    for list in &mut adjacent {
+        list.sort_unstable();
+        list.dedup();
+    }
+    adjacent
+}
+
+/// Every triple of pairwise adjacent planes with a well-defined point.
+fn corners(planes: &[Approx], adjacent: &[Vec<usize>]) -> Vec<([usize; 3], [f64; 3])> {
+    let mut out = Vec::new();
+    for a in 0..planes.len() {
+        for &b in adjacent[a].iter().filter(|&&b| b > a) {
+            for &c in adjacent[b].iter().filter(|&&c| c > b) {
+                if adjacent[a].binary_search(&c).is_ok()
+                    && let Some(p) = point(&planes[a], &planes[b], &planes[c])
+                {
+                    out.push(([a, b, c], p));
+                }
+            }
+        }
+    }
+    out
+}
+
+fn cross(u: [f64; 3], v: [f64; 3]) -> [f64; 3] {
+    [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ]
+}
+
+fn dot(u: [f64; 3], v: [f64; 3]) -> f64 {
+    u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+}
+
+fn determinant(p: [f64; 3], q: [f64; 3], r: [f64; 3]) -> f64 {
+    dot(p, cross(q, r))
+}
+
+/// The point of three planes (Cramer's rule), None when their normals are
+/// nearly dependent.
+fn point(p: &Approx, q: &Approx, r: &Approx) -> Option<[f64; 3]> {
+    let (qr, rp, pq) = (cross(q.0, r.0), cross(r.0, p.0), cross(p.0, q.0));
+    let det = dot(p.0, qr);
+    if det.abs() < MIN_DETERMINANT {
+        return None;
+    }
+    Some([0, 1, 2].map(|i| -(p.1 * qr[i] + q.1 * rp[i] + r.1 * pq[i]) / det))
+}
+
+/// Corners within `tolerance` of each other, chained (a grid of cells of
+/// the tolerance's size finds the neighbours); clusters of one left out.
+fn clusters(corners: &[([usize; 3], [f64; 3])], tolerance: f64) -> Vec<Vec<usize>> {
+    let mut sets = petgraph::unionfind::UnionFind::<usize>::new(corners.len());
+    let cell = |p: [f64; 3]| p.map(|c| (c / tolerance).floor() as i64);
+    let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> = Default::default();
+    for (k, (_, p)) in corners.iter().enumerate() {
+        grid.entry(cell(*p)).or_default().push(k);
+    }
+    for (k, (_, p)) in corners.iter().enumerate() {
+        let [x, y, z] = cell(*p);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    for &j in grid.get(&[x + dx, y + dy, z + dz]).into_iter().flatten() {
+                        let q = corners[j].1;
+                        let d = (0..3).map(|i| (p[i] - q[i]).powi(2)).sum::<f64>().sqrt();
+                        if j > k && d <= tolerance {
+                            sets.union(k, j);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut by_root: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
+    for k in 0..corners.len() {
+        by_root.entry(sets.find_mut(k)).or_default().push(k);
+    }
+    by_root.into_values().filter(|m| m.len() > 1).collect()
+}
+
+/// The clusters in breadth-first order through shared planes, each
+/// component from its first cluster.
+fn breadth_first(clusters: &[(Vec<usize>, [f64; 3])], planes: usize) -> Vec<usize> {
+    let mut of_plane: Vec<Vec<usize>> = vec![Vec::new(); planes];
+    for (c, (members, _)) in clusters.iter().enumerate() {
+        members.iter().for_each(|&i| of_plane[i].push(c));
+    }
+    let mut seen = vec![false; clusters.len()];
+    let mut order = Vec::with_capacity(clusters.len());
+    for start in 0..clusters.len() {
+        if seen[start] {
+            continue;
+        }
+        seen[start] = true;
+        let mut queue = std::collections::VecDeque::from([start]);
+        while let Some(c) = queue.pop_front() {
+            order.push(c);
+            for &i in &clusters[c].0 {
+                for &next in &of_plane[i] {
+                    if !std::mem::replace(&mut seen[next], true) {
+                        queue.push_back(next);
+                    }
+                }
+            }
+        }
+    }
+    order
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::exact::Rational;
+
+    /// The planes of a hip roof on a 10 × 6 footprint with eaves at 3 and
+    /// slopes of 1 in 1, each slightly off as a fit leaves it: four walls
+    /// (x = 0, x = 10, y = 0, y = 6), four roofs, and the adjacency of a
+    /// hip house (each wall with its neighbours and every roof, roofs in a
+    /// ring).
+    fn hip(wobble: f64) -> (Vec<ExactPlane<Rational>>, Vec<[PlaneId; 2]>) {
+        let unit = |n: [f64; 3], d: f64| {
+            let l = dot(n, n).sqrt();
+            (n.map(|c| c / l), d / l)
+        };
+        let w = wobble;
+        let fitted = [
+            unit([-1.0, w, 0.0], 0.0),
+            unit([0.0, -1.0, w], 0.0),
+            unit([1.0, 0.0, -w], -10.0),
+            unit([w, 1.0, 0.0], -6.0),
+            unit([-1.0, 0.0, 1.0 + w], -3.0),
+            unit([0.0, -1.0, 1.0], -3.0 + w),
+            unit([1.0 + w, 0.0, 1.0], -13.0),
+            unit([0.0, 1.0, 1.0 - w], -9.0),
+        ];
+        let planes = fitted
+            .iter()
+            .map(|(n, d)| ExactPlane::from_f64(*n, *d).unwrap())
+            .collect();
+        let mut adjacency = Vec::new();
+        for i in 0..4u32 {
+            adjacency.push([PlaneId(i), PlaneId((i + 1) % 4)]);
+            adjacency.push([PlaneId(4 + i), PlaneId(4 + (i + 1) % 4)]);
+            for j in 0..4u32 {
+                adjacency.push([PlaneId(i), PlaneId(4 + j)]);
+            }
+        }
+        (planes, adjacency)
+    }
+
+    #[test]
+    fn the_four_eave_corners_of_a_hip_roof_become_exact_points() {
+        let (mut planes, adjacency) = hip(1e-4);
+        // Before: wall 0, wall 1, roof 4 and roof 5 do not meet in a point.
+        let p = triple_point(&planes[0], &planes[1], &planes[4]).unwrap();
+        assert!(!planes[5].contains(&p));
+        let figures = make_concurrent(&mut planes, &adjacency, &[], 0.05, 2.0);
+        assert_eq!(figures.clusters, 4, "{figures:?}");
+        assert_eq!(figures.merged, 4, "{figures:?}");
+        assert!(figures.largest_change < 0.05, "{figures:?}");
+        for (wall, next) in [(0, 1), (1, 2), (2, 3), (3, 0)] {
+            let (roof, next_roof) = (4 + wall, 4 + next);
+            let p = triple_point(&planes[wall], &planes[next], &planes[roof]).unwrap();
+            assert!(planes[next_roof].contains(&p), "corner {wall}");
+            let [x, y, z] = p.to_f64();
+            assert!(
+                (z - 3.0).abs() < 0.01 && x.abs().min((x - 10.0).abs()) < 0.01,
+                "{x} {y} {z}"
+            );
+        }
+        // Walls exactly vertical.
+        for wall in &planes[..4] {
+            assert!(wall.coefficients()[2].is_zero());
+        }
+    }
+
+    #[test]
+    fn nothing_changes_without_a_tolerance_or_beyond_it() {
+        let (planes, adjacency) = hip(1e-4);
+        let mut same = planes.clone();
+        assert_eq!(
+            make_concurrent(&mut same, &adjacency, &[], 0.0, 2.0),
+            CornerFigures::default()
+        );
+        assert_eq!(same, planes);
+        // Corners 1e-4 m apart are not one corner at 1e-7.
+        let figures = make_concurrent(&mut same, &adjacency, &[], 1e-7, 2.0);
+        assert_eq!(figures.merged, 0, "{figures:?}");
+        assert_eq!(same, planes);
+    }
+}
