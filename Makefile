@@ -12,8 +12,12 @@ APT_PACKAGES := coinor-libcbc-dev pkg-config m4 g++ libcgal-dev libgmp-dev libmp
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 DEMO_INPUT := fixtures/noisy-gable.off
 DEMO_OUTPUT := target/demo/noisy-gable.obj
+# The Python bindings' test environment (python/requirements-test.txt).
+PYTHON ?= python3
+PY_VENV := target/python-venv
+PY_WHEEL := target/python-wheel
 
-.PHONY: deps demo test test-long fuzz-corpus fixtures reference bench clean
+.PHONY: deps demo test test-long python-test fuzz-corpus fixtures reference bench clean
 
 deps:
 	@command -v $(CARGO) >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs) first" >&2; exit 1; }
@@ -34,18 +38,47 @@ demo: deps
 
 # --all-features runs the kernel's tests on both exact backends (rug and
 # num-rational) and compares them; the third line checks the pure-Rust
-# build; the last two fail on any rustdoc warning (broken links) in the
-# default and the pure-Rust builds.
+# build; the next two fail on any rustdoc warning (broken links) in the
+# default and the pure-Rust builds; the last builds the Python module and
+# runs its tests, the Dask one included (python-test, below).
 test: deps
 	$(CARGO) test --all-targets --all-features
 	$(CARGO) test --doc --all-features
 	$(CARGO) test --lib --no-default-features --features num-rational exact::
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps --no-default-features --features num-rational
+	$(MAKE) --no-print-directory python-test
 
 # The property tests of simplify with many random cases (docs/robustness.md).
 test-long: deps
 	PROPTEST_CASES=256 $(CARGO) test --release --features testing --test simplify_properties -- --nocapture
+
+# The Python bindings (python/): builds the wheel with maturin, installs it
+# into a venv of the pinned test tools, and runs pytest. STRUCTURA_BIN is
+# the CLI the tests compare with (simplify, batch), built from the same tree.
+# The wheel links the system's Cbc (--auditwheel skip): bundling it is for
+# wheels that leave the machine (python/README.md).
+python-test: deps $(PY_VENV)/.installed
+	$(CARGO) build --release --quiet
+	rm -rf $(PY_WHEEL)
+	PATH="$(CURDIR)/$(PY_VENV)/bin:$$PATH" maturin build --release --quiet --auditwheel skip \
+	  -m python/Cargo.toml -o $(PY_WHEEL)
+	$(PY_VENV)/bin/pip install --quiet --force-reinstall --no-deps $(PY_WHEEL)/*.whl
+	STRUCTURA_BIN="$(CURDIR)/target/release/structura" timeout 900 $(PY_VENV)/bin/python -m pytest -q python/tests
+
+# The venv, remade when the pins change. Debian's python3 makes venvs only
+# with python3-venv, installed when making one fails.
+$(PY_VENV)/.installed: python/requirements-test.txt
+	@rm -rf $(PY_VENV)
+	@command -v $(PYTHON) >/dev/null || { \
+	  echo "installing: python3 python3-venv"; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq python3 python3-venv; }
+	@$(PYTHON) -m venv $(PY_VENV) 2>/dev/null || { \
+	  rm -rf $(PY_VENV); echo "installing: python3-venv"; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq python3-venv && \
+	  $(PYTHON) -m venv $(PY_VENV); }
+	$(PY_VENV)/bin/pip install --quiet --disable-pip-version-check -r python/requirements-test.txt
+	touch $@
 
 # Regenerates the fuzz corpus, fuzz/corpus/ (tests/fuzz_corpus.rs).
 fuzz-corpus:

@@ -58,6 +58,21 @@ pub struct Certificate {
 }
 
 impl Certificate {
+    /// What the certificate says, for messages: `watertight yes,
+    /// 2-manifold yes, oriented yes, outward yes, 0 self-intersection(s)`.
+    pub fn verdict(&self) -> String {
+        let r = &self.report;
+        let yes = |b: bool| if b { "yes" } else { "no" };
+        format!(
+            "watertight {}, 2-manifold {}, oriented {}, outward {}, {} self-intersection(s)",
+            yes(r.watertight),
+            yes(r.manifold),
+            yes(r.consistently_oriented),
+            yes(self.outward),
+            self.self_intersections
+        )
+    }
+
     /// Whether the model is watertight, 2-manifold, consistently and
     /// outwardly oriented, and free of self-intersections.
     pub fn is_valid(&self) -> bool {
@@ -66,6 +81,87 @@ impl Certificate {
             && self.report.consistently_oriented
             && self.outward
             && self.self_intersections == 0
+    }
+}
+
+/// A run's figures, as `structura simplify --report` writes them under
+/// `counts`: sizes at every stage.
+#[derive(Clone, Debug, Serialize)]
+pub struct Counts {
+    /// Vertices of the input after hygiene.
+    pub input_vertices: usize,
+    /// Triangles of the input after hygiene.
+    pub input_faces: usize,
+    /// Regions grown by segmentation.
+    pub regions_grown: usize,
+    /// Regions after refinement (merging).
+    pub regions_refined: usize,
+    /// Regions above the importance threshold: the structure graph's nodes.
+    pub regions_important: usize,
+    /// Planes the scaffold is built on: one per class of coplanar important regions.
+    pub supporting_planes: usize,
+    /// Supporting planes snapped to exactly vertical or horizontal (`--snap-angle`).
+    pub planes_snapped: usize,
+    /// What corner merging did (`--corners`).
+    pub corners: CornerFigures,
+    /// Adjacencies of the structure graph.
+    pub graph_edges: usize,
+    /// Whether a ground plane was added (open meshes).
+    pub ground_plane_added: bool,
+    /// Whether a supporting plane was taken as terrain and left out (`--ground auto`, the default).
+    pub terrain_removed: bool,
+    /// Exact vertices of the scaffold.
+    pub scaffold_vertices: usize,
+    /// Edges of the scaffold.
+    pub scaffold_edges: usize,
+    /// Candidate faces.
+    pub candidates: usize,
+    /// Variables of the binary program.
+    pub variables: usize,
+    /// Constraints of the binary program.
+    pub constraints: usize,
+    /// Candidate faces selected.
+    pub selected_faces: usize,
+    /// False when the time limit left a part of the program feasible but unproven, or unsolved.
+    pub selection_proven_optimal: bool,
+    /// Independent parts of the program.
+    pub selection_parts: usize,
+    /// Parts the time limit left without a solution (they chose nothing).
+    pub selection_parts_unsolved: usize,
+    /// Polygons of the model.
+    pub output_polygons: usize,
+    /// Triangles of the model.
+    pub output_triangles: usize,
+}
+
+impl Counts {
+    /// The figures of `s`, run on `input` (the mesh after hygiene).
+    pub fn of(s: &Simplified, input: &TriangleMesh) -> Counts {
+        let graph = &s.analysis.structure.graph;
+        Counts {
+            input_vertices: input.positions.len(),
+            input_faces: input.triangles.len(),
+            regions_grown: s.analysis.segmentation.grown_count,
+            regions_refined: s.analysis.segmentation.regions.len(),
+            regions_important: graph.node_count(),
+            supporting_planes: s.analysis.structure.planes.len(),
+            planes_snapped: s.analysis.structure.snapped_planes,
+            corners: s.corners,
+            graph_edges: graph.edge_count(),
+            ground_plane_added: s.ground_added,
+            terrain_removed: s.terrain.is_some(),
+            scaffold_vertices: s.scaffold.vertices.len(),
+            scaffold_edges: s.scaffold.edges.len(),
+            candidates: s.candidates.faces.len(),
+            variables: s.program_size.0,
+            constraints: s.program_size.1,
+            selected_faces: s.selection.faces.len(),
+            selection_proven_optimal: s.selection.optimal,
+            selection_parts: s.selection.parts.len(),
+            selection_parts_unsolved: s.selection.parts.iter().filter(|p| !p.solved).count(),
+            output_polygons: s.assembled.polygons.len(),
+            output_triangles: s.mesh.triangles.len(),
+        }
     }
 }
 
@@ -251,9 +347,12 @@ struct Budget {
 }
 
 /// The share of the budget kept for assembly and the certificate after
-/// selection (they take a small, bounded part of a run: under a fifth of
-/// the selection's time on every input of docs/results.md).
-const ASSEMBLY_SHARE: f64 = 0.05;
+/// selection, and for the certificate of the written file that follows
+/// (they take a small, bounded part of a run: under a fifth of the
+/// selection's time on every input of docs/results.md; with 5 %, a
+/// hostile input of 4,628 candidates at `--time-limit 5` ended after 6.3
+/// s on a loaded machine).
+const ASSEMBLY_SHARE: f64 = 0.1;
 
 impl Budget {
     fn start(seconds: f64) -> Budget {

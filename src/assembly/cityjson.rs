@@ -248,6 +248,36 @@ impl BuildingModel {
         }
     }
 
+    /// Why the model cannot be written, when its parts do not fit (a ring
+    /// naming a missing vertex or of fewer than three, surfaces or
+    /// components not one per polygon): for models made by hand or read
+    /// from elsewhere; [`BuildingModel::of`] always fits.
+    ///
+    /// # Errors
+    /// What does not fit.
+    pub fn validate(&self) -> Result<(), String> {
+        let (n, polygons) = (self.positions.len(), self.polygons.len());
+        if self.surfaces.len() != polygons || self.components.len() != polygons {
+            return Err(format!(
+                "{polygons} polygons but {} surfaces and {} components",
+                self.surfaces.len(),
+                self.components.len()
+            ));
+        }
+        if let Some(i) = self.polygons.iter().flatten().flatten().find(|&&i| i >= n) {
+            return Err(format!("a ring names vertex {i} of {n}"));
+        }
+        if self.polygons.iter().any(|p| p.is_empty())
+            || self.polygons.iter().flatten().any(|r| r.len() < 3)
+        {
+            return Err("a polygon without rings or a ring of fewer than 3 vertices".into());
+        }
+        if self.positions.iter().flatten().any(|c| !c.is_finite()) {
+            return Err("a vertex is not finite".into());
+        }
+        Ok(())
+    }
+
     /// Components: one more than the largest number (0 without polygons).
     pub fn component_count(&self) -> usize {
         self.components.iter().max().map_or(0, |c| c + 1)

@@ -123,6 +123,14 @@ pub enum BatchError {
     /// The output cannot be written.
     #[error(transparent)]
     Write(#[from] WriteError),
+    /// A model given to [`write_models`] cannot be written.
+    #[error("the model of {id:?}: {message}")]
+    InvalidModel {
+        /// The building.
+        id: String,
+        /// What does not fit.
+        message: String,
+    },
     /// The output's bytes cannot be read back to be certified (a broken
     /// invariant: report it).
     #[error("{}: the output cannot be read back: {message}", path.display())]
@@ -437,15 +445,7 @@ pub fn run_one(triangles: &TriangleMesh, params: &Params) -> Result<Done, Failur
     let input = &cleaned.mesh;
     let s = simplify(input, params).map_err(|e| Failure::of(&e))?;
     if !s.certificate.is_valid() {
-        let r = &s.certificate.report;
-        let message = format!(
-            "the result is not certified (watertight {}, 2-manifold {}, oriented {}, outward {}, self-intersections {})",
-            r.watertight,
-            r.manifold,
-            r.consistently_oriented,
-            s.certificate.outward,
-            s.certificate.self_intersections
-        );
+        let message = format!("the result is not certified ({})", s.certificate.verdict());
         return Err(Failure::new(FailureKind::NoModel, &message));
     }
     let model = BuildingModel::of(&s.scaffold, &s.assembled);
@@ -709,18 +709,15 @@ pub enum Output {
 }
 
 /// Writes the modelled buildings (failures are left out) in job order,
-/// each certified as written: the output's bytes are read back and every
-/// building certified on what the reader gets
-/// ([`crate::assembly::written`]). A building whose certificate rounding
-/// breaks is left out too, as a [`FailureKind::NotCertifiedAsWritten`]
-/// failure with its line appended to `report` (a building's last line is
-/// the one that counts), and the rest is written again without it. All
-/// files are staged first and put in place together. Returns the
-/// outcomes as written.
+/// each certified as written ([`write_models`]). A building whose
+/// certificate rounding breaks becomes a
+/// [`FailureKind::NotCertifiedAsWritten`] failure, with its line appended
+/// to `report` (a building's last line is the one that counts). Returns
+/// the outcomes as written.
 ///
 /// # Errors
-/// A [`BatchError::Write`] when a file cannot be written (nothing is
-/// left), [`BatchError::Report`] when the report cannot be appended to.
+/// As [`write_models`], and [`BatchError::Report`] when the report cannot
+/// be appended to.
 pub fn write_output(
     output: &Output,
     jobs: &[Job],
@@ -729,20 +726,57 @@ pub fn write_output(
     report: Option<&Path>,
 ) -> Result<Vec<Outcome>, BatchError> {
     let mut outcomes = outcomes.to_vec();
+    let models: Vec<(String, BuildingModel)> = jobs
+        .iter()
+        .zip(&outcomes)
+        .filter_map(|(job, o)| o.as_ref().ok().map(|m| (job.id.clone(), m.clone())))
+        .collect();
+    for (id, failure) in write_models(output, &models, crs)? {
+        let Some(i) = jobs.iter().position(|j| j.id == id) else {
+            continue;
+        };
+        if let Some(report) = report {
+            append_line(report, &line_of(i, &jobs[i], &Err(failure.clone()), 0.0))?;
+        }
+        outcomes[i] = Err(failure);
+    }
+    Ok(outcomes)
+}
+
+/// Writes `models` (id and model, in order) as `output`, each certified
+/// as written: the bytes are read back and every building certified on
+/// what the reader gets ([`crate::assembly::written`]). A building whose
+/// certificate rounding breaks is left out and the rest written again
+/// without it (the file's common translate may change). All files are
+/// staged first and put in place together. Returns the buildings left
+/// out, each with its [`FailureKind::NotCertifiedAsWritten`] failure.
+///
+/// # Errors
+/// A [`BatchError::Write`] when a file cannot be written (nothing is
+/// left), [`BatchError::ReadBack`] when the bytes cannot be read back,
+/// [`BatchError::InvalidModel`] for a model whose parts do not fit
+/// ([`BuildingModel::validate`]).
+pub fn write_models(
+    output: &Output,
+    models: &[(String, BuildingModel)],
+    crs: Option<&ReferenceSystem>,
+) -> Result<Vec<(String, Failure)>, BatchError> {
+    for (id, model) in models {
+        model
+            .validate()
+            .map_err(|message| BatchError::InvalidModel {
+                id: id.clone(),
+                message,
+            })?;
+    }
+    let mut kept: Vec<(String, BuildingModel)> = models.to_vec();
+    let mut left_out = Vec::new();
     let staged = loop {
-        let done: Vec<(usize, (String, BuildingModel))> = jobs
-            .iter()
-            .zip(&outcomes)
-            .enumerate()
-            .filter_map(|(i, (job, o))| o.as_ref().ok().map(|m| (i, (job.id.clone(), m.clone()))))
-            .collect();
         let files: Vec<(PathBuf, Vec<(String, BuildingModel)>)> = match output {
-            Output::File(path) => {
-                vec![(path.clone(), done.iter().map(|(_, b)| b.clone()).collect())]
-            }
-            Output::Directory(dir) => done
+            Output::File(path) => vec![(path.clone(), kept.clone())],
+            Output::Directory(dir) => kept
                 .iter()
-                .map(|(_, (id, model))| {
+                .map(|(id, model)| {
                     let path = dir.join(format!("{}.city.json", file_name(id)));
                     (path, vec![(id.clone(), model.clone())])
                 })
@@ -754,25 +788,17 @@ pub fn write_output(
             let bytes = crate::assembly::cityjson::buildings_bytes(buildings, crs);
             let certificates =
                 crate::assembly::written::certify_buildings(path, &bytes).map_err(|e| {
-                    BatchError::Report {
+                    BatchError::ReadBack {
                         path: path.clone(),
-                        message: format!("the output cannot be read back: {e}"),
+                        message: e.to_string(),
                     }
                 })?;
             for (id, certificate) in certificates {
-                let why = match certificate {
-                    Ok(c) if c.is_valid() => continue,
-                    Ok(c) => format!(
-                        "watertight {}, 2-manifold {}, oriented {}, outward {}, self-intersections {}",
-                        c.report.watertight,
-                        c.report.manifold,
-                        c.report.consistently_oriented,
-                        c.outward,
-                        c.self_intersections
-                    ),
-                    Err(e) => e.to_string(),
-                };
-                broken.push((id, why));
+                match certificate {
+                    Ok(c) if c.is_valid() => {}
+                    Ok(c) => broken.push((id, c.verdict())),
+                    Err(e) => broken.push((id, e.to_string())),
+                }
             }
             staged.push(mesh::stage_bytes(path, &bytes)?);
         }
@@ -780,24 +806,18 @@ pub fn write_output(
             break staged;
         }
         for (id, why) in broken {
-            let Some(&(i, _)) = done.iter().find(|(_, (j, _))| *j == id) else {
-                continue;
-            };
-            let failure = Failure::new(
-                FailureKind::NotCertifiedAsWritten,
-                &format!(
-                    "{id}: the model is certified, but not as written: rounding to the file's 1 mm grid and reading back gives {why}"
-                ),
+            kept.retain(|(k, _)| *k != id);
+            let message = format!(
+                "{id}: the model is certified, but not as written: rounding to the file's 1 mm grid and reading back gives {why}"
             );
-            if let Some(report) = report {
-                let line = line_of(i, &jobs[i], &Err(failure.clone()), 0.0);
-                append_line(report, &line)?;
-            }
-            outcomes[i] = Err(failure);
+            left_out.push((
+                id,
+                Failure::new(FailureKind::NotCertifiedAsWritten, &message),
+            ));
         }
     };
     mesh::commit_all(staged)?;
-    Ok(outcomes)
+    Ok(left_out)
 }
 
 fn append_line(path: &Path, line: &ReportLine) -> Result<(), BatchError> {

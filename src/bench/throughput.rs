@@ -27,7 +27,7 @@ pub fn section(input: &str, buildings: usize, ways: &[Way], measured: &str) -> S
         "{TITLE}\n\nMeasured {measured}. {buildings} buildings: {input}. Each way runs alternately with the others \
          (median of the runs); the speed-up is over the same engine with one worker, \
          measured in the same run. Times are of the whole command for `structura batch` \
-         (reading, modelling, writing), and of the map and gather for Dask (the cluster's \
+         (reading, modelling, writing), and of reading, the map, the gather and writing for Dask (the cluster's \
          start-up left out).\n\n\
          | Run | Workers | Time (s) | Buildings/s | Speed-up |\n\
          |---|---:|---:|---:|---:|\n"

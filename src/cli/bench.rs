@@ -308,6 +308,9 @@ fn measure_throughput(args: &BenchArgs) -> Result<String, Failure> {
                 return Err(format!("throughput: {} failed ({status})", way.command).into());
             }
             if way.command.starts_with("python") {
+                // The cluster's processes may still be exiting: let them
+                // go before the next way runs.
+                std::thread::sleep(std::time::Duration::from_secs(2));
                 let text = std::fs::read_to_string(&timing)?;
                 let value: serde_json::Value = serde_json::from_str(&text)?;
                 seconds = value["seconds"]

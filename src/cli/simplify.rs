@@ -19,7 +19,7 @@ use structura::params::{Ground, Params};
 use structura::scaffold::debug::write_debug_files;
 use structura::scaffold::{Extent, LineSet};
 use structura::selection::SelectionError;
-use structura::simplify::{Certificate, Simplified, Times, simplify_with_progress};
+use structura::simplify::{Certificate, Counts, Simplified, Times, simplify_with_progress};
 
 use super::segment::ModelArgs;
 
@@ -229,20 +229,6 @@ struct Written<'a> {
     certificate: &'a Certificate,
 }
 
-/// What a certificate says, for messages.
-fn verdict(c: &Certificate) -> String {
-    let r = &c.report;
-    let yes = |b: bool| if b { "yes" } else { "no" };
-    format!(
-        "watertight {}, 2-manifold {}, oriented {}, outward {}, {} self-intersection(s)",
-        yes(r.watertight),
-        yes(r.manifold),
-        yes(r.consistently_oriented),
-        yes(c.outward),
-        c.self_intersections
-    )
-}
-
 #[derive(Serialize)]
 struct TimesSeconds {
     analysis: f64,
@@ -263,67 +249,6 @@ impl From<&Times> for TimesSeconds {
             selection: t.selection.as_secs_f64(),
             assembly: t.assembly.as_secs_f64(),
         }
-    }
-}
-
-#[derive(Serialize)]
-struct Counts {
-    input_vertices: usize,
-    input_faces: usize,
-    regions_grown: usize,
-    regions_refined: usize,
-    regions_important: usize,
-    /// Planes the scaffold is built on: one per class of coplanar important regions.
-    supporting_planes: usize,
-    /// Supporting planes snapped to exactly vertical or horizontal (`--snap-angle`).
-    planes_snapped: usize,
-    /// What corner merging did (`--corners`).
-    corners: structura::corners::CornerFigures,
-    graph_edges: usize,
-    ground_plane_added: bool,
-    /// Whether a supporting plane was taken as terrain and left out (`--ground auto`, the default).
-    terrain_removed: bool,
-    scaffold_vertices: usize,
-    scaffold_edges: usize,
-    candidates: usize,
-    variables: usize,
-    constraints: usize,
-    selected_faces: usize,
-    /// False when the time limit left a part of the program feasible but unproven, or unsolved.
-    selection_proven_optimal: bool,
-    /// Independent parts of the program.
-    selection_parts: usize,
-    /// Parts the time limit left without a solution (they chose nothing).
-    selection_parts_unsolved: usize,
-    output_polygons: usize,
-    output_triangles: usize,
-}
-
-fn counts(s: &Simplified, input: &structura::mesh::TriangleMesh) -> Counts {
-    let graph = &s.analysis.structure.graph;
-    Counts {
-        input_vertices: input.positions.len(),
-        input_faces: input.triangles.len(),
-        regions_grown: s.analysis.segmentation.grown_count,
-        regions_refined: s.analysis.segmentation.regions.len(),
-        regions_important: graph.node_count(),
-        supporting_planes: s.analysis.structure.planes.len(),
-        planes_snapped: s.analysis.structure.snapped_planes,
-        corners: s.corners,
-        graph_edges: graph.edge_count(),
-        ground_plane_added: s.ground_added,
-        terrain_removed: s.terrain.is_some(),
-        scaffold_vertices: s.scaffold.vertices.len(),
-        scaffold_edges: s.scaffold.edges.len(),
-        candidates: s.candidates.faces.len(),
-        variables: s.program_size.0,
-        constraints: s.program_size.1,
-        selected_faces: s.selection.faces.len(),
-        selection_proven_optimal: s.selection.optimal,
-        selection_parts: s.selection.parts.len(),
-        selection_parts_unsolved: s.selection.parts.iter().filter(|p| !p.solved).count(),
-        output_polygons: s.assembled.polygons.len(),
-        output_triangles: s.mesh.triangles.len(),
     }
 }
 
@@ -450,7 +375,7 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
     if !result.certificate.is_valid() {
         let message = format!(
             "the result is not certified ({}); nothing written",
-            verdict(&result.certificate)
+            result.certificate.verdict()
         );
         return fail(EXIT_NO_MODEL, &message);
     }
@@ -516,7 +441,7 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         let message = format!(
             "{}: the model is certified, but not as written: rounding to the file's coordinates and reading back gives {}; nothing written{hint}",
             args.output.display(),
-            verdict(&written_certificate)
+            written_certificate.verdict()
         );
         return fail(EXIT_NOT_CERTIFIED_AS_WRITTEN, &message);
     }
@@ -524,7 +449,7 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         Ok(file) => vec![file],
         Err(e) => return fail(1, &e),
     };
-    let counts = counts(&result, input);
+    let counts = Counts::of(&result, input);
     let report = Report {
         input: args.input.display().to_string(),
         output: args.output.display().to_string(),

@@ -1,0 +1,106 @@
+"""examples/dask_tile.py on a local cluster of two worker processes gives
+what ``structura batch`` gives, building by building."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import sys
+
+import numpy as np
+import pytest
+from conftest import ROOT, ROTTERDAM, read_json_lines, run_cli
+
+distributed = pytest.importorskip("distributed")
+
+
+def load_example():
+    """The example as a module (it is a script, not part of the package)."""
+    spec = importlib.util.spec_from_file_location("dask_tile", ROOT / "python" / "examples" / "dask_tile.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["dask_tile"] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope="module")
+def client():
+    with distributed.LocalCluster(
+        n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None
+    ) as cluster, distributed.Client(cluster) as client:
+        yield client
+
+
+@pytest.fixture(scope="module", params=["cityjson", "district"])
+def tile(request, structura_bin, tmp_path_factory):
+    """A CityJSON tile of 16 buildings (some without a model), and a
+    generated mesh of three noisy houses, split by components."""
+    if request.param == "cityjson":
+        return ROTTERDAM
+    path = tmp_path_factory.mktemp("district") / "district.off"
+    run_cli(structura_bin, "synth", "--kind", "district", "--count", 3, "--noise", 0.02, "--open-bottom", "-o", path)
+    return path
+
+
+def buildings(doc: dict) -> dict:
+    """Each city object's geometry with vertex indices resolved to coordinates."""
+    scale, translate = np.array(doc["transform"]["scale"]), np.array(doc["transform"]["translate"])
+    vertices = (np.array(doc["vertices"]) * scale + translate).round(3).tolist()
+
+    def resolve(boundaries):
+        if isinstance(boundaries, int):
+            return tuple(vertices[boundaries])
+        return [resolve(b) for b in boundaries]
+
+    return {
+        ident: {
+            "type": o["type"],
+            "children": o.get("children"),
+            "geometry": [{**g, "boundaries": resolve(g["boundaries"])} for g in o.get("geometry", [])],
+        }
+        for ident, o in doc["CityObjects"].items()
+    }
+
+
+def test_dask_gives_what_structura_batch_gives(client, tile, structura_bin, tmp_path):
+    example = load_example()
+    lines = example.run(client, str(tile), str(tmp_path / "dask.city.json"), str(tmp_path / "dask.jsonl"))
+    # Exit code 6: some buildings failed, each with its error in the report.
+    some_failed = any(line["status"] != "ok" for line in lines)
+    cli_output, cli_report = tmp_path / "cli.city.json", tmp_path / "cli.jsonl"
+    run_cli(structura_bin, "batch", tile, "-o", cli_output, "--report", cli_report, code=6 if some_failed else 0)
+
+    # A building's last line counts (batch appends one for a building
+    # that is not certified as written).
+    last = {line["id"]: line for line in read_json_lines(cli_report)}
+    cli = sorted(last.values(), key=lambda line: line["index"])
+    ours = read_json_lines(tmp_path / "dask.jsonl")
+    assert ours == lines and [line["index"] for line in ours] == list(range(len(cli)))
+    assert [line["id"] for line in ours] == [line["id"] for line in cli]
+    assert any(line["status"] == "ok" for line in ours)
+    for mine, theirs in zip(ours, cli):
+        assert (mine["id"], mine["status"]) == (theirs["id"], theirs["status"])
+        assert mine.get("error") == theirs.get("error"), mine["id"]
+        assert mine.get("counts") == theirs.get("counts"), mine["id"]
+        assert mine.get("certificate") == theirs.get("certificate"), mine["id"]
+
+    dask_doc = json.loads((tmp_path / "dask.city.json").read_text())
+    cli_doc = json.loads(cli_output.read_text())
+    mine, theirs = buildings(dask_doc), buildings(cli_doc)
+    assert list(mine) == list(theirs)
+    for ident in theirs:
+        assert mine[ident] == theirs[ident], ident
+    assert dask_doc == cli_doc
+
+
+def test_the_command_line_reports_as_structura_batch_does(client, tile, tmp_path):
+    example = load_example()
+    output, timing = tmp_path / "out.city.json", tmp_path / "timing.json"
+    code = example.main([str(tile), "-o", str(output), "--scheduler", client.scheduler.address, "--timing", str(timing)])
+    lines = read_json_lines(tmp_path / "out.city.json.report.jsonl")
+    failed = [line for line in lines if line["status"] != "ok"]
+    assert code == (6 if failed else 0)
+    assert all(line["error"]["kind"] in ("bad_input", "no_model", "time_out", "failed") for line in failed)
+    assert len(json.loads(output.read_text())["CityObjects"]) >= len(lines) - len(failed)
+    assert json.loads(timing.read_text())["seconds"] > 0
+    assert example.main([str(tmp_path / "missing.city.json"), "-o", str(output), "--scheduler", client.scheduler.address]) == 3
