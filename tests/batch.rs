@@ -3,8 +3,12 @@
 //! same output whatever the threads and after a resumed kill; one
 //! building's failure isolated; footprints.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+
+use common::cjval_verdict;
 
 use structura::batch::{ReportLine, Status, run_one};
 use structura::mesh::{self, PolygonMesh, TriangleMesh, VertexId};
@@ -81,22 +85,6 @@ fn buildings(path: &Path) -> Vec<(String, usize)> {
         .collect();
     out.sort();
     out
-}
-
-fn cjval_verdict(path: &Path) -> Result<(), String> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let validator = cjval::CJValidator::from_str(&text);
-    let failed: Vec<String> = validator
-        .validate()
-        .iter()
-        .filter(|(_, summary)| summary.has_errors())
-        .map(|(check, summary)| format!("{check}: {summary}"))
-        .collect();
-    if failed.is_empty() {
-        Ok(())
-    } else {
-        Err(failed.join("\n"))
-    }
 }
 
 /// One mesh of all the meshes, vertices renumbered, in order.
@@ -544,6 +532,48 @@ fn footprints_cut_a_mesh_into_named_buildings_as_components_do() {
     // The same buildings: gable (two-1) and hip (two-2).
     assert_eq!(f[0].1, c[0].1);
     assert_eq!(f[1].1, c[1].1);
+    cjval_verdict(&by_footprints).unwrap();
+}
+
+#[test]
+fn cityjson_footprints_name_the_buildings_of_a_merged_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(solo) = multi_lod_meshes(dir.path()) else {
+        return;
+    };
+    let city = lod2("cjio-multi_lod.city.json").unwrap();
+    let meshes: Vec<TriangleMesh> = solo.iter().map(|(_, m)| m.clone()).collect();
+    let input = dir.path().join("merged.off");
+    write_off(&input, &merged(&meshes));
+    let by_footprints = dir.path().join("f.city.json");
+    let by_components = dir.path().join("c.city.json");
+    ok(&[
+        "batch",
+        s(&input),
+        "-o",
+        s(&by_footprints),
+        "--footprints",
+        s(&city),
+        "-q",
+    ]);
+    ok(&["batch", s(&input), "-o", s(&by_components), "-q"]);
+    // The dense meshes keep the file's coordinates, and are named by
+    // their files: each footprint takes its own building's triangles.
+    let f = buildings(&by_footprints);
+    let mut names: Vec<String> = solo
+        .iter()
+        .map(|(p, _)| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        f.iter().map(|(id, _)| id.clone()).collect::<Vec<_>>(),
+        names
+    );
+    let mut surfaces_f: Vec<usize> = f.iter().map(|(_, n)| *n).collect();
+    let mut surfaces_c: Vec<usize> = buildings(&by_components).iter().map(|(_, n)| *n).collect();
+    surfaces_f.sort();
+    surfaces_c.sort();
+    assert_eq!(surfaces_f, surfaces_c);
     cjval_verdict(&by_footprints).unwrap();
 }
 

@@ -1,7 +1,11 @@
 //! The `structura` binary: output, JSON, errors and exit codes.
 
+mod common;
+
 use std::path::Path;
 use std::process::{Command, Output};
+
+use common::cjval_verdict;
 
 fn structura(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_structura"))
@@ -550,22 +554,6 @@ fn cityjson_output_reads_back_into_the_same_solid() {
 /// The official validator's verdict on a CityJSON file: every check
 /// passed, warnings (duplicate or unused vertices, extra properties)
 /// included; else the failed checks with their messages.
-fn cjval_verdict(path: &Path) -> Result<(), String> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let validator = cjval::CJValidator::from_str(&text);
-    let failed: Vec<String> = validator
-        .validate()
-        .iter()
-        .filter(|(_, summary)| summary.has_errors())
-        .map(|(check, summary)| format!("{check}: {summary}"))
-        .collect();
-    if failed.is_empty() {
-        Ok(())
-    } else {
-        Err(failed.join("\n"))
-    }
-}
-
 #[test]
 fn cityjson_output_passes_the_official_validator_with_and_without_a_reference_system() {
     let dir = tempfile::tempdir().unwrap();

@@ -15,19 +15,26 @@ use crate::errors::{InputError, ParamsError, StructuraError};
 /// The buildings of `path` as `structura batch` lists them (a directory
 /// of meshes and CityJSON files, a CityJSON or CityJSONSeq file, or a
 /// mesh cut by `split`: `auto`, `none`, `components`, or the footprints
-/// of the file `footprints`), each loaded after hygiene: a dict of `id`,
+/// of the file `footprints`, each taking the triangles within
+/// `footprint_margin` of it), each loaded after hygiene: a dict of `id`,
 /// `origin`, `vertices` and `triangles`, or of `id`, `origin` and
 /// `error` (the message) for a building that cannot be loaded.
 #[pyfunction]
-#[pyo3(signature = (path, split = "auto", footprints = None))]
+#[pyo3(signature = (path, split = "auto", footprints = None, footprint_margin = 0.5))]
 pub fn read_buildings<'py>(
     py: Python<'py>,
     path: PathBuf,
     split: &str,
     footprints: Option<PathBuf>,
+    footprint_margin: f64,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    if !(footprint_margin >= 0.0 && footprint_margin.is_finite()) {
+        let message =
+            format!("footprint_margin must be finite and at least 0, not {footprint_margin}");
+        return Err(ParamsError::new_err(message));
+    }
     let split = match (split, footprints) {
-        (_, Some(f)) => Split::Footprints(f),
+        (_, Some(f)) => Split::Footprints(f, footprint_margin),
         ("auto", None) => Split::Auto,
         ("none", None) => Split::None,
         ("components", None) => Split::Components,

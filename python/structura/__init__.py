@@ -209,6 +209,7 @@ def read_buildings(
     path: "str | os.PathLike[str]",
     split: str = "auto",
     footprints: "Optional[str | os.PathLike[str]]" = None,
+    footprint_margin: float = 0.5,
 ) -> list:
     """Reads every building of a tile, as ``structura batch`` lists them.
 
@@ -222,7 +223,10 @@ def read_buildings(
             or ``"components"``.
         footprints: a GeoJSON or CityJSON file of footprints to cut mesh
             files by instead (each footprint's building takes the triangles
-            whose centroids fall inside it).
+            whose centroids fall inside it, or outside every footprint but
+            within ``footprint_margin`` of it, the nearest).
+        footprint_margin: that margin, in model units (a wall's triangles
+            straddle its footprint's outline).
 
     Returns:
         A list of :class:`Building`, in the batch's order; a building that
@@ -230,10 +234,11 @@ def read_buildings(
 
     Raises:
         InputError: the input itself cannot be read.
-        ParamsError: an unknown ``split``.
+        ParamsError: an unknown ``split``, or a negative margin.
     """
     fp = None if footprints is None else os.fspath(footprints)
-    return [Building(**b) for b in _structura.read_buildings(os.fspath(path), split, fp)]
+    found = _structura.read_buildings(os.fspath(path), split, fp, footprint_margin)
+    return [Building(**b) for b in found]
 
 
 def write_cityjson(

@@ -15,7 +15,9 @@
 //!
 //! [`Footprints::cut`] gives each footprint the triangles whose centroids
 //! fall inside it (the first footprint in file order where several
-//! overlap); triangles outside every footprint are left out. Coordinates
+//! overlap), and those outside every footprint but within a margin of
+//! one to the nearest (a wall's triangles straddle its footprint's
+//! outline); the other triangles are left out. Coordinates
 //! are the mesh's: footprints must be in its reference system.
 
 use std::path::Path;
@@ -194,19 +196,39 @@ impl Footprints {
         }
     }
 
-    /// The footprint a point falls in: the first in file order.
-    pub fn locate(&self, point: [f64; 2]) -> Option<usize> {
-        self.index
+    /// The footprint a point falls in (the first in file order), or else
+    /// the nearest within `margin` of it.
+    pub fn locate(&self, point: [f64; 2], margin: f64) -> Option<usize> {
+        let within = self
+            .index
             .locate_in_envelope_intersecting(&AABB::from_point(point))
             .filter(|entry| inside(&self.polygons[entry.data].1, point))
             .map(|entry| self.polygons[entry.data].0)
-            .min()
+            .min();
+        if within.is_some() || !(margin > 0.0) {
+            return within;
+        }
+        let near = AABB::from_corners(
+            [point[0] - margin, point[1] - margin],
+            [point[0] + margin, point[1] + margin],
+        );
+        self.index
+            .locate_in_envelope_intersecting(&near)
+            .map(|entry| {
+                let (k, polygon) = &self.polygons[entry.data];
+                (distance(polygon, point), *k)
+            })
+            .filter(|(d, _)| *d <= margin)
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+            .map(|(_, k)| k)
     }
 
-    /// Each footprint's triangles of `mesh` (by centroid), as
-    /// `(id, mesh)` in footprint order, footprints without triangles
-    /// left out.
-    pub fn cut(&self, mesh: &TriangleMesh) -> Vec<(String, TriangleMesh)> {
+    /// Each footprint's triangles of `mesh` (by centroid: inside it, or
+    /// outside every footprint but within `margin` of it, the nearest),
+    /// as `(id, mesh)` in footprint order, footprints without triangles
+    /// left out. The margin takes the walls, whose triangles straddle the
+    /// footprint's outline.
+    pub fn cut(&self, mesh: &TriangleMesh, margin: f64) -> Vec<(String, TriangleMesh)> {
         let mut faces: Vec<Vec<usize>> = vec![Vec::new(); self.ids.len()];
         for f in 0..mesh.triangles.len() {
             let c = mesh.corners(crate::mesh::FaceId(f as u32));
@@ -214,7 +236,7 @@ impl Footprints {
                 (c[0][0] + c[1][0] + c[2][0]) / 3.0,
                 (c[0][1] + c[1][1] + c[2][1]) / 3.0,
             ];
-            if let Some(k) = self.locate(centroid) {
+            if let Some(k) = self.locate(centroid, margin) {
                 faces[k].push(f);
             }
         }
@@ -225,6 +247,26 @@ impl Footprints {
             .map(|(k, f)| (self.ids[k].clone(), sub_mesh(mesh, f.iter().copied())))
             .collect()
     }
+}
+
+/// The distance from `p` to the polygon's rings.
+fn distance(polygon: &Polygon2, p: [f64; 2]) -> f64 {
+    let mut best = f64::INFINITY;
+    for ring in polygon {
+        for i in 0..ring.len() {
+            let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+            let (ab, ap) = ([b[0] - a[0], b[1] - a[1]], [p[0] - a[0], p[1] - a[1]]);
+            let length = ab[0] * ab[0] + ab[1] * ab[1];
+            let t = if length > 0.0 {
+                ((ap[0] * ab[0] + ap[1] * ab[1]) / length).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let (dx, dy) = (ap[0] - t * ab[0], ap[1] - t * ab[1]);
+            best = best.min(dx.hypot(dy));
+        }
+    }
+    best
 }
 
 /// Whether `p` is inside the polygon by the even-odd rule over its rings
@@ -263,14 +305,19 @@ mod tests {
             ),
             ("b".into(), vec![vec![square(5.0, 5.0, 10.0)]]),
         ]);
-        assert_eq!(footprints.locate([1.0, 1.0]), Some(0));
+        assert_eq!(footprints.locate([1.0, 1.0], 0.0), Some(0));
         // In a's hole, and in b.
-        assert_eq!(footprints.locate([5.5, 5.5]), Some(1));
-        // In a's hole only.
-        assert_eq!(footprints.locate([4.5, 4.5]), None);
+        assert_eq!(footprints.locate([5.5, 5.5], 0.0), Some(1));
+        // In a's hole only: within a margin of a's hole (and of b).
+        assert_eq!(footprints.locate([4.5, 4.5], 0.0), None);
+        assert_eq!(footprints.locate([4.5, 4.5], 0.6), Some(0));
         // In both: the first.
-        assert_eq!(footprints.locate([8.0, 8.0]), Some(0));
-        assert_eq!(footprints.locate([20.0, 1.0]), None);
+        assert_eq!(footprints.locate([8.0, 8.0], 0.0), Some(0));
+        // Outside both: the nearest within the margin.
+        assert_eq!(footprints.locate([20.0, 1.0], 0.0), None);
+        assert_eq!(footprints.locate([15.2, 10.0], 0.5), Some(1));
+        assert_eq!(footprints.locate([10.3, 1.0], 0.5), Some(0));
+        assert_eq!(footprints.locate([10.3, 1.0], 0.2), None);
     }
 
     #[test]

@@ -54,7 +54,7 @@ use crate::simplify::{Certificate, Times, simplify};
 use crate::synth::{self, CityBuilding};
 
 /// How a mesh file is cut into buildings.
-#[derive(Clone, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Debug, PartialEq, Default)]
 pub enum Split {
     /// By connected components for a single mesh file; a mesh file of a
     /// directory is one building.
@@ -68,8 +68,10 @@ pub enum Split {
     Components,
     /// Every mesh file is cut by the footprints of this GeoJSON or
     /// CityJSON file ([`footprints::read_footprints`]), a building per
-    /// footprint named by it; triangles outside every footprint are left out.
-    Footprints(PathBuf),
+    /// footprint named by it, each taking the triangles within the margin
+    /// (model units) of it ([`footprints::Footprints::cut`]); the other
+    /// triangles are left out.
+    Footprints(PathBuf, f64),
 }
 
 /// Why a batch cannot run at all (a single building's trouble is a
@@ -196,7 +198,7 @@ impl Job {
 /// buildings would have the same id.
 pub fn jobs(path: &Path, split: &Split) -> Result<Vec<Job>, BatchError> {
     let footprints = match split {
-        Split::Footprints(f) => Some(footprints::read_footprints(f)?),
+        Split::Footprints(f, margin) => Some((footprints::read_footprints(f)?, *margin)),
         _ => None,
     };
     let mut jobs = Vec::new();
@@ -239,7 +241,7 @@ pub fn jobs(path: &Path, split: &Split) -> Result<Vec<Job>, BatchError> {
 fn file_jobs(
     path: &Path,
     whole: bool,
-    footprints: Option<&footprints::Footprints>,
+    footprints: Option<&(footprints::Footprints, f64)>,
     jobs: &mut Vec<Job>,
 ) -> Result<(), BatchError> {
     let format = InputFormat::of(path).map_err(InputError::from)?;
@@ -267,8 +269,8 @@ fn file_jobs(
     }
     let mesh = mesh::load(path).map_err(InputError::from)?.cleaned.mesh;
     match footprints {
-        Some(footprints) => {
-            for (id, piece) in footprints.cut(&mesh) {
+        Some((footprints, margin)) => {
+            for (id, piece) in footprints.cut(&mesh, *margin) {
                 jobs.push(Job {
                     origin: format!("{shown}, footprint {id}"),
                     id,

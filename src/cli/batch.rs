@@ -49,6 +49,11 @@ pub struct BatchArgs {
     /// centroids fall inside it.
     #[arg(long, value_name = "FILE", conflicts_with = "split")]
     footprints: Option<PathBuf>,
+    /// Triangles outside every footprint but within this distance of one
+    /// go to the nearest (model units; default 0.5): a wall's triangles
+    /// straddle its footprint's outline.
+    #[arg(long, value_name = "D", default_value_t = 0.5, requires = "footprints")]
+    footprint_margin: f64,
     /// Buildings modelled at once (default: one per core). The output does
     /// not depend on it.
     #[arg(long, value_name = "N")]
@@ -121,6 +126,12 @@ fn outputs(args: &BatchArgs) -> Result<(Output, PathBuf), String> {
             report.display()
         ));
     }
+    if !(args.footprint_margin >= 0.0 && args.footprint_margin.is_finite()) {
+        return Err(format!(
+            "--footprint-margin must be finite and at least 0, not {}",
+            args.footprint_margin
+        ));
+    }
     if args.jobs == Some(0) {
         return Err("--jobs must be at least 1".into());
     }
@@ -138,7 +149,7 @@ pub fn run(args: BatchArgs) -> ExitCode {
         Err(e) => return fail(EXIT_USAGE, &e),
     };
     let split = match (&args.footprints, args.split) {
-        (Some(f), _) => Split::Footprints(f.clone()),
+        (Some(f), _) => Split::Footprints(f.clone(), args.footprint_margin),
         (None, SplitArg::Auto) => Split::Auto,
         (None, SplitArg::Components) => Split::Components,
         (None, SplitArg::None) => Split::None,

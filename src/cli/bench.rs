@@ -206,19 +206,9 @@ fn measure(args: &BenchArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Kinds of the throughput buildings (three seeds each).
-const THROUGHPUT_KINDS: [Kind; 10] = [
-    Kind::Box,
-    Kind::Gable,
-    Kind::Hip,
-    Kind::Shed,
-    Kind::LGable,
-    Kind::LHip,
-    Kind::TGable,
-    Kind::THip,
-    Kind::Parapet,
-    Kind::ChimneyDormer,
-];
+/// The throughput buildings' kinds: the first ten of [`Kind::ALL`] (the
+/// single houses), seeds 1, 2, … in turn.
+const THROUGHPUT_KINDS: usize = 10;
 
 /// The throughput section: `args.throughput` generator buildings in a
 /// directory through `structura batch` on one and two threads (and the
@@ -231,8 +221,8 @@ fn measure_throughput(args: &BenchArgs) -> Result<String, Failure> {
     }
     std::fs::create_dir_all(&input)?;
     for k in 0..args.throughput {
-        let kind = THROUGHPUT_KINDS[k % THROUGHPUT_KINDS.len()];
-        let seed = (k / THROUGHPUT_KINDS.len() + 1) as u64;
+        let kind = Kind::ALL[k % THROUGHPUT_KINDS];
+        let seed = (k / THROUGHPUT_KINDS + 1) as u64;
         let params = SynthParams {
             kind,
             seed,
@@ -322,8 +312,8 @@ fn measure_throughput(args: &BenchArgs) -> Result<String, Failure> {
     }
     let origin = format!(
         "{} kinds × seeds 1–{} of `structura synth --edge-length {BUILDING_EDGE} --noise {BUILDING_NOISE}`, one OFF file each",
-        THROUGHPUT_KINDS.len().min(args.throughput),
-        args.throughput.div_ceil(THROUGHPUT_KINDS.len())
+        THROUGHPUT_KINDS.min(args.throughput),
+        args.throughput.div_ceil(THROUGHPUT_KINDS)
     );
     let h = header();
     let measured = format!("on {} ({}; {})", h.date, h.machine, h.build);

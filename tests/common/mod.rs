@@ -1,12 +1,14 @@
 //! Helpers shared by the integration tests: generator buildings turned into
 //! scaffold inputs (exact planes through the model's corners, or the true
-//! planes' f64 fits), adjacency by shared corner, and triangles per plane.
+//! planes' f64 fits), adjacency by shared corner, and triangles per plane;
+//! and cjval's verdict on a CityJSON file.
 
 #![allow(dead_code)]
 
 pub mod mutate;
 
 use std::collections::{BTreeSet, HashMap};
+use std::path::Path;
 
 use structura::exact::{ExactPlane, ExactPoint, Number};
 use structura::scaffold::{PlaneId, ScaffoldInput};
@@ -221,4 +223,22 @@ pub fn vertices_mode<N: Number>(
     scaffold.sanity_check();
     let candidates = structura::arrangement::arrange(&scaffold);
     (scaffold, candidates)
+}
+
+/// cjval's verdict on a CityJSON file: every check without errors, or
+/// the failed checks.
+pub fn cjval_verdict(path: &Path) -> Result<(), String> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let validator = cjval::CJValidator::from_str(&text);
+    let failed: Vec<String> = validator
+        .validate()
+        .iter()
+        .filter(|(_, summary)| summary.has_errors())
+        .map(|(check, summary)| format!("{check}: {summary}"))
+        .collect();
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(failed.join("\n"))
+    }
 }
