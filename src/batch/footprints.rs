@@ -205,7 +205,7 @@ impl Footprints {
             .filter(|entry| inside(&self.polygons[entry.data].1, point))
             .map(|entry| self.polygons[entry.data].0)
             .min();
-        if within.is_some() || !(margin > 0.0) {
+        if within.is_some() || margin.is_nan() || margin <= 0.0 {
             return within;
         }
         let near = AABB::from_corners(
