@@ -368,8 +368,57 @@ fn simplify_turns_the_demo_mesh_into_a_certified_model() {
         "scaffold.obj",
         "candidates.ply",
         "scaffold.json",
+        "planes.json",
     ] {
         assert!(debug.join(name).is_file(), "{name} missing");
+    }
+}
+
+/// A hip roof's corners are merged: the report says so, and the debug
+/// directory lists the regularised planes, the walls exactly vertical.
+#[test]
+fn the_report_and_the_debug_directory_show_the_regularised_planes() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("hip.off");
+    let (out, report) = (dir.path().join("hip.obj"), dir.path().join("r.json"));
+    let debug = dir.path().join("debug");
+    succeed(&[
+        "synth",
+        "--kind",
+        "hip",
+        "--seed",
+        "3",
+        "-o",
+        input.to_str().unwrap(),
+    ]);
+    succeed(&[
+        "simplify",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+        "--debug-dir",
+        debug.to_str().unwrap(),
+        "-q",
+    ]);
+    let corners = &read_json(&report)["counts"]["corners"];
+    assert_eq!(corners["clusters"], 4, "{corners}");
+    assert_eq!(corners["merged"], 4, "{corners}");
+    let planes = read_json(&debug.join("planes.json"));
+    let regions: Vec<&serde_json::Value> = planes
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["kind"].get("Region").is_some())
+        .collect();
+    let walls: Vec<&&serde_json::Value> = regions
+        .iter()
+        .filter(|p| p["normal"][2].as_f64().unwrap().abs() < 0.01)
+        .collect();
+    assert_eq!(walls.len(), 4, "{planes}");
+    for wall in walls {
+        assert_eq!(wall["coefficients"][2], "0", "{wall}");
     }
 }
 

@@ -1,6 +1,7 @@
 //! Debug outputs of the scaffold, arrangement and coverage stages
 //! (`--debug-dir`): the scaffold as OBJ points and line segments, the
-//! candidate faces as a PLY coloured by coverage ratio, and a JSON summary.
+//! candidate faces as a PLY coloured by coverage ratio, its planes (exact,
+//! as corner regularisation left them) and a JSON summary.
 
 use std::io::Write;
 use std::path::Path;
@@ -78,8 +79,9 @@ impl DebugSummary {
     }
 }
 
-/// Writes `scaffold.obj`, `candidates.ply` and `scaffold.json` into `dir`
-/// (created if missing); returns the summary.
+/// Writes `scaffold.obj`, `candidates.ply`, `planes.json` (every plane:
+/// kind, exact coefficients, f64 unit normal and offset) and
+/// `scaffold.json` into `dir` (created if missing); returns the summary.
 ///
 /// Candidates are triangulated (PLY faces have no holes) and coloured from
 /// red (uncovered) to green (fully covered) when `coverage` is given, grey
@@ -107,11 +109,52 @@ pub fn write_debug_files<N: Number>(
         &colours,
         PlyEncoding::BinaryLittleEndian,
     )?;
+    let planes = dir.join("planes.json");
+    let text = serde_json::to_string_pretty(&plane_records(scaffold))
+        .map_err(|e| fail(&planes, e.into()))?;
+    write_file_atomically(&planes, text.as_bytes())?;
     let summary = DebugSummary::new(scaffold, candidates);
     let json = dir.join("scaffold.json");
     let text = serde_json::to_string_pretty(&summary).map_err(|e| fail(&json, e.into()))?;
     write_file_atomically(&json, text.as_bytes())?;
     Ok(summary)
+}
+
+/// One scaffold plane as `planes.json` lists it.
+#[derive(Serialize)]
+struct PlaneRecord {
+    /// Its index in the scaffold.
+    index: usize,
+    /// A region's supporting plane (after corner regularisation,
+    /// [`crate::corners`]) or a face of a box.
+    kind: PlaneKind,
+    /// The exact coefficients `a, b, c, d` of `a·x + b·y + c·z + d = 0`,
+    /// coprime integers in decimal.
+    coefficients: [String; 4],
+    /// The unit normal, rounded to f64.
+    normal: [f64; 3],
+    /// The offset for the unit normal, rounded to f64.
+    offset: f64,
+}
+
+/// Every plane of the scaffold, exactly and in f64.
+fn plane_records<N: Number>(scaffold: &Scaffold<N>) -> Vec<PlaneRecord> {
+    scaffold
+        .planes
+        .iter()
+        .zip(&scaffold.kinds)
+        .enumerate()
+        .map(|(index, (plane, kind))| {
+            let (normal, offset) = plane.to_f64();
+            PlaneRecord {
+                index,
+                kind: *kind,
+                coefficients: plane.coefficients().clone().map(|c| c.to_string()),
+                normal,
+                offset,
+            }
+        })
+        .collect()
 }
 
 fn write_scaffold_obj<N: Number>(
