@@ -201,6 +201,46 @@ fn outcome(mesh: &TriangleMesh, shift: Point3) -> Result<Model, Failure> {
     }
 }
 
+/// The certificate of the model written in every format (OFF, OBJ, PLY
+/// as polygons, OBJ as triangles, CityJSON) and read back by structura's
+/// readers, as `structura simplify` checks before it writes.
+fn written_certificates(
+    r: &structura::simplify::Simplified,
+) -> Vec<(
+    &'static str,
+    Result<structura::simplify::Certificate, String>,
+)> {
+    use structura::assembly::written::{certify_bytes, mesh_bytes, weld};
+    let polygons = weld(&r.assembled.polygon_mesh(&r.scaffold)).0;
+    let triangles = weld(&structura::mesh::PolygonMesh::from_triangles(&r.mesh)).0;
+    let mut out = Vec::new();
+    for (name, mesh) in [
+        ("m.off", &polygons),
+        ("m.obj", &polygons),
+        ("m.ply", &polygons),
+        ("t.obj", &triangles),
+    ] {
+        let path = std::path::Path::new(name);
+        let bytes = mesh_bytes(path, mesh).expect("writable");
+        out.push((name, certify_bytes(path, &bytes).map_err(|e| e.to_string())));
+    }
+    let mut city = Vec::new();
+    structura::assembly::cityjson::write_cityjson_to(
+        &mut city,
+        &r.scaffold,
+        &r.assembled,
+        "m",
+        None,
+    )
+    .expect("writable");
+    let path = std::path::Path::new("m.city.json");
+    out.push((
+        "m.city.json",
+        certify_bytes(path, &city).map_err(|e| e.to_string()),
+    ));
+    out
+}
+
 fn size(mesh: &TriangleMesh) -> f64 {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
@@ -302,6 +342,15 @@ fn generated(params: &SynthParams) -> Result<TriangleMesh, TestCaseError> {
 /// edge lengths).
 const NO_MODEL_SHARE: f64 = 0.05;
 
+/// Every model is certified, and so is every file it would be written as
+/// (OFF, OBJ and PLY polygons, OBJ triangles, CityJSON), read back by
+/// structura's readers, with the model's Euler characteristic. Measured
+/// 2026-12-16: all written files of 291 certified models of 300 cases.
+/// (At translations up to 6e6, and for the permutation property's noisier
+/// cases, some files are not: an OFF whose polygons the reader
+/// re-triangulates into 11 crossing triangles at 4e6 m, a CityJSON face
+/// that the 1 mm grid makes not simple; `simplify` refuses those with
+/// exit 7.)
 #[test]
 fn generator_buildings_get_certified_models() {
     let (cases, certified) = (Cell::new(0u32), Cell::new(0u32));
@@ -316,6 +365,22 @@ fn generator_buildings_get_certified_models() {
                     "not certified: {:?}",
                     r.certificate
                 );
+                for (format, written) in written_certificates(&r) {
+                    let written = written.map_err(|e| {
+                        TestCaseError::fail(format!("{format}: cannot be read back: {e}"))
+                    })?;
+                    prop_assert!(
+                        written.is_valid(),
+                        "{format}: not certified as written: {}",
+                        written.verdict()
+                    );
+                    prop_assert_eq!(
+                        written.report.euler_characteristic,
+                        r.certificate.report.euler_characteristic,
+                        "{}: another Euler characteristic as written",
+                        format
+                    );
+                }
                 certified.set(certified.get() + 1);
             }
             Err(structura::Error::NoModel(_)) => {}

@@ -13,9 +13,10 @@
 //!
 //! Vertices are stored as integers through a `transform`: `translate` is
 //! the model's lowest corner and `scale` is [`CITYJSON_SCALE`] (1 mm for
-//! models in metres) on every axis, so coordinates are rounded to the
-//! nearest millimetre — the one place where the exact model is rounded for
-//! a format. Distinct exact vertices that round to the same integers
+//! models in metres) on every axis, or for a model under 10 m across a
+//! finer power of ten with 10,000 steps across it ([`grid_scale`]), so
+//! coordinates are rounded to the nearest millimetre — the one place
+//! where the exact model is rounded for a format. Distinct exact vertices that round to the same integers
 //! (where four planes nearly meet in a point) are written once, and a
 //! polygon narrower than the scale is left out. Surfaces are classified
 //! by their plane's normal: upward (`n_z ≥ 0.17`, slopes under 80°) is
@@ -34,8 +35,26 @@ use crate::exact::Number;
 use crate::mesh::{StagedFile, WriteError, WriteErrorKind, stage_bytes};
 use crate::scaffold::{PlaneId, PointId, Scaffold};
 
-/// The `transform` scale of written CityJSON: 1 mm for models in metres.
+/// The `transform` scale of written CityJSON: 1 mm for models in metres
+/// (for models under 10 m across, see [`grid_scale`]).
 pub const CITYJSON_SCALE: f64 = 0.001;
+
+/// Grid steps at least across a model's largest extent.
+const GRID_STEPS: f64 = 1e4;
+
+/// The `transform` scale for a model `extent` across (its bounding box's
+/// largest side): [`CITYJSON_SCALE`], or for a model under 10 m across the
+/// largest power of ten that gives [`GRID_STEPS`] steps across it, so
+/// that a model in kilometres or of a 5 cm maquette keeps its shape.
+pub fn grid_scale(extent: f64) -> f64 {
+    if !(extent.is_finite() && extent > 0.0) || extent >= CITYJSON_SCALE * GRID_STEPS {
+        return CITYJSON_SCALE;
+    }
+    let exponent = (extent / GRID_STEPS).log10().floor() as i32;
+    // Formatted and parsed, so that the scale is the f64 nearest a power
+    // of ten (as 0.0001 is written), not a product of roundings.
+    format!("1e{exponent}").parse().unwrap_or(CITYJSON_SCALE)
+}
 
 /// Least upward normal component of a roof (sin 10°: slopes under 80°).
 const ROOF_MIN_NZ: f64 = 0.17;
@@ -336,13 +355,16 @@ fn document(
     buildings: &[(&str, &BuildingModel)],
     reference_system: Option<&ReferenceSystem>,
 ) -> serde_json::Value {
-    let lowest = [0, 1, 2].map(|i| {
-        let low = buildings
+    let bound = |i: usize, pick: fn(f64, f64) -> f64, start: f64| {
+        let value = buildings
             .iter()
             .flat_map(|(_, m)| m.positions.iter().map(move |p| p[i]))
-            .fold(f64::INFINITY, f64::min);
-        if low.is_finite() { low } else { 0.0 }
-    });
+            .fold(start, pick);
+        if value.is_finite() { value } else { 0.0 }
+    };
+    let lowest = [0, 1, 2].map(|i| bound(i, f64::min, f64::INFINITY));
+    let highest = [0, 1, 2].map(|i| bound(i, f64::max, f64::NEG_INFINITY));
+    let scale = grid_scale((0..3).map(|i| highest[i] - lowest[i]).fold(0.0, f64::max));
     // Every building's rings by index into one list of rounded vertices.
     let mut vertices: Vec<[i64; 3]> = Vec::new();
     let mut surfaces: Vec<Rings> = Vec::new();
@@ -413,7 +435,7 @@ fn document(
     let mut document = json!({
         "type": "CityJSON",
         "version": "2.0",
-        "transform": { "scale": [CITYJSON_SCALE, CITYJSON_SCALE, CITYJSON_SCALE], "translate": lowest },
+        "transform": { "scale": [scale, scale, scale], "translate": lowest },
         "CityObjects": objects,
         "vertices": vertices
     });
@@ -586,6 +608,17 @@ mod tests {
                 "{bad:?}"
             );
         }
+    }
+
+    #[test]
+    fn the_grid_is_a_millimetre_but_for_models_under_ten_metres() {
+        assert_eq!(grid_scale(25.0), 0.001);
+        assert_eq!(grid_scale(10.0), 0.001);
+        assert_eq!(grid_scale(5.0), 0.0001);
+        assert_eq!(grid_scale(0.05), 1e-6);
+        assert_eq!(grid_scale(2e-8), 1e-12);
+        assert_eq!(grid_scale(0.0), 0.001);
+        assert_eq!(grid_scale(f64::NAN), 0.001);
     }
 
     #[test]
