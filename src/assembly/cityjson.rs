@@ -44,8 +44,8 @@ const GRID_STEPS: f64 = 1e4;
 
 /// The `transform` scale for a model `extent` across (its bounding box's
 /// largest side): [`CITYJSON_SCALE`], or for a model under 10 m across the
-/// largest power of ten that gives [`GRID_STEPS`] steps across it, so
-/// that a model in kilometres or of a 5 cm maquette keeps its shape.
+/// largest power of ten that gives 10,000 steps across it, so
+/// that the model of a 5 cm maquette keeps its shape.
 pub fn grid_scale(extent: f64) -> f64 {
     if !(extent.is_finite() && extent > 0.0) || extent >= CITYJSON_SCALE * GRID_STEPS {
         return CITYJSON_SCALE;
