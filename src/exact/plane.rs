@@ -176,8 +176,30 @@ impl<N: Number> ExactPlane<N> {
     }
 
     /// The coefficients rounded to f64, scaled so that the normal has unit length.
+    ///
+    /// Coefficients beyond f64's range (planes whose offsets corner
+    /// merging chained through many exact points, [`crate::corners`]) are
+    /// first divided exactly by the largest normal coefficient's magnitude,
+    /// so that they neither overflow nor lose their ratios.
     pub fn to_f64(&self) -> ([f64; 3], f64) {
         let [a, b, c, d] = self.coefficients.clone().map(|x| x.to_f64());
+        let length = (a * a + b * b + c * c).sqrt();
+        if length.is_finite() && length > 0.0 && d.is_finite() {
+            return ([a / length, b / length, c / length], d / length);
+        }
+        let magnitude = |x: &N| {
+            if x.sign() == Sign::Negative {
+                x.neg()
+            } else {
+                x.clone()
+            }
+        };
+        let largest = self.coefficients[..3]
+            .iter()
+            .map(magnitude)
+            .max()
+            .expect("three normal coefficients");
+        let [a, b, c, d] = self.coefficients.clone().map(|x| x.div(&largest).to_f64());
         let length = (a * a + b * b + c * c).sqrt();
         ([a / length, b / length, c / length], d / length)
     }

@@ -242,6 +242,24 @@ fn quantisation_moves_planes_by_at_most_the_documented_bound<N: Number>() {
     );
 }
 
+/// A plane whose coefficients are beyond f64's range converts without
+/// overflow, keeping their ratios.
+fn huge_planes_convert_to_f64<N: Number>() {
+    // Coprime, so the canonical form keeps them as they are.
+    let big = N::parse(&format!("3{}1", "0".repeat(399))).unwrap();
+    let four = N::parse(&format!("4{}", "0".repeat(400))).unwrap();
+    let offset = N::parse(&format!("-5{}", "0".repeat(400))).unwrap();
+    let plane = ExactPlane::from_coefficients([big, four, N::zero(), offset]).unwrap();
+    assert!(plane.coefficients()[0].to_f64().is_infinite());
+    let (normal, d) = plane.to_f64();
+    assert!(
+        (normal[0] - 0.6).abs() < 1e-15 && (normal[1] - 0.8).abs() < 1e-15,
+        "{normal:?}"
+    );
+    assert_eq!(normal[2], 0.0);
+    assert!((d + 1.0).abs() < 1e-15, "{d}");
+}
+
 macro_rules! for_each_backend {
     ($($test:ident),* $(,)?) => {
         $(
@@ -272,4 +290,5 @@ for_each_backend!(
     box_membership_is_exact,
     conversion_to_f64_is_correctly_rounded,
     quantisation_moves_planes_by_at_most_the_documented_bound,
+    huge_planes_convert_to_f64,
 );
