@@ -978,26 +978,32 @@ fn info_simplify_and_compare_read_cityjson_buildings() {
     // it with the input building.
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("house.city.json");
-    succeed(&[
-        "simplify",
-        "-q",
-        seq,
-        "--id",
-        id,
-        "-o",
-        out.to_str().unwrap(),
-    ]);
-    let back = info_json(&out);
+    let (back, d) = simplified_building(seq, id, &out);
     assert_eq!(back["format"], "cityjson");
     assert_eq!(back["building"], "house");
     assert_eq!(back["watertight"], true);
-    let run = succeed(&["compare", "--json", seq, out.to_str().unwrap(), "--id", id]);
-    let d: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
     // An LoD2 building simplified from its own surfaces stays close to them.
     assert!(
         d["mean"].as_f64().unwrap() < 0.01 * d["diagonal"].as_f64().unwrap(),
         "{d}"
     );
+}
+
+/// Simplifies building `id` of the CityJSON file `input` into `out` and
+/// returns `info --json` of the result and `compare --json` of it with
+/// the input building.
+fn simplified_building(
+    input: &str,
+    id: &str,
+    out: &Path,
+) -> (serde_json::Value, serde_json::Value) {
+    let out = out.to_str().unwrap();
+    succeed(&["simplify", "-q", input, "--id", id, "-o", out]);
+    let run = succeed(&["compare", "--json", input, out, "--id", id]);
+    (
+        info_json(Path::new(out)),
+        serde_json::from_slice(&run.stdout).unwrap(),
+    )
 }
 
 #[test]
@@ -1009,15 +1015,7 @@ fn a_cityjson_building_of_parts_touching_along_edges_reads_as_its_surfaces() {
     let id = "GUID_13974D93-CB4F-4B5A-AB1E-577DD9928CF2";
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("dh.city.json");
-    succeed(&[
-        "simplify",
-        "-q",
-        den_haag,
-        "--id",
-        id,
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let (back, d) = simplified_building(den_haag, id, &out);
     // The input's parts touch along edges, so it reads as its surfaces;
     // the model is one closed solid (with corner merging: without it, it
     // was parts touching along edges, whose 1 mm rounding the written-file
@@ -1028,20 +1026,10 @@ fn a_cityjson_building_of_parts_touching_along_edges_reads_as_its_surfaces() {
         1,
         "{written}"
     );
-    let back = info_json(&out);
     assert_eq!(back["building"], "dh");
     assert!(back["faces"].as_u64().unwrap() > 10, "{back}");
     assert_eq!(back["watertight"], true, "{back}");
     assert_eq!(back["manifold"], true, "{back}");
-    let run = succeed(&[
-        "compare",
-        "--json",
-        den_haag,
-        out.to_str().unwrap(),
-        "--id",
-        id,
-    ]);
-    let d: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
     assert!(
         d["mean"].as_f64().unwrap() < 0.02 * d["diagonal"].as_f64().unwrap(),
         "{d}"

@@ -14,11 +14,9 @@ use structura::batch::{
     BatchOptions, Output, ReportLine, Split, Status, jobs, run_batch, write_output,
 };
 
-use super::say;
 use super::simplify::PipelineArgs;
+use super::{EXIT_BAD_INPUT, EXIT_USAGE, fail, say};
 
-const EXIT_USAGE: u8 = 2;
-const EXIT_BAD_INPUT: u8 = 3;
 const EXIT_SOME_FAILED: u8 = 6;
 
 /// Arguments of `structura batch`.
@@ -82,11 +80,6 @@ enum SplitArg {
     Auto,
     Components,
     None,
-}
-
-fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
-    eprintln!("error: {e}");
-    ExitCode::from(code)
 }
 
 /// The output, the report and usage errors found before any work.

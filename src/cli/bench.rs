@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-use super::say;
+use super::{EXIT_BAD_INPUT, fail, say};
 use clap::Args;
 use structura::bench::results::{Entry, Header, markdown};
 use structura::bench::throughput::{self, Way};
@@ -15,7 +15,6 @@ use structura::mesh::{self, Format, PlyEncoding, PolygonMesh, TriangleMesh, Writ
 use structura::params::Params;
 use structura::synth::{Kind, SynthParams, generate, triangulate};
 
-const EXIT_BAD_INPUT: u8 = 3;
 /// Seed of the distance samples.
 const SAMPLE_SEED: u64 = 1;
 /// Generator buildings of the main table: edge length and noise (σ per axis), in metres.
@@ -98,11 +97,6 @@ struct Input {
     truth: Option<TriangleMesh>,
     /// The importance to run at (default: the parameters').
     importance: Option<f64>,
-}
-
-fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
-    eprintln!("error: {e}");
-    ExitCode::from(code)
 }
 
 /// Runs `structura bench-run`.

@@ -32,3 +32,13 @@ pub(crate) fn print_line(line: std::fmt::Arguments<'_>) {
         }
     }
 }
+
+/// Exit codes shared by the subcommands (see `src/main.rs`).
+pub(crate) const EXIT_USAGE: u8 = 2;
+pub(crate) const EXIT_BAD_INPUT: u8 = 3;
+
+/// Prints `error: e` on stderr and gives the exit code `code`.
+pub(crate) fn fail(code: u8, e: &dyn std::fmt::Display) -> std::process::ExitCode {
+    eprintln!("error: {e}");
+    std::process::ExitCode::from(code)
+}

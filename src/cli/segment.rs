@@ -3,14 +3,11 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use super::say;
+use super::{EXIT_BAD_INPUT, EXIT_USAGE, fail, say};
 use clap::Args;
 use structura::mesh;
 use structura::params::{Distance, Params};
 use structura::structure::{Analysis, analyse};
-
-const EXIT_USAGE: u8 = 2;
-const EXIT_BAD_INPUT: u8 = 3;
 
 /// Arguments of `structura segment`.
 #[derive(Args)]
@@ -111,11 +108,6 @@ impl ModelArgs {
         p.validate()?;
         Ok(p)
     }
-}
-
-fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
-    eprintln!("error: {e}");
-    ExitCode::from(code)
 }
 
 /// Runs `structura segment`.

@@ -9,7 +9,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use super::say;
+use super::{EXIT_BAD_INPUT, EXIT_USAGE, fail, say};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 use structura::assembly::cityjson::{ReferenceSystem, write_cityjson_to};
@@ -23,8 +23,6 @@ use structura::simplify::{Certificate, Counts, Simplified, Times, simplify_with_
 
 use super::segment::ModelArgs;
 
-const EXIT_USAGE: u8 = 2;
-const EXIT_BAD_INPUT: u8 = 3;
 const EXIT_NO_MODEL: u8 = 4;
 const EXIT_TIME_OUT: u8 = 5;
 const EXIT_NOT_CERTIFIED_AS_WRITTEN: u8 = 7;
@@ -261,11 +259,6 @@ fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new_spinner();
     bar.enable_steady_tick(std::time::Duration::from_millis(100));
     bar
-}
-
-fn fail(code: u8, e: &dyn std::fmt::Display) -> ExitCode {
-    eprintln!("error: {e}");
-    ExitCode::from(code)
 }
 
 /// The model formats `-o` takes, by extension.
