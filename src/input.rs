@@ -90,6 +90,9 @@ pub struct Input {
     pub format: InputFormat,
     /// The CityJSON building's id (`None` for a mesh file).
     pub building: Option<String>,
+    /// What the CityJSON reader repaired in the building's surfaces
+    /// ([`synth::repair`]; nothing for a mesh file).
+    pub repairs: synth::Repairs,
     /// The cleaned triangle mesh and what cleaning changed.
     pub cleaned: Cleaned,
 }
@@ -175,6 +178,7 @@ pub fn load_input_picking(
     Ok(Input {
         format,
         building: None,
+        repairs: synth::Repairs::default(),
         cleaned: loaded.cleaned,
     })
 }
@@ -220,6 +224,7 @@ fn load_building(
     Ok(Input {
         format,
         building: Some(chosen.id),
+        repairs: chosen.repairs,
         cleaned,
     })
 }

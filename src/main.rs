@@ -102,6 +102,9 @@ struct Info<'a> {
     /// The CityJSON building reported on.
     #[serde(skip_serializing_if = "Option::is_none")]
     building: Option<&'a str>,
+    /// What the CityJSON reader repaired in the building's surfaces.
+    #[serde(skip_serializing_if = "structura::synth::Repairs::is_empty")]
+    repairs: structura::synth::Repairs,
     #[serde(flatten)]
     report: &'a MeshReport,
 }
@@ -229,6 +232,7 @@ fn info(file: PathBuf, id: Option<&str>, json: bool) -> ExitCode {
             file: file.display().to_string(),
             format: loaded.format,
             building: loaded.building.as_deref(),
+            repairs: loaded.repairs,
             report: &report,
         };
         match serde_json::to_string_pretty(&info) {
@@ -242,6 +246,9 @@ fn info(file: PathBuf, id: Option<&str>, json: bool) -> ExitCode {
         match &loaded.building {
             Some(b) => say!("{} ({}, building {b})", file.display(), loaded.format),
             None => say!("{} ({})", file.display(), loaded.format),
+        }
+        if !loaded.repairs.is_empty() {
+            say!("  repaired when read: {}", loaded.repairs);
         }
         say!("{report}");
     }

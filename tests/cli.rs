@@ -202,7 +202,7 @@ fn synth_errors_exit_with_usage_or_bad_input() {
 }
 
 #[test]
-fn synth_all_writes_one_mesh_and_truth_per_usable_building() {
+fn synth_all_writes_one_mesh_and_truth_per_building_and_warns_of_repairs() {
     let file = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../shared/data/lod2/val3dity-3dbag_b2.city.jsonl");
     if !file.exists() {
@@ -219,10 +219,13 @@ fn synth_all_writes_one_mesh_and_truth_per_usable_building() {
         dir.path().to_str().unwrap(),
     ]);
     assert!(out.status.success());
+    let stderr = String::from_utf8(out.stderr).unwrap();
     assert!(
-        String::from_utf8(out.stderr)
-            .unwrap()
-            .contains("'NL.IMBAG.Pand.0503100000031927' cannot be used: not closed")
+        stderr.contains(
+            "building 'NL.IMBAG.Pand.0503100000031927' repaired: 1 repeated corners dropped, \
+             1 gaps closed, 1 faces added to close them"
+        ),
+        "{stderr}"
     );
     let mut names: Vec<String> = std::fs::read_dir(dir.path())
         .unwrap()
@@ -233,9 +236,21 @@ fn synth_all_writes_one_mesh_and_truth_per_usable_building() {
         names,
         [
             "NL.IMBAG.Pand.0503100000028341.off",
-            "NL.IMBAG.Pand.0503100000028341.truth.json"
+            "NL.IMBAG.Pand.0503100000028341.truth.json",
+            "NL.IMBAG.Pand.0503100000031927.off",
+            "NL.IMBAG.Pand.0503100000031927.truth.json"
         ]
     );
+    // The truth records the repair; the building that needed none has no record.
+    let truth = |id: &str| -> serde_json::Value {
+        let path = dir.path().join(format!("NL.IMBAG.Pand.{id}.truth.json"));
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    };
+    assert_eq!(
+        truth("0503100000031927")["source"]["repairs"]["gaps_closed"],
+        1
+    );
+    assert!(truth("0503100000028341")["source"].get("repairs").is_none());
 }
 
 #[test]

@@ -18,6 +18,15 @@ ROTTERDAM = LOD2 / "cjio-rotterdam_subset.city.json"
 
 
 @pytest.fixture(scope="session")
+def rotterdam() -> pathlib.Path:
+    """The Rotterdam tile of ../shared/data/lod2 (16 row houses); its tests
+    are skipped when the shared data is absent, as the Rust tests are."""
+    if not ROTTERDAM.is_file():
+        pytest.skip(f"{ROTTERDAM} is absent")
+    return ROTTERDAM
+
+
+@pytest.fixture(scope="session")
 def structura_bin() -> str:
     """The structura binary to compare with, from STRUCTURA_BIN (which
     ``make python-test`` sets): a hard failure when missing, never a skip."""

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 import structura
-from conftest import NOISY_GABLE, ROTTERDAM, write_off
+from conftest import NOISY_GABLE, write_off
 
 
 @pytest.fixture(scope="module")
@@ -20,14 +20,14 @@ def two_houses(tmp_path_factory):
     return path
 
 
-def test_a_cityjson_tile_gives_every_building():
-    buildings = structura.read_buildings(ROTTERDAM)
+def test_a_cityjson_tile_gives_every_building(rotterdam):
+    buildings = structura.read_buildings(rotterdam)
     assert len(buildings) == 16
     assert len({b.id for b in buildings}) == 16
     for b in buildings:
         assert b.error is None and b.origin.endswith(f"building {b.id}")
         assert b.vertices.shape[1] == 3 and b.triangles.shape[1] == 3
-        np.testing.assert_array_equal(structura.read(ROTTERDAM, id=b.id)[1], b.triangles)
+        np.testing.assert_array_equal(structura.read(rotterdam, id=b.id)[1], b.triangles)
 
 
 def test_a_mesh_is_split_by_components(two_houses):

@@ -9,7 +9,7 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import ROOT, ROTTERDAM, read_json_lines, run_cli
+from conftest import ROOT, read_json_lines, run_cli
 
 distributed = pytest.importorskip("distributed")
 
@@ -33,10 +33,10 @@ def client():
 
 @pytest.fixture(scope="module", params=["cityjson", "district"])
 def tile(request, structura_bin, tmp_path_factory):
-    """A CityJSON tile of 16 buildings (some without a model), and a
-    generated mesh of three noisy houses, split by components."""
+    """A CityJSON tile of 16 buildings, and a generated mesh of three noisy
+    houses, split by components."""
     if request.param == "cityjson":
-        return ROTTERDAM
+        return request.getfixturevalue("rotterdam")
     path = tmp_path_factory.mktemp("district") / "district.off"
     run_cli(structura_bin, "synth", "--kind", "district", "--count", 3, "--noise", 0.02, "--open-bottom", "-o", path)
     return path

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import structura
-from conftest import NOISY_GABLE, ROTTERDAM
+from conftest import NOISY_GABLE
 
 
 @pytest.fixture(scope="module")
@@ -37,11 +37,11 @@ def test_a_malformed_file_is_an_input_error_naming_it(tmp_path):
         structura.read(tmp_path / "mesh.txt")
 
 
-def test_cityjson_buildings_must_be_picked():
+def test_cityjson_buildings_must_be_picked(rotterdam):
     with pytest.raises(structura.InputError, match="16 buildings .*pick one with --id"):
-        structura.read(ROTTERDAM)
+        structura.read(rotterdam)
     with pytest.raises(structura.InputError, match="no-such-id"):
-        structura.read(ROTTERDAM, id="no-such-id")
+        structura.read(rotterdam, id="no-such-id")
     with pytest.raises(structura.InputError, match="names a CityJSON building"):
         structura.read(NOISY_GABLE, id="x")
 

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 import structura
-from conftest import NOISY_GABLE, ROTTERDAM, edge_uses, run_cli
+from conftest import NOISY_GABLE, edge_uses, run_cli
 
 
 @pytest.fixture(scope="module")
@@ -82,12 +82,12 @@ def test_params_reach_the_pipeline(gable):
         structura.simplify(vertices, triangles, selection={"time_limit_seconds": 1e-9})
 
 
-def test_a_cityjson_building_is_read_by_its_id(structura_bin, tmp_path):
+def test_a_cityjson_building_is_read_by_its_id(structura_bin, rotterdam, tmp_path):
     ident = "{64A9018E-4F56-47CD-941F-43F6F0C4285B}"
-    vertices, triangles = structura.read(ROTTERDAM, id=ident)
+    vertices, triangles = structura.read(rotterdam, id=ident)
     model = structura.simplify(vertices, triangles)
     report = tmp_path / "r.json"
-    run_cli(structura_bin, "simplify", ROTTERDAM, "--id", ident, "-o", tmp_path / "x.obj", "--report", report)
+    run_cli(structura_bin, "simplify", rotterdam, "--id", ident, "-o", tmp_path / "x.obj", "--report", report)
     cli = json.loads(report.read_text())
     assert cli["counts"]["input_faces"] == len(triangles)
     assert len(model.polygons) == cli["counts"]["output_polygons"]

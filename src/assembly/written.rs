@@ -77,7 +77,9 @@ pub fn certify_buildings(
     path: &Path,
     bytes: &[u8],
 ) -> Result<Vec<(String, Result<Certificate, InputError>)>, InputError> {
-    let buildings = crate::synth::read_cityjson_bytes(path, bytes, CITYJSON_PLANARITY)?;
+    // Read without repair: what a reader would have to repair is a defect
+    // of the file as written.
+    let buildings = crate::synth::read_cityjson_bytes_strict(path, bytes, CITYJSON_PLANARITY)?;
     use rayon::prelude::*;
     Ok(buildings
         .par_iter()
@@ -247,5 +249,20 @@ mod tests {
         let bytes = mesh_bytes(&path, &collapsed).unwrap();
         let c = certify_bytes(&path, &bytes);
         assert!(c.is_err() || !c.unwrap().is_valid());
+    }
+
+    #[test]
+    fn a_cityjson_file_that_reads_only_after_repair_is_not_certified() {
+        // A unit cube missing its top: the reader closes the gap, the certificate does not.
+        let text = r#"{"type":"CityJSON","version":"2.0",
+          "vertices":[[0,0,0],[1,0,0],[1,1,0],[0,1,0],[0,0,1],[1,0,1],[1,1,1],[0,1,1]],
+          "CityObjects":{"a":{"type":"Building","geometry":[{"type":"MultiSurface","lod":"2.2",
+            "boundaries":[[[0,3,2,1]],[[0,1,5,4]],[[1,2,6,5]],[[2,3,7,6]],[[3,0,4,7]]]}]}}}"#;
+        let path = Path::new("open.city.json");
+        let read = crate::synth::read_cityjson_bytes(path, text.as_bytes(), 0.01).unwrap();
+        assert!(read[0].model.is_ok());
+        assert_eq!(read[0].repairs.gaps_closed, 1);
+        let c = certify_bytes(path, text.as_bytes()).unwrap();
+        assert!(!c.report.watertight && !c.is_valid());
     }
 }

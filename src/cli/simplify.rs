@@ -325,6 +325,14 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         Ok(l) => l,
         Err(e) => return fail(EXIT_BAD_INPUT, &e),
     };
+    if !loaded.repairs.is_empty() && !args.quiet {
+        eprintln!(
+            "warning: {}: building '{}' repaired: {}",
+            args.input.display(),
+            loaded.building.as_deref().unwrap_or_default(),
+            loaded.repairs
+        );
+    }
     let turned;
     let input = if args.up == UpArg::Z {
         &loaded.cleaned.mesh

@@ -189,9 +189,18 @@ fn from_city(
         reason,
     };
     let model = building.model.clone().map_err(unusable)?;
+    if !building.repairs.is_empty() {
+        eprintln!(
+            "warning: {}: building '{}' repaired: {}",
+            file.display(),
+            building.id,
+            building.repairs
+        );
+    }
     let source = Source::CityJson {
         file: file.display().to_string(),
         id: building.id.clone(),
+        repairs: building.repairs,
     };
     synth::synthesize(&model, source, params).map_err(|e| match e {
         SynthError::Model(m) => unusable(m.into()),

@@ -11,6 +11,11 @@
 //!   surfaces without semantics are classified by their normal.
 //! - Faces that appear twice with the same corners (walls shared by two
 //!   parts) cancel, so touching parts become one closed surface.
+//! - What LoD2 producers commonly emit is repaired ([`repair`]): repeated
+//!   corners and spikes dropped, rings under three distinct corners dropped,
+//!   T-junctions split, gaps (such as the walls a row house shares with its
+//!   neighbours) closed with planar faces; [`CityBuilding::repairs`] says
+//!   what was done.
 //! - Each face's true plane is fitted (Newell normal, mean offset); a face
 //!   whose corners lie farther than the modelling tolerance
 //!   (`SynthParams::planarity_tolerance`, 1 cm by default) from it makes the
@@ -24,6 +29,7 @@ use std::path::Path;
 use serde_json::Value;
 
 use super::model::{Polygon3, PolygonalModel, Semantic};
+use super::repair::{Repairs, repair};
 use super::{ModelError, SynthError};
 use crate::mesh::Point3;
 
@@ -59,6 +65,9 @@ pub struct CityBuilding {
     /// open or non-manifold building still is. Empty when there is a
     /// model, or when the geometry is missing or malformed.
     pub surfaces: Vec<Polygon3>,
+    /// What the reader repaired in the surfaces (see [`repair`]); the
+    /// model, or the surfaces, are those repaired.
+    pub repairs: Repairs,
 }
 
 /// Reads every building (`Building` city objects) of a CityJSON file, in id order
@@ -88,6 +97,29 @@ pub fn read_cityjson_bytes(
     path: &Path,
     bytes: &[u8],
     planarity_tolerance: f64,
+) -> Result<Vec<CityBuilding>, SynthError> {
+    read(path, bytes, planarity_tolerance, true)
+}
+
+/// As [`read_cityjson_bytes`], without [`repair`]: the surfaces as they are
+/// (what certifying a written file reads, since whatever a reader has to
+/// repair is a defect of the file).
+///
+/// # Errors
+/// As [`read_cityjson_bytes`].
+pub fn read_cityjson_bytes_strict(
+    path: &Path,
+    bytes: &[u8],
+    planarity_tolerance: f64,
+) -> Result<Vec<CityBuilding>, SynthError> {
+    read(path, bytes, planarity_tolerance, false)
+}
+
+fn read(
+    path: &Path,
+    bytes: &[u8],
+    planarity_tolerance: f64,
+    repairing: bool,
 ) -> Result<Vec<CityBuilding>, SynthError> {
     let fail = |message: String| SynthError::CityJson {
         path: path.to_path_buf(),
@@ -138,6 +170,7 @@ pub fn read_cityjson_bytes(
                     objects,
                     &vertices,
                     planarity_tolerance,
+                    repairing,
                 ));
             }
         }
@@ -241,6 +274,7 @@ fn building(
     objects: &serde_json::Map<String, Value>,
     vertices: &[Point3],
     tolerance: f64,
+    repairing: bool,
 ) -> CityBuilding {
     let parts: Vec<&Value> = object
         .get("children")
@@ -257,12 +291,20 @@ fn building(
     let mut all = vec![object];
     all.extend(&parts);
     let lod = sources.iter().map(|(_, l)| l.clone()).max();
+    let mut repairs = Repairs::default();
     let polygons = if sources.is_empty() {
         Err(Unusable::NoLod2 {
             lods: all_lods(&all),
         })
     } else {
-        collect_surfaces(&sources, vertices)
+        collect_surfaces(&sources, vertices).map(|p| {
+            if !repairing {
+                return p;
+            }
+            let (p, done) = repair(p, tolerance);
+            repairs = done;
+            p
+        })
     };
     let model = match &polygons {
         Ok(p) => PolygonalModel::from_polygons(p, tolerance).map_err(Unusable::from),
@@ -278,6 +320,7 @@ fn building(
         lod,
         model,
         surfaces,
+        repairs,
     }
 }
 

@@ -31,6 +31,7 @@ pub(crate) mod geometry;
 mod model;
 mod perturb;
 mod procedural;
+mod repair;
 pub(crate) mod rng;
 #[cfg(feature = "testing")]
 pub mod testing;
@@ -38,10 +39,13 @@ mod truth;
 
 use serde::{Deserialize, Serialize};
 
-pub use cityjson::{CityBuilding, Unusable, read_cityjson, read_cityjson_bytes};
+pub use cityjson::{
+    CityBuilding, Unusable, read_cityjson, read_cityjson_bytes, read_cityjson_bytes_strict,
+};
 pub use error::{ModelError, SynthError};
 pub use model::{ModelFace, Plane, PlaneId, Polygon3, PolygonalModel, Semantic};
 pub use procedural::{DISTRICT_PLOT, Dimensions, DistrictHouse, Kind, build, district};
+pub use repair::{Repairs, repair};
 pub use truth::{Truth, stage_truth, write_truth};
 
 use crate::mesh::{Point3, TriangleMesh};
@@ -224,6 +228,9 @@ pub enum Source {
         file: String,
         /// The building's id.
         id: String,
+        /// What the reader repaired in its surfaces ([`CityBuilding::repairs`]).
+        #[serde(default, skip_serializing_if = "Repairs::is_empty")]
+        repairs: Repairs,
     },
 }
 
