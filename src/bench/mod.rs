@@ -7,6 +7,7 @@
 //! [`Accuracy`] once (distances are deterministic for a seed) and writes
 //! `docs/results.md` with [`results::markdown`].
 
+pub mod lod2;
 pub mod memory;
 mod planes;
 pub mod results;

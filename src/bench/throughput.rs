@@ -60,17 +60,24 @@ fn same_engine(a: &Way, b: &Way) -> bool {
 /// `document` with its throughput section replaced by `section` (or
 /// inserted before the targets, or at the end when there are none).
 pub fn replace_section(document: &str, section: &str) -> String {
+    replace_titled(document, TITLE, section)
+}
+
+/// `document` with its section titled `title` (a `## ` heading) replaced
+/// by `section` (or inserted before the targets, or at the end when there
+/// are none).
+pub fn replace_titled(document: &str, title: &str, section: &str) -> String {
     let start = document
-        .find(TITLE)
+        .find(title)
         .or_else(|| document.find("\n## Targets").map(|i| i + 1));
     let Some(start) = start else {
         return format!("{document}\n{section}");
     };
     let rest = &document[start..];
-    let end = match rest.strip_prefix(TITLE) {
+    let end = match rest.strip_prefix(title) {
         Some(after) => after
             .find("\n## ")
-            .map_or(document.len(), |i| start + TITLE.len() + i + 1),
+            .map_or(document.len(), |i| start + title.len() + i + 1),
         None => start,
     };
     format!("{}{section}{}", &document[..start], &document[end..])

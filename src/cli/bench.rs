@@ -7,13 +7,14 @@ use std::process::{Command, ExitCode};
 
 use super::{EXIT_BAD_INPUT, fail, say};
 use clap::Args;
+use structura::bench::lod2;
 use structura::bench::results::{Entry, Header, markdown};
 use structura::bench::throughput::{self, Way};
 use structura::bench::{Outcome, Run, accuracy, run::run};
 use structura::exact::{Number, Rational};
 use structura::mesh::{self, Format, PlyEncoding, PolygonMesh, TriangleMesh, WriteOptions};
 use structura::params::Params;
-use structura::synth::{Kind, SynthParams, generate, triangulate};
+use structura::synth::{self, Kind, SynthParams, generate, triangulate};
 
 /// Seed of the distance samples.
 const SAMPLE_SEED: u64 = 1;
@@ -62,6 +63,14 @@ pub struct BenchArgs {
     /// keeping the rest of the file.
     #[arg(long)]
     only_throughput: bool,
+    /// Directory of CityJSON files for the LoD2 round-trip section (every
+    /// .json and .jsonl file in it; skipped when absent).
+    #[arg(long, value_name = "DIR", default_value = "../shared/data/lod2")]
+    lod2: PathBuf,
+    /// Measure only the LoD2 round-trip section and replace it in the
+    /// output, keeping the rest of the file.
+    #[arg(long, conflicts_with = "only_throughput")]
+    only_lod2: bool,
     /// Runs per mesh (medians are reported).
     #[arg(long, default_value_t = 5)]
     runs: usize,
@@ -143,12 +152,16 @@ impl<E: std::fmt::Display> From<E> for Failure {
 }
 
 fn measure(args: &BenchArgs) -> Result<(), Failure> {
-    if args.only_throughput {
+    if args.only_throughput || args.only_lod2 {
         let old = std::fs::read_to_string(&args.output).map_err(|e| Failure {
             code: EXIT_BAD_INPUT,
             message: format!("{}: {e}", args.output.display()),
         })?;
-        let text = throughput::replace_section(&old, &measure_throughput(args)?);
+        let text = if args.only_lod2 {
+            throughput::replace_titled(&old, lod2::TITLE, &measure_lod2(args)?)
+        } else {
+            throughput::replace_section(&old, &measure_throughput(args)?)
+        };
         mesh::write_file_atomically(&args.output, text.as_bytes())?;
         say!("{}", args.output.display());
         return Ok(());
@@ -195,9 +208,47 @@ fn measure(args: &BenchArgs) -> Result<(), Failure> {
     if args.throughput > 0 {
         text = throughput::replace_section(&text, &measure_throughput(args)?);
     }
+    if args.lod2.is_dir() {
+        text = throughput::replace_titled(&text, lod2::TITLE, &measure_lod2(args)?);
+    }
     mesh::write_file_atomically(&args.output, text.as_bytes())?;
     say!("{}", args.output.display());
     Ok(())
+}
+
+/// The LoD2 round-trip section: every building of every CityJSON file in
+/// `args.lod2` that converts, at each of [`lod2::NOISES`], one after another.
+fn measure_lod2(args: &BenchArgs) -> Result<String, Failure> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&args.lod2)
+        .map_err(|e| Failure {
+            code: EXIT_BAD_INPUT,
+            message: format!("{}: {e}", args.lod2.display()),
+        })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension()
+                .is_some_and(|x| x.eq_ignore_ascii_case("json") || x.eq_ignore_ascii_case("jsonl"))
+        })
+        .collect();
+    files.sort();
+    let mut rows = Vec::new();
+    for file in &files {
+        let buildings = synth::read_cityjson(file, SynthParams::default().planarity_tolerance)?;
+        for b in &buildings {
+            let Ok(model) = &b.model else { continue };
+            for noise in lod2::NOISES {
+                let row = lod2::round_trip(file, &b.id, model, noise);
+                say!(
+                    "{} {} σ {noise}: {:?}",
+                    row.file,
+                    row.id,
+                    row.outcome.as_ref().map(|m| (m.recovered, m.true_planes))
+                );
+                rows.push(row);
+            }
+        }
+    }
+    Ok(lod2::section(&rows, &measured_on()))
 }
 
 /// The throughput buildings' kinds: the first ten of [`Kind::ALL`] (the
@@ -309,14 +360,18 @@ fn measure_throughput(args: &BenchArgs) -> Result<String, Failure> {
         THROUGHPUT_KINDS.min(args.throughput),
         args.throughput.div_ceil(THROUGHPUT_KINDS)
     );
-    let h = header();
-    let measured = format!("on {} ({}; {})", h.date, h.machine, h.build);
     Ok(throughput::section(
         &origin,
         args.throughput,
         &ways,
-        &measured,
+        &measured_on(),
     ))
+}
+
+/// "on DATE (MACHINE; BUILD)" for a section's first line.
+fn measured_on() -> String {
+    let h = header();
+    format!("on {} ({}; {})", h.date, h.machine, h.build)
 }
 
 /// 0 for `structura batch`, 1 for the Dask example: keeps their outputs apart.

@@ -19,7 +19,8 @@
 //!    plane (a loop that is not planar is cut along chords between its
 //!    corners into pieces that are; the walls a row house shares with its
 //!    neighbours, which Rotterdam's files leave out, are such loops). When
-//!    some loop cannot be filled, none is.
+//!    some loop cannot be filled, or a piece would have the corners of a
+//!    face already there (the loop round a lone sheet), none is.
 //!
 //! After the first step corners are one point when their coordinates are
 //! equal; the tolerance (the reader's planarity tolerance, a modelling
@@ -379,14 +380,32 @@ fn close_gaps(faces: &Faces, points: &[Point3], tolerance: f64) -> Option<Vec<Ve
         }
     }
     let existing: HashSet<(usize, usize)> = count.keys().copied().collect();
-    loops
+    // A loop round a face's own corners (a lone sheet, or two faces
+    // apart) would be filled by that face again, back to back.
+    let corner_set = |ring: &[usize]| {
+        let mut set = ring.to_vec();
+        set.sort_unstable();
+        set.dedup();
+        set
+    };
+    let faces_corners: HashSet<Vec<usize>> = faces
+        .iter()
+        .map(|(rings, _)| corner_set(&rings[0]))
+        .collect();
+    let pieces: Option<Vec<Vec<Vec<usize>>>> = loops
         .iter()
         .map(|gap| {
             (gap.len() <= MAX_GAP)
                 .then(|| fill(gap, points, tolerance, &existing, 0))
                 .flatten()
         })
-        .collect()
+        .collect();
+    let pieces = pieces?;
+    let doubled = pieces
+        .iter()
+        .flatten()
+        .any(|piece| faces_corners.contains(&corner_set(piece)));
+    (!doubled).then_some(pieces)
 }
 
 /// Planar simple pieces that fill the loop `gap`, cut along chords that
@@ -640,6 +659,14 @@ mod tests {
         );
         let model = super::super::PolygonalModel::from_polygons(&out, 1e-9).unwrap();
         assert!((model.volume() - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_lone_sheet_is_not_closed_by_itself() {
+        let top = cube().swap_remove(1);
+        let (out, repairs) = repair(vec![top.clone(), cube()[0].clone()], 0.01);
+        assert!(repairs.is_empty(), "{repairs}");
+        assert_eq!(out.len(), 2);
     }
 
     #[test]
