@@ -210,26 +210,9 @@ fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
 }
 
 /// Issue 7's full test: the planes of every kind's models correspond one to
-/// one to the true planes. 11 of the 48 cases fail (measured 2026-12-15:
-/// chimney-dormer 4, parapet (with noise), t-hip and t-gable 2 each, l-hip
-/// 1); the test above prints them. With seeds 0–5 instead of 3, 84 of 288
-/// fail (115 before the robust refit of segmentation, 102 before
-/// splitting). Run with `--ignored`.
-///
-/// Tried on 2026-12-15 and not adopted: polishing, where each supporting
-/// plane is refitted (Tukey's biweight) to the input faces whose centroid
-/// lies within the distance threshold of the model's polygons on it
-/// (nearest polygon first) and the exact stages run again: 11 → 9 here
-/// (both t-gable cases pass, an l-hip hip end's faces then tilt its
-/// neighbour's plane), 84 → 82 of 288 with seeds 0–5, for twice the exact
-/// stages' time; a second round gives 11; taking only faces whose k-ring
-/// normal is within 20° (30°) of the plane, 13 (12): the strips lose the
-/// lever arm of their edges. For the parapet's top (0.66 m wide, 0.48 m
-/// above its roof, so within the distance threshold), outlying sets of
-/// segmentation (see `tests/segment.rs`) at 1.6 times the roof's noise find
-/// it in pieces of 1.3–2.6 m², under half an important region (3.2 m²);
-/// accepted from a quarter, they stay pieces of 0.4–0.8 % of the area, or
-/// the last refinement merges them back into the roof.
+/// one to the true planes; 11 of the 48 cases fail (measured 2026-12-15;
+/// the test above prints them). Run with `--ignored`.
+/// Attempts to make it pass: docs/segmentation-notebook.md.
 #[test]
 #[ignore = "segmentation loses or splits small planes of several kinds (issue 5)"]
 fn every_kinds_model_planes_correspond_one_to_one_to_the_true_planes() {
