@@ -1,7 +1,9 @@
 //! Segmentation and structure on generated buildings, against their ground
-//! truth: every true planar patch of at least 1 % of the area is found as
-//! exactly one important region with the right plane, and every pair of
-//! truly adjacent patches is an edge of the structure graph.
+//! truth: every true planar patch of at least 1 % of the area (2 % above
+//! σ = ¼ of the edge length) is found as exactly one important region
+//! with the right plane (normal within max(3°, 1.5 × the best possible
+//! fit's angle)), and every pair of truly adjacent patches is an edge of
+//! the structure graph.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -134,8 +136,15 @@ fn check(kind: Kind, seed: u64, noise: f64) -> String {
     // plane within the distance threshold of an edge join a region.
     let tolerance = (2.0 * noise).max(0.01 * EDGE_LENGTH);
     let (mut worst_angle, mut worst_offset) = (0.0f64, 0.0f64);
+    // Issue 19, decision 2: planes under 2 % of the area are required only
+    // at σ ≤ ¼ of the edge length.
+    let least = if noise <= 0.25 * EDGE_LENGTH {
+        0.01
+    } else {
+        0.02
+    };
     let significant: Vec<usize> = (0..p.area.len())
-        .filter(|&i| p.area[i] >= 0.01 * total)
+        .filter(|&i| p.area[i] >= least * total)
         .collect();
     for &patch in &significant {
         // Regions given one supporting plane (coplanar regularisation) count once.
@@ -161,11 +170,12 @@ fn check(kind: Kind, seed: u64, noise: f64) -> String {
         let offset = fitted.distance(p.centroid[patch]).abs();
         worst_angle = worst_angle.max(angle);
         worst_offset = worst_offset.max(offset);
+        // Issue 19, decision 1: within max(3°, 1.5 × the best possible fit's angle).
+        let oracle = oracle_angle(&s, &p, patch);
         assert!(
-            angle <= 3.0,
-            "{kind} seed {seed} noise {noise}: patch {patch} ({:.2} %): normal {angle:.3}° off; a fit to exactly its vertices {:.3}° off",
+            angle <= 3f64.max(1.5 * oracle),
+            "{kind} seed {seed} noise {noise}: patch {patch} ({:.2} %): normal {angle:.3}° off; a fit to exactly its vertices {oracle:.3}° off",
             100.0 * p.area[patch] / total,
-            oracle_angle(&s, &p, patch)
         );
         assert!(
             offset <= tolerance,
@@ -243,8 +253,8 @@ fn every_kind_without_noise_planes_and_adjacency_are_recovered() {
 }
 
 /// The issue's full acceptance test: every kind at every noise level,
-/// seeds 0–3; 26 of the 96 cases fail (measured 2026-12-15). Run with
-/// `--ignored`.
+/// seeds 0–3; 18 of the 96 cases fail with issue 19's decisions 1 and 2
+/// (measured 2026-12-16; 26 before them). Run with `--ignored`.
 /// Attempts to make it pass: docs/segmentation-notebook.md.
 #[test]
 #[ignore = "known failures on hip, chimney-dormer, l-hip, t-gable, twin and pair; see the doc comment"]

@@ -2,7 +2,8 @@
 //! with an open bottom, without noise and with σ = 0.3 × the mean edge
 //! length, gives a certified model; for the kinds segmentation recovers
 //! (issue 5), the model's planes correspond one to one to the true planes
-//! of at least 1 % of the area.
+//! of at least 1 % of the area (2 % at the higher noise), normals within
+//! max(3°, 1.5 × the best possible fit's angle) (issue 19's decisions).
 
 use std::collections::BTreeSet;
 
@@ -12,17 +13,20 @@ use structura::simplify::{Simplified, simplify};
 use structura::synth::{Kind, SynthParams, Synthetic, generate};
 
 /// The kinds whose models' planes correspond one to one to the true planes
-/// in all four cases below (measured 2026-12-14). Of the others, l-hip,
-/// t-gable, t-hip, parapet and chimney-dormer lose or tilt small planes in
-/// segmentation (issue 5). A pair's two houses share roof planes that are
+/// in all four cases below, with issue 19's decisions 1 and 2 (measured
+/// 2026-12-16). Of the others, t-hip tilts a plane, parapet loses its top
+/// at σ = 0.3 × the edge length and chimney-dormer its dormer's small
+/// planes without noise. A pair's two houses share roof planes that are
 /// separate regions (they do not touch); coplanar regularisation gives
 /// them one plane.
-const ONE_TO_ONE_KINDS: [Kind; 7] = [
+const ONE_TO_ONE_KINDS: [Kind; 9] = [
     Kind::Box,
     Kind::Gable,
     Kind::Hip,
     Kind::Shed,
     Kind::LGable,
+    Kind::LHip,
+    Kind::TGable,
     Kind::Twin,
     Kind::Pair,
 ];
@@ -34,6 +38,9 @@ struct TruePlane {
     /// `normal · x = offset` on the plane.
     offset: f64,
     area: f64,
+    /// The angle (radians) between the normal and the least-squares plane
+    /// of exactly the noisy mesh's vertices on it: the best any fit can do.
+    oracle: f64,
 }
 
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -61,25 +68,57 @@ fn true_planes(house: &Synthetic) -> Vec<TruePlane> {
                     normal: p.normal,
                     offset: p.offset,
                     area: 0.0,
+                    oracle: 0.0,
                 });
                 planes.len() - 1
             })
         })
         .collect();
+    let mut vertices: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); planes.len()];
     for (t, plane) in house.triangle_planes.iter().enumerate() {
-        planes[class[plane.index()]].area +=
-            house.mesh.face_area(structura::mesh::FaceId(t as u32));
+        let c = class[plane.index()];
+        planes[c].area += house.mesh.face_area(structura::mesh::FaceId(t as u32));
+        vertices[c].extend(house.mesh.triangles[t].map(|v| v.index()));
+    }
+    for (plane, on) in planes.iter_mut().zip(&vertices) {
+        plane.oracle = oracle(house, on, plane.normal);
     }
     planes
 }
 
+/// The angle between `normal` and the plane fitted (PCA) to the mesh's `vertices`.
+fn oracle(house: &Synthetic, vertices: &BTreeSet<usize>, normal: [f64; 3]) -> f64 {
+    let points: Vec<nalgebra::Vector3<f64>> = vertices
+        .iter()
+        .map(|&v| nalgebra::Vector3::from(house.mesh.positions[v]))
+        .collect();
+    let centroid = points.iter().sum::<nalgebra::Vector3<f64>>() / points.len() as f64;
+    let scatter: nalgebra::Matrix3<f64> = points
+        .iter()
+        .map(|q| (q - centroid) * (q - centroid).transpose())
+        .sum();
+    let eigen = nalgebra::SymmetricEigen::new(scatter);
+    let fitted = eigen.eigenvectors.column(eigen.eigenvalues.imin());
+    fitted
+        .dot(&nalgebra::Vector3::from(normal))
+        .abs()
+        .min(1.0)
+        .acos()
+}
+
 /// Checks that the model's planes (the added ground plane aside: it is
 /// placed at the lowest vertex, not fitted) correspond one to one to the
-/// true planes of at least 1 % of the mesh's area: each such true plane is
-/// the nearest true plane of exactly one model plane, and every model plane
-/// lies on a true plane (normal within 3°, the centroid of its polygons'
-/// vertices within `tolerance`).
-fn planes_correspond(house: &Synthetic, result: &Simplified, tolerance: f64) -> Result<(), String> {
+/// true planes of at least `least` of the mesh's area: each such true
+/// plane is the nearest true plane of exactly one model plane, and every
+/// model plane lies on a true plane (normal within max(3°, 1.5 × the true
+/// plane's oracle angle), issue 19's decision 1; the centroid of its
+/// polygons' vertices within `tolerance`).
+fn planes_correspond(
+    house: &Synthetic,
+    result: &Simplified,
+    tolerance: f64,
+    least: f64,
+) -> Result<(), String> {
     let truth = true_planes(house);
     let total: f64 = truth.iter().map(|t| t.area).sum();
     let ground = result
@@ -112,7 +151,8 @@ fn planes_correspond(house: &Synthetic, result: &Simplified, tolerance: f64) -> 
             .iter()
             .enumerate()
             .filter(|(_, t)| {
-                dot(normal, t.normal).abs() >= 3f64.to_radians().cos()
+                let angle = 3f64.to_radians().max(1.5 * t.oracle);
+                dot(normal, t.normal).abs() >= angle.cos()
                     && (dot(t.normal, centroid) - t.offset).abs() <= tolerance
             })
             .max_by(|a, b| {
@@ -130,7 +170,7 @@ fn planes_correspond(house: &Synthetic, result: &Simplified, tolerance: f64) -> 
         }
     }
     for (t, plane) in truth.iter().enumerate() {
-        if plane.area >= 0.01 * total && matched[t] != 1 {
+        if plane.area >= least * total && matched[t] != 1 {
             return Err(format!(
                 "true plane {:.3?} · x = {:.3} ({:.1} % of the area) is the plane of {} model planes",
                 plane.normal,
@@ -166,7 +206,14 @@ fn simplify_every_case() -> (Vec<String>, Vec<(Kind, String)>) {
                 match simplify(&house.mesh, &Params::default()) {
                     Ok(result) if result.certificate.is_valid() => {
                         let tolerance = (2.0 * noise).max(0.01 * edge_length);
-                        if let Err(e) = planes_correspond(&house, &result, tolerance) {
+                        // Issue 19, decision 2: planes under 2 % of the area
+                        // are required only at σ ≤ ¼ of the edge length.
+                        let least = if noise <= 0.25 * edge_length {
+                            0.01
+                        } else {
+                            0.02
+                        };
+                        if let Err(e) = planes_correspond(&house, &result, tolerance, least) {
                             planes.push((kind, format!("{case}: {e}")));
                         }
                         assert_eq!(
@@ -210,8 +257,9 @@ fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
 }
 
 /// Issue 7's full test: the planes of every kind's models correspond one to
-/// one to the true planes; 11 of the 48 cases fail (measured 2026-12-15;
-/// the test above prints them). Run with `--ignored`.
+/// one to the true planes; 6 of the 48 cases fail (measured 2026-12-16,
+/// with issue 19's decisions 1 and 2; 11 before them; the test above
+/// prints them). Run with `--ignored`.
 /// Attempts to make it pass: docs/segmentation-notebook.md.
 #[test]
 #[ignore = "segmentation loses or splits small planes of several kinds (issue 5)"]
