@@ -247,17 +247,10 @@ pub fn building_mesh(
         reason,
     };
     let triangles = match &building.model {
-        Ok(model) => match synth::triangulate(model) {
-            Ok(triangles) => triangles,
-            // The faces on their own corners did not close up (a fault
-            // of the generator's meshing, met on one repaired Rotterdam
-            // building): read them as the surfaces they are.
-            Err(SynthError::Model(synth::ModelError::MeshCheck(_))) => {
-                surface_triangles(&model_surfaces(model))
-            }
-            Err(SynthError::Model(m)) => return Err(unusable(m.into()).into()),
-            Err(other) => return Err(other.into()),
-        },
+        Ok(model) => synth::triangulate(model).map_err(|e| match e {
+            SynthError::Model(m) => unusable(m.into()),
+            other => other,
+        })?,
         // Surfaces that make no closed planar model (open, non-manifold
         // where parts touch along an edge, or not planar) are read as
         // they are: a mesh may be all of that.
@@ -285,20 +278,6 @@ pub fn building_mesh(
             kind,
         })?,
     )
-}
-
-/// The faces of `model` as surfaces.
-fn model_surfaces(model: &synth::PolygonalModel) -> Vec<synth::Polygon3> {
-    let ring = |r: &[crate::mesh::VertexId]| r.iter().map(|v| model.vertices[v.index()]).collect();
-    model
-        .faces
-        .iter()
-        .map(|f| synth::Polygon3 {
-            outer: ring(&f.outer),
-            holes: f.holes.iter().map(|h| ring(h)).collect(),
-            semantic: None,
-        })
-        .collect()
 }
 
 /// The surfaces' triangles, corners with equal coordinates made one

@@ -29,7 +29,7 @@ use std::path::Path;
 use serde_json::Value;
 
 use super::model::{Polygon3, PolygonalModel, Semantic};
-use super::repair::{Repairs, repair};
+use super::repair::{Repairs, repair, repair_with};
 use super::{ModelError, SynthError};
 use crate::mesh::Point3;
 
@@ -292,21 +292,34 @@ fn building(
     all.extend(&parts);
     let lod = sources.iter().map(|(_, l)| l.clone()).max();
     let mut repairs = Repairs::default();
-    let polygons = if sources.is_empty() {
+    let mut polygons = if sources.is_empty() {
         Err(Unusable::NoLod2 {
             lods: all_lods(&all),
         })
     } else {
-        collect_surfaces(&sources, vertices).map(|p| {
-            if !repairing {
-                return p;
-            }
-            let (p, done) = repair(p, tolerance);
-            repairs = done;
-            p
-        })
+        collect_surfaces(&sources, vertices)
     };
     let model = match &polygons {
+        Ok(p) if repairing => {
+            let (mut repaired, mut done) = repair(p.clone(), tolerance);
+            let mut made = PolygonalModel::from_polygons(&repaired, tolerance);
+            // Faces closing a gap can overlap the file's own faces in their
+            // plane (a loop round a flap of wall): the model then does not
+            // triangulate closed on its own corners, and the gaps stay open.
+            let overlapping = |m: &PolygonalModel| {
+                matches!(
+                    super::triangulate(m),
+                    Err(super::SynthError::Model(super::ModelError::MeshCheck(_)))
+                )
+            };
+            if done.faces_added > 0 && made.as_ref().is_ok_and(overlapping) {
+                (repaired, done) = repair_with(p.clone(), tolerance, false);
+                made = PolygonalModel::from_polygons(&repaired, tolerance);
+            }
+            repairs = done;
+            polygons = Ok(repaired);
+            made.map_err(Unusable::from)
+        }
         Ok(p) => PolygonalModel::from_polygons(p, tolerance).map_err(Unusable::from),
         Err(e) => Err(e.clone()),
     };

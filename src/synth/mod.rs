@@ -45,7 +45,7 @@ pub use cityjson::{
 pub use error::{ModelError, SynthError};
 pub use model::{ModelFace, Plane, PlaneId, Polygon3, PolygonalModel, Semantic};
 pub use procedural::{DISTRICT_PLOT, Dimensions, DistrictHouse, Kind, build, district};
-pub use repair::{Repairs, repair};
+pub use repair::{Repairs, repair, repair_with};
 pub use truth::{Truth, stage_truth, write_truth};
 
 use crate::mesh::{Point3, TriangleMesh};

@@ -96,6 +96,15 @@ const MAX_GAP: usize = 128;
 
 /// The surfaces repaired (see the module documentation), with what was changed.
 pub fn repair(polygons: Vec<Polygon3>, tolerance: f64) -> (Vec<Polygon3>, Repairs) {
+    repair_with(polygons, tolerance, true)
+}
+
+/// As [`repair`], closing gaps (step 5) only when `close_gaps`.
+pub fn repair_with(
+    polygons: Vec<Polygon3>,
+    tolerance: f64,
+    close_gaps: bool,
+) -> (Vec<Polygon3>, Repairs) {
     let mut repairs = Repairs::default();
     let mut welder = Welder::new(tolerance);
     // Faces as rings of corner numbers, with their semantics.
@@ -130,7 +139,12 @@ pub fn repair(polygons: Vec<Polygon3>, tolerance: f64) -> (Vec<Polygon3>, Repair
     }
     let mut faces = kept;
     split_t_junctions(&mut faces, &points, tolerance, &mut repairs);
-    if let Some(added) = close_gaps(&faces, &points, tolerance) {
+    let added = if close_gaps {
+        gap_faces(&faces, &points, tolerance)
+    } else {
+        None
+    };
+    if let Some(added) = added {
         repairs.gaps_closed = added.len();
         for pieces in added {
             repairs.faces_added += pieces.len();
@@ -341,7 +355,7 @@ fn on_segment(a: Point3, b: Point3, p: Point3, tolerance: f64) -> Option<f64> {
 /// The faces that close every loop of open edges, one list per loop, or
 /// `None` when there is no loop, an edge has more than two rings, the open
 /// edges do not chain into loops, or some loop cannot be filled.
-fn close_gaps(faces: &Faces, points: &[Point3], tolerance: f64) -> Option<Vec<Vec<Vec<usize>>>> {
+fn gap_faces(faces: &Faces, points: &[Point3], tolerance: f64) -> Option<Vec<Vec<Vec<usize>>>> {
     let count = edge_counts(faces);
     if count.values().any(|&n| n > 2) {
         return None;
