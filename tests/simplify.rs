@@ -121,32 +121,9 @@ fn planes_correspond(
 ) -> Result<(), String> {
     let truth = true_planes(house);
     let total: f64 = truth.iter().map(|t| t.area).sum();
-    let ground = result
-        .ground_added
-        .then(|| result.scaffold.region_count() - 1);
-    let used: BTreeSet<usize> = result
-        .assembled
-        .polygons
-        .iter()
-        .map(|p| p.plane.index())
-        .filter(|&p| Some(p) != ground)
-        .collect();
     let mut matched = vec![0; truth.len()];
-    for &p in &used {
-        let (normal, _) = result.scaffold.planes[p].to_f64();
-        let corners: Vec<[f64; 3]> = result
-            .assembled
-            .polygons
-            .iter()
-            .filter(|q| q.plane.index() == p)
-            .flat_map(|q| {
-                q.outer
-                    .iter()
-                    .map(|v| result.scaffold.vertices[v.index()].point.to_f64())
-            })
-            .collect();
-        let centroid =
-            [0, 1, 2].map(|i| corners.iter().map(|c| c[i]).sum::<f64>() / corners.len() as f64);
+    for m in structura::bench::lod2::model_planes(result) {
+        let (p, normal, centroid) = (m.index, m.normal, m.centroid);
         let best = truth
             .iter()
             .enumerate()

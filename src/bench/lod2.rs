@@ -141,6 +141,54 @@ fn dot(a: Point3, b: Point3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
+/// A plane a model's polygons lie on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelPlane {
+    /// Its index among the scaffold's planes.
+    pub index: usize,
+    /// Its unit normal.
+    pub normal: Point3,
+    /// The centroid of the outer corners of its polygons.
+    pub centroid: Point3,
+}
+
+/// The planes the polygons of `result` lie on, in index order, the added
+/// ground plane left out (it is placed at the lowest vertex, not fitted).
+pub fn model_planes(result: &Simplified) -> Vec<ModelPlane> {
+    let ground = result
+        .ground_added
+        .then(|| result.scaffold.region_count() - 1);
+    let mut used: Vec<usize> = result
+        .assembled
+        .polygons
+        .iter()
+        .map(|p| p.plane.index())
+        .filter(|&p| Some(p) != ground)
+        .collect();
+    used.sort_unstable();
+    used.dedup();
+    used.into_iter()
+        .map(|index| {
+            let (normal, _) = result.scaffold.planes[index].to_f64();
+            let corners: Vec<Point3> = result
+                .assembled
+                .polygons
+                .iter()
+                .filter(|q| q.plane.index() == index)
+                .flat_map(|q| q.outer.iter())
+                .map(|v| result.scaffold.vertices[v.index()].point.to_f64())
+                .collect();
+            let n = corners.len().max(1) as f64;
+            let centroid = [0, 1, 2].map(|i| corners.iter().map(|c| c[i]).sum::<f64>() / n);
+            ModelPlane {
+                index,
+                normal,
+                centroid,
+            }
+        })
+        .collect()
+}
+
 /// (true planes of at least 1 % of the area, those recovered, the largest
 /// share missed) for the model `result` of `house`, offsets within `tolerance`.
 pub fn recovered_planes(
@@ -158,36 +206,7 @@ pub fn recovered_planes(
         }
     }
     let total: f64 = area.iter().sum();
-    let ground = result
-        .ground_added
-        .then(|| result.scaffold.region_count() - 1);
-    // Each model plane's normal and the centroid of its polygons' corners.
-    let mut used: Vec<usize> = result
-        .assembled
-        .polygons
-        .iter()
-        .map(|p| p.plane.index())
-        .filter(|&p| Some(p) != ground)
-        .collect();
-    used.sort_unstable();
-    used.dedup();
-    let fitted: Vec<(Point3, Point3)> = used
-        .iter()
-        .map(|&p| {
-            let (normal, _) = result.scaffold.planes[p].to_f64();
-            let corners: Vec<Point3> = result
-                .assembled
-                .polygons
-                .iter()
-                .filter(|q| q.plane.index() == p)
-                .flat_map(|q| q.outer.iter())
-                .map(|v| result.scaffold.vertices[v.index()].point.to_f64())
-                .collect();
-            let n = corners.len().max(1) as f64;
-            let centroid = [0, 1, 2].map(|i| corners.iter().map(|c| c[i]).sum::<f64>() / n);
-            (normal, centroid)
-        })
-        .collect();
+    let fitted = model_planes(result);
     let (mut counted, mut recovered, mut largest_missed) = (0, 0, 0.0_f64);
     for (t, plane) in planes.iter().enumerate() {
         let share = area[t] / total;
@@ -199,9 +218,9 @@ pub fn recovered_planes(
             .axes()
             .map_or(0.0, |a| dot(a.normal, plane.normal).abs().min(1.0).acos());
         let angle = 3f64.to_radians().max(1.5 * oracle);
-        let on = fitted.iter().any(|(normal, centroid)| {
-            dot(*normal, plane.normal).abs() >= angle.cos()
-                && (dot(plane.normal, *centroid) - plane.offset).abs() <= tolerance
+        let on = fitted.iter().any(|m| {
+            dot(m.normal, plane.normal).abs() >= angle.cos()
+                && (dot(plane.normal, m.centroid) - plane.offset).abs() <= tolerance
         });
         if on {
             recovered += 1;
