@@ -11,11 +11,14 @@
 //!   surfaces without semantics are classified by their normal.
 //! - Faces that appear twice with the same corners (walls shared by two
 //!   parts) cancel, so touching parts become one closed surface.
-//! - What LoD2 producers commonly emit is repaired ([`repair`]): repeated
-//!   corners and spikes dropped, rings under three distinct corners dropped,
-//!   T-junctions split, gaps (such as the walls a row house shares with its
-//!   neighbours) closed with planar faces; [`CityBuilding::repairs`] says
-//!   what was done.
+//! - What LoD2 producers commonly emit is repaired ([`repair`]): corners
+//!   within the tolerance welded, repeated corners and spikes dropped,
+//!   rings under three distinct corners dropped, T-junctions split, gaps
+//!   (such as the walls a row house shares with its neighbours) closed with
+//!   planar faces, unless the faces closing them overlap the file's own
+//!   (the model then does not triangulate closed on its own corners);
+//!   [`CityBuilding::repairs`] says what was done.
+//!   [`read_cityjson_bytes_strict`] reads without repair.
 //! - Each face's true plane is fitted (Newell normal, mean offset); a face
 //!   whose corners lie farther than the modelling tolerance
 //!   (`SynthParams::planarity_tolerance`, 1 cm by default) from it makes the
