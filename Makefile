@@ -38,13 +38,16 @@ demo: deps
 
 # --all-features runs the kernel's tests on both exact backends (rug and
 # num-rational) and compares them; the third line checks the pure-Rust
-# build; the next two fail on any rustdoc warning (broken links) in the
-# default and the pure-Rust builds; the last builds the Python module and
-# runs its tests, the Dask one included (python-test, below).
+# build, and the fourth its whole pipeline (selection and output included)
+# against the reference results, which the first line checks with rug;
+# the next two fail on any rustdoc warning (broken links) in the default
+# and the pure-Rust builds; the last builds the Python module and runs its
+# tests, the Dask one included (python-test, below).
 test: deps
 	$(CARGO) test --all-targets --all-features
 	$(CARGO) test --doc --all-features
 	$(CARGO) test --lib --no-default-features --features num-rational exact::
+	$(CARGO) test --no-default-features --features num-rational --test reference
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps --no-default-features --features num-rational
 	$(MAKE) --no-print-directory python-test

@@ -3,7 +3,11 @@
 //! line. `make reference` (STRUCTURA_BLESS=1) rewrites them after an
 //! intended change. With both exact backends enabled
 //! (`--all-features`), the scaffold and candidates are computed with each
-//! and both must give the stored text.
+//! and both must give the stored text; selection and output then come from
+//! the default backend (rug). `make test` also runs this file in the
+//! pure-Rust build (`--no-default-features --features num-rational`), where
+//! the whole pipeline, selection and output included, runs on num-rational
+//! and must give the same text.
 
 use std::path::{Path, PathBuf};
 
