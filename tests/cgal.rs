@@ -5,7 +5,11 @@
 //! as exact rationals; the answers must be identical to ours.
 //! `tests/cgal/arrangement_check.cpp` builds CGAL's Arrangement_2 from the
 //! same segments as each plane's arrangement; the numbers of vertices, edges
-//! and faces must be ours.
+//! and faces must be ours. `tests/cgal/arrangement_faces.cpp` prints the
+//! bounded faces of that arrangement, each as its ring of exact vertices
+//! with its holes; they must be our candidate faces, on over a hundred
+//! inputs (random planes, degenerate sets, the fitted planes of generator
+//! buildings and the real meshes).
 
 mod common;
 
@@ -20,7 +24,7 @@ use std::collections::HashMap;
 use structura::arrangement::arrange;
 use structura::exact::{ExactPlane, ExactPoint, Frame, Number, Sign, triple_point};
 use structura::scaffold::{
-    Extent, LineSet, PlaneId, PointId, ScaffoldInput, ScaffoldParams, build_scaffold,
+    Extent, LineSet, PlaneId, PointId, Scaffold, ScaffoldInput, ScaffoldParams, build_scaffold,
 };
 
 /// Builds `tests/cgal/NAME.cpp` once per test process (atomically, as
@@ -376,4 +380,267 @@ fn rug_arrangements_agree_with_cgal() {
 #[test]
 fn num_rational_arrangements_agree_with_cgal() {
     arrangement_cross_check::<structura::exact::BigRational>();
+}
+
+/// The scaffold edges of every region plane as a script for
+/// `arrangement_faces`, and our candidates of each plane in the canonical
+/// form that program prints (see `tests/cgal/arrangement_faces.cpp`).
+fn face_script<N: Number>(scaffold: &Scaffold<N>) -> (String, Vec<String>) {
+    let candidates = arrange(scaffold);
+    let mut script = String::new();
+    let mut ours = Vec::new();
+    for figures in &candidates.arrangements {
+        let p = figures.plane.index();
+        let frame = Frame::of(&scaffold.planes[p]);
+        let flat = |v: &PointId| frame.project_point(&scaffold.vertices[v.index()].point);
+        // The scaffold's edges on the plane, which our arrangement is made of.
+        let segments: Vec<[[N; 2]; 2]> = scaffold
+            .edges
+            .iter()
+            .filter(|e| scaffold.lines_of_plane[p].contains(&e.line))
+            .map(|e| e.ends.map(|v| flat(&v)))
+            .collect();
+        script += &format!("plane {}\n", segments.len());
+        for [a, b] in &segments {
+            script += &format!("{} {} {} {}\n", a[0], a[1], b[0], b[1]);
+        }
+        let mut faces: Vec<String> = candidates
+            .faces
+            .iter()
+            .filter(|f| f.plane.index() == p)
+            .filter_map(|f| {
+                let mut text = canonical_ring(f.outer.iter().map(flat).collect(), true)?;
+                let mut holes: Vec<String> = f
+                    .holes
+                    .iter()
+                    .filter_map(|h| canonical_ring(h.iter().map(flat).collect(), false))
+                    .collect();
+                holes.sort();
+                for hole in holes {
+                    text += " | ";
+                    text += &hole;
+                }
+                Some(text)
+            })
+            .collect();
+        faces.sort();
+        ours.push(format!("faces {}", faces.len()));
+        ours.extend(faces);
+    }
+    (script, ours)
+}
+
+/// `(b − a) × (c − a)`, exactly.
+fn orientation<N: Number>(a: &[N; 2], b: &[N; 2], c: &[N; 2]) -> N {
+    let u = [b[0].sub(&a[0]), b[1].sub(&a[1])];
+    let v = [c[0].sub(&a[0]), c[1].sub(&a[1])];
+    u[0].mul(&v[1]).sub(&u[1].mul(&v[0]))
+}
+
+/// A ring in `arrangement_faces`' canonical form: repeated and collinear
+/// vertices dropped, `None` under three left; counter-clockwise when
+/// `outer`, else clockwise; from the lexicographically smallest vertex.
+fn canonical_ring<N: Number>(mut ring: Vec<[N; 2]>, outer: bool) -> Option<String> {
+    'drop: while ring.len() >= 3 {
+        let n = ring.len();
+        for i in 0..n {
+            let (a, b, c) = (&ring[(i + n - 1) % n], &ring[i], &ring[(i + 1) % n]);
+            if a == b || orientation(a, b, c).is_zero() {
+                ring.remove(i);
+                continue 'drop;
+            }
+        }
+        break;
+    }
+    if ring.len() < 3 {
+        return None;
+    }
+    let n = ring.len();
+    let mut area = N::zero();
+    for i in 0..n {
+        let (p, q) = (&ring[i], &ring[(i + 1) % n]);
+        area = area.add(&p[0].mul(&q[1]).sub(&q[0].mul(&p[1])));
+    }
+    if (area.sign() == Sign::Positive) != outer {
+        ring.reverse();
+    }
+    let first = (0..n)
+        .min_by(|&i, &j| ring[i].cmp(&ring[j]))
+        .expect("a vertex");
+    ring.rotate_left(first);
+    let words: Vec<String> = ring
+        .iter()
+        .flat_map(|p| [p[0].to_string(), p[1].to_string()])
+        .collect();
+    Some(words.join(" "))
+}
+
+/// The cases of the face cross-check: (name, scaffold).
+fn face_cases<N: Number>() -> Vec<(String, Scaffold<N>)> {
+    let all = ScaffoldParams {
+        extent: Extent::Box,
+        lines: LineSet::All,
+        ..ScaffoldParams::default()
+    };
+    let vertices = ScaffoldParams {
+        extent: Extent::Vertices,
+        lines: LineSet::Graph,
+        ..ScaffoldParams::default()
+    };
+    let from_planes = |planes: &[Plane64], params: &ScaffoldParams, complete: bool| {
+        let n = planes.len() as u32;
+        let adjacency: Vec<[PlaneId; 2]> = if complete {
+            (0..n)
+                .flat_map(|a| (a + 1..n).map(move |b| [PlaneId(a), PlaneId(b)]))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let input = ScaffoldInput::<N> {
+            planes: planes
+                .iter()
+                .map(|(n, d)| ExactPlane::from_f64(*n, *d).unwrap())
+                .collect(),
+            adjacency,
+            bounding_box: [[-10.0; 3], [10.0; 3]],
+            zones: Vec::new(),
+        };
+        build_scaffold(&input, params).unwrap()
+    };
+    let mut cases = Vec::new();
+    // Random integer planes, 4 to 9 of them, in the box and on vertices.
+    let mut rng = Rng(0xface);
+    for k in 0..60 {
+        let planes: Vec<Plane64> = (0..4 + k % 6)
+            .map(|_| {
+                let mut c = || (rng.next() % 9) as f64 - 4.0;
+                let normal = [c(), c(), c()];
+                let normal = if normal == [0.0; 3] {
+                    [0.0, 0.0, 1.0]
+                } else {
+                    normal
+                };
+                (normal, c() * 2.0)
+            })
+            .collect();
+        let (params, complete, how) = if k % 2 == 0 {
+            (&all, false, "box, all pairs")
+        } else {
+            (&vertices, true, "vertices, complete graph")
+        };
+        cases.push((
+            format!("random {k} ({} planes, {how})", planes.len()),
+            from_planes(&planes, params, complete),
+        ));
+    }
+    // The kernel check's sets: concurrent, duplicated, flipped, one ulp
+    // apart, nearly parallel, a house.
+    for (name, planes) in plane_sets() {
+        for (params, complete, how) in [
+            (&all, false, "box, all pairs"),
+            (&vertices, true, "vertices, complete graph"),
+        ] {
+            cases.push((
+                format!("{name} ({how})"),
+                from_planes(&planes, params, complete),
+            ));
+        }
+    }
+    let params = structura::params::Params::default();
+    for (name, input) in pipeline_inputs() {
+        let input: ScaffoldInput<N> = structura::reference::convert_input(input);
+        cases.push((
+            name.clone(),
+            build_scaffold(&input, &params.scaffold).unwrap(),
+        ));
+    }
+    cases
+}
+
+/// The pipeline's own scaffold inputs: the fitted planes of generator
+/// buildings (12 kinds, seeds 1 and 2 without noise, seed 3 at σ 0.05) and
+/// of the real meshes; computed once for both backends' tests.
+fn pipeline_inputs() -> &'static [(String, ScaffoldInput<structura::exact::Rational>)] {
+    static INPUTS: std::sync::OnceLock<Vec<(String, ScaffoldInput<structura::exact::Rational>)>> =
+        std::sync::OnceLock::new();
+    INPUTS.get_or_init(|| {
+        let params = structura::params::Params::default();
+        let input = |mesh: &structura::mesh::TriangleMesh| {
+            let analysis = structura::structure::analyse(mesh, &params).unwrap();
+            structura::simplify::scaffold_input(mesh, &analysis, &params)
+                .unwrap()
+                .0
+        };
+        let mut inputs = Vec::new();
+        for kind in structura::synth::Kind::ALL {
+            for seed in 1..=3 {
+                let house = structura::synth::generate(&structura::synth::SynthParams {
+                    kind,
+                    seed,
+                    noise: if seed == 3 { 0.05 } else { 0.0 },
+                    ..structura::synth::SynthParams::default()
+                })
+                .unwrap();
+                inputs.push((format!("{kind} seed {seed}"), input(&house.mesh)));
+            }
+        }
+        let real = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/real");
+        for file in [
+            "easy3d-building.off",
+            "easy3d-domik.obj",
+            "easy3d-house.obj",
+        ] {
+            let path = real.join(file);
+            if path.is_file() {
+                let mesh = structura::mesh::load(&path).unwrap().cleaned.mesh;
+                inputs.push((file.to_string(), input(&mesh)));
+            } else {
+                eprintln!("notice: {} is absent; skipping it", path.display());
+            }
+        }
+        inputs
+    })
+}
+
+/// Every plane's candidate faces, each as its ring of exact vertices with
+/// its holes, are the bounded faces of CGAL's arrangement of the same
+/// segments (straight-through vertices and dangling edges aside).
+fn face_cross_check<N: Number>() {
+    let cases = face_cases::<N>();
+    assert!(cases.len() >= 100, "{} cases", cases.len());
+    let (mut planes, mut faces) = (0, 0);
+    for (name, scaffold) in &cases {
+        let (script, ours) = face_script(scaffold);
+        let theirs = run("arrangement_faces", &script);
+        if ours != theirs {
+            let only = |a: &[String], b: &[String]| -> Vec<String> {
+                a.iter().filter(|l| !b.contains(l)).cloned().collect()
+            };
+            panic!(
+                "{name} ({}): the faces differ from CGAL's\n ours only: {:#?}\n CGAL's only: {:#?}",
+                N::NAME,
+                only(&ours, &theirs),
+                only(&theirs, &ours),
+            );
+        }
+        planes += ours.iter().filter(|l| l.starts_with("faces ")).count();
+        faces += ours.iter().filter(|l| !l.starts_with("faces ")).count();
+    }
+    eprintln!(
+        "{} cases, {planes} plane arrangements, {faces} faces identical to CGAL's ({})",
+        cases.len(),
+        N::NAME
+    );
+}
+
+#[cfg(feature = "rug")]
+#[test]
+fn rug_arrangement_faces_are_cgals() {
+    face_cross_check::<structura::exact::RugRational>();
+}
+
+#[cfg(feature = "num-rational")]
+#[test]
+fn num_rational_arrangement_faces_are_cgals() {
+    face_cross_check::<structura::exact::BigRational>();
 }
