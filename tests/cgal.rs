@@ -298,7 +298,9 @@ fn arrangement_script<N: Number>(
 /// A named arrangement case: planes, scaffold parameters and adjacency.
 type ArrangementCase = (&'static str, Vec<Plane64>, ScaffoldParams, Vec<[u32; 2]>);
 
-fn arrangement_cases() -> Vec<ArrangementCase> {
+/// The two scaffold modes of the cross-checks: the box extent with every
+/// pair of planes, and the vertex extent with the graph's pairs.
+fn modes() -> (ScaffoldParams, ScaffoldParams) {
     let all = ScaffoldParams {
         extent: Extent::Box,
         lines: LineSet::All,
@@ -309,23 +311,31 @@ fn arrangement_cases() -> Vec<ArrangementCase> {
         lines: LineSet::Graph,
         ..ScaffoldParams::default()
     };
+    (all, vertices)
+}
+
+/// `n` random planes with integer normal coefficients in [−4, 4] (never all
+/// zero) and even offsets in [−8, 8].
+fn integer_planes(rng: &mut Rng, n: usize) -> Vec<Plane64> {
+    (0..n)
+        .map(|_| {
+            let mut c = || (rng.next() % 9) as f64 - 4.0;
+            let normal = [c(), c(), c()];
+            let normal = if normal == [0.0; 3] {
+                [0.0, 0.0, 1.0]
+            } else {
+                normal
+            };
+            (normal, c() * 2.0)
+        })
+        .collect()
+}
+
+fn arrangement_cases() -> Vec<ArrangementCase> {
+    let (all, vertices) = modes();
     let mut rng = Rng(0xa77a);
-    let mut integer_planes = |n: usize| -> Vec<Plane64> {
-        (0..n)
-            .map(|_| {
-                let mut c = || (rng.next() % 9) as f64 - 4.0;
-                let normal = [c(), c(), c()];
-                let normal = if normal == [0.0; 3] {
-                    [0.0, 0.0, 1.0]
-                } else {
-                    normal
-                };
-                (normal, c() * 2.0)
-            })
-            .collect()
-    };
-    let random_a = integer_planes(6);
-    let random_b = integer_planes(8);
+    let random_a = integer_planes(&mut rng, 6);
+    let random_b = integer_planes(&mut rng, 8);
     let everything: Vec<[u32; 2]> = (0..8u32)
         .flat_map(|a| (a + 1..8).map(move |b| [a, b]))
         .collect();
@@ -477,16 +487,7 @@ fn canonical_ring<N: Number>(mut ring: Vec<[N; 2]>, outer: bool) -> Option<Strin
 
 /// The cases of the face cross-check: (name, scaffold).
 fn face_cases<N: Number>() -> Vec<(String, Scaffold<N>)> {
-    let all = ScaffoldParams {
-        extent: Extent::Box,
-        lines: LineSet::All,
-        ..ScaffoldParams::default()
-    };
-    let vertices = ScaffoldParams {
-        extent: Extent::Vertices,
-        lines: LineSet::Graph,
-        ..ScaffoldParams::default()
-    };
+    let (all, vertices) = modes();
     let from_planes = |planes: &[Plane64], params: &ScaffoldParams, complete: bool| {
         let n = planes.len() as u32;
         let adjacency: Vec<[PlaneId; 2]> = if complete {
@@ -511,18 +512,7 @@ fn face_cases<N: Number>() -> Vec<(String, Scaffold<N>)> {
     // Random integer planes, 4 to 9 of them, in the box and on vertices.
     let mut rng = Rng(0xface);
     for k in 0..60 {
-        let planes: Vec<Plane64> = (0..4 + k % 6)
-            .map(|_| {
-                let mut c = || (rng.next() % 9) as f64 - 4.0;
-                let normal = [c(), c(), c()];
-                let normal = if normal == [0.0; 3] {
-                    [0.0, 0.0, 1.0]
-                } else {
-                    normal
-                };
-                (normal, c() * 2.0)
-            })
-            .collect();
+        let planes = integer_planes(&mut rng, 4 + k % 6);
         let (params, complete, how) = if k % 2 == 0 {
             (&all, false, "box, all pairs")
         } else {

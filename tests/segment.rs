@@ -5,6 +5,8 @@
 //! fit's angle)), and every pair of truly adjacent patches is an edge of
 //! the structure graph.
 
+mod common;
+
 use std::collections::{BTreeMap, BTreeSet};
 
 use structura::mesh::{EdgeId, FaceId, Topology};
@@ -348,18 +350,6 @@ fn oracle_angle(s: &Synthetic, p: &Patches, patch: usize) -> f64 {
         .filter(|&f| p.of_face[f] == patch)
         .flat_map(|f| s.mesh.triangles[f].map(|v| v.index()))
         .collect();
-    let points: Vec<nalgebra::Vector3<f64>> = vertices
-        .iter()
-        .map(|&v| nalgebra::Vector3::from(s.mesh.positions[v]))
-        .collect();
-    let centroid = points.iter().sum::<nalgebra::Vector3<f64>>() / points.len() as f64;
-    let scatter: nalgebra::Matrix3<f64> = points
-        .iter()
-        .map(|q| (q - centroid) * (q - centroid).transpose())
-        .sum();
-    let eigen = nalgebra::SymmetricEigen::new(scatter);
-    let least = eigen.eigenvalues.imin();
-    let normal = eigen.eigenvectors.column(least);
-    let truth = nalgebra::Vector3::from(s.model.planes[p.plane[patch]].normal);
-    normal.dot(&truth).abs().min(1.0).acos().to_degrees()
+    let normal = s.model.planes[p.plane[patch]].normal;
+    common::oracle_angle(vertices.iter().map(|&v| s.mesh.positions[v]), normal).to_degrees()
 }

@@ -5,6 +5,8 @@
 //! of at least 1 % of the area (2 % at the higher noise), normals within
 //! max(3°, 1.5 × the best possible fit's angle) (issue 19's decisions).
 
+mod common;
+
 use std::collections::BTreeSet;
 
 use structura::mesh::{HygieneCounts, MeshReport};
@@ -81,29 +83,10 @@ fn true_planes(house: &Synthetic) -> Vec<TruePlane> {
         vertices[c].extend(house.mesh.triangles[t].map(|v| v.index()));
     }
     for (plane, on) in planes.iter_mut().zip(&vertices) {
-        plane.oracle = oracle(house, on, plane.normal);
+        plane.oracle =
+            common::oracle_angle(on.iter().map(|&v| house.mesh.positions[v]), plane.normal);
     }
     planes
-}
-
-/// The angle between `normal` and the plane fitted (PCA) to the mesh's `vertices`.
-fn oracle(house: &Synthetic, vertices: &BTreeSet<usize>, normal: [f64; 3]) -> f64 {
-    let points: Vec<nalgebra::Vector3<f64>> = vertices
-        .iter()
-        .map(|&v| nalgebra::Vector3::from(house.mesh.positions[v]))
-        .collect();
-    let centroid = points.iter().sum::<nalgebra::Vector3<f64>>() / points.len() as f64;
-    let scatter: nalgebra::Matrix3<f64> = points
-        .iter()
-        .map(|q| (q - centroid) * (q - centroid).transpose())
-        .sum();
-    let eigen = nalgebra::SymmetricEigen::new(scatter);
-    let fitted = eigen.eigenvectors.column(eigen.eigenvalues.imin());
-    fitted
-        .dot(&nalgebra::Vector3::from(normal))
-        .abs()
-        .min(1.0)
-        .acos()
 }
 
 /// Checks that the model's planes (the added ground plane aside: it is

@@ -242,3 +242,23 @@ pub fn cjval_verdict(path: &Path) -> Result<(), String> {
         Err(failed.join("\n"))
     }
 }
+
+/// The angle (radians) between `normal` and the least-squares plane (PCA)
+/// of `points`: the best any plane fitted to them can do (issue 19's
+/// oracle).
+pub fn oracle_angle(points: impl IntoIterator<Item = [f64; 3]>, normal: [f64; 3]) -> f64 {
+    let points: Vec<nalgebra::Vector3<f64>> =
+        points.into_iter().map(nalgebra::Vector3::from).collect();
+    let centroid = points.iter().sum::<nalgebra::Vector3<f64>>() / points.len() as f64;
+    let scatter: nalgebra::Matrix3<f64> = points
+        .iter()
+        .map(|q| (q - centroid) * (q - centroid).transpose())
+        .sum();
+    let eigen = nalgebra::SymmetricEigen::new(scatter);
+    let fitted = eigen.eigenvectors.column(eigen.eigenvalues.imin());
+    fitted
+        .dot(&nalgebra::Vector3::from(normal))
+        .abs()
+        .min(1.0)
+        .acos()
+}
