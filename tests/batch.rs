@@ -277,6 +277,15 @@ fn every_lod2_file_gives_valid_cityjson_and_a_line_per_building() {
             let e = line.error.as_ref().unwrap();
             assert!(!e.message.is_empty(), "{name}: {}", line.id);
         }
+        // The reader's repairs are on the lines of the buildings it repaired:
+        // Rotterdam's row houses, one 3D BAG building, none of the others.
+        let repaired = lines.iter().filter(|l| l.repairs.is_some()).count();
+        let expected = match name {
+            "cjio-rotterdam_subset.city.json" => 16,
+            "val3dity-3dbag_b2.city.jsonl" => 1,
+            _ => 0,
+        };
+        assert_eq!(repaired, expected, "{name}: lines with repairs");
         cjval_verdict(&out).unwrap_or_else(|e| panic!("{name}: {e}"));
         let written: Vec<String> = buildings(&out).into_iter().map(|(id, _)| id).collect();
         let mut modelled: Vec<String> = lines

@@ -526,6 +526,10 @@ pub struct ReportLine {
     /// The model (success only), as the output is written from it.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub model: Option<BuildingModel>,
+    /// What the CityJSON reader repaired in the building's surfaces
+    /// ([`synth::repair`]); absent when it repaired nothing.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub repairs: Option<synth::Repairs>,
 }
 
 /// A building's status.
@@ -564,6 +568,10 @@ fn line_of(index: usize, job: &Job, result: &Result<Done, Failure>, seconds: f64
         counts: None,
         certificate: None,
         model: None,
+        repairs: match &job.source {
+            Source::Building(_, b) if !b.repairs.is_empty() => Some(b.repairs),
+            _ => None,
+        },
     };
     match result {
         Ok(done) => {
