@@ -269,10 +269,7 @@ fn arrangement_script<N: Number>(
             .filter_map(|l| scaffold.lines[l.index()].extent)
             .map(|ends| ends.map(|v| frame.project_point(&scaffold.vertices[v.index()].point)))
             .collect();
-        script += &format!("plane {}\n", segments.len());
-        for [a, b] in &segments {
-            script += &format!("{} {} {} {}\n", a[0], a[1], b[0], b[1]);
-        }
+        script += &segment_block(&segments);
         let mut degree: HashMap<PointId, Vec<usize>> = HashMap::new();
         for l in &scaffold.lines_of_plane[p] {
             for e in scaffold.edges.iter().filter(|e| e.line == *l) {
@@ -293,6 +290,16 @@ fn arrangement_script<N: Number>(
         ));
     }
     (script, ours)
+}
+
+/// One plane's segments as the CGAL programs read them: `plane n`, then
+/// a segment `x1 y1 x2 y2` a line.
+fn segment_block<N: Number>(segments: &[[[N; 2]; 2]]) -> String {
+    let mut block = format!("plane {}\n", segments.len());
+    for [a, b] in segments {
+        block += &format!("{} {} {} {}\n", a[0], a[1], b[0], b[1]);
+    }
+    block
 }
 
 /// A named arrangement case: planes, scaffold parameters and adjacency.
@@ -410,10 +417,7 @@ fn face_script<N: Number>(scaffold: &Scaffold<N>) -> (String, Vec<String>) {
             .filter(|e| scaffold.lines_of_plane[p].contains(&e.line))
             .map(|e| e.ends.map(|v| flat(&v)))
             .collect();
-        script += &format!("plane {}\n", segments.len());
-        for [a, b] in &segments {
-            script += &format!("{} {} {} {}\n", a[0], a[1], b[0], b[1]);
-        }
+        script += &segment_block(&segments);
         let mut faces: Vec<String> = candidates
             .faces
             .iter()

@@ -238,12 +238,17 @@ fn measure_lod2(args: &BenchArgs) -> Result<String, Failure> {
             let Ok(model) = &b.model else { continue };
             for noise in lod2::NOISES {
                 let row = lod2::round_trip(file, &b.id, model, noise);
-                say!(
-                    "{} {} σ {noise}: {:?}",
-                    row.file,
-                    row.id,
-                    row.outcome.as_ref().map(|m| (m.recovered, m.true_planes))
-                );
+                match &row.outcome {
+                    Ok(m) => say!(
+                        "{} {} σ {noise}: {}/{} planes, Hausdorff {:.3}",
+                        row.file,
+                        row.id,
+                        m.recovered,
+                        m.true_planes,
+                        m.hausdorff
+                    ),
+                    Err(e) => say!("{} {} σ {noise}: not measured: {e}", row.file, row.id),
+                }
                 rows.push(row);
             }
         }
