@@ -13,21 +13,25 @@ use divan::Bencher;
 use structura::arrangement::arrange;
 use structura::coverage::coverage;
 use structura::exact::Rational;
+use structura::exact::filter::counted;
 use structura::mesh::Point3;
-use structura::scaffold::{ScaffoldInput, ScaffoldParams, build_scaffold};
+use structura::partition::partition;
+use structura::scaffold::{Extent, ScaffoldInput, ScaffoldParams, build_scaffold};
 use structura::synth::{Kind, SynthParams, Synthetic, generate};
 
 fn main() {
     divan::main();
 }
 
-/// Generator kinds, and the MVS mesh of ../shared/data segmented with the default parameters.
-const KINDS: [&str; 5] = [
+/// Generator kinds, the MVS mesh of ../shared/data segmented with the
+/// default parameters, and easy3d-house at importance 0.002 (30 planes).
+const KINDS: [&str; 6] = [
     "gable",
     "l-hip",
     "chimney-dormer",
     "twin",
     "easy3d-building",
+    "easy3d-house@0.002",
 ];
 
 struct Case {
@@ -36,8 +40,10 @@ struct Case {
 }
 
 fn case(kind: &str) -> Case {
-    if kind == "easy3d-building" {
-        return easy3d();
+    match kind {
+        "easy3d-building" => return easy3d("easy3d-building.off", 0.01),
+        "easy3d-house@0.002" => return easy3d("easy3d-house.obj", 0.002),
+        _ => {}
     }
     let kind: Kind = kind.parse().unwrap();
     let house: Synthetic = generate(&SynthParams {
@@ -53,11 +59,13 @@ fn case(kind: &str) -> Case {
     }
 }
 
-/// easy3d-building.off as `structura simplify` hands it on (with the ground
-/// plane); an empty case, with a notice, when ../shared/data is absent.
-fn easy3d() -> Case {
+/// A real mesh of ../shared/data as `structura simplify` hands it on at
+/// this importance (with the ground plane); an empty case, with a notice,
+/// when the file is absent.
+fn easy3d(file: &str, importance: f64) -> Case {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/data/real/easy3d-building.off");
+        .join("../shared/data/real")
+        .join(file);
     let Ok(loaded) = structura::mesh::load(&path) else {
         eprintln!("notice: {} is absent; its case is empty", path.display());
         let input = ScaffoldInput {
@@ -72,7 +80,10 @@ fn easy3d() -> Case {
         };
     };
     let mesh = &loaded.cleaned.mesh;
-    let params = structura::params::Params::default();
+    let params = structura::params::Params {
+        importance,
+        ..structura::params::Params::default()
+    };
     let analysis = structura::structure::analyse(mesh, &params).unwrap();
     let (input, source) = structura::simplify::scaffold_input(mesh, &analysis, &params).unwrap();
     let triangles = (0..input.planes.len())
@@ -85,28 +96,47 @@ fn easy3d() -> Case {
     Case { input, triangles }
 }
 
+/// The box extent (PolyFit's: every plane cut by every other across the box).
+fn boxed() -> ScaffoldParams {
+    ScaffoldParams {
+        extent: Extent::Box,
+        ..ScaffoldParams::default()
+    }
+}
+
 #[divan::bench(args = KINDS)]
-fn scaffold(bencher: Bencher, kind: &str) {
+fn scaffold_box(bencher: Bencher, kind: &str) {
+    let case = case(kind);
+    let (scaffold, counts) = counted(|| build_scaffold(&case.input, &boxed()).unwrap());
+    let (_, arranged) = counted(|| arrange(&scaffold));
+    eprintln!("kernel counts, {kind}, box: scaffold {counts:?}, arrangement {arranged:?}");
+    bencher.bench(|| build_scaffold(&case.input, &boxed()).unwrap().edges.len());
+}
+
+#[divan::bench(args = KINDS)]
+fn arrangement_box(bencher: Bencher, kind: &str) {
+    let case = case(kind);
+    let scaffold = build_scaffold(&case.input, &boxed()).unwrap();
+    bencher.bench(|| arrange(&scaffold).faces.len());
+}
+
+/// The default extent: the partition gives the scaffold and the candidates at once.
+#[divan::bench(args = KINDS)]
+fn partition_local(bencher: Bencher, kind: &str) {
     let case = case(kind);
     bencher.bench(|| {
-        build_scaffold(&case.input, &ScaffoldParams::default())
+        partition(&case.input, &ScaffoldParams::default())
             .unwrap()
-            .edges
+            .1
+            .faces
             .len()
     });
 }
 
 #[divan::bench(args = KINDS)]
-fn arrangement(bencher: Bencher, kind: &str) {
-    let case = case(kind);
-    let scaffold = build_scaffold(&case.input, &ScaffoldParams::default()).unwrap();
-    bencher.bench(|| arrange(&scaffold).faces.len());
-}
-
-#[divan::bench(args = KINDS)]
 fn coverage_of_candidates(bencher: Bencher, kind: &str) {
     let case = case(kind);
-    let scaffold = build_scaffold(&case.input, &ScaffoldParams::default()).unwrap();
+    let scaffold = build_scaffold(&case.input, &boxed()).unwrap();
     let candidates = arrange(&scaffold);
     bencher.bench(|| {
         coverage(&scaffold, &candidates, &case.triangles)

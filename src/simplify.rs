@@ -15,6 +15,7 @@ use crate::assembly::certificate::self_intersections;
 use crate::assembly::{Assembled, assemble};
 use crate::corners::{CornerFigures, make_concurrent};
 use crate::coverage::{Coverage, coverage_with};
+use crate::exact::filter::{KernelCounts, counted};
 use crate::exact::{ExactPlane, Rational};
 use crate::mesh::{FaceId, HygieneCounts, MeshReport, Point3, TriangleMesh};
 use crate::params::{Ground, Params};
@@ -195,6 +196,11 @@ pub struct Simplified {
     pub certificate: Certificate,
     /// Per-stage times.
     pub times: Times,
+    /// What the exact kernel did from the exact planes to the candidates:
+    /// predicates the filters decided, those decided exactly, exact points
+    /// constructed. Like the times, it describes the run, not the result
+    /// (it changes with [`crate::exact::filter::set_filters`]).
+    pub kernel: KernelCounts,
 }
 
 /// Simplifies a mesh (see the module documentation).
@@ -224,8 +230,10 @@ pub fn simplify_with_progress(
     let analysis = timed(&mut times.analysis, || analyse(mesh, params))?;
     budget.check("segmentation")?;
     progress("exact scaffold");
+    // What the exact kernel does, from the exact planes to the candidates.
+    let mut kernel = KernelCounts::default();
     let (mut input, source) = timed(&mut times.scaffold, || {
-        scaffold_input(mesh, &analysis, params)
+        tally(&mut kernel, || scaffold_input(mesh, &analysis, params))
     })?;
     let tolerance = params
         .corners
@@ -234,32 +242,40 @@ pub fn simplify_with_progress(
     let corners = timed(&mut times.scaffold, || {
         let regions: Vec<Option<([f64; 3], f64)>> =
             source.faces.iter().map(|f| centroid(mesh, f)).collect();
-        make_concurrent(
-            &mut input.planes,
-            &input.adjacency,
-            &regions,
-            tolerance,
-            params.corners.angle_degrees,
-        )
+        tally(&mut kernel, || {
+            make_concurrent(
+                &mut input.planes,
+                &input.adjacency,
+                &regions,
+                tolerance,
+                params.corners.angle_degrees,
+            )
+        })
     });
     let ground_added = source.ground.is_some();
     let terrain = source.terrain.clone();
     let (scaffold, candidates, partition) = match params.scaffold.extent {
         Extent::Local => {
             let (scaffold, candidates, figures) = timed(&mut times.scaffold, || {
-                partition_within(&input, &params.scaffold, Some(budget.deadline))
+                tally(&mut kernel, || {
+                    partition_within(&input, &params.scaffold, Some(budget.deadline))
+                })
             })
             .map_err(|e| budget.stopped("partition", e))?;
             (scaffold, candidates, Some(figures))
         }
         Extent::Box | Extent::Vertices => {
             let scaffold = timed(&mut times.scaffold, || {
-                build_scaffold_within(&input, &params.scaffold, Some(budget.deadline))
+                tally(&mut kernel, || {
+                    build_scaffold_within(&input, &params.scaffold, Some(budget.deadline))
+                })
             })
             .map_err(|e| budget.stopped("the scaffold", e))?;
             progress("arrangements");
             let candidates = timed(&mut times.arrangement, || {
-                arrange_within(&scaffold, Some(budget.deadline))
+                tally(&mut kernel, || {
+                    arrange_within(&scaffold, Some(budget.deadline))
+                })
             })
             .map_err(|e| budget.stopped("the arrangements", e))?;
             (scaffold, candidates, None)
@@ -316,7 +332,15 @@ pub fn simplify_with_progress(
         mesh: out,
         certificate,
         times,
+        kernel,
     })
+}
+
+/// Runs `work`, adding what the exact kernel counted to `total`.
+fn tally<R>(total: &mut KernelCounts, work: impl FnOnce() -> R) -> R {
+    let (result, counts) = counted(work);
+    *total += counts;
+    result
 }
 
 /// The scaffold and candidates of `input` for any exact backend, by the

@@ -1,7 +1,7 @@
 //! Face tracing in one plane's arrangement, with exact predicates only.
 
 use super::{CandidateFace, PlaneArrangement};
-use crate::exact::{Frame, Number, Sign, cmp_angle};
+use crate::exact::{Frame, Number, Sign, area_sign_filtered, cmp_angle_filtered};
 use crate::scaffold::{EdgeId, PlaneId, PointId, Scaffold};
 
 /// One plane's edges as a half-edge graph: half-edge `2k` runs along local
@@ -12,6 +12,8 @@ pub(super) struct PlaneGraph<N> {
     /// Local vertex → scaffold vertex, and its 2D coordinates.
     points: Vec<PointId>,
     coords: Vec<[N; 2]>,
+    /// The 2D coordinates rounded to f64, for the filters.
+    approx: Vec<[f64; 2]>,
     /// Local edge → scaffold edge, and its local ends.
     edges: Vec<EdgeId>,
     ends: Vec<[usize; 2]>,
@@ -52,11 +54,16 @@ impl<N: Number> PlaneGraph<N> {
             .iter()
             .map(|v| frame.project_point(&scaffold.vertices[v.index()].point))
             .collect();
+        let approx = coords
+            .iter()
+            .map(|c| c.clone().map(|x| x.to_f64()))
+            .collect();
         let mut graph = PlaneGraph {
             plane,
             area_factor: frame.area_factor(),
             points,
             coords,
+            approx,
             edges: edges.to_vec(),
             ends,
             around: Vec::new(),
@@ -74,9 +81,14 @@ impl<N: Number> PlaneGraph<N> {
         self.ends[h / 2][1 - h % 2]
     }
 
-    fn direction(&self, h: usize) -> [N; 2] {
-        let (o, d) = (&self.coords[self.origin(h)], &self.coords[self.dest(h)]);
-        [d[0].sub(&o[0]), d[1].sub(&o[1])]
+    /// Local vertex `v` with its rounded coordinates.
+    fn at(&self, v: usize) -> crate::exact::Point2<'_, N> {
+        (&self.coords[v], self.approx[v])
+    }
+
+    /// Half-edge `h` as its two ends, for angular order.
+    fn ends_of(&self, h: usize) -> [crate::exact::Point2<'_, N>; 2] {
+        [self.at(self.origin(h)), self.at(self.dest(h))]
     }
 
     fn sort_around(&mut self) {
@@ -85,10 +97,9 @@ impl<N: Number> PlaneGraph<N> {
             around[self.origin(h)].push(h);
         }
         for list in &mut around {
-            let mut keyed: Vec<(usize, [N; 2])> =
-                list.iter().map(|&h| (h, self.direction(h))).collect();
-            keyed.sort_by(|a, b| cmp_angle(&a.1, &b.1).then(a.0.cmp(&b.0)));
-            *list = keyed.into_iter().map(|(h, _)| h).collect();
+            list.sort_by(|&a, &b| {
+                cmp_angle_filtered(self.ends_of(a), self.ends_of(b)).then(a.cmp(&b))
+            });
         }
         let mut slot = vec![0; 2 * self.edges.len()];
         for list in &around {
@@ -127,6 +138,11 @@ impl<N: Number> PlaneGraph<N> {
         cycles
     }
 
+    /// The sign of the area enclosed by a closed walk of half-edges (filtered).
+    fn area_sign(&self, walk: &[usize]) -> Sign {
+        area_sign_filtered(walk.iter().map(|&h| self.at(self.origin(h))))
+    }
+
     /// Twice the signed area enclosed by a closed walk of half-edges.
     fn twice_area(&self, walk: &[usize]) -> N {
         walk.iter().fold(N::zero(), |acc, &h| {
@@ -147,8 +163,8 @@ impl<N: Number> PlaneGraph<N> {
     /// Traces every face and turns the bounded ones into candidates.
     pub fn faces(&self) -> Traced {
         let cycles = self.cycles();
-        let areas: Vec<N> = cycles.iter().map(|c| self.twice_area(c)).collect();
-        let bounded = areas.iter().filter(|a| a.sign() == Sign::Positive).count();
+        let signs: Vec<Sign> = cycles.iter().map(|c| self.area_sign(c)).collect();
+        let bounded = signs.iter().filter(|&&s| s == Sign::Positive).count();
         let component = self.component_of();
         let figures = PlaneArrangement {
             plane: self.plane,
@@ -159,26 +175,38 @@ impl<N: Number> PlaneGraph<N> {
                 .filter(|&v| component[v] == v)
                 .count(),
         };
-        let mut outers: Vec<(Vec<usize>, N)> = Vec::new();
+        let mut outers: Vec<Vec<usize>> = Vec::new();
         let mut holes: Vec<Vec<Vec<usize>>> = Vec::new();
         let mut islands = Vec::new();
-        for (cycle, area) in cycles.iter().zip(&areas) {
-            let pieces = split_at_twins(cycle.clone());
-            if area.sign() == Sign::Positive {
-                let (outer, inner): (Vec<_>, Vec<_>) = pieces
-                    .into_iter()
-                    .partition(|p| self.twice_area(p).sign() == Sign::Positive);
-                debug_assert_eq!(outer.len(), 1, "a bounded face has one outer boundary");
-                let outer = outer.into_iter().next().expect("outer boundary");
-                let twice = self.twice_area(&outer);
-                outers.push((outer, twice));
-                holes.push(inner);
-            } else {
-                islands.extend(
+        for (cycle, &sign) in cycles.iter().zip(&signs) {
+            let mut pieces = split_at_twins(cycle.clone());
+            // A cycle without twins is its own single piece, of the cycle's sign.
+            let sign_of = |p: &Vec<usize>| {
+                if p.len() == cycle.len() {
+                    sign
+                } else {
+                    self.area_sign(p)
+                }
+            };
+            if sign == Sign::Positive {
+                let outer = pieces
+                    .iter()
+                    .position(|p| sign_of(p) == Sign::Positive)
+                    .expect("a bounded face has an outer boundary");
+                let outer = pieces.remove(outer);
+                debug_assert!(
+                    pieces.iter().all(|p| sign_of(p) != Sign::Positive),
+                    "a bounded face has one outer boundary"
+                );
+                outers.push(outer);
+                holes.push(
                     pieces
                         .into_iter()
-                        .filter(|p| self.twice_area(p).sign() == Sign::Negative),
+                        .filter(|p| sign_of(p) != Sign::Positive)
+                        .collect(),
                 );
+            } else {
+                islands.extend(pieces.into_iter().filter(|p| sign_of(p) == Sign::Negative));
             }
         }
         // A piece of the edges lying inside a face of another piece is a hole
@@ -193,22 +221,31 @@ impl<N: Number> PlaneGraph<N> {
         let faces = outers
             .into_iter()
             .zip(holes)
-            .map(|((outer, twice), holes)| self.candidate(outer, twice, holes))
+            .map(|(outer, holes)| self.candidate(outer, holes))
             .collect();
         Traced { figures, faces }
     }
 
+    /// The smallest of the faces `outers` (by exact area) that are
+    /// `eligible` and contain local vertex `v`.
     fn innermost_face_containing(
         &self,
         v: usize,
-        outers: &[(Vec<usize>, N)],
+        outers: &[Vec<usize>],
         eligible: impl Fn(&[usize]) -> bool,
     ) -> Option<usize> {
-        let containing = outers
-            .iter()
-            .enumerate()
-            .filter(|(_, (walk, _))| eligible(walk) && self.contains(walk, &self.coords[v]));
-        containing.min_by(|a, b| a.1.1.cmp(&b.1.1)).map(|(i, _)| i)
+        let containing: Vec<usize> = (0..outers.len())
+            .filter(|&i| eligible(&outers[i]) && self.contains(&outers[i], &self.coords[v]))
+            .collect();
+        match containing.as_slice() {
+            [] => None,
+            [only] => Some(*only),
+            _ => containing
+                .into_iter()
+                .map(|i| (i, self.twice_area(&outers[i])))
+                .min_by(|a, b| a.1.cmp(&b.1))
+                .map(|(i, _)| i),
+        }
     }
 
     /// Whether `q` (not on the walk) lies inside the closed walk (exact).
@@ -216,9 +253,20 @@ impl<N: Number> PlaneGraph<N> {
         crate::exact::inside_polygon(walk.iter().map(|&h| self.coords[self.origin(h)].clone()), q)
     }
 
-    fn candidate(&self, outer: Vec<usize>, twice: N, holes: Vec<Vec<usize>>) -> TracedFace {
-        let hole_area: f64 = holes.iter().map(|h| self.twice_area(h).to_f64()).sum();
-        let area = 0.5 * (twice.to_f64() + hole_area) * self.area_factor;
+    /// Twice the signed area of a closed walk, in f64 from the rounded
+    /// coordinates: a score (as [`Frame::area_factor`] says), not a sign.
+    fn twice_area_f64(&self, walk: &[usize]) -> f64 {
+        walk.iter()
+            .map(|&h| {
+                let (p, q) = (self.approx[self.origin(h)], self.approx[self.dest(h)]);
+                p[0] * q[1] - p[1] * q[0]
+            })
+            .sum()
+    }
+
+    fn candidate(&self, outer: Vec<usize>, holes: Vec<Vec<usize>>) -> TracedFace {
+        let hole_area: f64 = holes.iter().map(|h| self.twice_area_f64(h)).sum();
+        let area = 0.5 * (self.twice_area_f64(&outer) + hole_area) * self.area_factor;
         let ring = |walk: &[usize]| {
             walk.iter()
                 .map(|&h| self.points[self.origin(h)])

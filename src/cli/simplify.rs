@@ -208,6 +208,8 @@ struct Report<'a> {
     output: String,
     params: &'a Params,
     times_seconds: TimesSeconds,
+    /// What the exact kernel did (describes the run, as the times do).
+    kernel: Kernel,
     counts: Counts,
     /// The partition's size (`--extent local`).
     partition: Option<&'a structura::partition::PartitionFigures>,
@@ -216,6 +218,14 @@ struct Report<'a> {
     certificate: &'a Certificate,
     /// The certificate of the file as written and read back.
     written: Written<'a>,
+}
+
+/// The exact kernel's counters, and whether the filters ran.
+#[derive(Serialize)]
+struct Kernel {
+    filters: bool,
+    #[serde(flatten)]
+    counts: structura::exact::filter::KernelCounts,
 }
 
 /// The certificate of the written file.
@@ -456,6 +466,10 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         output: args.output.display().to_string(),
         params: &params,
         times_seconds: (&result.times).into(),
+        kernel: Kernel {
+            filters: structura::exact::filter::filters_on(),
+            counts: result.kernel,
+        },
         counts,
         partition: result.partition.as_ref(),
         selection_parts: &result.selection.parts,

@@ -2,6 +2,7 @@
 
 use std::cmp::Ordering;
 
+use super::filter::{Bounded, decide};
 use super::number::{Number, Sign};
 use super::plane::ExactPlane;
 use super::point::ExactPoint;
@@ -93,6 +94,86 @@ pub fn cmp_angle<N: Number>(a: &[N; 2], b: &[N; 2]) -> Ordering {
         let turn = a[0].mul(&b[1]).cmp(&a[1].mul(&b[0]));
         turn.reverse()
     })
+}
+
+/// The sign of `q − p` for exact numbers whose correctly rounded f64 are
+/// `p_approx` and `q_approx`, filtered: rounding is monotone, so rounded
+/// values that differ are ordered as the exact ones.
+pub fn sign_of_difference<N: Number>((p, p_approx): (&N, f64), (q, q_approx): (&N, f64)) -> Sign {
+    decide(
+        || {
+            if q_approx > p_approx {
+                Some(Sign::Positive)
+            } else if q_approx < p_approx {
+                Some(Sign::Negative)
+            } else {
+                None
+            }
+        },
+        || Sign::of(q.cmp(p)),
+    )
+}
+
+/// A 2D point with its correctly rounded f64 coordinates.
+pub type Point2<'a, N> = (&'a [N; 2], [f64; 2]);
+
+/// [`cmp_angle`] of the directions `a₁ − a₀` and `b₁ − b₀` between 2D
+/// points, filtered: the same order, with the directions constructed
+/// exactly only when the f64 evaluation cannot prove it.
+pub fn cmp_angle_filtered<N: Number>(a: [Point2<'_, N>; 2], b: [Point2<'_, N>; 2]) -> Ordering {
+    let component = |d: &[Point2<'_, N>; 2], i: usize| {
+        sign_of_difference((&d[0].0[i], d[0].1[i]), (&d[1].0[i], d[1].1[i]))
+    };
+    let half = |d: &[Point2<'_, N>; 2]| match (component(d, 1), component(d, 0)) {
+        (Sign::Positive, _) | (Sign::Zero, Sign::Positive) => 0,
+        _ => 1,
+    };
+    half(&a).cmp(&half(&b)).then_with(|| {
+        let bounded = |d: &[Point2<'_, N>; 2], i: usize| {
+            Bounded::rounded(d[1].1[i]) - Bounded::rounded(d[0].1[i])
+        };
+        let exact = |d: &[Point2<'_, N>; 2]| [0, 1].map(|i| d[1].0[i].sub(&d[0].0[i]));
+        let turn = decide(
+            || (bounded(&a, 0) * bounded(&b, 1) - bounded(&a, 1) * bounded(&b, 0)).sign(),
+            || {
+                let (a, b) = (exact(&a), exact(&b));
+                Sign::of(a[0].mul(&b[1]).cmp(&a[1].mul(&b[0])))
+            },
+        );
+        match turn {
+            Sign::Positive => Ordering::Less,
+            Sign::Zero => Ordering::Equal,
+            Sign::Negative => Ordering::Greater,
+        }
+    })
+}
+
+/// The sign of twice the signed area of the closed polygon through
+/// `points` (in order), filtered: exact coordinates with their correctly
+/// rounded f64.
+pub fn area_sign_filtered<'a, N: Number>(
+    points: impl Iterator<Item = Point2<'a, N>> + Clone,
+) -> Sign {
+    let cyclic = || points.clone().zip(points.clone().cycle().skip(1));
+    decide(
+        || {
+            let zero = Bounded::exact(0.0);
+            cyclic()
+                .fold(zero, |acc, (p, q)| {
+                    let [px, py] = p.1.map(Bounded::rounded);
+                    let [qx, qy] = q.1.map(Bounded::rounded);
+                    acc + (px * qy - py * qx)
+                })
+                .sign()
+        },
+        || {
+            cyclic()
+                .fold(N::zero(), |acc, (p, q)| {
+                    acc.add(&p.0[0].mul(&q.0[1]).sub(&p.0[1].mul(&q.0[0])))
+                })
+                .sign()
+        },
+    )
 }
 
 /// Whether two closed 2D segments `p q` and `a b` share a point (exact).

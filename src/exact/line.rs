@@ -2,8 +2,9 @@
 
 use std::cmp::Ordering;
 
-use super::number::Number;
-use super::plane::ExactPlane;
+use super::filter::{Bounded, decide, dot3, rounded3};
+use super::number::{Number, Sign};
+use super::plane::{ApproxPlane, ExactPlane};
 use super::point::{ExactPoint, triple_point};
 
 /// The line where two non-parallel planes meet.
@@ -84,6 +85,54 @@ impl<N: Number> Line<N> {
         dot(&self.direction, &a.coords).cmp(&dot(&self.direction, &b.coords))
     }
 
+    /// [`Line::cmp_along`], filtered: `direction` is
+    /// `filter::bounded3(self.direction())` and `a_approx`, `b_approx` are
+    /// the points' `to_f64()`. The same answer ([`super::filter`]).
+    pub fn cmp_along_filtered(
+        &self,
+        direction: &[Bounded; 3],
+        (a, a_approx): (&ExactPoint<N>, [f64; 3]),
+        (b, b_approx): (&ExactPoint<N>, [f64; 3]),
+    ) -> Ordering {
+        let sign = decide(
+            || (dot3(direction, &rounded3(a_approx)) - dot3(direction, &rounded3(b_approx))).sign(),
+            || Sign::of(self.cmp_along(a, b)),
+        );
+        sign_to_ordering(sign)
+    }
+
+    /// The order along the line of its point `p` and its crossing with
+    /// `plane`, without constructing the crossing: `Less` when `p` comes
+    /// first, `Equal` when `p` lies on the plane; None when the plane is
+    /// parallel to the line (there is no crossing). Filtered as
+    /// [`Line::cmp_along_filtered`], with `approx` = [`ApproxPlane::of`]
+    /// the plane.
+    ///
+    /// Why it is exact: along `x(t) = x₀ + t·d`, the plane's value
+    /// `n·x(t) + e` grows at the rate `d·n` and is zero at the crossing
+    /// `t_c`, so its value at `p` is `(t_p − t_c)·(d·n)`.
+    pub fn cmp_crossing(
+        &self,
+        direction: &[Bounded; 3],
+        (plane, approx): (&ExactPlane<N>, &ApproxPlane),
+        (p, p_approx): (&ExactPoint<N>, [f64; 3]),
+    ) -> Option<Ordering> {
+        let rate = decide(
+            || dot3(direction, &approx.normal_bounded()).sign(),
+            || dot(&self.direction, &plane.normal()).sign(),
+        );
+        if rate == Sign::Zero {
+            return None;
+        }
+        let value = plane.side_filtered(approx, p, p_approx);
+        let before = if rate == Sign::Positive {
+            value
+        } else {
+            value.flip()
+        };
+        Some(sign_to_ordering(before))
+    }
+
     /// Whether two lines are the same set of points (directions parallel,
     /// in either sense, and a common point).
     pub fn coincides(&self, other: &Line<N>) -> bool {
@@ -91,5 +140,13 @@ impl<N: Number> Line<N> {
             .iter()
             .all(Number::is_zero)
             && other.contains(&self.point)
+    }
+}
+
+fn sign_to_ordering(sign: Sign) -> Ordering {
+    match sign {
+        Sign::Negative => Ordering::Less,
+        Sign::Zero => Ordering::Equal,
+        Sign::Positive => Ordering::Greater,
     }
 }

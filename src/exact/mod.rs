@@ -33,6 +33,7 @@
 //! assert_eq!(gable.side(&apex), Sign::Zero);
 //! ```
 
+pub mod filter;
 mod frame;
 mod line;
 mod number;
@@ -45,7 +46,10 @@ mod num_backend;
 #[cfg(feature = "rug")]
 mod rug_backend;
 
-pub use frame::{Frame, cmp_angle, inside_polygon, orient2d, segments_meet};
+pub use frame::{
+    Frame, Point2, area_sign_filtered, cmp_angle, cmp_angle_filtered, inside_polygon, orient2d,
+    segments_meet, sign_of_difference,
+};
 pub use line::Line;
 pub use number::{Number, Sign};
 pub use plane::{ApproxPlane, ExactPlane, Quantisation};

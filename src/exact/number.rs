@@ -89,6 +89,16 @@ pub trait Number: Clone + Eq + Ord + Hash + Debug + Display + Send + Sync + 'sta
     fn is_zero(&self) -> bool {
         self.sign() == Sign::Zero
     }
+
+    /// The point where `a·x + b·y + c·z + d = 0` for each of the three
+    /// rows `[a, b, c, d]`, by Cramer's rule, or None when its
+    /// determinant is zero. `rows` holds integers (a plane's canonical
+    /// coefficients), so a backend may compute the determinants in integer
+    /// arithmetic and reduce once per coordinate; the result is the same
+    /// exact point.
+    fn solve3(rows: [&[Self; 4]; 3]) -> Option<[Self; 3]> {
+        super::point::cramer(rows)
+    }
 }
 
 /// Rounds `±p / q` (p, q > 0 integers of `p_bits` and `q_bits` significant

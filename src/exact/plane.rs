@@ -16,8 +16,9 @@ pub struct ExactPlane<N> {
 }
 
 /// A plane's coefficients rounded to f64, for a filter in front of
-/// [`ExactPlane::contains`]: [`ApproxPlane::may_contain`] answers `false`
-/// only when the exact value at the point is provably non-zero.
+/// [`ExactPlane::side`]: [`ApproxPlane::side`] answers only when the
+/// exact value at the point is provably non-zero, and then with its sign
+/// ([`ExactPlane::side_filtered`] falls back to the exact test otherwise).
 ///
 /// The bound: every coefficient and coordinate is the correctly rounded
 /// f64 of the exact value (relative error at most `u = 2^-53`), and the
@@ -41,16 +42,33 @@ impl ApproxPlane {
         }
     }
 
-    /// Whether the point whose coordinates round to `p` may lie on the
-    /// plane: false only when it certainly does not.
-    pub fn may_contain(&self, p: [f64; 3]) -> bool {
+    /// The side of the plane the point whose coordinates round to `p`
+    /// lies on, when the bound proves it; None otherwise.
+    pub fn side(&self, p: [f64; 3]) -> Option<Sign> {
         let [a, b, c, d] = self.coefficients;
         let terms = [a * p[0], b * p[1], c * p[2], d];
         let value = terms[0] + terms[1] + terms[2] + terms[3];
         let magnitude: f64 = terms.iter().map(|t| t.abs()).sum();
         let tiny = (a.abs() + b.abs() + c.abs() + 1.0) * f64::powi(2.0, -1000);
         let bound = 4.0 * f64::EPSILON * magnitude + tiny;
-        !(value.is_finite() && bound.is_finite()) || value.abs() <= bound
+        if !(value.is_finite() && bound.is_finite()) || value.abs() <= bound {
+            None
+        } else if value > 0.0 {
+            Some(Sign::Positive)
+        } else {
+            Some(Sign::Negative)
+        }
+    }
+
+    /// The normal's f64 components, with their rounding bounds.
+    pub fn normal_bounded(&self) -> [super::filter::Bounded; 3] {
+        [0, 1, 2].map(|i| super::filter::Bounded::rounded(self.coefficients[i]))
+    }
+
+    /// Whether the point whose coordinates round to `p` may lie on the
+    /// plane: false only when it certainly does not.
+    pub fn may_contain(&self, p: [f64; 3]) -> bool {
+        self.side(p).is_none()
     }
 }
 
@@ -173,6 +191,28 @@ impl<N: Number> ExactPlane<N> {
     /// Whether `p` lies exactly on the plane.
     pub fn contains(&self, p: &ExactPoint<N>) -> bool {
         self.eval(p).is_zero()
+    }
+
+    /// [`ExactPlane::side`], filtered: `approx` is [`ApproxPlane::of`]
+    /// this plane and `p_approx` is `p.to_f64()`. The same answer, in f64
+    /// when the filter can prove it ([`super::filter`]).
+    pub fn side_filtered(
+        &self,
+        approx: &ApproxPlane,
+        p: &ExactPoint<N>,
+        p_approx: [f64; 3],
+    ) -> Sign {
+        super::filter::decide(|| approx.side(p_approx), || self.side(p))
+    }
+
+    /// [`ExactPlane::contains`], filtered as [`ExactPlane::side_filtered`].
+    pub fn contains_filtered(
+        &self,
+        approx: &ApproxPlane,
+        p: &ExactPoint<N>,
+        p_approx: [f64; 3],
+    ) -> bool {
+        self.side_filtered(approx, p, p_approx) == Sign::Zero
     }
 
     /// The coefficients rounded to f64, scaled so that the normal has unit length.

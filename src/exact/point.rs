@@ -38,17 +38,8 @@ pub(crate) fn det3<N: Number>(r: [[&N; 3]; 3]) -> N {
         .add(&r[0][2].mul(&minor(0, 1)))
 }
 
-/// The common point of three planes, or None when their normals are
-/// linearly dependent (two parallel planes, or three through one line).
-///
-/// The result does not depend on the order of the planes: it is the unique
-/// solution of the system, computed exactly by Cramer's rule.
-pub fn triple_point<N: Number>(
-    p: &ExactPlane<N>,
-    q: &ExactPlane<N>,
-    r: &ExactPlane<N>,
-) -> Option<ExactPoint<N>> {
-    let rows = [p, q, r].map(ExactPlane::coefficients);
+/// Cramer's rule for the 3 × 3 system of `rows` (see [`Number::solve3`]).
+pub(crate) fn cramer<N: Number>(rows: [&[N; 4]; 3]) -> Option<[N; 3]> {
     let m = |i: usize| [&rows[i][0], &rows[i][1], &rows[i][2]];
     let det = det3([m(0), m(1), m(2)]);
     if det.is_zero() {
@@ -63,7 +54,20 @@ pub fn triple_point<N: Number>(
         };
         det3([replaced(0), replaced(1), replaced(2)]).div(&det)
     };
-    Some(ExactPoint {
-        coords: [coordinate(0), coordinate(1), coordinate(2)],
-    })
+    Some([coordinate(0), coordinate(1), coordinate(2)])
+}
+
+/// The common point of three planes, or None when their normals are
+/// linearly dependent (two parallel planes, or three through one line).
+///
+/// The result does not depend on the order of the planes: it is the unique
+/// solution of the system, computed exactly by Cramer's rule.
+pub fn triple_point<N: Number>(
+    p: &ExactPlane<N>,
+    q: &ExactPlane<N>,
+    r: &ExactPlane<N>,
+) -> Option<ExactPoint<N>> {
+    let coords = N::solve3([p, q, r].map(ExactPlane::coefficients))?;
+    super::filter::note_construction();
+    Some(ExactPoint { coords })
 }

@@ -80,6 +80,38 @@ impl Number for RugRational {
         integer(Integer::from(self.0.numer().lcm_ref(other.0.numer())))
     }
 
+    fn solve3(rows: [&[Self; 4]; 3]) -> Option<[Self; 3]> {
+        if !rows
+            .iter()
+            .flat_map(|r| r.iter())
+            .all(|c| *c.0.denom() == 1)
+        {
+            return super::point::cramer(rows);
+        }
+        let int = |i: usize, j: usize| rows[i][j].0.numer();
+        // det of columns (c0, c1, c2) of the 3 × 4 integer matrix, the last
+        // column negated when it is used.
+        let det = |cols: [usize; 3]| {
+            let e = |i: usize, k: usize| int(i, cols[k]);
+            let minor = |i: usize, j: usize| {
+                Integer::from(e(1, i) * e(2, j)) - Integer::from(e(1, j) * e(2, i))
+            };
+            e(0, 0) * minor(1, 2) - e(0, 1) * minor(0, 2) + e(0, 2) * minor(0, 1)
+        };
+        let denominator = det([0, 1, 2]);
+        if denominator == 0 {
+            return None;
+        }
+        // Replacing column k by −d negates the determinant with d in its place.
+        let coordinate =
+            |cols: [usize; 3]| RugRational(Rational::from((-det(cols), denominator.clone())));
+        Some([
+            coordinate([3, 1, 2]),
+            coordinate([0, 3, 2]),
+            coordinate([0, 1, 3]),
+        ])
+    }
+
     fn to_f64(&self) -> f64 {
         if self.is_zero() {
             return 0.0;

@@ -15,7 +15,10 @@
 
 use std::collections::HashMap;
 
-use crate::exact::{ExactPlane, ExactPoint, Frame, Number, Sign, det3, triple_point};
+use crate::exact::{
+    ApproxPlane, ExactPlane, ExactPoint, Frame, Number, Sign, area_sign_filtered, det3,
+    triple_point,
+};
 
 /// The outside of the box, as the cell beyond a box facet.
 pub(crate) const OUTSIDE: u32 = u32::MAX;
@@ -56,6 +59,8 @@ struct Edge {
 pub(super) struct Complex<N> {
     /// Its planes (the caller's indices).
     pub planes: Vec<ExactPlane<N>>,
+    /// Each plane rounded, for the filters.
+    approx_planes: Vec<ApproxPlane>,
     /// Its vertices.
     pub points: Vec<ExactPoint<N>>,
     /// Each vertex rounded to f64.
@@ -78,6 +83,7 @@ impl<N: Number> Complex<N> {
     /// [`crate::exact::ExactBox::planes`] orders them) among `planes`.
     pub fn new(planes: Vec<ExactPlane<N>>, boxes: [u32; 6], corners: [[N; 3]; 2]) -> Self {
         let mut complex = Complex {
+            approx_planes: planes.iter().map(ApproxPlane::of).collect(),
             planes,
             points: Vec::new(),
             approx: Vec::new(),
@@ -245,14 +251,19 @@ impl<N: Number> Complex<N> {
         section
     }
 
+    /// The side of plane `p` vertex `v` lies on (exact, filtered).
+    fn side(&self, p: u32, v: u32) -> Sign {
+        let (p, v) = (p as usize, v as usize);
+        self.planes[p].side_filtered(&self.approx_planes[p], &self.points[v], self.approx[v])
+    }
+
     /// Whether cell `c` lies on the positive side of plane `p` (all its
     /// vertices on it or beyond, exactly).
     pub fn positive_side(&self, c: u32, p: u32) -> bool {
-        let plane = &self.planes[p as usize];
         let sides: Vec<Sign> = self
             .cell_vertices(c)
             .iter()
-            .map(|&v| plane.side(&self.points[v as usize]))
+            .map(|&v| self.side(p, v))
             .collect();
         sides.contains(&Sign::Positive) && !sides.contains(&Sign::Negative)
     }
@@ -260,11 +271,10 @@ impl<N: Number> Complex<N> {
     /// Splits cell `c` by plane `p` when the plane crosses its interior;
     /// returns whether it did.
     pub fn split(&mut self, c: u32, p: u32) -> bool {
-        let plane = self.planes[p as usize].clone();
         let mut side: HashMap<u32, Sign> = self
             .cell_vertices(c)
             .into_iter()
-            .map(|v| (v, plane.side(&self.points[v as usize])))
+            .map(|v| (v, self.side(p, v)))
             .collect();
         let has = |s: Sign| side.values().any(|&x| x == s);
         if !(has(Sign::Negative) && has(Sign::Positive)) {
@@ -420,12 +430,15 @@ impl<N: Number> Complex<N> {
             (previous, current) = (current, onward);
         }
         let frame = Frame::of(&self.planes[p as usize]);
-        let at = |v: u32| frame.project_point(&self.points[v as usize]);
-        let area = (0..ring.len()).fold(N::zero(), |acc, k| {
-            let (a, b) = (at(ring[k]), at(ring[(k + 1) % ring.len()]));
-            acc.add(&a[0].mul(&b[1]).sub(&a[1].mul(&b[0])))
-        });
-        if area.sign() == Sign::Negative {
+        let projected: Vec<([N; 2], [f64; 2])> = ring
+            .iter()
+            .map(|&v| {
+                let exact = frame.project_point(&self.points[v as usize]);
+                (exact, frame.project_f64(&self.approx[v as usize]))
+            })
+            .collect();
+        let area = area_sign_filtered(projected.iter().map(|(e, a)| (e, *a)));
+        if area == Sign::Negative {
             ring.reverse();
         }
         ring

@@ -36,6 +36,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::arrangement::{CandidateFace, CandidateId, Candidates, PlaneArrangement};
+use crate::exact::filter::{KernelCounts, bounded3, counted, credit};
 use crate::exact::{ApproxPlane, ExactBox, ExactPlane, ExactPoint, Frame, Line, Number};
 use crate::scaffold::{
     LineId, PlaneId, PlaneKind, PointId, Scaffold, ScaffoldEdge, ScaffoldError, ScaffoldInput,
@@ -95,10 +96,13 @@ pub fn partition_within<N: Number>(
     ExactBox::<N>::from_f64(bounding_box[0], bounding_box[1])
         .ok_or(ScaffoldError::BadBox(bounding_box))?;
     let parts = parts::parts(regions, &zone, bounding_box, params.box_margin);
-    let built: Vec<(Complex<N>, usize)> = parts
+    // Each part counts its kernel work where it runs (see `filter::counted`).
+    let (built, counts): (Vec<_>, Vec<KernelCounts>) = parts
         .par_iter()
-        .map(|part| build_part(input, part, &zone, deadline))
-        .collect::<Result<_, _>>()?;
+        .map(|part| counted(|| build_part(input, part, &zone, deadline)))
+        .unzip();
+    credit(counts.into_iter().sum());
+    let built: Vec<(Complex<N>, usize)> = built.into_iter().collect::<Result<_, _>>()?;
     let figures = PartitionFigures {
         parts: parts.len(),
         cells: built
@@ -339,20 +343,25 @@ impl<N: Number> Points<N> {
     /// then the exact test for the planes it cannot rule out).
     fn with_planes(self, planes: &[ExactPlane<N>]) -> Vec<ScaffoldVertex<N>> {
         let approx: Vec<ApproxPlane> = planes.iter().map(ApproxPlane::of).collect();
-        self.list
+        let (vertices, counts): (Vec<_>, Vec<KernelCounts>) = self
+            .list
             .into_par_iter()
             .map(|point| {
-                let f = point.to_f64();
-                let through = (0..planes.len())
-                    .filter(|&q| approx[q].may_contain(f) && planes[q].contains(&point))
-                    .map(|q| PlaneId(q as u32))
-                    .collect();
-                ScaffoldVertex {
-                    point,
-                    planes: through,
-                }
+                counted(|| {
+                    let f = point.to_f64();
+                    let through = (0..planes.len())
+                        .filter(|&q| planes[q].contains_filtered(&approx[q], &point, f))
+                        .map(|q| PlaneId(q as u32))
+                        .collect();
+                    ScaffoldVertex {
+                        point,
+                        planes: through,
+                    }
+                })
             })
-            .collect()
+            .unzip();
+        credit(counts.into_iter().sum());
+        vertices
     }
 }
 
@@ -416,20 +425,21 @@ fn edges_and_fans<N: Number>(
     }
     let mut edges = Vec::with_capacity(order.len());
     let mut fans = Vec::with_capacity(order.len());
+    let approx: HashMap<PointId, [f64; 3]> = order
+        .iter()
+        .flat_map(|&(u, v)| [u, v])
+        .map(|x| (x, vertices[x.index()].point.to_f64()))
+        .collect();
     for (l, segments) in on_line.iter_mut().enumerate() {
         let line = &lines[l].line;
-        let at = |x: PointId| &vertices[x.index()].point;
+        let direction = bounded3(line.direction());
+        let at = |x: PointId| (&vertices[x.index()].point, approx[&x]);
+        let cmp = |u: PointId, v: PointId| line.cmp_along_filtered(&direction, at(u), at(v));
         let mut ordered: Vec<[PointId; 2]> = segments
             .iter()
-            .map(|&(u, v)| {
-                if line.cmp_along(at(u), at(v)).is_lt() {
-                    [u, v]
-                } else {
-                    [v, u]
-                }
-            })
+            .map(|&(u, v)| if cmp(u, v).is_lt() { [u, v] } else { [v, u] })
             .collect();
-        ordered.sort_by(|a, b| line.cmp_along(at(a[0]), at(b[0])));
+        ordered.sort_by(|a, b| cmp(a[0], b[0]));
         lines[l].extent = Some([ordered[0][0], ordered[ordered.len() - 1][1]]);
         for ends in ordered {
             let mut fan = fan_of[&(ends[0].min(ends[1]), ends[0].max(ends[1]))].clone();

@@ -3,7 +3,8 @@
 use std::collections::{BTreeSet, HashMap};
 
 use super::*;
-use crate::exact::{BoxSide, ExactBox, Sign, triple_point};
+use crate::exact::filter::{Bounded, bounded3};
+use crate::exact::{ApproxPlane, BoxSide, ExactBox, Sign, triple_point};
 
 /// Builds the scaffold of `input` (for [`Extent::Local`], the partition's,
 /// whose candidates come with it from [`crate::partition::partition`]).
@@ -124,13 +125,19 @@ type LineKey<N> = ([N; 3], ExactPoint<N>);
 
 struct Builder<N> {
     planes: Vec<ExactPlane<N>>,
+    /// Each plane rounded, for the filters.
+    approx_planes: Vec<ApproxPlane>,
     kinds: Vec<PlaneKind>,
     regions: usize,
     bounding_box: [[f64; 3]; 2],
     exact_box: ExactBox<N>,
     vertices: Vec<ScaffoldVertex<N>>,
+    /// Each vertex rounded to f64.
+    approx_vertices: Vec<[f64; 3]>,
     vertex_ids: HashMap<ExactPoint<N>, PointId>,
     lines: Vec<ScaffoldLine<N>>,
+    /// Each line's direction rounded, with bounds.
+    directions: Vec<[Bounded; 3]>,
     line_ids: HashMap<LineKey<N>, LineId>,
     lines_of_plane: Vec<Vec<LineId>>,
 }
@@ -148,14 +155,17 @@ impl<N: Number> Builder<N> {
         }));
         let lines_of_plane = vec![Vec::new(); planes.len()];
         Builder {
+            approx_planes: planes.iter().map(ApproxPlane::of).collect(),
             planes,
             kinds,
             regions: input.planes.len(),
             bounding_box,
             exact_box,
             vertices: Vec::new(),
+            approx_vertices: Vec::new(),
             vertex_ids: HashMap::new(),
             lines: Vec::new(),
+            directions: Vec::new(),
             line_ids: HashMap::new(),
             lines_of_plane,
         }
@@ -167,6 +177,7 @@ impl<N: Number> Builder<N> {
         };
         let key = (canonical_direction(line.direction()), line.point().clone());
         let id = *self.line_ids.entry(key).or_insert_with(|| {
+            self.directions.push(bounded3(line.direction()));
             self.lines.push(ScaffoldLine {
                 line,
                 planes: Vec::new(),
@@ -196,11 +207,16 @@ impl<N: Number> Builder<N> {
             let second = ExactPoint {
                 coords: [beyond[0].clone(), beyond[1].clone(), beyond[2].clone()],
             };
+            let [first, second] = [line.line.point(), &second].map(|p| (p, p.to_f64()));
+            // The pairs that made the line contain it; the rest are tested.
+            let known = std::mem::take(&mut line.planes);
             line.planes = (0..self.planes.len() as u32)
                 .map(PlaneId)
                 .filter(|p| {
-                    let plane = &self.planes[p.index()];
-                    plane.contains(line.line.point()) && plane.contains(&second)
+                    let (plane, approx) = (&self.planes[p.index()], &self.approx_planes[p.index()]);
+                    known.contains(p)
+                        || (plane.contains_filtered(approx, first.0, first.1)
+                            && plane.contains_filtered(approx, second.0, second.1))
                 })
                 .collect();
             for p in &line.planes {
@@ -209,15 +225,26 @@ impl<N: Number> Builder<N> {
         }
     }
 
-    fn vertex(&mut self, point: ExactPoint<N>) -> PointId {
+    /// The vertex at `point`, added with every plane through it if new;
+    /// `known` are planes it was constructed on (not tested again).
+    fn vertex(&mut self, point: ExactPoint<N>, known: &[PlaneId]) -> PointId {
         if let Some(&id) = self.vertex_ids.get(&point) {
             return id;
         }
+        let approx = point.to_f64();
         let planes = (0..self.planes.len() as u32)
             .map(PlaneId)
-            .filter(|p| self.planes[p.index()].contains(&point))
+            .filter(|p| {
+                known.contains(p)
+                    || self.planes[p.index()].contains_filtered(
+                        &self.approx_planes[p.index()],
+                        &point,
+                        approx,
+                    )
+            })
             .collect();
         let id = PointId(self.vertices.len() as u32);
+        self.approx_vertices.push(approx);
         self.vertex_ids.insert(point.clone(), id);
         self.vertices.push(ScaffoldVertex { point, planes });
         id
@@ -263,7 +290,7 @@ impl<N: Number> Builder<N> {
                     }
                     let [p, q, r] = [a, b.index(), c.index()].map(|i| &self.planes[i]);
                     if let Some(point) = triple_point(p, q, r).filter(|x| self.inside_box(x)) {
-                        found.push(self.vertex(point));
+                        found.push(self.vertex(point, &[PlaneId(a as u32), b, c]));
                     }
                 }
             }
@@ -272,27 +299,57 @@ impl<N: Number> Builder<N> {
     }
 
     /// Box extent: every line between its first and last box crossing.
+    ///
+    /// Only those two crossings are constructed: along `x(t) = x₀ + t·d`,
+    /// the line enters the box at the largest parameter of the faces it
+    /// enters by and leaves at the smallest of those it leaves by (the box
+    /// planes are axis-aligned, so each parameter is `(bound − x₀[axis]) /
+    /// d[axis]`); a line parallel to an axis and outside its slab misses
+    /// the box, and one that only touches it gets no extent.
     fn box_extents(&mut self) {
         for l in 0..self.lines.len() {
             let line = self.lines[l].line.clone();
-            let [a, b] = line.planes();
-            let crossings: Vec<ExactPoint<N>> = (self.regions..self.planes.len())
-                .filter_map(|f| triple_point(a, b, &self.planes[f]))
-                .filter(|p| self.inside_box(p))
-                .collect();
-            let first = crossings
-                .iter()
-                .min_by(|p, q| line.cmp_along(p, q))
-                .cloned();
-            let last = crossings
-                .iter()
-                .max_by(|p, q| line.cmp_along(p, q))
-                .cloned();
-            if let (Some(first), Some(last)) = (first, last)
-                && first != last
-            {
-                self.lines[l].extent = Some([self.vertex(first), self.vertex(last)]);
+            let (d, origin) = (line.direction(), &line.point().coords);
+            let mut entry: Option<(N, usize)> = None;
+            let mut exit: Option<(N, usize)> = None;
+            let mut misses = false;
+            for axis in 0..3 {
+                let (low, high) = (&self.exact_box.min[axis], &self.exact_box.max[axis]);
+                if d[axis].is_zero() {
+                    misses |= &origin[axis] < low || &origin[axis] > high;
+                    continue;
+                }
+                let at = |bound: &N| bound.sub(&origin[axis]).div(&d[axis]);
+                // Box planes are x = min, x = max, then y, then z.
+                let (lower_face, upper_face) =
+                    (self.regions + 2 * axis, self.regions + 2 * axis + 1);
+                let ((enter, f_enter), (leave, f_leave)) = if d[axis].sign() == Sign::Positive {
+                    ((at(low), lower_face), (at(high), upper_face))
+                } else {
+                    ((at(high), upper_face), (at(low), lower_face))
+                };
+                if entry.as_ref().is_none_or(|(t, _)| &enter > t) {
+                    entry = Some((enter, f_enter));
+                }
+                if exit.as_ref().is_none_or(|(t, _)| &leave < t) {
+                    exit = Some((leave, f_leave));
+                }
             }
+            let (Some((t_in, f_in)), Some((t_out, f_out))) = (entry, exit) else {
+                continue;
+            };
+            if misses || t_in >= t_out {
+                continue;
+            }
+            let [a, b] = line.planes();
+            let crossing = |f: usize| triple_point(a, b, &self.planes[f]).expect("not parallel");
+            let (first, last) = (crossing(f_in), crossing(f_out));
+            let mut known = self.lines[l].planes.clone();
+            known.push(PlaneId(f_in as u32));
+            let first = self.vertex(first, &known);
+            *known.last_mut().expect("pushed") = PlaneId(f_out as u32);
+            let last = self.vertex(last, &known);
+            self.lines[l].extent = Some([first, last]);
         }
     }
 
@@ -323,14 +380,46 @@ impl<N: Number> Builder<N> {
         }
     }
 
-    /// Whether `p` (on the line) lies within the line's extent, ends included.
-    fn within(&self, l: LineId, p: &ExactPoint<N>) -> bool {
+    /// Whether vertex `v` (on the line) lies within the line's extent, ends included.
+    fn within(&self, l: LineId, v: PointId) -> bool {
         let line = &self.lines[l.index()];
         let Some([s, e]) = line.extent else {
             return false;
         };
-        let [s, e] = [s, e].map(|v| &self.vertices[v.index()].point);
-        line.line.cmp_along(s, p).is_le() && line.line.cmp_along(p, e).is_le()
+        let at = |v: PointId| {
+            (
+                &self.vertices[v.index()].point,
+                self.approx_vertices[v.index()],
+            )
+        };
+        let direction = &self.directions[l.index()];
+        line.line
+            .cmp_along_filtered(direction, at(s), at(v))
+            .is_le()
+            && line
+                .line
+                .cmp_along_filtered(direction, at(v), at(e))
+                .is_le()
+    }
+
+    /// Whether the crossing of line `l` with plane `c` lies within the
+    /// line's extent, ends included; None when the line has no extent or
+    /// the plane is parallel to it. The crossing is not constructed
+    /// ([`crate::exact::Line::cmp_crossing`]).
+    fn crossing_within(&self, l: LineId, c: PlaneId) -> Option<bool> {
+        let line = &self.lines[l.index()];
+        let plane = (&self.planes[c.index()], &self.approx_planes[c.index()]);
+        let direction = &self.directions[l.index()];
+        let at = |v: PointId| {
+            (
+                &self.vertices[v.index()].point,
+                self.approx_vertices[v.index()],
+            )
+        };
+        let [s, e] = line.extent?;
+        let start = line.line.cmp_crossing(direction, plane, at(s))?;
+        let end = line.line.cmp_crossing(direction, plane, at(e))?;
+        Some(start.is_le() && end.is_ge())
     }
 
     /// Adds every crossing of two lines of plane `a` within both extents.
@@ -353,12 +442,17 @@ impl<N: Number> Builder<N> {
                     other(&self.lines[l1.index()]),
                     other(&self.lines[l2.index()]),
                 );
-                let [pa, pb, pc] = [a, b, c].map(|p| &self.planes[p.index()]);
-                let Some(point) = triple_point(pa, pb, pc) else {
-                    continue;
-                };
-                if self.within(l1, &point) && self.within(l2, &point) {
-                    self.vertex(point);
+                // The crossing is that of l1 with c, and of l2 with b.
+                if self.crossing_within(l1, c) == Some(true)
+                    && self.crossing_within(l2, b) == Some(true)
+                {
+                    let [pa, pb, pc] = [a, b, c].map(|p| &self.planes[p.index()]);
+                    let point = triple_point(pa, pb, pc).expect("a plane crossing a line");
+                    let known: Vec<PlaneId> = [l1, l2]
+                        .iter()
+                        .flat_map(|l| self.lines[l.index()].planes.iter().copied())
+                        .collect();
+                    self.vertex(point, &known);
                 }
             }
         }
@@ -368,7 +462,7 @@ impl<N: Number> Builder<N> {
         let mut on_line: Vec<Vec<PointId>> = vec![Vec::new(); self.lines.len()];
         for v in 0..self.vertices.len() {
             for l in self.lines_through(PointId(v as u32)) {
-                if self.within(l, &self.vertices[v].point) {
+                if self.within(l, PointId(v as u32)) {
                     on_line[l.index()].push(PointId(v as u32));
                 }
             }
@@ -376,12 +470,14 @@ impl<N: Number> Builder<N> {
         let mut edges = Vec::new();
         for (l, mut points) in on_line.into_iter().enumerate() {
             let line = &self.lines[l].line;
-            let key = |v: &PointId| {
-                let p = &self.vertices[v.index()].point.coords;
-                let d = line.direction();
-                d[0].mul(&p[0]).add(&d[1].mul(&p[1])).add(&d[2].mul(&p[2]))
+            let at = |v: &PointId| {
+                (
+                    &self.vertices[v.index()].point,
+                    self.approx_vertices[v.index()],
+                )
             };
-            points.sort_by_cached_key(key);
+            let direction = &self.directions[l];
+            points.sort_by(|u, v| line.cmp_along_filtered(direction, at(u), at(v)));
             edges.extend(points.windows(2).map(|w| ScaffoldEdge {
                 ends: [w[0], w[1]],
                 line: LineId(l as u32),
