@@ -6,7 +6,8 @@
 
 use divan::Bencher;
 use divan::counter::ItemsCount;
-use structura::exact::{ExactPlane, ExactPoint, Line, Number, triple_point};
+use structura::exact::filter::{bounded3, counted};
+use structura::exact::{ApproxPlane, ExactPlane, ExactPoint, Line, Number, triple_point};
 
 fn main() {
     divan::main();
@@ -158,4 +159,55 @@ fn line_ordering_f64(bencher: Bencher) {
                 .filter(|w| along(&w[0]) < along(&w[1]))
                 .count()
         });
+}
+
+/// Side tests through the filter (`ExactPlane::side_filtered`): the planes
+/// and points rounded once, as the scaffold and the partition keep them.
+#[divan::bench]
+fn side_tests_filtered(bencher: Bencher) {
+    let p = exact_planes::<structura::exact::Rational>();
+    let approx: Vec<ApproxPlane> = p.iter().map(ApproxPlane::of).collect();
+    let q = probes(&p);
+    let rounded: Vec<[f64; 3]> = q.iter().map(ExactPoint::to_f64).collect();
+    let (_, counts) = counted(|| side_pass(&p, &approx, &q, &rounded));
+    eprintln!("side_tests_filtered: {counts:?}");
+    bencher
+        .counter(ItemsCount::new(q.len()))
+        .bench(|| side_pass(&p, &approx, &q, &rounded));
+}
+
+fn side_pass(
+    p: &[ExactPlane<structura::exact::Rational>],
+    approx: &[ApproxPlane],
+    q: &[ExactPoint<structura::exact::Rational>],
+    rounded: &[[f64; 3]],
+) -> usize {
+    (0..q.len())
+        .map(|i| {
+            let j = p.len() - 1 - i % p.len();
+            p[j].side_filtered(&approx[j], &q[i], rounded[i]) as u8 as usize
+        })
+        .sum()
+}
+
+/// Ordering along a line through the filter (`Line::cmp_along_filtered`).
+#[divan::bench]
+fn line_ordering_filtered(bencher: Bencher) {
+    let exact = exact_planes::<structura::exact::Rational>();
+    let (line, points) = on_line(&exact);
+    let direction = bounded3(line.direction());
+    let rounded: Vec<[f64; 3]> = points.iter().map(ExactPoint::to_f64).collect();
+    let pass = || {
+        (1..points.len())
+            .filter(|&k| {
+                let (a, b) = ((&points[k - 1], rounded[k - 1]), (&points[k], rounded[k]));
+                line.cmp_along_filtered(&direction, a, b).is_lt()
+            })
+            .count()
+    };
+    let (_, counts) = counted(pass);
+    eprintln!("line_ordering_filtered: {counts:?}");
+    bencher
+        .counter(ItemsCount::new(points.len() - 1))
+        .bench(pass);
 }

@@ -2,6 +2,10 @@
 //! their true planes as f64 fits (what segmentation hands on) and their
 //! dense meshes.
 //!
+//! The `_unfiltered` benches run the same code with the exact kernel's
+//! filters off (every predicate decided exactly), and `scaffold_box`
+//! prints the kernel's counters of each case.
+//!
 //! Run: `cargo bench --bench scaffold --all-features`; figures are recorded
 //! in docs/benchmarks.md.
 
@@ -13,7 +17,7 @@ use divan::Bencher;
 use structura::arrangement::arrange;
 use structura::coverage::coverage;
 use structura::exact::Rational;
-use structura::exact::filter::counted;
+use structura::exact::filter::{counted, set_filters};
 use structura::mesh::Point3;
 use structura::partition::partition;
 use structura::scaffold::{Extent, ScaffoldInput, ScaffoldParams, build_scaffold};
@@ -118,6 +122,40 @@ fn arrangement_box(bencher: Bencher, kind: &str) {
     let case = case(kind);
     let scaffold = build_scaffold(&case.input, &boxed()).unwrap();
     bencher.bench(|| arrange(&scaffold).faces.len());
+}
+
+/// The box scaffold with every predicate decided exactly (the filters off).
+#[divan::bench(args = KINDS)]
+fn scaffold_box_unfiltered(bencher: Bencher, kind: &str) {
+    let case = case(kind);
+    set_filters(false);
+    bencher.bench(|| build_scaffold(&case.input, &boxed()).unwrap().edges.len());
+    set_filters(true);
+}
+
+/// The box arrangements with the filters off.
+#[divan::bench(args = KINDS)]
+fn arrangement_box_unfiltered(bencher: Bencher, kind: &str) {
+    let case = case(kind);
+    let scaffold = build_scaffold(&case.input, &boxed()).unwrap();
+    set_filters(false);
+    bencher.bench(|| arrange(&scaffold).faces.len());
+    set_filters(true);
+}
+
+/// The partition with the filters off.
+#[divan::bench(args = KINDS)]
+fn partition_local_unfiltered(bencher: Bencher, kind: &str) {
+    let case = case(kind);
+    set_filters(false);
+    bencher.bench(|| {
+        partition(&case.input, &ScaffoldParams::default())
+            .unwrap()
+            .1
+            .faces
+            .len()
+    });
+    set_filters(true);
 }
 
 /// The default extent: the partition gives the scaffold and the candidates at once.

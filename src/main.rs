@@ -113,6 +113,11 @@ const EXIT_BAD_INPUT: u8 = 3;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // Every predicate decided exactly, for checking that results do not
+    // depend on the filters (docs/formats.md, the report's `kernel`).
+    if std::env::var_os("STRUCTURA_FILTERS").is_some_and(|v| v == "off") {
+        structura::exact::filter::set_filters(false);
+    }
     match cli.command {
         Command::Info { file, id, json } => info(file, id.as_deref(), json),
         Command::Synth(args) => cli::synth::run(*args),

@@ -7,11 +7,14 @@
 //! the default backend (rug). `make test` also runs this file in the
 //! pure-Rust build (`--no-default-features --features num-rational`), where
 //! the whole pipeline, selection and output included, runs on num-rational
-//! and must give the same text.
+//! and must give the same text. Every document is also recomputed with
+//! the exact kernel's filters off (`exact::filter::set_filters`), where
+//! every predicate is decided exactly: the text must not change.
 
 use std::path::{Path, PathBuf};
 
 use structura::exact::Number;
+use structura::exact::filter::set_filters;
 use structura::mesh::{TriangleMesh, load};
 use structura::params::Params;
 use structura::reference::{document, first_difference};
@@ -76,17 +79,39 @@ fn compare<N: Number>(name: &str, source: &str, mesh: &TriangleMesh) {
     }
 }
 
+/// Runs with the filters on hold it for reading, a run with them off for
+/// writing: so every comparison runs in the mode it names, while the
+/// tests run in parallel.
+static FILTERS: std::sync::RwLock<()> = std::sync::RwLock::new(());
+
 fn check(name: &str, input: Option<(String, TriangleMesh)>) {
     let Some((source, mesh)) = input else { return };
+    {
+        let _on = FILTERS.read().unwrap();
+        check_backends(name, &source, &mesh);
+    }
+    // The same documents with every predicate decided exactly.
+    let _off = FILTERS.write().unwrap();
+    set_filters(false);
+    let result =
+        std::panic::catch_unwind(|| compare::<structura::exact::Rational>(name, &source, &mesh));
+    set_filters(true);
+    if let Err(panic) = result {
+        eprintln!("{name}: with the filters off");
+        std::panic::resume_unwind(panic);
+    }
+}
+
+fn check_backends(name: &str, source: &str, mesh: &TriangleMesh) {
     if std::env::var_os("STRUCTURA_BLESS").is_some() {
         let text =
-            document::<structura::exact::Rational>(&source, &mesh, &Params::default()).unwrap();
+            document::<structura::exact::Rational>(source, mesh, &Params::default()).unwrap();
         structura::mesh::write_file_atomically(&stored(name), text.as_bytes()).unwrap();
     }
     #[cfg(feature = "rug")]
-    compare::<structura::exact::RugRational>(name, &source, &mesh);
+    compare::<structura::exact::RugRational>(name, source, mesh);
     #[cfg(feature = "num-rational")]
-    compare::<structura::exact::BigRational>(name, &source, &mesh);
+    compare::<structura::exact::BigRational>(name, source, mesh);
 }
 
 /// One test per reference document, so that they run in parallel.

@@ -2,7 +2,7 @@
 
 use std::cmp::Ordering;
 
-use super::filter::{Bounded, decide, dot3, rounded3};
+use super::filter::{Bounded, decide, dot3};
 use super::number::{Number, Sign};
 use super::plane::{ApproxPlane, ExactPlane};
 use super::point::{ExactPoint, triple_point};
@@ -95,7 +95,7 @@ impl<N: Number> Line<N> {
         (b, b_approx): (&ExactPoint<N>, [f64; 3]),
     ) -> Ordering {
         let sign = decide(
-            || (dot3(direction, &rounded3(a_approx)) - dot3(direction, &rounded3(b_approx))).sign(),
+            || along_sign(direction, a_approx, b_approx),
             || Sign::of(self.cmp_along(a, b)),
         );
         sign_to_ordering(sign)
@@ -140,6 +140,31 @@ impl<N: Number> Line<N> {
             .iter()
             .all(Number::is_zero)
             && other.contains(&self.point)
+    }
+}
+
+/// The sign of `d·a − d·b` from the rounded direction and points, when a
+/// static bound proves it. Each of the six products is off by at most
+/// about `3u` of its size (two rounded factors and the product) and the
+/// five sums add `5u` of the total, so the computed value is within
+/// `8u · Σ|products|` of the exact one; the bound takes `12u` (and 2^-1000
+/// for values below the normal range), as [`ApproxPlane::side`] does.
+fn along_sign(direction: &[Bounded; 3], a: [f64; 3], b: [f64; 3]) -> Option<Sign> {
+    let d = direction.map(|c| c.value);
+    let (da, db) = (
+        [0, 1, 2].map(|i| d[i] * a[i]),
+        [0, 1, 2].map(|i| d[i] * b[i]),
+    );
+    let value = (da[0] + da[1] + da[2]) - (db[0] + db[1] + db[2]);
+    let magnitude: f64 = da.iter().chain(&db).map(|t| t.abs()).sum();
+    let tiny = (d[0].abs() + d[1].abs() + d[2].abs() + 1.0) * f64::powi(2.0, -1000);
+    let bound = 6.0 * f64::EPSILON * magnitude + tiny;
+    if !(value.is_finite() && bound.is_finite()) || value.abs() <= bound {
+        None
+    } else if value > 0.0 {
+        Some(Sign::Positive)
+    } else {
+        Some(Sign::Negative)
     }
 }
 
