@@ -187,15 +187,7 @@ impl Bounded {
 
     /// The exact value's sign when the bound proves it.
     pub fn sign(self) -> Option<Sign> {
-        if !(self.value.is_finite() && self.error.is_finite()) {
-            None
-        } else if self.value > self.error {
-            Some(Sign::Positive)
-        } else if self.value < -self.error {
-            Some(Sign::Negative)
-        } else {
-            None
-        }
+        sign_beyond(self.value, self.error)
     }
 
     fn enlarged(value: f64, error: f64) -> Bounded {
@@ -227,6 +219,18 @@ impl std::ops::Mul for Bounded {
             + other.value.abs() * self.error
             + self.error * other.error;
         Bounded::enlarged(self.value * other.value, error)
+    }
+}
+
+/// The sign of `value` when it lies farther than `bound` from zero (both
+/// finite); None otherwise.
+pub(crate) fn sign_beyond(value: f64, bound: f64) -> Option<Sign> {
+    if !(value.is_finite() && bound.is_finite()) || value.abs() <= bound {
+        None
+    } else if value > 0.0 {
+        Some(Sign::Positive)
+    } else {
+        Some(Sign::Negative)
     }
 }
 

@@ -158,14 +158,7 @@ fn along_sign(direction: &[Bounded; 3], a: [f64; 3], b: [f64; 3]) -> Option<Sign
     let value = (da[0] + da[1] + da[2]) - (db[0] + db[1] + db[2]);
     let magnitude: f64 = da.iter().chain(&db).map(|t| t.abs()).sum();
     let tiny = (d[0].abs() + d[1].abs() + d[2].abs() + 1.0) * f64::powi(2.0, -1000);
-    let bound = 6.0 * f64::EPSILON * magnitude + tiny;
-    if !(value.is_finite() && bound.is_finite()) || value.abs() <= bound {
-        None
-    } else if value > 0.0 {
-        Some(Sign::Positive)
-    } else {
-        Some(Sign::Negative)
-    }
+    super::filter::sign_beyond(value, 6.0 * f64::EPSILON * magnitude + tiny)
 }
 
 fn sign_to_ordering(sign: Sign) -> Ordering {

@@ -50,14 +50,7 @@ impl ApproxPlane {
         let value = terms[0] + terms[1] + terms[2] + terms[3];
         let magnitude: f64 = terms.iter().map(|t| t.abs()).sum();
         let tiny = (a.abs() + b.abs() + c.abs() + 1.0) * f64::powi(2.0, -1000);
-        let bound = 4.0 * f64::EPSILON * magnitude + tiny;
-        if !(value.is_finite() && bound.is_finite()) || value.abs() <= bound {
-            None
-        } else if value > 0.0 {
-            Some(Sign::Positive)
-        } else {
-            Some(Sign::Negative)
-        }
+        super::filter::sign_beyond(value, 4.0 * f64::EPSILON * magnitude + tiny)
     }
 
     /// The normal's f64 components, with their rounding bounds.
