@@ -11,7 +11,7 @@ use proptest::prelude::*;
 use structura::exact::filter::{bounded3, counted};
 use structura::exact::{
     ApproxPlane, ExactPlane, ExactPoint, Line, Number, Rational, area_sign_filtered, cmp_angle,
-    cmp_angle_filtered, triple_point,
+    cmp_angle_filtered, sides, triple_point,
 };
 
 /// Planes as a fit gives them (f64 normals and offsets), sometimes a
@@ -137,7 +137,8 @@ proptest! {
                 let (p, q) = (&flat[window[k]], &flat[window[(k + 1) % 4]]);
                 acc.add(&p[0].mul(&q[1]).sub(&p[1].mul(&q[0])))
             });
-            let filtered = area_sign_filtered(window.iter().map(|&v| at(v)));
+            let corners: Vec<_> = window.iter().map(|&v| at(v)).collect();
+            let filtered = area_sign_filtered(sides(&corners));
             prop_assert_eq!(filtered, exact.sign());
         }
     }

@@ -96,6 +96,7 @@ pub fn arrange_within<N: Number>(
     deadline: Option<std::time::Instant>,
 ) -> Result<Candidates, ScaffoldError> {
     let edges_by_line = edges_by_line(scaffold);
+    let rounded: Vec<[f64; 3]> = scaffold.vertices.iter().map(|v| v.point.to_f64()).collect();
     let mut candidates = Candidates {
         faces: Vec::new(),
         fans: vec![Vec::new(); scaffold.edges.len()],
@@ -116,7 +117,7 @@ pub fn arrange_within<N: Number>(
             .iter()
             .flat_map(|l| edges_by_line[l.index()].iter().copied())
             .collect();
-        let traced = trace::PlaneGraph::new(scaffold, plane, &edges).faces();
+        let traced = trace::PlaneGraph::new(scaffold, &rounded, plane, &edges).faces();
         candidates.arrangements.push(traced.figures);
         for face in traced.faces {
             let id = CandidateId(candidates.faces.len() as u32);

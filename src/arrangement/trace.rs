@@ -1,7 +1,9 @@
 //! Face tracing in one plane's arrangement, with exact predicates only.
 
 use super::{CandidateFace, PlaneArrangement};
-use crate::exact::{Frame, Number, Sign, area_sign_filtered, cmp_angle_filtered};
+use crate::exact::{
+    Frame, Number, Sign, angle_half_filtered, area_sign_filtered, cmp_turn_filtered,
+};
 use crate::scaffold::{EdgeId, PlaneId, PointId, Scaffold};
 
 /// One plane's edges as a half-edge graph: half-edge `2k` runs along local
@@ -36,7 +38,14 @@ pub(super) struct Traced {
 }
 
 impl<N: Number> PlaneGraph<N> {
-    pub fn new(scaffold: &Scaffold<N>, plane: PlaneId, edges: &[EdgeId]) -> Self {
+    /// The graph of `edges` on `plane`; `rounded` holds every scaffold
+    /// vertex rounded to f64 (`ExactPoint::to_f64`).
+    pub fn new(
+        scaffold: &Scaffold<N>,
+        rounded: &[[f64; 3]],
+        plane: PlaneId,
+        edges: &[EdgeId],
+    ) -> Self {
         let frame = Frame::of(&scaffold.planes[plane.index()]);
         let mut local = std::collections::HashMap::new();
         let mut points = Vec::new();
@@ -54,9 +63,9 @@ impl<N: Number> PlaneGraph<N> {
             .iter()
             .map(|v| frame.project_point(&scaffold.vertices[v.index()].point))
             .collect();
-        let approx = coords
+        let approx = points
             .iter()
-            .map(|c| c.clone().map(|x| x.to_f64()))
+            .map(|v| frame.project_f64(&rounded[v.index()]))
             .collect();
         let mut graph = PlaneGraph {
             plane,
@@ -96,9 +105,16 @@ impl<N: Number> PlaneGraph<N> {
         for h in 0..2 * self.edges.len() {
             around[self.origin(h)].push(h);
         }
+        // The half of the turn of each half-edge once, then the turns.
+        let half: Vec<u8> = (0..2 * self.edges.len())
+            .map(|h| angle_half_filtered(self.ends_of(h)))
+            .collect();
         for list in &mut around {
             list.sort_by(|&a, &b| {
-                cmp_angle_filtered(self.ends_of(a), self.ends_of(b)).then(a.cmp(&b))
+                half[a]
+                    .cmp(&half[b])
+                    .then_with(|| cmp_turn_filtered(self.ends_of(a), self.ends_of(b)))
+                    .then(a.cmp(&b))
             });
         }
         let mut slot = vec![0; 2 * self.edges.len()];
@@ -139,8 +155,30 @@ impl<N: Number> PlaneGraph<N> {
     }
 
     /// The sign of the area enclosed by a closed walk of half-edges (filtered).
+    ///
+    /// An edge the walk runs along both ways adds nothing (`p × q + q × p
+    /// = 0`), so only the others are summed, and a walk of such edges
+    /// alone (a tree of edges) has area zero without any arithmetic.
     fn area_sign(&self, walk: &[usize]) -> Sign {
-        area_sign_filtered(walk.iter().map(|&h| self.at(self.origin(h))))
+        let mut both_ways: Vec<usize> = walk.iter().map(|&h| h / 2).collect();
+        both_ways.sort_unstable();
+        let twice: Vec<usize> = both_ways
+            .windows(2)
+            .filter(|w| w[0] == w[1])
+            .map(|w| w[0])
+            .collect();
+        let once: Vec<usize> = walk
+            .iter()
+            .copied()
+            .filter(|h| twice.binary_search(&(h / 2)).is_err())
+            .collect();
+        if once.is_empty() {
+            return Sign::Zero;
+        }
+        area_sign_filtered(once.iter().map(|&h| {
+            let [p, q] = self.ends_of(h);
+            (p, q)
+        }))
     }
 
     /// Twice the signed area enclosed by a closed walk of half-edges.

@@ -121,59 +121,85 @@ pub type Point2<'a, N> = (&'a [N; 2], [f64; 2]);
 /// points, filtered: the same order, with the directions constructed
 /// exactly only when the f64 evaluation cannot prove it.
 pub fn cmp_angle_filtered<N: Number>(a: [Point2<'_, N>; 2], b: [Point2<'_, N>; 2]) -> Ordering {
-    let component = |d: &[Point2<'_, N>; 2], i: usize| {
-        sign_of_difference((&d[0].0[i], d[0].1[i]), (&d[1].0[i], d[1].1[i]))
-    };
-    let half = |d: &[Point2<'_, N>; 2]| match (component(d, 1), component(d, 0)) {
-        (Sign::Positive, _) | (Sign::Zero, Sign::Positive) => 0,
-        _ => 1,
-    };
-    half(&a).cmp(&half(&b)).then_with(|| {
-        let bounded = |d: &[Point2<'_, N>; 2], i: usize| {
-            Bounded::rounded(d[1].1[i]) - Bounded::rounded(d[0].1[i])
-        };
-        let exact = |d: &[Point2<'_, N>; 2]| [0, 1].map(|i| d[1].0[i].sub(&d[0].0[i]));
-        let turn = decide(
-            || (bounded(&a, 0) * bounded(&b, 1) - bounded(&a, 1) * bounded(&b, 0)).sign(),
-            || {
-                let (a, b) = (exact(&a), exact(&b));
-                Sign::of(a[0].mul(&b[1]).cmp(&a[1].mul(&b[0])))
-            },
-        );
-        match turn {
-            Sign::Positive => Ordering::Less,
-            Sign::Zero => Ordering::Equal,
-            Sign::Negative => Ordering::Greater,
-        }
-    })
+    angle_half_filtered(a)
+        .cmp(&angle_half_filtered(b))
+        .then_with(|| cmp_turn_filtered(a, b))
 }
 
-/// The sign of twice the signed area of the closed polygon through
-/// `points` (in order), filtered: exact coordinates with their correctly
-/// rounded f64.
-pub fn area_sign_filtered<'a, N: Number>(
-    points: impl Iterator<Item = Point2<'a, N>> + Clone,
+/// Which half of the turn the direction `d₁ − d₀` lies in, as
+/// [`cmp_angle`] splits it: 0 for angles in `[0, π)`, 1 for `[π, 2π)`
+/// (filtered). [`cmp_angle_filtered`] is the order of this, then of
+/// [`cmp_turn_filtered`]; a caller sorting many directions can compute it
+/// once per direction.
+pub fn angle_half_filtered<N: Number>(d: [Point2<'_, N>; 2]) -> u8 {
+    let component = |i: usize| sign_of_difference((&d[0].0[i], d[0].1[i]), (&d[1].0[i], d[1].1[i]));
+    match component(1) {
+        Sign::Positive => 0,
+        Sign::Negative => 1,
+        Sign::Zero if component(0) == Sign::Positive => 0,
+        Sign::Zero => 1,
+    }
+}
+
+/// The order of two directions in the same half of the turn (see
+/// [`angle_half_filtered`]): `Less` when `b` is counter-clockwise of `a`.
+pub fn cmp_turn_filtered<N: Number>(a: [Point2<'_, N>; 2], b: [Point2<'_, N>; 2]) -> Ordering {
+    let bounded = |d: &[Point2<'_, N>; 2], i: usize| {
+        Bounded::rounded(d[1].1[i]) - Bounded::rounded(d[0].1[i])
+    };
+    let exact = |d: &[Point2<'_, N>; 2]| [0, 1].map(|i| d[1].0[i].sub(&d[0].0[i]));
+    let turn = decide(
+        || (bounded(&a, 0) * bounded(&b, 1) - bounded(&a, 1) * bounded(&b, 0)).sign(),
+        || {
+            let (a, b) = (exact(&a), exact(&b));
+            Sign::of(a[0].mul(&b[1]).cmp(&a[1].mul(&b[0])))
+        },
+    );
+    match turn {
+        Sign::Positive => Ordering::Less,
+        Sign::Zero => Ordering::Equal,
+        Sign::Negative => Ordering::Greater,
+    }
+}
+
+/// The sign of twice the signed area enclosed by closed chains of 2D
+/// segments `(p, q)` (a polygon's sides in order, or any set of closed
+/// walks), `Σ p × q`, filtered: exact coordinates with their correctly
+/// rounded f64. (The f64 sum is taken about the first segment's start,
+/// so that the bound scales with the chains' size rather than their
+/// distance from the origin; for closed chains the sum is the same.)
+pub fn area_sign_filtered<'a, N: Number + 'a>(
+    segments: impl Iterator<Item = (Point2<'a, N>, Point2<'a, N>)> + Clone,
 ) -> Sign {
-    let cyclic = || points.clone().zip(points.clone().cycle().skip(1));
     decide(
         || {
-            let zero = Bounded::exact(0.0);
-            cyclic()
-                .fold(zero, |acc, (p, q)| {
-                    let [px, py] = p.1.map(Bounded::rounded);
-                    let [qx, qy] = q.1.map(Bounded::rounded);
+            let origin = segments.clone().next()?.0.1.map(Bounded::rounded);
+            let local = |p: [f64; 2]| [0, 1].map(|i| Bounded::rounded(p[i]) - origin[i]);
+            segments
+                .clone()
+                .fold(Bounded::exact(0.0), |acc, (p, q)| {
+                    let ([px, py], [qx, qy]) = (local(p.1), local(q.1));
                     acc + (px * qy - py * qx)
                 })
                 .sign()
         },
         || {
-            cyclic()
+            segments
+                .clone()
                 .fold(N::zero(), |acc, (p, q)| {
                     acc.add(&p.0[0].mul(&q.0[1]).sub(&p.0[1].mul(&q.0[0])))
                 })
                 .sign()
         },
     )
+}
+
+/// The sides of the closed polygon through `points`, for
+/// [`area_sign_filtered`].
+pub fn sides<'a, N: Number>(
+    points: &'a [Point2<'a, N>],
+) -> impl Iterator<Item = (Point2<'a, N>, Point2<'a, N>)> + Clone + 'a {
+    (0..points.len()).map(move |k| (points[k], points[(k + 1) % points.len()]))
 }
 
 /// Whether two closed 2D segments `p q` and `a b` share a point (exact).

@@ -117,10 +117,7 @@ impl<N: Number> Line<N> {
         (plane, approx): (&ExactPlane<N>, &ApproxPlane),
         (p, p_approx): (&ExactPoint<N>, [f64; 3]),
     ) -> Option<Ordering> {
-        let rate = decide(
-            || dot3(direction, &approx.normal_bounded()).sign(),
-            || dot(&self.direction, &plane.normal()).sign(),
-        );
+        let rate = self.rate(direction, (plane, approx));
         if rate == Sign::Zero {
             return None;
         }
@@ -131,6 +128,24 @@ impl<N: Number> Line<N> {
             value.flip()
         };
         Some(sign_to_ordering(before))
+    }
+
+    /// Whether `plane` crosses the line (is not parallel to it), filtered
+    /// as [`Line::cmp_crossing`].
+    pub fn crosses(&self, direction: &[Bounded; 3], plane: (&ExactPlane<N>, &ApproxPlane)) -> bool {
+        self.rate(direction, plane) != Sign::Zero
+    }
+
+    /// The sign of `d·n`: how the plane's value changes along the line.
+    fn rate(
+        &self,
+        direction: &[Bounded; 3],
+        (plane, approx): (&ExactPlane<N>, &ApproxPlane),
+    ) -> Sign {
+        decide(
+            || dot3(direction, &approx.normal_bounded()).sign(),
+            || dot(&self.direction, &plane.normal()).sign(),
+        )
     }
 
     /// Whether two lines are the same set of points (directions parallel,

@@ -47,10 +47,11 @@ mod num_backend;
 mod rug_backend;
 
 pub use frame::{
-    Frame, Point2, area_sign_filtered, cmp_angle, cmp_angle_filtered, inside_polygon, orient2d,
-    segments_meet, sign_of_difference,
+    Frame, Point2, angle_half_filtered, area_sign_filtered, cmp_angle, cmp_angle_filtered,
+    cmp_turn_filtered, inside_polygon, orient2d, segments_meet, sides, sign_of_difference,
 };
 pub use line::Line;
+pub(crate) use line::cross;
 pub use number::{Number, Sign};
 pub use plane::{ApproxPlane, ExactPlane, Quantisation};
 pub(crate) use point::det3;

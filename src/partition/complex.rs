@@ -437,7 +437,9 @@ impl<N: Number> Complex<N> {
                 (exact, frame.project_f64(&self.approx[v as usize]))
             })
             .collect();
-        let area = area_sign_filtered(projected.iter().map(|(e, a)| (e, *a)));
+        let corners: Vec<crate::exact::Point2<'_, N>> =
+            projected.iter().map(|(e, a)| (e, *a)).collect();
+        let area = area_sign_filtered(crate::exact::sides(&corners));
         if area == Sign::Negative {
             ring.reverse();
         }

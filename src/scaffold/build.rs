@@ -1,5 +1,6 @@
 //! Construction of the scaffold, in numbered steps (see the module docs).
 
+use std::cmp::Ordering;
 use std::collections::{BTreeSet, HashMap};
 
 use super::*;
@@ -135,6 +136,11 @@ struct Builder<N> {
     /// Each vertex rounded to f64.
     approx_vertices: Vec<[f64; 3]>,
     vertex_ids: HashMap<ExactPoint<N>, PointId>,
+    /// Every triple of planes through a vertex (ascending), so that a
+    /// crossing found again from other lines is not constructed again.
+    vertex_of_triple: HashMap<[PlaneId; 3], PointId>,
+    /// `parallel[a][b]`: whether planes a and b have parallel normals.
+    parallel: Vec<Vec<bool>>,
     lines: Vec<ScaffoldLine<N>>,
     /// Each line's direction rounded, with bounds.
     directions: Vec<[Bounded; 3]>,
@@ -154,6 +160,19 @@ impl<N: Number> Builder<N> {
             upper: f % 2 == 1,
         }));
         let lines_of_plane = vec![Vec::new(); planes.len()];
+        let parallel = planes
+            .iter()
+            .map(|p| {
+                planes
+                    .iter()
+                    .map(|q| {
+                        crate::exact::cross(&p.normal(), &q.normal())
+                            .iter()
+                            .all(Number::is_zero)
+                    })
+                    .collect()
+            })
+            .collect();
         Builder {
             approx_planes: planes.iter().map(ApproxPlane::of).collect(),
             planes,
@@ -164,6 +183,8 @@ impl<N: Number> Builder<N> {
             vertices: Vec::new(),
             approx_vertices: Vec::new(),
             vertex_ids: HashMap::new(),
+            vertex_of_triple: HashMap::new(),
+            parallel,
             lines: Vec::new(),
             directions: Vec::new(),
             line_ids: HashMap::new(),
@@ -246,8 +267,46 @@ impl<N: Number> Builder<N> {
         let id = PointId(self.vertices.len() as u32);
         self.approx_vertices.push(approx);
         self.vertex_ids.insert(point.clone(), id);
+        let planes: Vec<PlaneId> = planes;
+        for (i, &p) in planes.iter().enumerate() {
+            for (j, &q) in planes.iter().enumerate().skip(i + 1) {
+                for &r in &planes[j + 1..] {
+                    self.vertex_of_triple.insert([p, q, r], id);
+                }
+            }
+        }
         self.vertices.push(ScaffoldVertex { point, planes });
         id
+    }
+
+    /// The vertex where planes `triple` meet (they must meet in one
+    /// point), constructed only when no vertex lies on all three: a
+    /// vertex records every plane through it, so it is the point of each
+    /// triple of them. `known` as for [`Builder::vertex`].
+    fn vertex_of(&mut self, triple: [PlaneId; 3], known: &[PlaneId]) -> PointId {
+        let mut key = triple;
+        key.sort_unstable();
+        if let Some(&id) = self.vertex_of_triple.get(&key) {
+            return id;
+        }
+        let [a, b, c] = triple.map(|p| &self.planes[p.index()]);
+        let point = triple_point(a, b, c).expect("three planes meeting in a point");
+        self.vertex(point, known)
+    }
+
+    /// Two planes of line `l` that are not parallel (those that made it).
+    fn pair_of(&self, l: usize) -> [PlaneId; 2] {
+        let planes = &self.lines[l].planes;
+        planes
+            .iter()
+            .enumerate()
+            .find_map(|(i, &a)| {
+                planes[i + 1..]
+                    .iter()
+                    .find(|b| !self.parallel[a.index()][b.index()])
+                    .map(|&b| [a, b])
+            })
+            .expect("a line lies on two planes that are not parallel")
     }
 
     /// The lines through vertex `v`: those whose planes all contain it.
@@ -341,14 +400,13 @@ impl<N: Number> Builder<N> {
             if misses || t_in >= t_out {
                 continue;
             }
-            let [a, b] = line.planes();
-            let crossing = |f: usize| triple_point(a, b, &self.planes[f]).expect("not parallel");
-            let (first, last) = (crossing(f_in), crossing(f_out));
+            // Two planes that make the line, and the face.
+            let [a, b] = self.pair_of(l);
             let mut known = self.lines[l].planes.clone();
             known.push(PlaneId(f_in as u32));
-            let first = self.vertex(first, &known);
+            let first = self.vertex_of([a, b, PlaneId(f_in as u32)], &known);
             *known.last_mut().expect("pushed") = PlaneId(f_out as u32);
-            let last = self.vertex(last, &known);
+            let last = self.vertex_of([a, b, PlaneId(f_out as u32)], &known);
             self.lines[l].extent = Some([first, last]);
         }
     }
@@ -386,6 +444,9 @@ impl<N: Number> Builder<N> {
         let Some([s, e]) = line.extent else {
             return false;
         };
+        if v == s || v == e {
+            return true;
+        }
         let at = |v: PointId| {
             (
                 &self.vertices[v.index()].point,
@@ -417,8 +478,17 @@ impl<N: Number> Builder<N> {
             )
         };
         let [s, e] = line.extent?;
-        let start = line.line.cmp_crossing(direction, plane, at(s))?;
-        let end = line.line.cmp_crossing(direction, plane, at(e))?;
+        // An end on the plane is the crossing (its planes are all recorded).
+        let order = |v: PointId| {
+            if self.vertices[v.index()].planes.contains(&c) {
+                line.line
+                    .crosses(direction, plane)
+                    .then_some(Ordering::Equal)
+            } else {
+                line.line.cmp_crossing(direction, plane, at(v))
+            }
+        };
+        let (start, end) = (order(s)?, order(e)?);
         Some(start.is_le() && end.is_ge())
     }
 
@@ -442,17 +512,18 @@ impl<N: Number> Builder<N> {
                     other(&self.lines[l1.index()]),
                     other(&self.lines[l2.index()]),
                 );
-                // The crossing is that of l1 with c, and of l2 with b.
-                if self.crossing_within(l1, c) == Some(true)
+                // The crossing is that of l1 with c, and of l2 with b; a
+                // plane b coincident with a (opposite sides of one wall)
+                // makes no point with them.
+                if !self.parallel[a.index()][b.index()]
+                    && self.crossing_within(l1, c) == Some(true)
                     && self.crossing_within(l2, b) == Some(true)
                 {
-                    let [pa, pb, pc] = [a, b, c].map(|p| &self.planes[p.index()]);
-                    let point = triple_point(pa, pb, pc).expect("a plane crossing a line");
                     let known: Vec<PlaneId> = [l1, l2]
                         .iter()
                         .flat_map(|l| self.lines[l.index()].planes.iter().copied())
                         .collect();
-                    self.vertex(point, &known);
+                    self.vertex_of([a, b, c], &known);
                 }
             }
         }
