@@ -65,6 +65,10 @@ pub(super) struct Complex<N> {
     pub points: Vec<ExactPoint<N>>,
     /// Each vertex rounded to f64.
     pub approx: Vec<[f64; 3]>,
+    /// Planes each vertex is known to lie on (those it was made from, and
+    /// those an exact test found), so that their side tests need no
+    /// arithmetic.
+    pub on: Vec<Vec<u32>>,
     point_ids: HashMap<ExactPoint<N>, u32>,
     /// Facets, alive or split.
     pub facets: Vec<Facet>,
@@ -87,6 +91,7 @@ impl<N: Number> Complex<N> {
             planes,
             points: Vec::new(),
             approx: Vec::new(),
+            on: Vec::new(),
             point_ids: HashMap::new(),
             facets: Vec::new(),
             cells: Vec::new(),
@@ -95,7 +100,13 @@ impl<N: Number> Complex<N> {
         let corner = |bits: usize| ExactPoint {
             coords: [0, 1, 2].map(|i| corners[(bits >> i) & 1][i].clone()),
         };
-        let ids: Vec<u32> = (0..8).map(|b| complex.point(corner(b))).collect();
+        // Corner `bits` lies on box face `2·axis + bit` of each axis.
+        let ids: Vec<u32> = (0..8)
+            .map(|b| {
+                let faces = [0, 1, 2].map(|axis| boxes[2 * axis + ((b >> axis) & 1)]);
+                complex.point(corner(b), &faces)
+            })
+            .collect();
         // Face `2·axis + upper` holds the corners whose bit `axis` is `upper`.
         let mut facets = Vec::new();
         for (f, &plane) in boxes.iter().enumerate() {
@@ -126,15 +137,24 @@ impl<N: Number> Complex<N> {
         complex
     }
 
-    /// The vertex at `p`, added if new.
-    fn point(&mut self, p: ExactPoint<N>) -> u32 {
-        if let Some(&id) = self.point_ids.get(&p) {
-            return id;
+    /// The vertex at `p`, added if new; it lies on the planes `on`.
+    fn point(&mut self, p: ExactPoint<N>, on: &[u32]) -> u32 {
+        let id = match self.point_ids.get(&p) {
+            Some(&id) => id,
+            None => {
+                let id = self.points.len() as u32;
+                self.approx.push(p.to_f64());
+                self.on.push(Vec::new());
+                self.point_ids.insert(p.clone(), id);
+                self.points.push(p);
+                id
+            }
+        };
+        for &plane in on {
+            if !self.on[id as usize].contains(&plane) {
+                self.on[id as usize].push(plane);
+            }
         }
-        let id = self.points.len() as u32;
-        self.approx.push(p.to_f64());
-        self.point_ids.insert(p.clone(), id);
-        self.points.push(p);
         id
     }
 
@@ -251,8 +271,11 @@ impl<N: Number> Complex<N> {
         section
     }
 
-    /// The side of plane `p` vertex `v` lies on (exact, filtered).
+    /// The side of plane `p` vertex `v` lies on (exact: known, or filtered).
     fn side(&self, p: u32, v: u32) -> Sign {
+        if self.on[v as usize].contains(&p) {
+            return Sign::Zero;
+        }
         let (p, v) = (p as usize, v as usize);
         self.planes[p].side_filtered(&self.approx_planes[p], &self.points[v], self.approx[v])
     }
@@ -276,6 +299,12 @@ impl<N: Number> Complex<N> {
             .into_iter()
             .map(|v| (v, self.side(p, v)))
             .collect();
+        // Remember the vertices found on the plane.
+        for (&v, &s) in &side {
+            if s == Sign::Zero && !self.on[v as usize].contains(&p) {
+                self.on[v as usize].push(p);
+            }
+        }
         let has = |s: Sign| side.values().any(|&x| x == s);
         if !(has(Sign::Negative) && has(Sign::Positive)) {
             return false;
@@ -337,7 +366,7 @@ impl<N: Number> Complex<N> {
         let [a, b] = edge.line.map(|q| &self.planes[q as usize]);
         let point = triple_point(&self.planes[p as usize], a, b)
             .expect("a plane crossing an edge is not parallel to it");
-        let w = self.point(point);
+        let w = self.point(point, &[p, edge.line[0], edge.line[1]]);
         for &f in &edge.facets {
             let ring = &mut self.facets[f as usize].ring;
             let n = ring.len();

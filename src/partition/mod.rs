@@ -249,7 +249,9 @@ fn extract<N: Number>(
     facets.sort_unstable();
     let mut points = Points {
         list: Vec::new(),
+        approx: Vec::new(),
         ids: HashMap::new(),
+        on: Vec::new(),
     };
     let mut faces = Vec::with_capacity(facets.len());
     let mut first_cell = vec![0u32];
@@ -278,12 +280,21 @@ fn extract<N: Number>(
     for &(plane, k, f) in &facets {
         let complex = complexes[k];
         cells.push(complex.facets[f].cells.map(|x| x + first_cell[k]));
+        let part = &parts[k];
+        // A complex's plane as a global one: its region planes, then its box's six.
+        let global = |local: u32| match part.planes.get(local as usize) {
+            Some(&p) => PlaneId(p as u32),
+            None => PlaneId((regions + 6 * k + local as usize - part.planes.len()) as u32),
+        };
         let outer: Vec<PointId> = complex.facets[f]
             .ring
             .iter()
-            .map(|&v| points.id(&complex.points[v as usize]))
+            .map(|&v| {
+                let on = complex.on[v as usize].iter().map(|&l| global(l));
+                points.id(&complex.points[v as usize], complex.approx[v as usize], on)
+            })
             .collect();
-        let area = area(&planes[plane as usize], &outer, &points.list);
+        let area = area(&planes[plane as usize], &outer, &points.approx);
         faces.push(CandidateFace {
             plane: PlaneId(plane),
             outer,
@@ -291,8 +302,9 @@ fn extract<N: Number>(
             area,
         });
     }
+    let rounded = points.approx.clone();
     let vertices = points.with_planes(&planes);
-    let (lines, edges, fans) = edges_and_fans(&planes, &vertices, &faces);
+    let (lines, edges, fans) = edges_and_fans(&planes, &vertices, &rounded, &faces);
     let mut lines_of_plane = vec![Vec::new(); planes.len()];
     for (l, line) in lines.iter().enumerate() {
         for p in &line.planes {
@@ -322,35 +334,60 @@ fn extract<N: Number>(
     (scaffold, candidates)
 }
 
-/// Distinct exact points with global ids.
+/// Distinct exact points with global ids, and planes known to hold each.
 struct Points<N> {
     list: Vec<ExactPoint<N>>,
+    /// Each point rounded to f64.
+    approx: Vec<[f64; 3]>,
     ids: HashMap<ExactPoint<N>, PointId>,
+    on: Vec<Vec<PlaneId>>,
 }
 
 impl<N: Number> Points<N> {
-    fn id(&mut self, p: &ExactPoint<N>) -> PointId {
-        if let Some(&id) = self.ids.get(p) {
-            return id;
+    /// The id of `p` (rounded: `approx`), which lies on the planes `on`.
+    fn id(
+        &mut self,
+        p: &ExactPoint<N>,
+        approx: [f64; 3],
+        on: impl Iterator<Item = PlaneId>,
+    ) -> PointId {
+        let id = match self.ids.get(p) {
+            Some(&id) => id,
+            None => {
+                let id = PointId(self.list.len() as u32);
+                self.ids.insert(p.clone(), id);
+                self.list.push(p.clone());
+                self.approx.push(approx);
+                self.on.push(Vec::new());
+                id
+            }
+        };
+        let known = &mut self.on[id.index()];
+        for plane in on {
+            if !known.contains(&plane) {
+                known.push(plane);
+            }
         }
-        let id = PointId(self.list.len() as u32);
-        self.ids.insert(p.clone(), id);
-        self.list.push(p.clone());
         id
     }
 
-    /// The vertices, each with every plane through it (an f64 filter,
-    /// then the exact test for the planes it cannot rule out).
+    /// The vertices, each with every plane through it (the planes known
+    /// to hold it from the complexes; an f64 filter, then the exact test,
+    /// for the others).
     fn with_planes(self, planes: &[ExactPlane<N>]) -> Vec<ScaffoldVertex<N>> {
         let approx: Vec<ApproxPlane> = planes.iter().map(ApproxPlane::of).collect();
         let (vertices, counts): (Vec<_>, Vec<KernelCounts>) = self
             .list
             .into_par_iter()
-            .map(|point| {
+            .zip(self.approx)
+            .zip(self.on)
+            .map(|((point, f), on)| {
                 counted(|| {
-                    let f = point.to_f64();
                     let through = (0..planes.len())
-                        .filter(|&q| planes[q].contains_filtered(&approx[q], &point, f))
+                        .filter(|&q| {
+                            on.contains(&PlaneId(q as u32))
+                                || planes[q].contains_filtered(&approx[q], &point, f)
+                        })
                         .map(|q| PlaneId(q as u32))
                         .collect();
                     ScaffoldVertex {
@@ -366,9 +403,9 @@ impl<N: Number> Points<N> {
 }
 
 /// True 3D area of a ring on `plane` (f64, a score).
-fn area<N: Number>(plane: &ExactPlane<N>, ring: &[PointId], points: &[ExactPoint<N>]) -> f64 {
+fn area<N: Number>(plane: &ExactPlane<N>, ring: &[PointId], rounded: &[[f64; 3]]) -> f64 {
     let frame = Frame::of(plane);
-    let at = |v: &PointId| frame.project_f64(&points[v.index()].to_f64());
+    let at = |v: &PointId| frame.project_f64(&rounded[v.index()]);
     let twice: f64 = (0..ring.len())
         .map(|k| {
             let (p, q) = (at(&ring[k]), at(&ring[(k + 1) % ring.len()]));
@@ -386,10 +423,11 @@ type EdgesAndFans<N> = (
 
 /// The distinct lines of the candidates' edges (a line is the set of
 /// planes through both ends), the edges grouped by line in order along
-/// it, and each edge's fan.
+/// it, and each edge's fan (`rounded`: each vertex rounded to f64).
 fn edges_and_fans<N: Number>(
     planes: &[ExactPlane<N>],
     vertices: &[ScaffoldVertex<N>],
+    rounded: &[[f64; 3]],
     faces: &[CandidateFace],
 ) -> EdgesAndFans<N> {
     let mut fan_of: HashMap<(PointId, PointId), Vec<CandidateId>> = HashMap::new();
@@ -425,15 +463,10 @@ fn edges_and_fans<N: Number>(
     }
     let mut edges = Vec::with_capacity(order.len());
     let mut fans = Vec::with_capacity(order.len());
-    let approx: HashMap<PointId, [f64; 3]> = order
-        .iter()
-        .flat_map(|&(u, v)| [u, v])
-        .map(|x| (x, vertices[x.index()].point.to_f64()))
-        .collect();
     for (l, segments) in on_line.iter_mut().enumerate() {
         let line = &lines[l].line;
         let direction = bounded3(line.direction());
-        let at = |x: PointId| (&vertices[x.index()].point, approx[&x]);
+        let at = |x: PointId| (&vertices[x.index()].point, rounded[x.index()]);
         let cmp = |u: PointId, v: PointId| line.cmp_along_filtered(&direction, at(u), at(v));
         let mut ordered: Vec<[PointId; 2]> = segments
             .iter()

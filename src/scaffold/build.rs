@@ -253,7 +253,7 @@ impl<N: Number> Builder<N> {
             return id;
         }
         let approx = point.to_f64();
-        let planes = (0..self.planes.len() as u32)
+        let planes: Vec<PlaneId> = (0..self.planes.len() as u32)
             .map(PlaneId)
             .filter(|p| {
                 known.contains(p)
@@ -267,7 +267,6 @@ impl<N: Number> Builder<N> {
         let id = PointId(self.vertices.len() as u32);
         self.approx_vertices.push(approx);
         self.vertex_ids.insert(point.clone(), id);
-        let planes: Vec<PlaneId> = planes;
         for (i, &p) in planes.iter().enumerate() {
             for (j, &q) in planes.iter().enumerate().skip(i + 1) {
                 for &r in &planes[j + 1..] {
