@@ -89,7 +89,8 @@ fn easy3d(file: &str, importance: f64) -> Case {
         ..structura::params::Params::default()
     };
     let analysis = structura::structure::analyse(mesh, &params).unwrap();
-    let (input, source) = structura::simplify::scaffold_input(mesh, &analysis, &params).unwrap();
+    let (input, source, _) =
+        structura::simplify::concurrent_input(mesh, &analysis, &params).unwrap();
     let triangles = (0..input.planes.len())
         .map(|p| {
             let mut triangles = Vec::new();

@@ -232,26 +232,9 @@ pub fn simplify_with_progress(
     progress("exact scaffold");
     // What the exact kernel does, from the exact planes to the candidates.
     let mut kernel = KernelCounts::default();
-    let (mut input, source) = timed(&mut times.scaffold, || {
-        tally(&mut kernel, || scaffold_input(mesh, &analysis, params))
+    let (input, source, corners) = timed(&mut times.scaffold, || {
+        tally(&mut kernel, || concurrent_input(mesh, &analysis, params))
     })?;
-    let tolerance = params
-        .corners
-        .tolerance
-        .resolve(analysis.segmentation.mean_edge_length);
-    let corners = timed(&mut times.scaffold, || {
-        let regions: Vec<Option<([f64; 3], f64)>> =
-            source.faces.iter().map(|f| centroid(mesh, f)).collect();
-        tally(&mut kernel, || {
-            make_concurrent(
-                &mut input.planes,
-                &input.adjacency,
-                &regions,
-                tolerance,
-                params.corners.angle_degrees,
-            )
-        })
-    });
     let ground_added = source.ground.is_some();
     let terrain = source.terrain.clone();
     let (scaffold, candidates, partition) = match params.scaffold.extent {
@@ -334,6 +317,34 @@ pub fn simplify_with_progress(
         times,
         kernel,
     })
+}
+
+/// [`scaffold_input`] with near-concurrent corners made exactly
+/// concurrent ([`make_concurrent`], as [`Params::corners`] asks): the
+/// exact planes the scaffold or the partition of [`simplify`] receives.
+///
+/// # Errors
+/// As [`scaffold_input`].
+pub fn concurrent_input(
+    mesh: &TriangleMesh,
+    analysis: &Analysis,
+    params: &Params,
+) -> Result<(ScaffoldInput<Rational>, CoverageSource, CornerFigures), ScaffoldError> {
+    let (mut input, source) = scaffold_input(mesh, analysis, params)?;
+    let tolerance = params
+        .corners
+        .tolerance
+        .resolve(analysis.segmentation.mean_edge_length);
+    let regions: Vec<Option<([f64; 3], f64)>> =
+        source.faces.iter().map(|f| centroid(mesh, f)).collect();
+    let corners = make_concurrent(
+        &mut input.planes,
+        &input.adjacency,
+        &regions,
+        tolerance,
+        params.corners.angle_degrees,
+    );
+    Ok((input, source, corners))
 }
 
 /// Runs `work`, adding what the exact kernel counted to `total`.
