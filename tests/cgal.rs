@@ -28,7 +28,8 @@ use structura::scaffold::{
 };
 
 /// Builds `tests/cgal/NAME.cpp` once per test process (atomically, as
-/// several processes may race), or reuses a build newer than its source.
+/// several processes may race), or reuses a build newer than its source
+/// and the header the arrangement programs share.
 fn program(name: &str) -> PathBuf {
     static BUILT: Mutex<Vec<(String, PathBuf)>> = Mutex::new(Vec::new());
     let mut built = BUILT.lock().unwrap();
@@ -40,7 +41,10 @@ fn program(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     let binary = dir.join(name);
     let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
-    if modified(&binary).is_none() || modified(&binary) < modified(&source) {
+    // The programs share tests/cgal/plane_blocks.h.
+    let header = source.with_file_name("plane_blocks.h");
+    let inputs = modified(&source).max(modified(&header));
+    if modified(&binary).is_none() || modified(&binary) < inputs {
         let partial = dir.join(format!("{name}.{}.tmp", std::process::id()));
         let status = Command::new("g++")
             .args(["-std=c++17", "-O1"])

@@ -107,8 +107,10 @@ proptest! {
             Ok(())
         });
         checked?;
-        // Not every seed lets the filter decide (coefficients beyond f64 never do).
-        prop_assert!(counts.filtered + counts.exact > 0);
+        // Every side test above was counted once, decided in f64 or not
+        // (not every seed lets the filter decide: coefficients beyond f64 never do).
+        let sides = (planes.len() * points.len()) as u64;
+        prop_assert!(counts.filtered + counts.exact >= sides, "{:?}, {} side tests", counts, sides);
     }
 
     #[test]

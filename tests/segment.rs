@@ -259,7 +259,7 @@ fn every_kind_without_noise_planes_and_adjacency_are_recovered() {
 /// (measured 2026-12-16; 26 before them). Run with `--ignored`.
 /// Attempts to make it pass: docs/segmentation-notebook.md.
 #[test]
-#[ignore = "known failures on hip, chimney-dormer, l-hip, t-gable, twin and pair; see the doc comment"]
+#[ignore = "issue 19, open: 18 of 96 cases fail (docs/segmentation-notebook.md lists them)"]
 fn every_kind_planes_and_adjacency_are_recovered() {
     check_all(&KINDS, &[0, 1, 2, 3], &NOISES);
 }

@@ -222,7 +222,7 @@ fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
 /// prints them). Run with `--ignored`.
 /// Attempts to make it pass: docs/segmentation-notebook.md.
 #[test]
-#[ignore = "segmentation loses or splits small planes of several kinds (issue 5)"]
+#[ignore = "issue 19, open: 6 of 48 cases fail (t-hip, parapet, chimney-dormer; docs/segmentation-notebook.md)"]
 fn every_kinds_model_planes_correspond_one_to_one_to_the_true_planes() {
     let (_, planes) = simplify_every_case();
     let all: Vec<&String> = planes.iter().map(|(_, e)| e).collect();

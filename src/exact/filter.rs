@@ -244,11 +244,6 @@ pub fn bounded3<N: Number>(v: &[N; 3]) -> [Bounded; 3] {
     [0, 1, 2].map(|i| Bounded::of(&v[i]))
 }
 
-/// Coordinates already rounded to f64 (by [`Number::to_f64`]), with bounds.
-pub fn rounded3(v: [f64; 3]) -> [Bounded; 3] {
-    v.map(Bounded::rounded)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -57,12 +57,6 @@ impl ApproxPlane {
     pub fn normal_bounded(&self) -> [super::filter::Bounded; 3] {
         [0, 1, 2].map(|i| super::filter::Bounded::rounded(self.coefficients[i]))
     }
-
-    /// Whether the point whose coordinates round to `p` may lie on the
-    /// plane: false only when it certainly does not.
-    pub fn may_contain(&self, p: [f64; 3]) -> bool {
-        self.side(p).is_none()
-    }
 }
 
 /// Quantisation of fitted planes to a grid, so exact numbers stay small.

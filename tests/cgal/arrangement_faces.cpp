@@ -13,29 +13,12 @@
 // structura's candidates are put in the same form by tests/cgal.rs.
 // Build: g++ -std=c++17 -O1 arrangement_faces.cpp -o arrangement_faces -lgmp -lmpfr
 
-#include <CGAL/Arr_segment_traits_2.h>
-#include <CGAL/Arrangement_2.h>
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include "plane_blocks.h"
+
 #include <CGAL/Fraction_traits.h>
 
 #include <algorithm>
-#include <iostream>
 #include <sstream>
-#include <string>
-#include <vector>
-
-using K = CGAL::Exact_predicates_exact_constructions_kernel;
-using FT = K::FT;
-using ET = K::Exact_kernel::FT;
-using Point = K::Point_2;
-using Traits = CGAL::Arr_segment_traits_2<K>;
-using Arrangement = CGAL::Arrangement_2<Traits>;
-
-static FT read_number(std::istream& in) {
-  std::string text;
-  in >> text;
-  return FT(ET(text));
-}
 
 static std::string text_of(const FT& x) {
   ET e = CGAL::exact(x);
@@ -95,20 +78,8 @@ static std::vector<Point> ring_of(Arrangement::Ccb_halfedge_const_circulator sta
 }
 
 int main() {
-  std::string word;
-  std::size_t count;
-  while (std::cin >> word >> count) {
-    if (word != "plane") {
-      std::cerr << "expected 'plane', found " << word << '\n';
-      return 2;
-    }
-    std::vector<Traits::Curve_2> segments;
-    for (std::size_t i = 0; i < count; ++i) {
-      FT x1 = read_number(std::cin), y1 = read_number(std::cin), x2 = read_number(std::cin), y2 = read_number(std::cin);
-      segments.emplace_back(Point(x1, y1), Point(x2, y2));
-    }
-    Arrangement arrangement;
-    CGAL::insert(arrangement, segments.begin(), segments.end());
+  Arrangement arrangement;
+  while (read_plane(std::cin, arrangement)) {
     std::vector<std::string> faces;
     for (auto f = arrangement.faces_begin(); f != arrangement.faces_end(); ++f) {
       if (f->is_unbounded()) continue;
