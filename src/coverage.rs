@@ -83,7 +83,7 @@ pub fn coverage_with<N: Number>(
     mut triangles_of: impl FnMut(usize, &mut dyn FnMut([Point3; 3])),
 ) -> Vec<Coverage> {
     let regions = scaffold.region_count();
-    let positions: Vec<Point3> = scaffold.vertices.iter().map(|v| v.point.to_f64()).collect();
+    let positions: Vec<Point3> = scaffold.vertices.iter().map(|v| v.rounded).collect();
     let mut by_plane: Vec<Vec<usize>> = vec![Vec::new(); regions];
     for (i, face) in candidates.faces.iter().enumerate() {
         by_plane[face.plane.index()].push(i);

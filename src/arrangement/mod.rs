@@ -17,7 +17,10 @@ mod trace;
 
 use serde::Serialize;
 
+use rayon::prelude::*;
+
 use crate::exact::Number;
+use crate::exact::filter::{KernelCounts, counted, credit};
 use crate::scaffold::{EdgeId, PlaneId, PlaneKind, PointId, Scaffold, ScaffoldError};
 
 /// Index of a candidate face.
@@ -87,7 +90,9 @@ pub fn arrange<N: Number>(scaffold: &Scaffold<N>) -> Candidates {
 }
 
 /// As [`arrange`], giving up with [`ScaffoldError::TimeLimit`] once
-/// `deadline` has passed (checked before each plane's arrangement).
+/// `deadline` has passed (checked before each plane's arrangement). The
+/// planes' arrangements are built in parallel; the result does not depend
+/// on the number of threads.
 ///
 /// # Errors
 /// [`ScaffoldError::TimeLimit`].
@@ -96,7 +101,27 @@ pub fn arrange_within<N: Number>(
     deadline: Option<std::time::Instant>,
 ) -> Result<Candidates, ScaffoldError> {
     let edges_by_line = edges_by_line(scaffold);
-    let rounded: Vec<[f64; 3]> = scaffold.vertices.iter().map(|v| v.point.to_f64()).collect();
+    // Each region plane's arrangement on its own (in parallel), then the
+    // candidates numbered plane by plane, as a sequential run would.
+    let regions: Vec<PlaneId> = (0..scaffold.kinds.len())
+        .filter(|&p| matches!(scaffold.kinds[p], PlaneKind::Region(_)))
+        .map(|p| PlaneId(p as u32))
+        .collect();
+    let traced: Vec<(trace::Traced, KernelCounts)> = regions
+        .into_par_iter()
+        .map(|plane| {
+            if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+                return Err(ScaffoldError::TimeLimit);
+            }
+            let edges: Vec<EdgeId> = scaffold.lines_of_plane[plane.index()]
+                .iter()
+                .flat_map(|l| edges_by_line[l.index()].iter().copied())
+                .collect();
+            Ok(counted(|| {
+                trace::PlaneGraph::new(scaffold, plane, &edges).faces()
+            }))
+        })
+        .collect::<Result<_, _>>()?;
     let mut candidates = Candidates {
         faces: Vec::new(),
         fans: vec![Vec::new(); scaffold.edges.len()],
@@ -105,19 +130,8 @@ pub fn arrange_within<N: Number>(
         boundary_cells: Vec::new(),
         cell_count: 0,
     };
-    for (p, kind) in scaffold.kinds.iter().enumerate() {
-        if !matches!(kind, PlaneKind::Region(_)) {
-            continue;
-        }
-        if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
-            return Err(ScaffoldError::TimeLimit);
-        }
-        let plane = PlaneId(p as u32);
-        let edges: Vec<EdgeId> = scaffold.lines_of_plane[p]
-            .iter()
-            .flat_map(|l| edges_by_line[l.index()].iter().copied())
-            .collect();
-        let traced = trace::PlaneGraph::new(scaffold, &rounded, plane, &edges).faces();
+    for (traced, counts) in traced {
+        credit(counts);
         candidates.arrangements.push(traced.figures);
         for face in traced.faces {
             let id = CandidateId(candidates.faces.len() as u32);

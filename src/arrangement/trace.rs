@@ -38,14 +38,8 @@ pub(super) struct Traced {
 }
 
 impl<N: Number> PlaneGraph<N> {
-    /// The graph of `edges` on `plane`; `rounded` holds every scaffold
-    /// vertex rounded to f64 (`ExactPoint::to_f64`).
-    pub fn new(
-        scaffold: &Scaffold<N>,
-        rounded: &[[f64; 3]],
-        plane: PlaneId,
-        edges: &[EdgeId],
-    ) -> Self {
+    /// The graph of `edges` on `plane`.
+    pub fn new(scaffold: &Scaffold<N>, plane: PlaneId, edges: &[EdgeId]) -> Self {
         let frame = Frame::of(&scaffold.planes[plane.index()]);
         let mut local = std::collections::HashMap::new();
         let mut points = Vec::new();
@@ -65,7 +59,7 @@ impl<N: Number> PlaneGraph<N> {
             .collect();
         let approx = points
             .iter()
-            .map(|v| frame.project_f64(&rounded[v.index()]))
+            .map(|v| frame.project_f64(&scaffold.vertices[v.index()].rounded))
             .collect();
         let mut graph = PlaneGraph {
             plane,
@@ -329,6 +323,12 @@ impl<N: Number> PlaneGraph<N> {
 /// antenna or a bridge), dropping those edges: what is left are the walk's
 /// simple boundary pieces.
 fn split_at_twins(walk: Vec<usize>) -> Vec<Vec<usize>> {
+    let mut edges: Vec<usize> = walk.iter().map(|h| h / 2).collect();
+    edges.sort_unstable();
+    if edges.windows(2).all(|w| w[0] != w[1]) {
+        // The common case: a simple boundary.
+        return vec![walk];
+    }
     let mut pieces = Vec::new();
     let mut work = vec![walk];
     while let Some(walk) = work.pop() {

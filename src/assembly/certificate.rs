@@ -64,7 +64,7 @@ pub fn self_intersections<N: Number>(
         &corners,
         &supports,
         |v| &point(v).coords,
-        |v| point(v).to_f64(),
+        |v| scaffold.vertices[v as usize].rounded,
     )
 }
 

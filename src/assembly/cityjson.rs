@@ -255,7 +255,7 @@ impl BuildingModel {
             .collect();
         let positions: Vec<[f64; 3]> = order
             .iter()
-            .map(|v| scaffold.vertices[v.index()].point.to_f64())
+            .map(|v| scaffold.vertices[v.index()].rounded)
             .collect();
         let (components, _) = components(assembled);
         let surfaces = semantics(scaffold, assembled, &components, &positions, &index);

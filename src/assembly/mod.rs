@@ -113,7 +113,7 @@ impl Assembled {
         let (order, index) = self.used_points();
         let positions = order
             .iter()
-            .map(|v| scaffold.vertices[v.index()].point.to_f64())
+            .map(|v| scaffold.vertices[v.index()].rounded)
             .collect();
         let triangles = self
             .triangles
@@ -134,7 +134,7 @@ impl Assembled {
         let mut mesh = PolygonMesh {
             positions: order
                 .iter()
-                .map(|v| scaffold.vertices[v.index()].point.to_f64())
+                .map(|v| scaffold.vertices[v.index()].rounded)
                 .collect(),
             ..PolygonMesh::default()
         };

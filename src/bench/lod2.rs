@@ -176,7 +176,7 @@ pub fn model_planes(result: &Simplified) -> Vec<ModelPlane> {
                 .iter()
                 .filter(|q| q.plane.index() == index)
                 .flat_map(|q| q.outer.iter())
-                .map(|v| result.scaffold.vertices[v.index()].point.to_f64())
+                .map(|v| result.scaffold.vertices[v.index()].rounded)
                 .collect();
             let n = corners.len().max(1) as f64;
             let centroid = [0, 1, 2].map(|i| corners.iter().map(|c| c[i]).sum::<f64>() / n);

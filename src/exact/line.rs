@@ -10,8 +10,11 @@ use super::point::{ExactPoint, triple_point};
 /// The line where two non-parallel planes meet.
 ///
 /// Its direction is exactly the cross product of the two normals, and its
-/// point the foot of the perpendicular from the origin (the point of the two
-/// planes and the plane through the origin normal to the direction). Points
+/// point where it crosses the coordinate plane `x_k = 0` of the axis `k`
+/// of the direction's largest component (the first such axis on ties):
+/// a point that depends on the line only, whose coordinates are quotients
+/// by a 2 × 2 minor of the normals (smaller numbers than the foot of the
+/// perpendicular from the origin, whose denominator is `|d|²`). Points
 /// on it are not constructed here: the crossing of `line(a, b)` with a plane
 /// `c` is [`triple_point`]`(a, b, c)`.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -39,13 +42,18 @@ impl<N: Number> Line<N> {
         if direction.iter().all(Number::is_zero) {
             return None;
         }
-        let through_origin = ExactPlane::from_coefficients([
-            direction[0].clone(),
-            direction[1].clone(),
-            direction[2].clone(),
-            N::zero(),
-        ])?;
-        let point = triple_point(p, q, &through_origin)?;
+        let magnitude = |c: &N| {
+            if c.sign() == Sign::Negative {
+                c.neg()
+            } else {
+                c.clone()
+            }
+        };
+        let abs = direction.clone().map(|c| magnitude(&c));
+        let axis = (0..3).fold(0, |best, i| if abs[i] > abs[best] { i } else { best });
+        let mut unit = [N::zero(), N::zero(), N::zero(), N::zero()];
+        unit[axis] = N::from_i64(1);
+        let point = triple_point(p, q, &ExactPlane::from_coefficients(unit)?)?;
         Some(Line {
             planes: [p.clone(), q.clone()],
             direction,

@@ -51,7 +51,6 @@ pub use frame::{
     cmp_turn_filtered, inside_polygon, orient2d, segments_meet, sides, sign_of_difference,
 };
 pub use line::Line;
-pub(crate) use line::cross;
 pub use number::{Number, Sign};
 pub use plane::{ApproxPlane, ExactPlane, Quantisation};
 pub(crate) use point::det3;

@@ -202,6 +202,35 @@ impl<N: Number> ExactPlane<N> {
         self.side_filtered(approx, p, p_approx) == Sign::Zero
     }
 
+    /// Whether the normals of this plane and `other` are parallel (in
+    /// either sense), filtered: `approx` and `other_approx` are the planes'
+    /// [`ApproxPlane::of`]. The normals' cross product is zero exactly
+    /// when they are; a component the filter proves non-zero answers.
+    pub fn parallel_filtered(
+        &self,
+        approx: &ApproxPlane,
+        other: &ExactPlane<N>,
+        other_approx: &ApproxPlane,
+    ) -> bool {
+        let (u, v) = (approx.normal_bounded(), other_approx.normal_bounded());
+        let sign = super::filter::decide(
+            || {
+                [(1, 2), (2, 0), (0, 1)].into_iter().find_map(|(i, j)| {
+                    (u[i] * v[j] - u[j] * v[i])
+                        .sign()
+                        .filter(|s| *s != Sign::Zero)
+                })
+            },
+            || {
+                let zero = super::line::cross(&self.normal(), &other.normal())
+                    .iter()
+                    .all(Number::is_zero);
+                if zero { Sign::Zero } else { Sign::Positive }
+            },
+        );
+        sign == Sign::Zero
+    }
+
     /// The coefficients rounded to f64, scaled so that the normal has unit length.
     ///
     /// Coefficients beyond f64's range (planes whose offsets corner

@@ -392,6 +392,7 @@ impl<N: Number> Points<N> {
                         .collect();
                     ScaffoldVertex {
                         point,
+                        rounded: f,
                         planes: through,
                     }
                 })

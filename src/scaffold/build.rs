@@ -133,8 +133,6 @@ struct Builder<N> {
     bounding_box: [[f64; 3]; 2],
     exact_box: ExactBox<N>,
     vertices: Vec<ScaffoldVertex<N>>,
-    /// Each vertex rounded to f64.
-    approx_vertices: Vec<[f64; 3]>,
     vertex_ids: HashMap<ExactPoint<N>, PointId>,
     /// Every triple of planes through a vertex (ascending), so that a
     /// crossing found again from other lines is not constructed again.
@@ -160,28 +158,26 @@ impl<N: Number> Builder<N> {
             upper: f % 2 == 1,
         }));
         let lines_of_plane = vec![Vec::new(); planes.len()];
+        let approx_planes: Vec<ApproxPlane> = planes.iter().map(ApproxPlane::of).collect();
         let parallel = planes
             .iter()
-            .map(|p| {
+            .zip(&approx_planes)
+            .map(|(p, ap)| {
                 planes
                     .iter()
-                    .map(|q| {
-                        crate::exact::cross(&p.normal(), &q.normal())
-                            .iter()
-                            .all(Number::is_zero)
-                    })
+                    .zip(&approx_planes)
+                    .map(|(q, aq)| p.parallel_filtered(ap, q, aq))
                     .collect()
             })
             .collect();
         Builder {
-            approx_planes: planes.iter().map(ApproxPlane::of).collect(),
+            approx_planes,
             planes,
             kinds,
             regions: input.planes.len(),
             bounding_box,
             exact_box,
             vertices: Vec::new(),
-            approx_vertices: Vec::new(),
             vertex_ids: HashMap::new(),
             vertex_of_triple: HashMap::new(),
             parallel,
@@ -265,7 +261,6 @@ impl<N: Number> Builder<N> {
             })
             .collect();
         let id = PointId(self.vertices.len() as u32);
-        self.approx_vertices.push(approx);
         self.vertex_ids.insert(point.clone(), id);
         for (i, &p) in planes.iter().enumerate() {
             for (j, &q) in planes.iter().enumerate().skip(i + 1) {
@@ -274,7 +269,11 @@ impl<N: Number> Builder<N> {
                 }
             }
         }
-        self.vertices.push(ScaffoldVertex { point, planes });
+        self.vertices.push(ScaffoldVertex {
+            point,
+            rounded: approx,
+            planes,
+        });
         id
     }
 
@@ -447,10 +446,8 @@ impl<N: Number> Builder<N> {
             return true;
         }
         let at = |v: PointId| {
-            (
-                &self.vertices[v.index()].point,
-                self.approx_vertices[v.index()],
-            )
+            let vertex = &self.vertices[v.index()];
+            (&vertex.point, vertex.rounded)
         };
         let direction = &self.directions[l.index()];
         line.line
@@ -471,10 +468,8 @@ impl<N: Number> Builder<N> {
         let plane = (&self.planes[c.index()], &self.approx_planes[c.index()]);
         let direction = &self.directions[l.index()];
         let at = |v: PointId| {
-            (
-                &self.vertices[v.index()].point,
-                self.approx_vertices[v.index()],
-            )
+            let vertex = &self.vertices[v.index()];
+            (&vertex.point, vertex.rounded)
         };
         let [s, e] = line.extent?;
         // An end on the plane is the crossing (its planes are all recorded).
@@ -541,10 +536,8 @@ impl<N: Number> Builder<N> {
         for (l, mut points) in on_line.into_iter().enumerate() {
             let line = &self.lines[l].line;
             let at = |v: &PointId| {
-                (
-                    &self.vertices[v.index()].point,
-                    self.approx_vertices[v.index()],
-                )
+                let vertex = &self.vertices[v.index()];
+                (&vertex.point, vertex.rounded)
             };
             let direction = &self.directions[l];
             points.sort_by(|u, v| line.cmp_along_filtered(direction, at(u), at(v)));

@@ -168,7 +168,7 @@ fn write_scaffold_obj<N: Number>(
         scaffold.edges.len()
     )?;
     for v in &scaffold.vertices {
-        let [x, y, z] = v.point.to_f64();
+        let [x, y, z] = v.rounded;
         writeln!(out, "v {x:?} {y:?} {z:?}")?;
     }
     for i in 1..=scaffold.vertices.len() {
@@ -186,7 +186,7 @@ fn candidate_mesh<N: Number>(
     candidates: &Candidates,
     coverage: Option<&[Coverage]>,
 ) -> (PolygonMesh, Vec<[u8; 3]>) {
-    let positions: Vec<[f64; 3]> = scaffold.vertices.iter().map(|v| v.point.to_f64()).collect();
+    let positions: Vec<[f64; 3]> = scaffold.vertices.iter().map(|v| v.rounded).collect();
     let mut mesh = PolygonMesh {
         positions: positions.clone(),
         ..PolygonMesh::default()

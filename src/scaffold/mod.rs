@@ -145,6 +145,9 @@ pub enum PlaneKind {
 pub struct ScaffoldVertex<N> {
     /// The point.
     pub point: ExactPoint<N>,
+    /// The point's coordinates correctly rounded to f64
+    /// ([`ExactPoint::to_f64`]): what the filters and the f64 scores use.
+    pub rounded: [f64; 3],
     /// Every scaffold plane containing the point, in increasing order (at least three).
     pub planes: Vec<PlaneId>,
 }
