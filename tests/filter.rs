@@ -128,9 +128,13 @@ proptest! {
                     if i == j || i == k {
                         continue;
                     }
+                    // Directions between the points (nearly parallel ones
+                    // among them), exact and correctly rounded.
                     let exact = |a: usize, b: usize| [0, 1].map(|c| flat[b][c].sub(&flat[a][c]));
-                    let expected = cmp_angle(&exact(i, j), &exact(i, k));
-                    prop_assert_eq!(cmp_angle_filtered([at(i), at(j)], [at(i), at(k)]), expected);
+                    let (u, v) = (exact(i, j), exact(i, k));
+                    let round = |d: &[Rational; 2]| d.clone().map(|c| c.to_f64());
+                    let expected = cmp_angle(&u, &v);
+                    prop_assert_eq!(cmp_angle_filtered((&u, round(&u)), (&v, round(&v))), expected);
                 }
             }
         }

@@ -17,10 +17,8 @@ mod trace;
 
 use serde::Serialize;
 
-use rayon::prelude::*;
-
 use crate::exact::Number;
-use crate::exact::filter::{KernelCounts, counted, credit};
+use crate::exact::filter::par_counted;
 use crate::scaffold::{EdgeId, PlaneId, PlaneKind, PointId, Scaffold, ScaffoldError};
 
 /// Index of a candidate face.
@@ -107,21 +105,18 @@ pub fn arrange_within<N: Number>(
         .filter(|&p| matches!(scaffold.kinds[p], PlaneKind::Region(_)))
         .map(|p| PlaneId(p as u32))
         .collect();
-    let traced: Vec<(trace::Traced, KernelCounts)> = regions
-        .into_par_iter()
-        .map(|plane| {
-            if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
-                return Err(ScaffoldError::TimeLimit);
-            }
-            let edges: Vec<EdgeId> = scaffold.lines_of_plane[plane.index()]
-                .iter()
-                .flat_map(|l| edges_by_line[l.index()].iter().copied())
-                .collect();
-            Ok(counted(|| {
-                trace::PlaneGraph::new(scaffold, plane, &edges).faces()
-            }))
-        })
-        .collect::<Result<_, _>>()?;
+    let traced: Vec<trace::Traced> = par_counted(regions, |plane| {
+        if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            return Err(ScaffoldError::TimeLimit);
+        }
+        let edges: Vec<EdgeId> = scaffold.lines_of_plane[plane.index()]
+            .iter()
+            .flat_map(|l| edges_by_line[l.index()].iter().copied())
+            .collect();
+        Ok(trace::PlaneGraph::new(scaffold, plane, &edges).faces())
+    })
+    .into_iter()
+    .collect::<Result<_, _>>()?;
     let mut candidates = Candidates {
         faces: Vec::new(),
         fans: vec![Vec::new(); scaffold.edges.len()],
@@ -130,8 +125,7 @@ pub fn arrange_within<N: Number>(
         boundary_cells: Vec::new(),
         cell_count: 0,
     };
-    for (traced, counts) in traced {
-        credit(counts);
+    for traced in traced {
         candidates.arrangements.push(traced.figures);
         for face in traced.faces {
             let id = CandidateId(candidates.faces.len() as u32);

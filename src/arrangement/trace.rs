@@ -2,7 +2,7 @@
 
 use super::{CandidateFace, PlaneArrangement};
 use crate::exact::{
-    Frame, Number, Sign, angle_half_filtered, area_sign_filtered, cmp_turn_filtered,
+    Direction2, Frame, Number, Sign, angle_half, area_sign_filtered, cmp_turn_filtered,
 };
 use crate::scaffold::{EdgeId, PlaneId, PointId, Scaffold};
 
@@ -16,9 +16,17 @@ pub(super) struct PlaneGraph<N> {
     coords: Vec<[N; 2]>,
     /// The 2D coordinates rounded to f64, for the filters.
     approx: Vec<[f64; 2]>,
-    /// Local edge → scaffold edge, and its local ends.
+    /// Local edge → scaffold edge, and its local ends (in the order along
+    /// its line).
     edges: Vec<EdgeId>,
     ends: Vec<[usize; 2]>,
+    /// Local edge → its line's entry in `directions`.
+    line_of: Vec<usize>,
+    /// The 2D direction of each line of the plane, and its opposite, exact
+    /// and rounded: half-edge `2k` runs along its line's direction (the
+    /// scaffold orders an edge's ends along it), `2k + 1` against it.
+    directions: Vec<[[N; 2]; 2]>,
+    rounded_directions: Vec<[[f64; 2]; 2]>,
     /// Outgoing half-edges of each local vertex, counter-clockwise.
     around: Vec<Vec<usize>>,
     /// Position of each half-edge in its origin's `around` list.
@@ -44,7 +52,17 @@ impl<N: Number> PlaneGraph<N> {
         let mut local = std::collections::HashMap::new();
         let mut points = Vec::new();
         let mut ends = Vec::with_capacity(edges.len());
+        let mut line_entry = std::collections::HashMap::new();
+        let mut directions = Vec::new();
+        let mut line_of = Vec::with_capacity(edges.len());
         for e in edges {
+            let line = scaffold.edges[e.index()].line;
+            line_of.push(*line_entry.entry(line).or_insert_with(|| {
+                let d = frame.project(scaffold.lines[line.index()].line.direction());
+                let opposite = [d[0].neg(), d[1].neg()];
+                directions.push([d, opposite]);
+                directions.len() - 1
+            }));
             let pair = scaffold.edges[e.index()].ends.map(|v| {
                 *local.entry(v).or_insert_with(|| {
                     points.push(v);
@@ -61,6 +79,10 @@ impl<N: Number> PlaneGraph<N> {
             .iter()
             .map(|v| frame.project_f64(&scaffold.vertices[v.index()].rounded))
             .collect();
+        let rounded_directions = directions
+            .iter()
+            .map(|d| d.each_ref().map(|d| d.each_ref().map(Number::to_f64)))
+            .collect();
         let mut graph = PlaneGraph {
             plane,
             area_factor: frame.area_factor(),
@@ -69,6 +91,9 @@ impl<N: Number> PlaneGraph<N> {
             approx,
             edges: edges.to_vec(),
             ends,
+            line_of,
+            directions,
+            rounded_directions,
             around: Vec::new(),
             slot: Vec::new(),
         };
@@ -89,9 +114,19 @@ impl<N: Number> PlaneGraph<N> {
         (&self.coords[v], self.approx[v])
     }
 
-    /// Half-edge `h` as its two ends, for angular order.
+    /// Half-edge `h` as its two ends.
     fn ends_of(&self, h: usize) -> [crate::exact::Point2<'_, N>; 2] {
         [self.at(self.origin(h)), self.at(self.dest(h))]
+    }
+
+    /// The 2D direction of half-edge `h` (a positive multiple of its
+    /// destination minus its origin), for angular order.
+    fn direction(&self, h: usize) -> Direction2<'_, N> {
+        let line = self.line_of[h / 2];
+        (
+            &self.directions[line][h % 2],
+            self.rounded_directions[line][h % 2],
+        )
     }
 
     fn sort_around(&mut self) {
@@ -101,13 +136,13 @@ impl<N: Number> PlaneGraph<N> {
         }
         // The half of the turn of each half-edge once, then the turns.
         let half: Vec<u8> = (0..2 * self.edges.len())
-            .map(|h| angle_half_filtered(self.ends_of(h)))
+            .map(|h| angle_half(self.direction(h).0))
             .collect();
         for list in &mut around {
             list.sort_by(|&a, &b| {
                 half[a]
                     .cmp(&half[b])
-                    .then_with(|| cmp_turn_filtered(self.ends_of(a), self.ends_of(b)))
+                    .then_with(|| cmp_turn_filtered(self.direction(a), self.direction(b)))
                     .then(a.cmp(&b))
             });
         }

@@ -117,6 +117,24 @@ pub fn counted<R>(work: impl FnOnce() -> R) -> (R, KernelCounts) {
     (result, inner)
 }
 
+/// Maps `items` in parallel (rayon), keeping their order, and credits the
+/// kernel's counts of the work done on other threads to this one, so that
+/// an enclosing [`counted`] reports all of it.
+pub fn par_counted<I, R>(items: I, work: impl Fn(I::Item) -> R + Sync + Send) -> Vec<R>
+where
+    I: rayon::iter::IntoParallelIterator,
+    I::Iter: rayon::iter::IndexedParallelIterator,
+    R: Send,
+{
+    use rayon::iter::ParallelIterator;
+    let (results, counts): (Vec<R>, Vec<KernelCounts>) = items
+        .into_par_iter()
+        .map(|item| counted(|| work(item)))
+        .unzip();
+    credit(counts.into_iter().sum());
+    results
+}
+
 /// Adds counts measured elsewhere (by [`counted`] on other threads) to
 /// this thread's, so that an enclosing [`counted`] reports them.
 pub fn credit(counts: KernelCounts) {

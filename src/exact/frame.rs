@@ -96,64 +96,41 @@ pub fn cmp_angle<N: Number>(a: &[N; 2], b: &[N; 2]) -> Ordering {
     })
 }
 
-/// The sign of `q − p` for exact numbers whose correctly rounded f64 are
-/// `p_approx` and `q_approx`, filtered: rounding is monotone, so rounded
-/// values that differ are ordered as the exact ones.
-pub fn sign_of_difference<N: Number>((p, p_approx): (&N, f64), (q, q_approx): (&N, f64)) -> Sign {
-    decide(
-        || {
-            if q_approx > p_approx {
-                Some(Sign::Positive)
-            } else if q_approx < p_approx {
-                Some(Sign::Negative)
-            } else {
-                None
-            }
-        },
-        || Sign::of(q.cmp(p)),
-    )
-}
-
 /// A 2D point with its correctly rounded f64 coordinates.
 pub type Point2<'a, N> = (&'a [N; 2], [f64; 2]);
 
-/// [`cmp_angle`] of the directions `a₁ − a₀` and `b₁ − b₀` between 2D
-/// points, filtered: the same order, with the directions constructed
-/// exactly only when the f64 evaluation cannot prove it.
-pub fn cmp_angle_filtered<N: Number>(a: [Point2<'_, N>; 2], b: [Point2<'_, N>; 2]) -> Ordering {
-    angle_half_filtered(a)
-        .cmp(&angle_half_filtered(b))
+/// A 2D direction with its correctly rounded f64 components.
+pub type Direction2<'a, N> = (&'a [N; 2], [f64; 2]);
+
+/// [`cmp_angle`], filtered: the same order. [`angle_half`] is exact (the
+/// signs of the components), the turn between directions in the same half
+/// is [`cmp_turn_filtered`].
+pub fn cmp_angle_filtered<N: Number>(a: Direction2<'_, N>, b: Direction2<'_, N>) -> Ordering {
+    angle_half(a.0)
+        .cmp(&angle_half(b.0))
         .then_with(|| cmp_turn_filtered(a, b))
 }
 
-/// Which half of the turn the direction `d₁ − d₀` lies in, as
-/// [`cmp_angle`] splits it: 0 for angles in `[0, π)`, 1 for `[π, 2π)`
-/// (filtered). [`cmp_angle_filtered`] is the order of this, then of
+/// Which half of the turn the non-zero direction `d` lies in, as
+/// [`cmp_angle`] splits it: 0 for angles in `[0, π)`, 1 for `[π, 2π)`.
+/// [`cmp_angle_filtered`] is the order of this, then of
 /// [`cmp_turn_filtered`]; a caller sorting many directions can compute it
 /// once per direction.
-pub fn angle_half_filtered<N: Number>(d: [Point2<'_, N>; 2]) -> u8 {
-    let component = |i: usize| sign_of_difference((&d[0].0[i], d[0].1[i]), (&d[1].0[i], d[1].1[i]));
-    match component(1) {
-        Sign::Positive => 0,
-        Sign::Negative => 1,
-        Sign::Zero if component(0) == Sign::Positive => 0,
-        Sign::Zero => 1,
+pub fn angle_half<N: Number>(d: &[N; 2]) -> u8 {
+    match (d[1].sign(), d[0].sign()) {
+        (Sign::Positive, _) | (Sign::Zero, Sign::Positive) => 0,
+        _ => 1,
     }
 }
 
 /// The order of two directions in the same half of the turn (see
-/// [`angle_half_filtered`]): `Less` when `b` is counter-clockwise of `a`.
-pub fn cmp_turn_filtered<N: Number>(a: [Point2<'_, N>; 2], b: [Point2<'_, N>; 2]) -> Ordering {
-    let bounded = |d: &[Point2<'_, N>; 2], i: usize| {
-        Bounded::rounded(d[1].1[i]) - Bounded::rounded(d[0].1[i])
-    };
-    let exact = |d: &[Point2<'_, N>; 2]| [0, 1].map(|i| d[1].0[i].sub(&d[0].0[i]));
+/// [`angle_half`]): `Less` when `b` is counter-clockwise of `a`
+/// (filtered).
+pub fn cmp_turn_filtered<N: Number>(a: Direction2<'_, N>, b: Direction2<'_, N>) -> Ordering {
+    let bounded = |d: &Direction2<'_, N>, i: usize| Bounded::rounded(d.1[i]);
     let turn = decide(
         || (bounded(&a, 0) * bounded(&b, 1) - bounded(&a, 1) * bounded(&b, 0)).sign(),
-        || {
-            let (a, b) = (exact(&a), exact(&b));
-            Sign::of(a[0].mul(&b[1]).cmp(&a[1].mul(&b[0])))
-        },
+        || Sign::of(a.0[0].mul(&b.0[1]).cmp(&a.0[1].mul(&b.0[0]))),
     );
     match turn {
         Sign::Positive => Ordering::Less,

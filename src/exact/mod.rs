@@ -47,8 +47,8 @@ mod num_backend;
 mod rug_backend;
 
 pub use frame::{
-    Frame, Point2, angle_half_filtered, area_sign_filtered, cmp_angle, cmp_angle_filtered,
-    cmp_turn_filtered, inside_polygon, orient2d, segments_meet, sides, sign_of_difference,
+    Direction2, Frame, Point2, angle_half, area_sign_filtered, cmp_angle, cmp_angle_filtered,
+    cmp_turn_filtered, inside_polygon, orient2d, segments_meet, sides,
 };
 pub use line::Line;
 pub use number::{Number, Sign};

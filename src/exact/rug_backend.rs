@@ -88,15 +88,38 @@ impl Number for RugRational {
         {
             return super::point::cramer(rows);
         }
-        let int = |i: usize, j: usize| rows[i][j].0.numer();
-        // det of columns (c0, c1, c2) of the 3 × 4 integer matrix, the last
-        // column negated when it is used.
-        let det = |cols: [usize; 3]| {
-            let e = |i: usize, k: usize| int(i, cols[k]);
-            let minor = |i: usize, j: usize| {
-                Integer::from(e(1, i) * e(2, j)) - Integer::from(e(1, j) * e(2, i))
-            };
-            e(0, 0) * minor(1, 2) - e(0, 1) * minor(0, 2) + e(0, 2) * minor(0, 1)
+        let a = |i: usize, j: usize| rows[i][j].0.numer();
+        // The six 2 × 2 minors of rows 1 and 2 (columns x < y), shared by
+        // the four 3 × 3 determinants; products accumulate in place.
+        let pairs = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
+        let minors = pairs.map(|(x, y)| {
+            let mut m = Integer::from(a(1, x) * a(2, y));
+            m -= a(1, y) * a(2, x);
+            m
+        });
+        let minor = |x: usize, y: usize| {
+            let k = pairs
+                .iter()
+                .position(|&p| p == (x.min(y), x.max(y)))
+                .expect("a pair of distinct columns");
+            (x > y, &minors[k])
+        };
+        // The determinant of columns (x, y, z) of the 3 × 4 matrix, by the
+        // first row: a₀ₓ·m(y,z) − a₀ᵧ·m(x,z) + a₀₂·m(x,y).
+        let det = |[x, y, z]: [usize; 3]| {
+            let mut d = Integer::new();
+            for (column, (swapped, m), plus) in [
+                (x, minor(y, z), true),
+                (y, minor(x, z), false),
+                (z, minor(x, y), true),
+            ] {
+                if plus != swapped {
+                    d += a(0, column) * m;
+                } else {
+                    d -= a(0, column) * m;
+                }
+            }
+            d
         };
         let denominator = det([0, 1, 2]);
         if denominator == 0 {

@@ -4,7 +4,9 @@ use std::cmp::Ordering;
 use std::collections::{BTreeSet, HashMap};
 
 use super::*;
-use crate::exact::filter::{Bounded, bounded3};
+use rayon::iter::{IndexedParallelIterator, IntoParallelIterator};
+
+use crate::exact::filter::{Bounded, bounded3, par_counted};
 use crate::exact::{ApproxPlane, BoxSide, ExactBox, Sign, triple_point};
 
 /// Builds the scaffold of `input` (for [`Extent::Local`], the partition's,
@@ -45,10 +47,26 @@ pub fn build_scaffold_within<N: Number>(
     let exact_box = ExactBox::from_f64(bounding_box[0], bounding_box[1])
         .ok_or(ScaffoldError::BadBox(bounding_box))?;
     let mut builder = Builder::new(input, bounding_box, exact_box);
-    // 2. Lines of the chosen plane pairs, coincident lines merged.
-    for [a, b] in plane_pairs(input, params) {
+    // 2. Lines of the chosen plane pairs (constructed in parallel),
+    // coincident lines merged in the pairs' order.
+    let pairs = plane_pairs(input, params);
+    let lines: Vec<Option<(LineKey<N>, Line<N>)>> = par_counted(&pairs, |&[a, b]| {
         check()?;
-        builder.add_line(a, b);
+        Ok(
+            Line::of(&builder.planes[a.index()], &builder.planes[b.index()]).map(|line| {
+                (
+                    (canonical_direction(line.direction()), line.point().clone()),
+                    line,
+                )
+            }),
+        )
+    })
+    .into_iter()
+    .collect::<Result<_, ScaffoldError>>()?;
+    for (&[a, b], line) in pairs.iter().zip(lines) {
+        if let Some((key, line)) = line {
+            builder.add_line(a, b, key, line);
+        }
     }
     builder.complete_line_planes();
     // 3. The 3-clique vertices inside the box, and every line's extent.
@@ -58,11 +76,16 @@ pub fn build_scaffold_within<N: Number>(
         Extent::Vertices => builder.vertex_extents(&cliques),
         Extent::Local => unreachable!("the partition builds its own scaffold"),
     }
-    // 4. Cross-splits, one pass over each region plane.
-    for a in 0..input.planes.len() {
+    // 4. Cross-splits, one pass over each region plane: the crossings
+    // found in parallel, their vertices made in the planes' order.
+    let crossings: Vec<Vec<Crossing>> = par_counted(0..input.planes.len(), |a| {
         check()?;
-        builder.cross_split(PlaneId(a as u32));
-    }
+        Ok(builder.cross_splits(PlaneId(a as u32)))
+    })
+    .into_iter()
+    .collect::<Result<_, ScaffoldError>>()?;
+    let crossings: Vec<Crossing> = crossings.into_iter().flatten().collect();
+    builder.vertices_of(&crossings);
     // 5. Edges between consecutive vertices of each line.
     Ok(builder.finish())
 }
@@ -121,8 +144,12 @@ fn plane_pairs<N: Number>(input: &ScaffoldInput<N>, params: &ScaffoldParams) -> 
 }
 
 /// A line's identity: its direction as coprime integers with the first
-/// non-zero component positive, and its point nearest the origin.
+/// non-zero component positive, and its point ([`Line`]'s).
 type LineKey<N> = ([N; 3], ExactPoint<N>);
+
+/// A crossing found by the cross-splits: three planes meeting in one
+/// point, and the planes known to hold it.
+type Crossing = ([PlaneId; 3], Vec<PlaneId>);
 
 struct Builder<N> {
     planes: Vec<ExactPlane<N>>,
@@ -143,6 +170,9 @@ struct Builder<N> {
     /// Each line's direction rounded, with bounds.
     directions: Vec<[Bounded; 3]>,
     line_ids: HashMap<LineKey<N>, LineId>,
+    /// The line of each pair of planes that are not parallel and have
+    /// one (ascending pairs).
+    line_of_pair: HashMap<[PlaneId; 2], LineId>,
     lines_of_plane: Vec<Vec<LineId>>,
 }
 
@@ -184,15 +214,14 @@ impl<N: Number> Builder<N> {
             lines: Vec::new(),
             directions: Vec::new(),
             line_ids: HashMap::new(),
+            line_of_pair: HashMap::new(),
             lines_of_plane,
         }
     }
 
-    fn add_line(&mut self, a: PlaneId, b: PlaneId) {
-        let Some(line) = Line::of(&self.planes[a.index()], &self.planes[b.index()]) else {
-            return;
-        };
-        let key = (canonical_direction(line.direction()), line.point().clone());
+    /// Adds `line`, the line of planes `a` and `b` with identity `key`,
+    /// or records `a` and `b` on the line of that identity.
+    fn add_line(&mut self, a: PlaneId, b: PlaneId, key: LineKey<N>, line: Line<N>) {
         let id = *self.line_ids.entry(key).or_insert_with(|| {
             self.directions.push(bounded3(line.direction()));
             self.lines.push(ScaffoldLine {
@@ -210,9 +239,12 @@ impl<N: Number> Builder<N> {
         }
     }
 
-    /// Records on every line each plane that contains it, beyond the pairs that made it.
+    /// Records on every line each plane that contains it, beyond the pairs
+    /// that made it (the lines in parallel), and the line of every pair of
+    /// its planes.
     fn complete_line_planes(&mut self) {
-        for (l, line) in self.lines.iter_mut().enumerate() {
+        let (planes, approx_planes) = (&self.planes, &self.approx_planes);
+        par_counted(&mut self.lines, |line| {
             let beyond = line
                 .line
                 .point()
@@ -227,17 +259,26 @@ impl<N: Number> Builder<N> {
             let [first, second] = [line.line.point(), &second].map(|p| (p, p.to_f64()));
             // The pairs that made the line contain it; the rest are tested.
             let known = std::mem::take(&mut line.planes);
-            line.planes = (0..self.planes.len() as u32)
+            line.planes = (0..planes.len() as u32)
                 .map(PlaneId)
                 .filter(|p| {
-                    let (plane, approx) = (&self.planes[p.index()], &self.approx_planes[p.index()]);
+                    let (plane, approx) = (&planes[p.index()], &approx_planes[p.index()]);
                     known.contains(p)
                         || (plane.contains_filtered(approx, first.0, first.1)
                             && plane.contains_filtered(approx, second.0, second.1))
                 })
                 .collect();
-            for p in &line.planes {
+        });
+        for (l, line) in self.lines.iter().enumerate() {
+            for (i, &p) in line.planes.iter().enumerate() {
                 self.lines_of_plane[p.index()].push(LineId(l as u32));
+                // Coincident planes (either sense) share many lines, and
+                // make none of their own.
+                for &q in &line.planes[i + 1..] {
+                    if !self.parallel[p.index()][q.index()] {
+                        self.line_of_pair.insert([p, q], LineId(l as u32));
+                    }
+                }
             }
         }
     }
@@ -249,17 +290,41 @@ impl<N: Number> Builder<N> {
             return id;
         }
         let approx = point.to_f64();
-        let planes: Vec<PlaneId> = (0..self.planes.len() as u32)
+        let planes = self.planes_through(&point, approx, known);
+        self.insert_vertex(point, approx, planes)
+    }
+
+    /// Every plane through `point` (rounded: `approx`); `known` hold it.
+    fn planes_through(
+        &self,
+        point: &ExactPoint<N>,
+        approx: [f64; 3],
+        known: &[PlaneId],
+    ) -> Vec<PlaneId> {
+        (0..self.planes.len() as u32)
             .map(PlaneId)
             .filter(|p| {
                 known.contains(p)
                     || self.planes[p.index()].contains_filtered(
                         &self.approx_planes[p.index()],
-                        &point,
+                        point,
                         approx,
                     )
             })
-            .collect();
+            .collect()
+    }
+
+    /// The vertex at `point`, added with `planes` (every plane through
+    /// it) if it is new.
+    fn insert_vertex(
+        &mut self,
+        point: ExactPoint<N>,
+        approx: [f64; 3],
+        planes: Vec<PlaneId>,
+    ) -> PointId {
+        if let Some(&id) = self.vertex_ids.get(&point) {
+            return id;
+        }
         let id = PointId(self.vertices.len() as u32);
         self.vertex_ids.insert(point.clone(), id);
         for (i, &p) in planes.iter().enumerate() {
@@ -277,19 +342,43 @@ impl<N: Number> Builder<N> {
         id
     }
 
-    /// The vertex where planes `triple` meet (they must meet in one
-    /// point), constructed only when no vertex lies on all three: a
-    /// vertex records every plane through it, so it is the point of each
-    /// triple of them. `known` as for [`Builder::vertex`].
-    fn vertex_of(&mut self, triple: [PlaneId; 3], known: &[PlaneId]) -> PointId {
-        let mut key = triple;
-        key.sort_unstable();
-        if let Some(&id) = self.vertex_of_triple.get(&key) {
-            return id;
-        }
-        let [a, b, c] = triple.map(|p| &self.planes[p.index()]);
-        let point = triple_point(a, b, c).expect("three planes meeting in a point");
-        self.vertex(point, known)
+    /// The vertex of each request, in order: where its three planes meet
+    /// (they must meet in one point), with the planes known to hold it.
+    /// A point is constructed only when no vertex lies on all three planes
+    /// (a vertex records every plane through it, so it is the point of
+    /// each triple of them), and the points not yet known are constructed
+    /// (and their planes found) in parallel before the vertices are added
+    /// in the requests' order: the vertices and their numbering do not
+    /// depend on the threads. A point of four or more planes that is new
+    /// may be constructed once per triple of them.
+    fn vertices_of(&mut self, requests: &[Crossing]) -> Vec<PointId> {
+        let mut wanted = std::collections::HashSet::new();
+        let new: Vec<&Crossing> = requests
+            .iter()
+            .filter(|(triple, _)| {
+                let key = sorted(*triple);
+                !self.vertex_of_triple.contains_key(&key) && wanted.insert(key)
+            })
+            .collect();
+        let made = par_counted(new, |(triple, known)| {
+            let [a, b, c] = triple.map(|p| &self.planes[p.index()]);
+            let point = triple_point(a, b, c).expect("three planes meeting in a point");
+            let approx = point.to_f64();
+            let planes = self.planes_through(&point, approx, known);
+            (sorted(*triple), (point, approx, planes))
+        });
+        let mut made: HashMap<[PlaneId; 3], _> = made.into_iter().collect();
+        requests
+            .iter()
+            .map(|(triple, _)| {
+                let key = sorted(*triple);
+                if let Some(&id) = self.vertex_of_triple.get(&key) {
+                    return id;
+                }
+                let (point, approx, planes) = made.remove(&key).expect("constructed above");
+                self.insert_vertex(point, approx, planes)
+            })
+            .collect()
     }
 
     /// Two planes of line `l` that are not parallel (those that made it).
@@ -307,17 +396,16 @@ impl<N: Number> Builder<N> {
             .expect("a line lies on two planes that are not parallel")
     }
 
-    /// The lines through vertex `v`: those whose planes all contain it.
+    /// The lines through vertex `v`: those of the pairs of its planes.
     fn lines_through(&self, v: PointId) -> Vec<LineId> {
         let planes = &self.vertices[v.index()].planes;
         let mut lines: Vec<LineId> = planes
             .iter()
-            .flat_map(|p| self.lines_of_plane[p.index()].iter().copied())
-            .filter(|l| {
-                self.lines[l.index()]
-                    .planes
+            .enumerate()
+            .flat_map(|(i, &p)| {
+                planes[i + 1..]
                     .iter()
-                    .all(|q| planes.contains(q))
+                    .filter_map(move |&q| self.line_of_pair.get(&[p, q]).copied())
             })
             .collect();
         lines.sort_unstable();
@@ -364,49 +452,59 @@ impl<N: Number> Builder<N> {
     /// d[axis]`); a line parallel to an axis and outside its slab misses
     /// the box, and one that only touches it gets no extent.
     fn box_extents(&mut self) {
-        for l in 0..self.lines.len() {
-            let line = self.lines[l].line.clone();
-            let (d, origin) = (line.direction(), &line.point().coords);
-            let mut entry: Option<(N, usize)> = None;
-            let mut exit: Option<(N, usize)> = None;
-            let mut misses = false;
-            for axis in 0..3 {
-                let (low, high) = (&self.exact_box.min[axis], &self.exact_box.max[axis]);
-                if d[axis].is_zero() {
-                    misses |= &origin[axis] < low || &origin[axis] > high;
-                    continue;
-                }
-                let at = |bound: &N| bound.sub(&origin[axis]).div(&d[axis]);
-                // Box planes are x = min, x = max, then y, then z.
-                let (lower_face, upper_face) =
-                    (self.regions + 2 * axis, self.regions + 2 * axis + 1);
-                let ((enter, f_enter), (leave, f_leave)) = if d[axis].sign() == Sign::Positive {
-                    ((at(low), lower_face), (at(high), upper_face))
-                } else {
-                    ((at(high), upper_face), (at(low), lower_face))
-                };
-                if entry.as_ref().is_none_or(|(t, _)| &enter > t) {
-                    entry = Some((enter, f_enter));
-                }
-                if exit.as_ref().is_none_or(|(t, _)| &leave < t) {
-                    exit = Some((leave, f_leave));
-                }
-            }
-            let (Some((t_in, f_in)), Some((t_out, f_out))) = (entry, exit) else {
-                continue;
-            };
-            if misses || t_in >= t_out {
-                continue;
-            }
-            // Two planes that make the line, and the face.
+        // The faces by which each line enters and leaves (in parallel).
+        let faces = par_counted(0..self.lines.len(), |l| self.box_faces(l));
+        let mut lines = Vec::new();
+        let mut requests = Vec::new();
+        for (l, faces) in faces.into_iter().enumerate() {
+            let Some(faces) = faces else { continue };
+            // Two planes that make the line, and each face.
             let [a, b] = self.pair_of(l);
-            let mut known = self.lines[l].planes.clone();
-            known.push(PlaneId(f_in as u32));
-            let first = self.vertex_of([a, b, PlaneId(f_in as u32)], &known);
-            *known.last_mut().expect("pushed") = PlaneId(f_out as u32);
-            let last = self.vertex_of([a, b, PlaneId(f_out as u32)], &known);
-            self.lines[l].extent = Some([first, last]);
+            for face in faces {
+                let mut known = self.lines[l].planes.clone();
+                known.push(face);
+                requests.push(([a, b, face], known));
+            }
+            lines.push(l);
         }
+        let ends = self.vertices_of(&requests);
+        for (l, ends) in lines.into_iter().zip(ends.chunks(2)) {
+            self.lines[l].extent = Some([ends[0], ends[1]]);
+        }
+    }
+
+    /// The box planes by which line `l` enters and leaves the box; None
+    /// when it misses the box or only touches it.
+    fn box_faces(&self, l: usize) -> Option<[PlaneId; 2]> {
+        let line = &self.lines[l].line;
+        let (d, origin) = (line.direction(), &line.point().coords);
+        let mut entry: Option<(N, usize)> = None;
+        let mut exit: Option<(N, usize)> = None;
+        for axis in 0..3 {
+            let (low, high) = (&self.exact_box.min[axis], &self.exact_box.max[axis]);
+            if d[axis].is_zero() {
+                if &origin[axis] < low || &origin[axis] > high {
+                    return None;
+                }
+                continue;
+            }
+            let at = |bound: &N| bound.sub(&origin[axis]).div(&d[axis]);
+            // Box planes are x = min, x = max, then y, then z.
+            let (lower_face, upper_face) = (self.regions + 2 * axis, self.regions + 2 * axis + 1);
+            let ((enter, f_enter), (leave, f_leave)) = if d[axis].sign() == Sign::Positive {
+                ((at(low), lower_face), (at(high), upper_face))
+            } else {
+                ((at(high), upper_face), (at(low), lower_face))
+            };
+            if entry.as_ref().is_none_or(|(t, _)| &enter > t) {
+                entry = Some((enter, f_enter));
+            }
+            if exit.as_ref().is_none_or(|(t, _)| &leave < t) {
+                exit = Some((leave, f_leave));
+            }
+        }
+        let ((t_in, f_in), (t_out, f_out)) = (entry?, exit?);
+        (t_in < t_out).then_some([f_in, f_out].map(|f| PlaneId(f as u32)))
     }
 
     /// Vertices extent: every line between its first and last clique vertex.
@@ -486,8 +584,10 @@ impl<N: Number> Builder<N> {
         Some(start.is_le() && end.is_ge())
     }
 
-    /// Adds every crossing of two lines of plane `a` within both extents.
-    fn cross_split(&mut self, a: PlaneId) {
+    /// Every crossing of two lines of plane `a` within both extents: the
+    /// planes it is constructed from and those known to hold it.
+    fn cross_splits(&self, a: PlaneId) -> Vec<Crossing> {
+        let mut crossings = Vec::new();
         let lines: Vec<LineId> = self.lines_of_plane[a.index()]
             .iter()
             .copied()
@@ -517,23 +617,29 @@ impl<N: Number> Builder<N> {
                         .iter()
                         .flat_map(|l| self.lines[l.index()].planes.iter().copied())
                         .collect();
-                    self.vertex_of([a, b, c], &known);
+                    crossings.push(([a, b, c], known));
                 }
             }
         }
+        crossings
     }
 
+    /// The edges of every line between its consecutive vertices (the
+    /// vertices' lines and each line's order found in parallel).
     fn finish(self) -> Scaffold<N> {
+        let lines_of_vertex = par_counted(0..self.vertices.len(), |v| {
+            let v = PointId(v as u32);
+            let mut lines = self.lines_through(v);
+            lines.retain(|&l| self.within(l, v));
+            lines
+        });
         let mut on_line: Vec<Vec<PointId>> = vec![Vec::new(); self.lines.len()];
-        for v in 0..self.vertices.len() {
-            for l in self.lines_through(PointId(v as u32)) {
-                if self.within(l, PointId(v as u32)) {
-                    on_line[l.index()].push(PointId(v as u32));
-                }
+        for (v, lines) in lines_of_vertex.into_iter().enumerate() {
+            for l in lines {
+                on_line[l.index()].push(PointId(v as u32));
             }
         }
-        let mut edges = Vec::new();
-        for (l, mut points) in on_line.into_iter().enumerate() {
+        let ordered = par_counted(on_line.into_par_iter().enumerate(), |(l, mut points)| {
             let line = &self.lines[l].line;
             let at = |v: &PointId| {
                 let vertex = &self.vertices[v.index()];
@@ -541,11 +647,18 @@ impl<N: Number> Builder<N> {
             };
             let direction = &self.directions[l];
             points.sort_by(|u, v| line.cmp_along_filtered(direction, at(u), at(v)));
-            edges.extend(points.windows(2).map(|w| ScaffoldEdge {
-                ends: [w[0], w[1]],
-                line: LineId(l as u32),
-            }));
-        }
+            points
+        });
+        let edges = ordered
+            .iter()
+            .enumerate()
+            .flat_map(|(l, points)| {
+                points.windows(2).map(move |w| ScaffoldEdge {
+                    ends: [w[0], w[1]],
+                    line: LineId(l as u32),
+                })
+            })
+            .collect();
         Scaffold {
             planes: self.planes,
             kinds: self.kinds,
@@ -556,6 +669,12 @@ impl<N: Number> Builder<N> {
             lines_of_plane: self.lines_of_plane,
         }
     }
+}
+
+/// A plane triple in increasing order.
+fn sorted(mut triple: [PlaneId; 3]) -> [PlaneId; 3] {
+    triple.sort_unstable();
+    triple
 }
 
 /// A direction as coprime integers with its first non-zero component positive.
