@@ -49,10 +49,10 @@ impl<N: Number> PlaneGraph<N> {
     /// The graph of `edges` on `plane`.
     pub fn new(scaffold: &Scaffold<N>, plane: PlaneId, edges: &[EdgeId]) -> Self {
         let frame = Frame::of(&scaffold.planes[plane.index()]);
-        let mut local = std::collections::HashMap::new();
+        let mut local = rustc_hash::FxHashMap::default();
         let mut points = Vec::new();
         let mut ends = Vec::with_capacity(edges.len());
-        let mut line_entry = std::collections::HashMap::new();
+        let mut line_entry = rustc_hash::FxHashMap::default();
         let mut directions = Vec::new();
         let mut line_of = Vec::with_capacity(edges.len());
         for e in edges {
@@ -367,7 +367,7 @@ fn split_at_twins(walk: Vec<usize>) -> Vec<Vec<usize>> {
     let mut pieces = Vec::new();
     let mut work = vec![walk];
     while let Some(walk) = work.pop() {
-        let mut position = std::collections::HashMap::new();
+        let mut position = rustc_hash::FxHashMap::default();
         let split = walk.iter().enumerate().find_map(|(j, &h)| {
             position.insert(h, j);
             position.get(&(h ^ 1)).map(|&i| (i, j))

@@ -5,7 +5,7 @@ use std::cmp::Ordering;
 use super::filter::{Bounded, decide, dot3};
 use super::number::{Number, Sign};
 use super::plane::{ApproxPlane, ExactPlane};
-use super::point::{ExactPoint, triple_point};
+use super::point::ExactPoint;
 
 /// The line where two non-parallel planes meet.
 ///
@@ -16,7 +16,7 @@ use super::point::{ExactPoint, triple_point};
 /// by a 2 × 2 minor of the normals (smaller numbers than the foot of the
 /// perpendicular from the origin, whose denominator is `|d|²`). Points
 /// on it are not constructed here: the crossing of `line(a, b)` with a plane
-/// `c` is [`triple_point`]`(a, b, c)`.
+/// `c` is [`triple_point`](super::triple_point)`(a, b, c)`.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Line<N> {
     planes: [ExactPlane<N>; 2],
@@ -50,10 +50,18 @@ impl<N: Number> Line<N> {
             }
         };
         let abs = direction.clone().map(|c| magnitude(&c));
-        let axis = (0..3).fold(0, |best, i| if abs[i] > abs[best] { i } else { best });
-        let mut unit = [N::zero(), N::zero(), N::zero(), N::zero()];
-        unit[axis] = N::from_i64(1);
-        let point = triple_point(p, q, &ExactPlane::from_coefficients(unit)?)?;
+        let k = (0..3).fold(0, |best, i| if abs[i] > abs[best] { i } else { best });
+        // With x_k = 0, the planes leave a 2 × 2 system in x_i, x_j (i, j, k
+        // cyclic) whose determinant p_i q_j − p_j q_i is d_k (Cramer).
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        let ([pi, pj, pd], [qi, qj, qd]) = (
+            [i, j, 3].map(|c| &p.coefficients()[c]),
+            [i, j, 3].map(|c| &q.coefficients()[c]),
+        );
+        let mut coords = [N::zero(), N::zero(), N::zero()];
+        coords[i] = qd.mul(pj).sub(&pd.mul(qj)).div(&direction[k]);
+        coords[j] = pd.mul(qi).sub(&qd.mul(pi)).div(&direction[k]);
+        let point = ExactPoint { coords };
         Some(Line {
             planes: [p.clone(), q.clone()],
             direction,

@@ -30,7 +30,7 @@ mod complex;
 pub(crate) mod parts;
 mod zone;
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -250,7 +250,7 @@ fn extract<N: Number>(
     let mut points = Points {
         list: Vec::new(),
         approx: Vec::new(),
-        ids: HashMap::new(),
+        ids: HashMap::default(),
         on: Vec::new(),
     };
     let mut faces = Vec::with_capacity(facets.len());
@@ -431,7 +431,7 @@ fn edges_and_fans<N: Number>(
     rounded: &[[f64; 3]],
     faces: &[CandidateFace],
 ) -> EdgesAndFans<N> {
-    let mut fan_of: HashMap<(PointId, PointId), Vec<CandidateId>> = HashMap::new();
+    let mut fan_of: HashMap<(PointId, PointId), Vec<CandidateId>> = HashMap::default();
     let mut order: Vec<(PointId, PointId)> = Vec::new();
     for (i, face) in faces.iter().enumerate() {
         let ring = &face.outer;
@@ -445,7 +445,7 @@ fn edges_and_fans<N: Number>(
             fan.push(CandidateId(i as u32));
         }
     }
-    let mut line_ids: HashMap<Vec<PlaneId>, LineId> = HashMap::new();
+    let mut line_ids: HashMap<Vec<PlaneId>, LineId> = HashMap::default();
     let mut lines: Vec<ScaffoldLine<N>> = Vec::new();
     let mut on_line: Vec<Vec<(PointId, PointId)>> = Vec::new();
     for &(u, v) in &order {

@@ -1,12 +1,14 @@
 //! Construction of the scaffold, in numbered steps (see the module docs).
 
 use std::cmp::Ordering;
-use std::collections::{BTreeSet, HashMap};
+use std::collections::BTreeSet;
+
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 
 use super::*;
 use rayon::iter::{IndexedParallelIterator, IntoParallelIterator};
 
-use crate::exact::filter::{Bounded, bounded3, par_counted};
+use crate::exact::filter::{Bounded, bounded3, decide, par_counted};
 use crate::exact::{ApproxPlane, BoxSide, ExactBox, Sign, triple_point};
 
 /// Builds the scaffold of `input` (for [`Extent::Local`], the partition's,
@@ -208,13 +210,13 @@ impl<N: Number> Builder<N> {
             bounding_box,
             exact_box,
             vertices: Vec::new(),
-            vertex_ids: HashMap::new(),
-            vertex_of_triple: HashMap::new(),
+            vertex_ids: HashMap::default(),
+            vertex_of_triple: HashMap::default(),
             parallel,
             lines: Vec::new(),
             directions: Vec::new(),
-            line_ids: HashMap::new(),
-            line_of_pair: HashMap::new(),
+            line_ids: HashMap::default(),
+            line_of_pair: HashMap::default(),
             lines_of_plane,
         }
     }
@@ -352,7 +354,7 @@ impl<N: Number> Builder<N> {
     /// depend on the threads. A point of four or more planes that is new
     /// may be constructed once per triple of them.
     fn vertices_of(&mut self, requests: &[Crossing]) -> Vec<PointId> {
-        let mut wanted = std::collections::HashSet::new();
+        let mut wanted = HashSet::default();
         let new: Vec<&Crossing> = requests
             .iter()
             .filter(|(triple, _)| {
@@ -478,8 +480,50 @@ impl<N: Number> Builder<N> {
     fn box_faces(&self, l: usize) -> Option<[PlaneId; 2]> {
         let line = &self.lines[l].line;
         let (d, origin) = (line.direction(), &line.point().coords);
-        let mut entry: Option<(N, usize)> = None;
-        let mut exit: Option<(N, usize)> = None;
+        let (rounded_d, rounded_origin) = (&self.directions[l], origin.each_ref().map(N::to_f64));
+        // Along x(t) = x₀ + t·d, the line meets the face `bound` of `axis`
+        // at t = (bound − x₀[axis]) / d[axis]; `Less` when the first
+        // crossing comes first (filtered: the difference of two such
+        // parameters has the sign of (B_a − x₀_a)·d_b − (B_b − x₀_b)·d_a
+        // times those of d_a and d_b).
+        let cmp_t = |(a, bound_a): (usize, usize), (b, bound_b): (usize, usize)| {
+            let exact_bound = |axis: usize, side: usize| {
+                if side == 0 {
+                    &self.exact_box.min[axis]
+                } else {
+                    &self.exact_box.max[axis]
+                }
+            };
+            let rounded_bound =
+                |axis: usize, side: usize| Bounded::exact(self.bounding_box[side][axis]);
+            let difference = decide(
+                || {
+                    let offset = |axis: usize, side: usize| {
+                        rounded_bound(axis, side) - Bounded::rounded(rounded_origin[axis])
+                    };
+                    (offset(a, bound_a) * rounded_d[b] - offset(b, bound_b) * rounded_d[a]).sign()
+                },
+                || {
+                    let offset =
+                        |axis: usize, side: usize| exact_bound(axis, side).sub(&origin[axis]);
+                    Sign::of(
+                        offset(a, bound_a)
+                            .mul(&d[b])
+                            .cmp(&offset(b, bound_b).mul(&d[a])),
+                    )
+                },
+            );
+            let flip = (d[a].sign() == Sign::Negative) != (d[b].sign() == Sign::Negative);
+            let ordering = match difference {
+                Sign::Negative => Ordering::Less,
+                Sign::Zero => Ordering::Equal,
+                Sign::Positive => Ordering::Greater,
+            };
+            if flip { ordering.reverse() } else { ordering }
+        };
+        // (axis, 0 for the lower face or 1 for the upper one) of the entry and exit.
+        let mut entry: Option<(usize, usize)> = None;
+        let mut exit: Option<(usize, usize)> = None;
         for axis in 0..3 {
             let (low, high) = (&self.exact_box.min[axis], &self.exact_box.max[axis]);
             if d[axis].is_zero() {
@@ -488,23 +532,22 @@ impl<N: Number> Builder<N> {
                 }
                 continue;
             }
-            let at = |bound: &N| bound.sub(&origin[axis]).div(&d[axis]);
-            // Box planes are x = min, x = max, then y, then z.
-            let (lower_face, upper_face) = (self.regions + 2 * axis, self.regions + 2 * axis + 1);
-            let ((enter, f_enter), (leave, f_leave)) = if d[axis].sign() == Sign::Positive {
-                ((at(low), lower_face), (at(high), upper_face))
+            let (enter, leave) = if d[axis].sign() == Sign::Positive {
+                ((axis, 0), (axis, 1))
             } else {
-                ((at(high), upper_face), (at(low), lower_face))
+                ((axis, 1), (axis, 0))
             };
-            if entry.as_ref().is_none_or(|(t, _)| &enter > t) {
-                entry = Some((enter, f_enter));
+            if entry.is_none_or(|t| cmp_t(enter, t) == Ordering::Greater) {
+                entry = Some(enter);
             }
-            if exit.as_ref().is_none_or(|(t, _)| &leave < t) {
-                exit = Some((leave, f_leave));
+            if exit.is_none_or(|t| cmp_t(leave, t) == Ordering::Less) {
+                exit = Some(leave);
             }
         }
-        let ((t_in, f_in), (t_out, f_out)) = (entry?, exit?);
-        (t_in < t_out).then_some([f_in, f_out].map(|f| PlaneId(f as u32)))
+        let (entry, exit) = (entry?, exit?);
+        // Box planes are x = min, x = max, then y, then z.
+        let face = |(axis, side): (usize, usize)| PlaneId((self.regions + 2 * axis + side) as u32);
+        (cmp_t(entry, exit) == Ordering::Less).then_some([face(entry), face(exit)])
     }
 
     /// Vertices extent: every line between its first and last clique vertex.
