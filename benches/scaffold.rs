@@ -101,6 +101,21 @@ fn easy3d(file: &str, importance: f64) -> Case {
     Case { input, triangles }
 }
 
+/// The largest and the mean size in bits of exact numbers (numerator and
+/// denominator together, from their decimal digits).
+fn bits<'a>(numbers: impl Iterator<Item = &'a Rational>) -> (u32, u32) {
+    let sizes: Vec<f64> = numbers
+        .map(|x| {
+            let text = x.to_string();
+            let digits = text.chars().filter(char::is_ascii_digit).count();
+            digits as f64 * std::f64::consts::LOG2_10
+        })
+        .collect();
+    let max = sizes.iter().copied().fold(0.0, f64::max);
+    let mean = sizes.iter().sum::<f64>() / sizes.len().max(1) as f64;
+    (max.round() as u32, mean.round() as u32)
+}
+
 /// The box extent (PolyFit's: every plane cut by every other across the box).
 fn boxed() -> ScaffoldParams {
     ScaffoldParams {
@@ -115,6 +130,18 @@ fn scaffold_box(bencher: Bencher, kind: &str) {
     let (scaffold, counts) = counted(|| build_scaffold(&case.input, &boxed()).unwrap());
     let (_, arranged) = counted(|| arrange(&scaffold));
     eprintln!("kernel counts, {kind}, box: scaffold {counts:?}, arrangement {arranged:?}");
+    let planes = scaffold.planes.iter().flat_map(|p| p.coefficients().iter());
+    let lines = scaffold
+        .lines
+        .iter()
+        .flat_map(|l| l.line.point().coords.iter());
+    let vertices = scaffold.vertices.iter().flat_map(|v| v.point.coords.iter());
+    eprintln!(
+        "bits (max, mean), {kind}, box: plane coefficients {:?}, line points {:?}, vertex coordinates {:?}",
+        bits(planes),
+        bits(lines),
+        bits(vertices)
+    );
     bencher.bench(|| build_scaffold(&case.input, &boxed()).unwrap().edges.len());
 }
 

@@ -328,7 +328,7 @@ proptest! {
 }
 
 /// Everything the scaffold and the arrangements computed, as text.
-#[cfg(all(feature = "rug", feature = "num-rational"))]
+#[cfg(feature = "rug")]
 fn transcript<N: Number>(planes: &[Plane64], params: ScaffoldParams) -> Vec<String> {
     let adjacency: Vec<[u32; 2]> = (0..planes.len() as u32)
         .flat_map(|a| (a + 1..planes.len() as u32).map(move |b| [a, b]))
@@ -356,6 +356,32 @@ fn transcript<N: Number>(planes: &[Plane64], params: ScaffoldParams) -> Vec<Stri
     out.extend(c.faces.iter().map(|f| format!("{f:?}")));
     out.extend(c.fans.iter().map(|f| format!("{f:?}")));
     out
+}
+
+#[cfg(feature = "rug")]
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 16,
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct("proptest-regressions/scaffold.txt"))),
+        ..ProptestConfig::default()
+    })]
+
+    /// The scaffold and the arrangements are built in parallel; their
+    /// vertices, edges, candidates and fans (ids included) must not
+    /// depend on how many threads run them.
+    #[test]
+    fn scaffolds_do_not_depend_on_the_thread_count(planes in prop::collection::vec(plane(), 1..8), vertices in any::<bool>()) {
+        let extent = if vertices { Extent::Vertices } else { Extent::Box };
+        let params = ScaffoldParams { extent, ..ScaffoldParams::default() };
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("a thread pool")
+                .install(|| transcript::<structura::exact::RugRational>(&planes, params))
+        };
+        prop_assert_eq!(run(1), run(3));
+    }
 }
 
 #[cfg(all(feature = "rug", feature = "num-rational"))]

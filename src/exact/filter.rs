@@ -292,6 +292,18 @@ mod tests {
     }
 
     #[test]
+    fn par_counted_keeps_the_order_and_credits_every_worker() {
+        let (squares, counts) = counted(|| {
+            par_counted(0..1000usize, |i| {
+                note_construction();
+                i * i
+            })
+        });
+        assert_eq!(squares, (0..1000usize).map(|i| i * i).collect::<Vec<_>>());
+        assert_eq!(counts.constructions, 1000);
+    }
+
+    #[test]
     fn counted_reports_its_own_work_only() {
         let (_, outer) = counted(|| {
             note_construction();
