@@ -19,12 +19,14 @@
 //!
 //! **Counting.** Each filtered predicate counts, on its thread, whether
 //! the filter decided it or the exact backend had to; [`triple_point`]
-//! counts the exact points it constructs. [`counted`] runs a closure and
+//! counts the exact points it constructs, and [`Line::of`] its line's
+//! point (the point of its two planes and a coordinate plane). [`counted`] runs a closure and
 //! returns what it counted on its thread (nested calls report their own
 //! counts, not their caller's, so a stage that runs parts in parallel
 //! measures each part where it runs and adds the results).
 //!
 //! [`triple_point`]: super::triple_point
+//! [`Line::of`]: super::Line::of
 
 use std::cell::Cell;
 use std::sync::atomic::{AtomicBool, Ordering as AtomicOrdering};
@@ -62,7 +64,7 @@ pub struct KernelCounts {
     pub filtered: u64,
     /// Filtered predicates that fell back to exact arithmetic.
     pub exact: u64,
-    /// Exact plane-triple points constructed.
+    /// Exact points constructed: plane-triple points and lines' points.
     pub constructions: u64,
 }
 

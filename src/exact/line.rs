@@ -62,6 +62,7 @@ impl<N: Number> Line<N> {
         coords[i] = qd.mul(pj).sub(&pd.mul(qj)).div(&direction[k]);
         coords[j] = pd.mul(qi).sub(&qd.mul(pi)).div(&direction[k]);
         let point = ExactPoint { coords };
+        super::filter::note_construction();
         Some(Line {
             planes: [p.clone(), q.clone()],
             direction,
