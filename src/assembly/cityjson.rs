@@ -374,7 +374,7 @@ fn document(
             model
                 .positions
                 .iter()
-                .map(|p| [0, 1, 2].map(|i| ((p[i] - lowest[i]) / CITYJSON_SCALE).round() as i64)),
+                .map(|p| [0, 1, 2].map(|i| ((p[i] - lowest[i]) / scale).round() as i64)),
         );
         surfaces.extend(model.polygons.iter().map(|rings| {
             rings
@@ -619,6 +619,69 @@ mod tests {
         assert_eq!(grid_scale(2e-8), 1e-12);
         assert_eq!(grid_scale(0.0), 0.001);
         assert_eq!(grid_scale(f64::NAN), 0.001);
+    }
+
+    /// A box `size` across, as the assembly hands it on.
+    fn box_model(size: f64) -> BuildingModel {
+        let corner = |i: usize| {
+            [i & 1, (i >> 1) & 1, (i >> 2) & 1]
+                .map(|b| 1000.0 + b as f64 * size * (1.0 + 0.1 * b as f64))
+        };
+        let quads = [
+            [0, 2, 3, 1],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+        ];
+        BuildingModel {
+            positions: (0..8).map(corner).collect(),
+            polygons: quads.iter().map(|q| vec![q.to_vec()]).collect(),
+            surfaces: [
+                Surface::GroundSurface,
+                Surface::RoofSurface,
+                Surface::WallSurface,
+                Surface::WallSurface,
+                Surface::WallSurface,
+                Surface::WallSurface,
+            ]
+            .to_vec(),
+            components: vec![0; 6],
+        }
+    }
+
+    #[test]
+    fn written_vertices_keep_their_coordinates_at_every_size() {
+        // Models under 10 m get a finer grid: the vertices must be
+        // quantised on the grid the transform names (they once were on
+        // 1 mm whatever the transform said, so a 5 m house came out 0.5 m).
+        for size in [25.0, 5.0, 0.05, 1e-5] {
+            let model = box_model(size);
+            let bytes = buildings_bytes(&[("b".to_string(), model.clone())], None);
+            let document: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+            let transform = &document["transform"];
+            let scale: Vec<f64> = serde_json::from_value(transform["scale"].clone()).unwrap();
+            let translate: Vec<f64> =
+                serde_json::from_value(transform["translate"].clone()).unwrap();
+            let vertices: Vec<[i64; 3]> =
+                serde_json::from_value(document["vertices"].clone()).unwrap();
+            assert_eq!(vertices.len(), 8, "size {size}");
+            for p in &model.positions {
+                let nearest = vertices
+                    .iter()
+                    .map(|v| {
+                        (0..3)
+                            .map(|i| (v[i] as f64 * scale[i] + translate[i] - p[i]).abs())
+                            .fold(0.0, f64::max)
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    nearest <= 0.51 * scale[0],
+                    "size {size}: {p:?} is {nearest} from the file's vertices"
+                );
+            }
+        }
     }
 
     #[test]
