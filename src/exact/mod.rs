@@ -51,6 +51,7 @@ pub use frame::{
     cmp_turn_filtered, inside_polygon, orient2d, segments_meet, sides,
 };
 pub use line::Line;
+pub(crate) use line::cross;
 pub use number::{Number, Sign};
 pub use plane::{ApproxPlane, ExactPlane, Quantisation};
 pub(crate) use point::det3;

@@ -52,22 +52,18 @@ pub fn build_scaffold_within<N: Number>(
     // 2. Lines of the chosen plane pairs (constructed in parallel),
     // coincident lines merged in the pairs' order.
     let pairs = plane_pairs(input, params);
-    let lines: Vec<Option<(LineKey<N>, Line<N>)>> = par_counted(&pairs, |&[a, b]| {
+    let lines: Vec<Option<Line<N>>> = par_counted(&pairs, |&[a, b]| {
         check()?;
-        Ok(
-            Line::of(&builder.planes[a.index()], &builder.planes[b.index()]).map(|line| {
-                (
-                    (canonical_direction(line.direction()), line.point().clone()),
-                    line,
-                )
-            }),
-        )
+        Ok(Line::of(
+            &builder.planes[a.index()],
+            &builder.planes[b.index()],
+        ))
     })
     .into_iter()
     .collect::<Result<_, ScaffoldError>>()?;
     for (&[a, b], line) in pairs.iter().zip(lines) {
-        if let Some((key, line)) = line {
-            builder.add_line(a, b, key, line);
+        if let Some(line) = line {
+            builder.add_line(a, b, line);
         }
     }
     builder.complete_line_planes();
@@ -145,10 +141,6 @@ fn plane_pairs<N: Number>(input: &ScaffoldInput<N>, params: &ScaffoldParams) -> 
     pairs.into_iter().collect()
 }
 
-/// A line's identity: its direction as coprime integers with the first
-/// non-zero component positive, and its point ([`Line`]'s).
-type LineKey<N> = ([N; 3], ExactPoint<N>);
-
 /// A crossing found by the cross-splits: three planes meeting in one
 /// point, and the planes known to hold it.
 type Crossing = ([PlaneId; 3], Vec<PlaneId>);
@@ -171,7 +163,10 @@ struct Builder<N> {
     lines: Vec<ScaffoldLine<N>>,
     /// Each line's direction rounded, with bounds.
     directions: Vec<[Bounded; 3]>,
-    line_ids: HashMap<LineKey<N>, LineId>,
+    /// The lines through each line's point ([`Line`]'s: where it crosses
+    /// a coordinate plane, which depends on the line only), so that
+    /// coincident lines from different pairs are found as one.
+    line_ids: HashMap<ExactPoint<N>, Vec<LineId>>,
     /// The line of each pair of planes that are not parallel and have
     /// one (ascending pairs).
     line_of_pair: HashMap<[PlaneId; 2], LineId>,
@@ -221,17 +216,25 @@ impl<N: Number> Builder<N> {
         }
     }
 
-    /// Adds `line`, the line of planes `a` and `b` with identity `key`,
-    /// or records `a` and `b` on the line of that identity.
-    fn add_line(&mut self, a: PlaneId, b: PlaneId, key: LineKey<N>, line: Line<N>) {
-        let id = *self.line_ids.entry(key).or_insert_with(|| {
+    /// Adds `line`, the line of planes `a` and `b`, or records `a` and `b`
+    /// on the line it coincides with (the same point, parallel directions).
+    fn add_line(&mut self, a: PlaneId, b: PlaneId, line: Line<N>) {
+        let through = self.line_ids.entry(line.point().clone()).or_default();
+        let found = through.iter().copied().find(|l| {
+            crate::exact::cross(self.lines[l.index()].line.direction(), line.direction())
+                .iter()
+                .all(Number::is_zero)
+        });
+        let id = found.unwrap_or_else(|| {
             self.directions.push(bounded3(line.direction()));
             self.lines.push(ScaffoldLine {
                 line,
                 planes: Vec::new(),
                 extent: None,
             });
-            LineId(self.lines.len() as u32 - 1)
+            let id = LineId(self.lines.len() as u32 - 1);
+            through.push(id);
+            id
         });
         let planes = &mut self.lines[id.index()].planes;
         for p in [a, b] {
@@ -718,22 +721,4 @@ impl<N: Number> Builder<N> {
 fn sorted(mut triple: [PlaneId; 3]) -> [PlaneId; 3] {
     triple.sort_unstable();
     triple
-}
-
-/// A direction as coprime integers with its first non-zero component positive.
-fn canonical_direction<N: Number>(d: &[N; 3]) -> [N; 3] {
-    let lcm = d.iter().fold(N::from_i64(1), |l, c| l.lcm(&c.denom()));
-    let integers = d.clone().map(|c| c.mul(&lcm));
-    let gcd = integers.iter().fold(N::zero(), |g, c| g.gcd(c));
-    let negative = integers
-        .iter()
-        .find(|c| !c.is_zero())
-        .is_some_and(|c| c.sign() == Sign::Negative);
-    integers.map(|c| {
-        if negative {
-            c.div(&gcd).neg()
-        } else {
-            c.div(&gcd)
-        }
-    })
 }
