@@ -344,7 +344,8 @@ const NO_MODEL_SHARE: f64 = 0.05;
 
 /// Every model is certified, and so is every file it would be written as
 /// (OFF, OBJ and PLY polygons, OBJ triangles, CityJSON), read back by
-/// structura's readers, with the model's Euler characteristic. Measured
+/// structura's readers, with the model's Euler characteristic and its
+/// bounding box to the written grid. Measured
 /// 2026-12-16: all written files of 291 certified models of 300 cases.
 /// (At translations up to 6e6, and for the permutation property's noisier
 /// cases, some files are not: an OFF whose polygons the reader
@@ -379,6 +380,31 @@ fn generator_buildings_get_certified_models() {
                         r.certificate.report.euler_characteristic,
                         "{}: another Euler characteristic as written",
                         format
+                    );
+                    // Where it was: the file's bounding box is the model's,
+                    // to the written grid (a topological certificate
+                    // keeps a model written at the wrong scale).
+                    let (model, file) = (
+                        &r.certificate.report.bounding_box,
+                        &written.report.bounding_box,
+                    );
+                    let extent = (0..3)
+                        .map(|i| model.max[i] - model.min[i])
+                        .fold(0.0, f64::max);
+                    let step = structura::assembly::cityjson::grid_scale(extent);
+                    let off = (0..3)
+                        .map(|i| {
+                            (model.min[i] - file.min[i])
+                                .abs()
+                                .max((model.max[i] - file.max[i]).abs())
+                        })
+                        .fold(0.0, f64::max);
+                    prop_assert!(
+                        off <= step,
+                        "{}: the file's bounding box is {:?}, the model's {:?}",
+                        format,
+                        file,
+                        model
                     );
                 }
                 certified.set(certified.get() + 1);
