@@ -12,7 +12,9 @@
 //! what they give, its f64 coordinates taken as exact rationals:
 //! watertight, 2-manifold, consistently and outwardly oriented, and
 //! without self-intersections decided exactly
-//! ([`super::certificate::mesh_self_intersections`]).
+//! ([`super::certificate::mesh_self_intersections`]). A certificate is
+//! topological, and scaling or moving keeps it, so [`misplaced`] checks
+//! that the file as read back lies where the model does.
 
 use std::path::Path;
 
@@ -20,6 +22,45 @@ use crate::exact::Rational;
 use crate::input::{CITYJSON_PLANARITY, InputError, InputFormat, building_mesh};
 use crate::mesh::{self, HygieneCounts, MeshReport, PolygonMesh, TriangleMesh};
 use crate::simplify::Certificate;
+
+/// Why a file as read back does not lie where the model does: its
+/// bounding box `read` farther than `step` (the written grid) from the
+/// bounding box of the model's `positions` on some axis; None when it
+/// lies there. (Welding on the grid moves a corner by less than a step.)
+pub fn misplaced(
+    read: &mesh::BoundingBox,
+    positions: impl IntoIterator<Item = [f64; 3]>,
+    step: f64,
+) -> Option<String> {
+    let [min, max] = bounds(positions);
+    let off = (0..3)
+        .map(|i| {
+            (read.min[i] - min[i])
+                .abs()
+                .max((read.max[i] - max[i]).abs())
+        })
+        .fold(0.0, f64::max);
+    // Written so that a NaN offset is misplaced too.
+    (off.is_nan() || off > step).then(|| {
+        format!(
+            "the file as read back spans {:?} .. {:?}, the model {min:?} .. {max:?}",
+            read.min, read.max
+        )
+    })
+}
+
+/// The smallest and largest coordinates of `positions` (infinite when
+/// there are none).
+pub fn bounds(positions: impl IntoIterator<Item = [f64; 3]>) -> [[f64; 3]; 2] {
+    let (mut min, mut max) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in positions {
+        for i in 0..3 {
+            min[i] = min[i].min(p[i]);
+            max[i] = max[i].max(p[i]);
+        }
+    }
+    [min, max]
+}
 
 /// The certificate of a triangle mesh, its coordinates taken as exact.
 pub fn certify_mesh(mesh: &TriangleMesh) -> Certificate {
@@ -165,6 +206,25 @@ pub fn mesh_bytes(path: &Path, mesh: &PolygonMesh) -> Result<Vec<u8>, mesh::Writ
 mod tests {
     use super::*;
     use crate::mesh::VertexId;
+
+    #[test]
+    fn a_file_at_another_scale_is_misplaced() {
+        let model = [[100.0, 200.0, 0.0], [109.0, 203.0, 2.5]];
+        let at = |min: [f64; 3], max: [f64; 3]| mesh::BoundingBox {
+            min,
+            max,
+            diagonal: 0.0,
+        };
+        // Rounded to the 1e-4 grid: in place.
+        let rounded = at([100.0, 200.0, 0.0], [109.0, 203.00004, 2.49996]);
+        assert_eq!(misplaced(&rounded, model, 1e-4), None);
+        // Written at a tenth of its size (the 2026-12-17 CityJSON bug).
+        let shrunk = at([100.0, 200.0, 0.0], [100.9, 200.3, 0.25]);
+        assert!(misplaced(&shrunk, model, 1e-4).is_some());
+        // Moved by two grid steps.
+        let moved = at([100.0002, 200.0, 0.0], [109.0002, 203.0, 2.5]);
+        assert!(misplaced(&moved, model, 1e-4).is_some());
+    }
 
     /// A tetrahedron, outward.
     fn tetrahedron(apex: [f64; 3]) -> TriangleMesh {

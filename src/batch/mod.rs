@@ -803,9 +803,26 @@ pub fn write_models(
                         message: e.to_string(),
                     }
                 })?;
+            // Every building's file lies where its model does, on the
+            // file's grid (a certificate is topological).
+            let step = crate::assembly::cityjson::grid_scale(extent(buildings));
             for (id, certificate) in certificates {
+                let positions = || {
+                    buildings
+                        .iter()
+                        .filter(|(k, _)| *k == id)
+                        .flat_map(|(_, m)| m.positions.iter().copied())
+                };
                 match certificate {
-                    Ok(c) if c.is_valid() => {}
+                    Ok(c) if c.is_valid() => {
+                        if let Some(why) = crate::assembly::written::misplaced(
+                            &c.report.bounding_box,
+                            positions(),
+                            step,
+                        ) {
+                            broken.push((id, why));
+                        }
+                    }
                     Ok(c) => broken.push((id, c.verdict())),
                     Err(e) => broken.push((id, e.to_string())),
                 }
@@ -818,7 +835,7 @@ pub fn write_models(
         for (id, why) in broken {
             kept.retain(|(k, _)| *k != id);
             let message = format!(
-                "{id}: the model is certified, but not as written: rounding to the file's 1 mm grid and reading back gives {why}"
+                "{id}: the model is certified, but not as written: rounding to the file's grid and reading back gives {why}"
             );
             left_out.push((
                 id,
@@ -828,6 +845,17 @@ pub fn write_models(
     };
     mesh::commit_all(staged)?;
     Ok(left_out)
+}
+
+/// The largest side of the bounding box of all the buildings' positions
+/// (what the file's grid is chosen for).
+fn extent(buildings: &[(String, BuildingModel)]) -> f64 {
+    let [min, max] = crate::assembly::written::bounds(
+        buildings
+            .iter()
+            .flat_map(|(_, m)| m.positions.iter().copied()),
+    );
+    (0..3).map(|i| max[i] - min[i]).fold(0.0, f64::max)
 }
 
 fn append_line(path: &Path, line: &ReportLine) -> Result<(), BatchError> {

@@ -456,6 +456,27 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         );
         return fail(EXIT_NOT_CERTIFIED_AS_WRITTEN, &message);
     }
+    // A certificate is topological: the file must also lie where the model
+    // does (mesh files in the input's frame, CityJSON z-up).
+    let extent = (0..3)
+        .map(|i| {
+            let b = &result.certificate.report.bounding_box;
+            b.max[i] - b.min[i]
+        })
+        .fold(0.0, f64::max);
+    let step = structura::assembly::cityjson::grid_scale(extent);
+    if let Some(why) = written::misplaced(
+        &written_certificate.report.bounding_box,
+        result
+            .mesh
+            .positions
+            .iter()
+            .map(|&p| if cityjson { p } else { args.up.z_to_up(p) }),
+        step,
+    ) {
+        let message = format!("{}: {why}; nothing written", args.output.display());
+        return fail(EXIT_NOT_CERTIFIED_AS_WRITTEN, &message);
+    }
     let mut staged = match mesh::stage_bytes(&args.output, &bytes) {
         Ok(file) => vec![file],
         Err(e) => return fail(1, &e),
