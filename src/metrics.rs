@@ -257,18 +257,10 @@ mod tests {
         let positions = (0..8)
             .map(|i| [0, 1, 2].map(|k| if i >> k & 1 == 1 { hi } else { lo }))
             .collect();
-        let quads: [[u32; 4]; 6] = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
-        let triangles = quads
+        let triangles = crate::mesh::CUBE_QUADS
             .iter()
             .flat_map(|[a, b, c, d]| [[*a, *b, *c], [*a, *c, *d]])
-            .map(|t| t.map(VertexId))
+            .map(|t| t.map(|i| VertexId(i as u32)))
             .collect();
         TriangleMesh {
             positions,

@@ -627,17 +627,12 @@ mod tests {
             [i & 1, (i >> 1) & 1, (i >> 2) & 1]
                 .map(|b| 1000.0 + b as f64 * size * (1.0 + 0.1 * b as f64))
         };
-        let quads = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
         BuildingModel {
             positions: (0..8).map(corner).collect(),
-            polygons: quads.iter().map(|q| vec![q.to_vec()]).collect(),
+            polygons: crate::mesh::CUBE_QUADS
+                .iter()
+                .map(|q| vec![q.to_vec()])
+                .collect(),
             surfaces: [
                 Surface::GroundSurface,
                 Surface::RoofSurface,

@@ -49,9 +49,17 @@ pub fn misplaced(
     })
 }
 
+/// The CityJSON grid (`cityjson::grid_scale`) of a file holding
+/// `positions`: the step [`misplaced`] allows. (Mesh files keep f64
+/// coordinates; the step bounds what their check allows too.)
+pub fn grid_of(positions: impl IntoIterator<Item = [f64; 3]>) -> f64 {
+    let [min, max] = bounds(positions);
+    super::cityjson::grid_scale((0..3).map(|i| max[i] - min[i]).fold(0.0, f64::max))
+}
+
 /// The smallest and largest coordinates of `positions` (infinite when
 /// there are none).
-pub fn bounds(positions: impl IntoIterator<Item = [f64; 3]>) -> [[f64; 3]; 2] {
+fn bounds(positions: impl IntoIterator<Item = [f64; 3]>) -> [[f64; 3]; 2] {
     let (mut min, mut max) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     for p in positions {
         for i in 0..3 {

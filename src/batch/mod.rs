@@ -805,7 +805,11 @@ pub fn write_models(
                 })?;
             // Every building's file lies where its model does, on the
             // file's grid (a certificate is topological).
-            let step = crate::assembly::cityjson::grid_scale(extent(buildings));
+            let step = crate::assembly::written::grid_of(
+                buildings
+                    .iter()
+                    .flat_map(|(_, m)| m.positions.iter().copied()),
+            );
             for (id, certificate) in certificates {
                 let positions = || {
                     buildings
@@ -845,17 +849,6 @@ pub fn write_models(
     };
     mesh::commit_all(staged)?;
     Ok(left_out)
-}
-
-/// The largest side of the bounding box of all the buildings' positions
-/// (what the file's grid is chosen for).
-fn extent(buildings: &[(String, BuildingModel)]) -> f64 {
-    let [min, max] = crate::assembly::written::bounds(
-        buildings
-            .iter()
-            .flat_map(|(_, m)| m.positions.iter().copied()),
-    );
-    (0..3).map(|i| max[i] - min[i]).fold(0.0, f64::max)
 }
 
 fn append_line(path: &Path, line: &ReportLine) -> Result<(), BatchError> {

@@ -458,13 +458,7 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
     }
     // A certificate is topological: the file must also lie where the model
     // does (mesh files in the input's frame, CityJSON z-up).
-    let extent = (0..3)
-        .map(|i| {
-            let b = &result.certificate.report.bounding_box;
-            b.max[i] - b.min[i]
-        })
-        .fold(0.0, f64::max);
-    let step = structura::assembly::cityjson::grid_scale(extent);
+    let step = written::grid_of(result.mesh.positions.iter().copied());
     if let Some(why) = written::misplaced(
         &written_certificate.report.bounding_box,
         result

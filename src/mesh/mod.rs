@@ -13,6 +13,19 @@
 //! exactly collinear corners, no two triangles on the same vertex set, and
 //! no vertex that no triangle uses.
 
+/// The six faces of the cube whose corner `i` has coordinates `(i & 1,
+/// i >> 1 & 1, i >> 2 & 1)`, counter-clockwise seen from outside: the
+/// library's tests build their boxes from it.
+#[cfg(test)]
+pub(crate) const CUBE_QUADS: [[usize; 4]; 6] = [
+    [0, 2, 3, 1],
+    [4, 5, 7, 6],
+    [0, 1, 5, 4],
+    [2, 6, 7, 3],
+    [0, 4, 6, 2],
+    [1, 3, 7, 5],
+];
+
 pub mod error;
 mod format;
 mod hygiene;

@@ -36,7 +36,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::arrangement::{CandidateFace, CandidateId, Candidates, PlaneArrangement};
-use crate::exact::filter::{KernelCounts, bounded3, counted, credit};
+use crate::exact::filter::{bounded3, par_counted};
 use crate::exact::{ApproxPlane, ExactBox, ExactPlane, ExactPoint, Frame, Line, Number};
 use crate::scaffold::{
     LineId, PlaneId, PlaneKind, PointId, Scaffold, ScaffoldEdge, ScaffoldError, ScaffoldInput,
@@ -96,13 +96,11 @@ pub fn partition_within<N: Number>(
     ExactBox::<N>::from_f64(bounding_box[0], bounding_box[1])
         .ok_or(ScaffoldError::BadBox(bounding_box))?;
     let parts = parts::parts(regions, &zone, bounding_box, params.box_margin);
-    // Each part counts its kernel work where it runs (see `filter::counted`).
-    let (built, counts): (Vec<_>, Vec<KernelCounts>) = parts
-        .par_iter()
-        .map(|part| counted(|| build_part(input, part, &zone, deadline)))
-        .unzip();
-    credit(counts.into_iter().sum());
-    let built: Vec<(Complex<N>, usize)> = built.into_iter().collect::<Result<_, _>>()?;
+    // Each part counts its kernel work where it runs (`filter::par_counted`).
+    let built: Vec<(Complex<N>, usize)> =
+        par_counted(&parts, |part| build_part(input, part, &zone, deadline))
+            .into_iter()
+            .collect::<Result<_, _>>()?;
     let figures = PartitionFigures {
         parts: parts.len(),
         cells: built
@@ -302,9 +300,8 @@ fn extract<N: Number>(
             area,
         });
     }
-    let rounded = points.approx.clone();
     let vertices = points.with_planes(&planes);
-    let (lines, edges, fans) = edges_and_fans(&planes, &vertices, &rounded, &faces);
+    let (lines, edges, fans) = edges_and_fans(&planes, &vertices, &faces);
     let mut lines_of_plane = vec![Vec::new(); planes.len()];
     for (l, line) in lines.iter().enumerate() {
         for p in &line.planes {
@@ -376,30 +373,21 @@ impl<N: Number> Points<N> {
     /// for the others).
     fn with_planes(self, planes: &[ExactPlane<N>]) -> Vec<ScaffoldVertex<N>> {
         let approx: Vec<ApproxPlane> = planes.iter().map(ApproxPlane::of).collect();
-        let (vertices, counts): (Vec<_>, Vec<KernelCounts>) = self
-            .list
-            .into_par_iter()
-            .zip(self.approx)
-            .zip(self.on)
-            .map(|((point, f), on)| {
-                counted(|| {
-                    let through = (0..planes.len())
-                        .filter(|&q| {
-                            on.contains(&PlaneId(q as u32))
-                                || planes[q].contains_filtered(&approx[q], &point, f)
-                        })
-                        .map(|q| PlaneId(q as u32))
-                        .collect();
-                    ScaffoldVertex {
-                        point,
-                        rounded: f,
-                        planes: through,
-                    }
+        let points = self.list.into_par_iter().zip(self.approx).zip(self.on);
+        par_counted(points, |((point, f), on)| {
+            let through = (0..planes.len())
+                .filter(|&q| {
+                    on.contains(&PlaneId(q as u32))
+                        || planes[q].contains_filtered(&approx[q], &point, f)
                 })
-            })
-            .unzip();
-        credit(counts.into_iter().sum());
-        vertices
+                .map(|q| PlaneId(q as u32))
+                .collect();
+            ScaffoldVertex {
+                point,
+                rounded: f,
+                planes: through,
+            }
+        })
     }
 }
 
@@ -424,11 +412,10 @@ type EdgesAndFans<N> = (
 
 /// The distinct lines of the candidates' edges (a line is the set of
 /// planes through both ends), the edges grouped by line in order along
-/// it, and each edge's fan (`rounded`: each vertex rounded to f64).
+/// it, and each edge's fan.
 fn edges_and_fans<N: Number>(
     planes: &[ExactPlane<N>],
     vertices: &[ScaffoldVertex<N>],
-    rounded: &[[f64; 3]],
     faces: &[CandidateFace],
 ) -> EdgesAndFans<N> {
     let mut fan_of: HashMap<(PointId, PointId), Vec<CandidateId>> = HashMap::default();
@@ -467,7 +454,7 @@ fn edges_and_fans<N: Number>(
     for (l, segments) in on_line.iter_mut().enumerate() {
         let line = &lines[l].line;
         let direction = bounded3(line.direction());
-        let at = |x: PointId| (&vertices[x.index()].point, rounded[x.index()]);
+        let at = |x: PointId| (&vertices[x.index()].point, vertices[x.index()].rounded);
         let cmp = |u: PointId, v: PointId| line.cmp_along_filtered(&direction, at(u), at(v));
         let mut ordered: Vec<[PointId; 2]> = segments
             .iter()

@@ -535,15 +535,7 @@ mod tests {
 
     fn cube(flip_one: bool) -> Vec<Polygon3> {
         let p = |i: usize| [(i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2 & 1) as f64];
-        let quads = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
-        quads
+        crate::mesh::CUBE_QUADS
             .iter()
             .enumerate()
             .map(|(k, q)| {
