@@ -384,9 +384,8 @@ struct Budget {
 /// The share of the budget kept for assembly and the certificate after
 /// selection, and for the certificate of the written file that follows
 /// (they take a small, bounded part of a run: under a fifth of the
-/// selection's time on every input of docs/results.md; with 5 %, a
-/// hostile input of 4,628 candidates at `--time-limit 5` ended after 6.3
-/// s on a loaded machine).
+/// selection's time on every input of docs/results.md). Selection itself
+/// ends at its deadline: [`CbcSolver`] stops waiting for CBC there.
 const ASSEMBLY_SHARE: f64 = 0.1;
 
 impl Budget {
