@@ -152,6 +152,8 @@ struct ImportantSummary {
     offset: f64,
     /// Index of its supporting plane in `supporting_planes`.
     support: usize,
+    /// A closing plane: under the importance threshold, clean, bordering an important region.
+    closing: bool,
 }
 
 #[derive(Serialize)]
@@ -184,6 +186,7 @@ fn write_summary(path: &Path, analysis: &Analysis) -> Result<(), WriteError> {
             normal: r.plane.normal,
             offset: r.plane.offset,
             support: r.support,
+            closing: r.closing,
         })
         .collect();
     let graph = &structure.graph;

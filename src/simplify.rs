@@ -97,8 +97,11 @@ pub struct Counts {
     pub regions_grown: usize,
     /// Regions after refinement (merging).
     pub regions_refined: usize,
-    /// Regions above the importance threshold: the structure graph's nodes.
+    /// Regions above the importance threshold: structure graph nodes.
     pub regions_important: usize,
+    /// Regions under the importance threshold taken as closing planes
+    /// (clean regions bordering important ones): the graph's other nodes.
+    pub regions_closing: usize,
     /// Planes the scaffold is built on: one per class of coplanar important regions.
     pub supporting_planes: usize,
     /// Supporting planes snapped to exactly vertical or horizontal (`--snap-angle`).
@@ -144,7 +147,8 @@ impl Counts {
             input_faces: input.triangles.len(),
             regions_grown: s.analysis.segmentation.grown_count,
             regions_refined: s.analysis.segmentation.regions.len(),
-            regions_important: graph.node_count(),
+            regions_important: graph.node_weights().filter(|n| !n.closing).count(),
+            regions_closing: graph.node_weights().filter(|n| n.closing).count(),
             supporting_planes: s.analysis.structure.planes.len(),
             planes_snapped: s.analysis.structure.snapped_planes,
             corners: s.corners,

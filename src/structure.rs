@@ -7,11 +7,19 @@
 //! `importance` of the largest component's area is clutter, not a
 //! building, and is measured against the largest component instead (for a
 //! single building with a few stray faces this is the thesis' rule). The structure graph has one node per
-//! important region, in increasing [`RegionId`] order (so node indices are
-//! deterministic), and an edge between two important regions that share at
+//! important region and per closing plane, in increasing [`RegionId`]
+//! order (so node indices are deterministic), and an edge between two important regions that share at
 //! least one mesh vertex, weighted by the length of their shared border
 //! (the summed length of mesh edges with faces in both; 0 when they meet
 //! only at vertices).
+//!
+//! **Closing planes** (not in the thesis; issue 19's decision 3): a clean
+//! region under the threshold, at least a tenth of it, that shares a mesh
+//! edge with important regions and lies more than the merge angle off
+//! each of them, is a node too ([`ImportantRegion::closing`]), so that
+//! selection can close what an important plane starts: the walls of a
+//! dormer whose top is important, a parapet's inner walls. Only clean
+//! meshes (CAD, noise-free) have them (see `closing_regions`).
 //!
 //! Coplanar important regions then share one supporting plane
 //! ([`crate::regularise`]); most regions keep their own fitted plane.
@@ -48,7 +56,7 @@ use crate::params::{Params, ParamsError};
 use crate::planarity::{self, Planarity};
 use crate::regularise::{Member, supporting_planes};
 use crate::segment::{self, FittedPlane, RegionId, Segmentation};
-use crate::synth::geometry::{norm, sub};
+use crate::synth::geometry::{dot, norm, sub};
 use crate::timed;
 
 /// An important region: a node of the structure graph.
@@ -65,6 +73,9 @@ pub struct ImportantRegion {
     /// Index of its supporting plane in [`Structure::planes`] (shared by
     /// coplanar regions; see [`crate::regularise`]).
     pub support: usize,
+    /// Whether it is a closing plane: a clean region under the importance
+    /// threshold that borders important ones (see the module documentation).
+    pub closing: bool,
 }
 
 /// The output of the first half of the pipeline: **what the exact scaffold reads.**
@@ -149,14 +160,28 @@ pub fn build(
         .fold(f64::INFINITY, f64::min);
     let mut graph = UnGraph::default();
     let mut node = vec![None; segmentation.regions.len()];
+    let important: Vec<bool> = segmentation
+        .regions
+        .iter()
+        .map(|region| region.area >= region_threshold(region))
+        .collect();
+    let closing = closing_regions(
+        mesh,
+        topology,
+        segmentation,
+        &important,
+        &threshold,
+        params.merge_angle_degrees,
+    );
     for (r, region) in segmentation.regions.iter().enumerate() {
-        if region.area >= region_threshold(region) {
+        if important[r] || closing[r] {
             node[r] = Some(graph.add_node(ImportantRegion {
                 region: RegionId(r as u32),
                 plane: region.plane,
                 area: region.area,
                 faces: region.faces.clone(),
                 support: 0,
+                closing: closing[r],
             }));
         }
     }
@@ -264,6 +289,72 @@ pub fn importance_areas(mesh: &TriangleMesh, topology: &Topology, importance: f6
         .collect()
 }
 
+/// The least share of the importance threshold a closing plane's area has.
+const CLOSING_SHARE: f64 = 0.1;
+
+/// The closing planes (issue 19's decision 3): regions under the
+/// importance threshold (`important` false) but at least a tenth of it,
+/// that share a mesh edge with an important region, lie more than the
+/// merge angle off every important region they share an edge with, and
+/// are clean, as those important regions are ([`segment::is_clean`]:
+/// faces with an edge-neighbour whose normal is within 1° of their own
+/// hold at least half the area). They let selection close what an
+/// important plane starts, such as the walls of a dormer whose top is
+/// important. Only clean regions qualify: at noise, fragments of the large
+/// planes along their edges pass the other tests, and a prototype that
+/// took them (docs/segmentation-notebook.md) selected planes of noise.
+fn closing_regions(
+    mesh: &TriangleMesh,
+    topology: &Topology,
+    segmentation: &Segmentation,
+    important: &[bool],
+    threshold: &[f64],
+    merge_angle_degrees: f64,
+) -> Vec<bool> {
+    let min_alignment = merge_angle_degrees.to_radians().cos();
+    let regions = &segmentation.regions;
+    let mut neighbours = vec![Vec::new(); regions.len()];
+    for e in 0..topology.edge_count() as u32 {
+        let around = topology.edge_faces(EdgeId(e));
+        for (i, a) in around.iter().enumerate() {
+            for b in &around[i + 1..] {
+                let (p, q) = (
+                    segmentation.face_region[a.index()].index(),
+                    segmentation.face_region[b.index()].index(),
+                );
+                if p != q {
+                    neighbours[p].push(q);
+                    neighbours[q].push(p);
+                }
+            }
+        }
+    }
+    let clean = |region: &crate::segment::Region| segment::is_clean(mesh, topology, &region.faces);
+    regions
+        .iter()
+        .enumerate()
+        .map(|(r, region)| {
+            if important[r] || region.area < CLOSING_SHARE * threshold[region.faces[0].index()] {
+                return false;
+            }
+            let beside_all: Vec<usize> = neighbours[r]
+                .iter()
+                .copied()
+                .filter(|&q| important[q])
+                .collect();
+            let n = region.plane.normal;
+            if beside_all.is_empty()
+                || beside_all
+                    .iter()
+                    .any(|&q| dot(regions[q].plane.normal, n).abs() >= min_alignment)
+            {
+                return false;
+            }
+            clean(region) && beside_all.iter().all(|&q| clean(&regions[q]))
+        })
+        .collect()
+}
+
 /// How far a component's box is enlarged (a share of its diagonal) when
 /// components are grouped into buildings ([`importance_areas`]).
 const BUILDING_MARGIN: f64 = 0.05;
@@ -360,7 +451,12 @@ impl Structure {
         for n in &nodes {
             let unit = (norm(n.plane.normal) - 1.0).abs() <= 1e-9;
             let sorted = n.faces.windows(2).all(|w| w[0] < w[1]) && !n.faces.is_empty();
-            if n.area < self.min_area || !unit || !sorted || n.support >= self.planes.len() {
+            let least = if n.closing {
+                CLOSING_SHARE * self.min_area
+            } else {
+                self.min_area
+            };
+            if n.area < least || !unit || !sorted || n.support >= self.planes.len() {
                 return Err(format!("node of region {} is malformed", n.region.0));
             }
             supported[n.support] = true;
@@ -524,10 +620,24 @@ mod tests {
             .iter()
             .filter(|r| r.area >= min)
             .count();
-        assert_eq!(a.structure.graph.node_count(), expected);
+        let nodes = || a.structure.graph.node_weights();
+        assert_eq!(nodes().filter(|n| !n.closing).count(), expected);
         assert!(
             expected < a.segmentation.regions.len(),
             "nothing was unimportant"
         );
+        // The dormer's walls, under the threshold, close its important top.
+        let closing: Vec<_> = nodes().filter(|n| n.closing).collect();
+        assert!(!closing.is_empty());
+        assert!(closing.iter().all(|n| n.area < min && n.area >= 0.1 * min));
+        // At noise no region is clean, so nothing closes.
+        let noisy = generate(&SynthParams {
+            kind: Kind::ChimneyDormer,
+            noise: 0.05,
+            ..SynthParams::default()
+        })
+        .unwrap();
+        let a = analyse(&noisy.mesh, &Params::default()).unwrap();
+        assert!(a.structure.graph.node_weights().all(|n| !n.closing));
     }
 }

@@ -483,7 +483,7 @@ fn coplanar_regions_share_a_plane_unless_turned_off() {
         let json = simplify_report(mesh, extra);
         let c = &json["counts"];
         (
-            c["regions_important"].as_u64().unwrap(),
+            c["regions_important"].as_u64().unwrap() + c["regions_closing"].as_u64().unwrap(),
             c["supporting_planes"].as_u64().unwrap(),
         )
     };

@@ -16,12 +16,12 @@ use structura::synth::{Kind, SynthParams, Synthetic, generate};
 
 /// The kinds whose models' planes correspond one to one to the true planes
 /// in all four cases below, with issue 19's decisions 1 and 2 (measured
-/// 2026-12-16). Of the others, t-hip tilts a plane, parapet loses its top
-/// at σ = 0.3 × the edge length and chimney-dormer its dormer's small
-/// planes without noise. A pair's two houses share roof planes that are
-/// separate regions (they do not touch); coplanar regularisation gives
-/// them one plane.
-const ONE_TO_ONE_KINDS: [Kind; 9] = [
+/// 2026-12-16) and closing planes on clean meshes (chimney-dormer, from
+/// 2026-12-17). Of the others, t-hip tilts a plane and parapet loses its
+/// top at σ = 0.3 × the edge length. A pair's two houses share roof planes
+/// that are separate regions (they do not touch); coplanar regularisation
+/// gives them one plane.
+const ONE_TO_ONE_KINDS: [Kind; 10] = [
     Kind::Box,
     Kind::Gable,
     Kind::Hip,
@@ -31,6 +31,7 @@ const ONE_TO_ONE_KINDS: [Kind; 9] = [
     Kind::TGable,
     Kind::Twin,
     Kind::Pair,
+    Kind::ChimneyDormer,
 ];
 
 /// A true plane (equal equations merged: the aligned walls of a `pair`) and
@@ -217,12 +218,12 @@ fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
 }
 
 /// Issue 7's full test: the planes of every kind's models correspond one to
-/// one to the true planes; 6 of the 48 cases fail (measured 2026-12-16,
-/// with issue 19's decisions 1 and 2; 11 before them; the test above
-/// prints them). Run with `--ignored`.
+/// one to the true planes; 4 of the 48 cases fail (measured 2026-12-17,
+/// with closing planes; 6 with issue 19's decisions 1 and 2 alone, 11
+/// before them; the test above prints them). Run with `--ignored`.
 /// Attempts to make it pass: docs/segmentation-notebook.md.
 #[test]
-#[ignore = "issue 19, open: 6 of 48 cases fail (t-hip, parapet, chimney-dormer; docs/segmentation-notebook.md)"]
+#[ignore = "issue 19, open: 4 of 48 cases fail (t-hip and parapet at noise; docs/segmentation-notebook.md)"]
 fn every_kinds_model_planes_correspond_one_to_one_to_the_true_planes() {
     let (_, planes) = simplify_every_case();
     let all: Vec<&String> = planes.iter().map(|(_, e)| e).collect();

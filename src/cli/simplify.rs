@@ -521,10 +521,14 @@ fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified) {
         c.input_faces
     );
     say!(
-        "  regions           {} grown, {} refined, {} important on {} planes ({} graph edges{})",
+        "  regions           {} grown, {} refined, {} important{} on {} planes ({} graph edges{})",
         c.regions_grown,
         c.regions_refined,
         c.regions_important,
+        match c.regions_closing {
+            0 => String::new(),
+            n => format!(" and {n} closing"),
+        },
         c.supporting_planes,
         c.graph_edges,
         match (c.ground_plane_added, c.terrain_removed) {

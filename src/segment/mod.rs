@@ -24,7 +24,8 @@
 //!    **Splitting** (`split.rs`, not in the thesis) follows: a plane a
 //!    region took whole (on a clean mesh, a dormer's top within the
 //!    threshold of its roof) becomes a region of its own when it is at
-//!    least half as large as an important region, and settling runs again.
+//!    least half as large as an important region (a tenth on a clean
+//!    mesh), and settling runs again.
 //!    With it and settling's trust in faces lying on a plane: 29 → 26 of
 //!    the 96 (no noise-free case fails any more), and a coarse CAD-like
 //!    gable house of 16 triangles, one grown region, gives its seven planes.
@@ -79,6 +80,7 @@ use crate::mesh::{FaceId, Point3, Topology, TriangleMesh};
 use crate::params::{Params, ParamsError};
 use crate::planarity::Planarity;
 
+pub(crate) use split::is_clean;
 pub use state::mean_edge_length;
 
 /// Index of a region of a [`Segmentation`].
@@ -190,12 +192,13 @@ pub fn segment(
     let mut refined = refine::refine(&frame, grown, params);
     let min_alignment = params.fit_angle_degrees.to_radians().cos();
     settle::settle(&frame, &mut refined, min_alignment);
-    // Half the least area of an important region (see split.rs).
-    let min_area: Vec<f64> = crate::structure::importance_areas(mesh, topology, params.importance)
-        .into_iter()
-        .map(|a| 0.5 * a)
-        .collect();
-    if split::split(&frame, &mut refined, &min_area, params.merge_angle_degrees) {
+    let important_area = crate::structure::importance_areas(mesh, topology, params.importance);
+    if split::split(
+        &frame,
+        &mut refined,
+        &important_area,
+        params.merge_angle_degrees,
+    ) {
         settle::settle(&frame, &mut refined, min_alignment);
     }
     refit::refit(&frame, &mut refined);

@@ -389,19 +389,21 @@ fn a_plane_a_region_took_whole_is_split_off() {
         label: vec![0; mesh.face_count()],
         core: (0..mesh.face_count()).map(flat).collect(),
     };
-    // The upright part has 32 of area: not split off when smaller than an important region.
+    // The upright part has 32 of area. The region is clean (the flat
+    // faces, on its plane, hold half its area), so the part is split off
+    // from a tenth of an important region's area, not below.
     let mut unchanged = partition.clone();
     assert!(!split(
         &frame,
         &mut unchanged,
-        &vec![33.0; mesh.face_count()],
+        &vec![321.0; mesh.face_count()],
         10.0
     ));
     assert_eq!(unchanged.len(), 1);
     assert!(split(
         &frame,
         &mut partition,
-        &vec![32.0; mesh.face_count()],
+        &vec![320.0; mesh.face_count()],
         10.0
     ));
     let (regions, labels) = partition.into_regions(&frame);
