@@ -14,7 +14,8 @@
 //! only at vertices).
 //!
 //! **Closing planes** (not in the thesis; issue 19's decision 3): a clean
-//! region under the threshold, at least a tenth of it, that shares a mesh
+//! region under the threshold, at least a tenth of it (and of the default
+//! importance's threshold, at finer importance), that shares a mesh
 //! edge with important regions and lies more than the merge angle off
 //! each of them, is a node too ([`ImportantRegion::closing`]), so that
 //! selection can close what an important plane starts: the walls of a
@@ -165,12 +166,18 @@ pub fn build(
         .iter()
         .map(|region| region.area >= region_threshold(region))
         .collect();
+    // Closing planes are at least a tenth of the default importance's
+    // threshold, whatever `importance` asks: at 0.001 a tenth of its own
+    // took 81 small planes of easy3d-house (CAD) besides its 71 important
+    // ones, and CBC found no optimum in the 60 s budget (0.97 s without).
+    let default_scale = (Params::default().importance / params.importance).max(1.0);
+    let closing_floor: Vec<f64> = threshold.iter().map(|t| t * default_scale).collect();
     let closing = closing_regions(
         mesh,
         topology,
         segmentation,
         &important,
-        &threshold,
+        &closing_floor,
         params.merge_angle_degrees,
     );
     for (r, region) in segmentation.regions.iter().enumerate() {
@@ -293,7 +300,8 @@ pub fn importance_areas(mesh: &TriangleMesh, topology: &Topology, importance: f6
 const CLOSING_SHARE: f64 = 0.1;
 
 /// The closing planes (issue 19's decision 3): regions under the
-/// importance threshold (`important` false) but at least a tenth of it,
+/// importance threshold (`important` false) but at least a tenth of
+/// `floor` (per face: the threshold at the default importance or above),
 /// that share a mesh edge with an important region, lie more than the
 /// merge angle off every important region they share an edge with, and
 /// are clean, as those important regions are ([`segment::is_clean`]:
@@ -308,7 +316,7 @@ fn closing_regions(
     topology: &Topology,
     segmentation: &Segmentation,
     important: &[bool],
-    threshold: &[f64],
+    floor: &[f64],
     merge_angle_degrees: f64,
 ) -> Vec<bool> {
     let min_alignment = merge_angle_degrees.to_radians().cos();
@@ -329,28 +337,30 @@ fn closing_regions(
             }
         }
     }
+    for n in &mut neighbours {
+        n.sort_unstable();
+        n.dedup();
+    }
     let clean = |region: &crate::segment::Region| segment::is_clean(mesh, topology, &region.faces);
+    let clean_important: Vec<bool> = regions
+        .iter()
+        .zip(important)
+        .map(|(region, &important)| important && clean(region))
+        .collect();
     regions
         .iter()
         .enumerate()
         .map(|(r, region)| {
-            if important[r] || region.area < CLOSING_SHARE * threshold[region.faces[0].index()] {
+            if important[r] || region.area < CLOSING_SHARE * floor[region.faces[0].index()] {
                 return false;
             }
-            let beside_all: Vec<usize> = neighbours[r]
-                .iter()
-                .copied()
-                .filter(|&q| important[q])
-                .collect();
             let n = region.plane.normal;
-            if beside_all.is_empty()
-                || beside_all
-                    .iter()
-                    .any(|&q| dot(regions[q].plane.normal, n).abs() >= min_alignment)
-            {
-                return false;
-            }
-            clean(region) && beside_all.iter().all(|&q| clean(&regions[q]))
+            let mut beside = neighbours[r].iter().filter(|&&q| important[q]).peekable();
+            beside.peek().is_some()
+                && beside.all(|&q| {
+                    clean_important[q] && dot(regions[q].plane.normal, n).abs() < min_alignment
+                })
+                && clean(region)
         })
         .collect()
 }

@@ -148,10 +148,15 @@ fn print_report(args: &SegmentArgs, faces: usize, a: &Analysis) {
     );
     say!("grown regions   {}", seg.grown_count);
     say!("refined regions {}", seg.regions.len());
+    let closing = g.node_weights().filter(|n| n.closing).count();
     say!(
-        "important       {} (area >= {:.3})",
-        g.node_count(),
-        a.structure.min_area
+        "important       {} (area >= {:.3}){}",
+        g.node_count() - closing,
+        a.structure.min_area,
+        match closing {
+            0 => String::new(),
+            n => format!(", and {n} closing planes"),
+        }
     );
     say!(
         "planes          {} (coplanar regions share one)",

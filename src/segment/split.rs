@@ -66,9 +66,10 @@ const BETTER_FIT: f64 = 4.0;
 /// face's, in degrees.
 const SAME_DEGREES: f64 = 1.0;
 
-/// The least area of a set split off, as a share of an important
-/// region's: from regions that are not all clean, and from clean ones.
+/// The least area of a set split off, as a share of an important region's.
 const SHARE: f64 = 0.5;
+
+/// As [`SHARE`], for a set whose regions are all clean ([`is_clean`]).
 const CLEAN_SHARE: f64 = 0.1;
 
 /// Splits off the planes that regions took whole (see the module docs).

@@ -32,14 +32,7 @@ impl Solver for CbcSolver {
         let limit = seconds.min(self.time_limit_seconds);
         let start = program.start.as_ref().filter(|s| program.feasible(s));
         if limit <= 0.0 {
-            // No time at all: the start, if there is one, is the best found.
-            return start
-                .map(|s| Solved {
-                    assignment: s.clone(),
-                    optimal: false,
-                    bound: None,
-                })
-                .ok_or_else(|| self.time_out(program, limit));
+            return self.start_or_time_out(program, start, limit);
         }
         let deadline = Duration::try_from_secs_f64(limit)
             .ok()
@@ -57,13 +50,7 @@ impl Solver for CbcSolver {
             // only now and then: overshoots of 0.15–0.87 s were measured
             // on a hostile input of 10,776 variables): the start is the
             // best found, and CBC finishes on its own thread.
-            return start
-                .map(|s| Solved {
-                    assignment: s.clone(),
-                    optimal: false,
-                    bound: None,
-                })
-                .ok_or_else(|| self.time_out(program, limit));
+            return self.start_or_time_out(program, start, limit);
         };
         let Answer {
             assignment,
@@ -296,6 +283,22 @@ impl Run {
 const CUTOFF_MARGIN: f64 = 1e-7;
 
 impl CbcSolver {
+    /// Out of time: the start, if there is one, is the best found.
+    fn start_or_time_out(
+        &self,
+        program: &BinaryProgram,
+        start: Option<&Vec<bool>>,
+        limit: f64,
+    ) -> Result<Solved, SelectionError> {
+        start
+            .map(|s| Solved {
+                assignment: s.clone(),
+                optimal: false,
+                bound: None,
+            })
+            .ok_or_else(|| self.time_out(program, limit))
+    }
+
     fn time_out(&self, program: &BinaryProgram, seconds: f64) -> SelectionError {
         SelectionError::TimeOut {
             seconds,
