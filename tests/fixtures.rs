@@ -22,17 +22,10 @@ fn unit_cube() -> PolygonMesh {
     let p: Vec<[f64; 3]> = (0..8)
         .map(|i| [(i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2 & 1) as f64])
         .collect();
-    let quads: [[u32; 4]; 6] = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    let triangles: Vec<[u32; 3]> = quads
+    let triangles: Vec<[u32; 3]> = structura::mesh::CUBE_QUADS
         .iter()
-        .flat_map(|[a, b, c, d]| [[*a, *b, *c], [*a, *c, *d]])
+        .map(|q| q.map(|i| i as u32))
+        .flat_map(|[a, b, c, d]| [[a, b, c], [a, c, d]])
         .collect();
     polygons(&p, &triangles.iter().map(|t| &t[..]).collect::<Vec<_>>())
 }

@@ -96,18 +96,10 @@ proptest! {
 
 /// An STL cube, binary or ASCII, written by hand.
 fn stl_cube(binary: bool) -> Vec<u8> {
-    let p = |i: u32| [(i & 1) as f32, (i >> 1 & 1) as f32, (i >> 2 & 1) as f32];
-    let quads: [[u32; 4]; 6] = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    let triangles: Vec<[[f32; 3]; 3]> = quads
+    let p = |i: usize| [(i & 1) as f32, (i >> 1 & 1) as f32, (i >> 2 & 1) as f32];
+    let triangles: Vec<[[f32; 3]; 3]> = structura::mesh::CUBE_QUADS
         .iter()
-        .flat_map(|[a, b, c, d]| [[p(*a), p(*b), p(*c)], [p(*a), p(*c), p(*d)]])
+        .flat_map(|&[a, b, c, d]| [[p(a), p(b), p(c)], [p(a), p(c), p(d)]])
         .collect();
     if binary {
         let mut bytes = b"solid but actually binary".to_vec();

@@ -561,14 +561,8 @@ fn weights_are_checked_help_is_right_and_coarse_models_are_sampled_densely() {
             let c = |k: usize| if i >> k & 1 == 1 { size } else { 0.0 };
             text.push_str(&format!("v {} {} {}\n", c(0), c(1), c(2)));
         }
-        for f in [
-            [1, 3, 4, 2],
-            [5, 6, 8, 7],
-            [1, 2, 6, 5],
-            [3, 7, 8, 4],
-            [1, 5, 7, 3],
-            [2, 4, 8, 6],
-        ] {
+        // OBJ counts vertices from 1.
+        for f in structura::mesh::CUBE_QUADS.map(|q| q.map(|i| i + 1)) {
             text.push_str(&format!("f {} {} {} {}\n", f[0], f[1], f[2], f[3]));
         }
         text

@@ -14,10 +14,9 @@
 //! no vertex that no triangle uses.
 
 /// The six faces of the cube whose corner `i` has coordinates `(i & 1,
-/// i >> 1 & 1, i >> 2 & 1)`, counter-clockwise seen from outside: the
-/// library's tests build their boxes from it.
-#[cfg(test)]
-pub(crate) const CUBE_QUADS: [[usize; 4]; 6] = [
+/// i >> 1 & 1, i >> 2 & 1)`, counter-clockwise seen from outside (the
+/// library's and the integration tests build their boxes from it).
+pub const CUBE_QUADS: [[usize; 4]; 6] = [
     [0, 2, 3, 1],
     [4, 5, 7, 6],
     [0, 1, 5, 4],
