@@ -299,6 +299,10 @@ pub fn importance_areas(mesh: &TriangleMesh, topology: &Topology, importance: f6
 /// The least share of the importance threshold a closing plane's area has.
 const CLOSING_SHARE: f64 = 0.1;
 
+/// The least share of the importance threshold a cap's area has: a
+/// closing plane all of whose neighbours are nodes (`closing_regions`).
+const CAP_SHARE: f64 = 0.01;
+
 /// The closing planes (issue 19's decision 3): regions under the
 /// importance threshold (`important` false) but at least a tenth of
 /// `floor` (per face: the threshold at the default importance or above),
@@ -347,22 +351,55 @@ fn closing_regions(
         .zip(important)
         .map(|(region, &important)| important && clean(region))
         .collect();
-    regions
+    let off = |r: usize, q: usize| {
+        dot(regions[q].plane.normal, regions[r].plane.normal).abs() < min_alignment
+    };
+    let mut closing: Vec<bool> = regions
         .iter()
         .enumerate()
         .map(|(r, region)| {
             if important[r] || region.area < CLOSING_SHARE * floor[region.faces[0].index()] {
                 return false;
             }
-            let n = region.plane.normal;
             let mut beside = neighbours[r].iter().filter(|&&q| important[q]).peekable();
             beside.peek().is_some()
-                && beside.all(|&q| {
-                    clean_important[q] && dot(regions[q].plane.normal, n).abs() < min_alignment
-                })
+                && beside.all(|&q| clean_important[q] && off(r, q))
                 && clean(region)
         })
-        .collect()
+        .collect();
+    // Caps: a clean region whose every neighbour is a clean node closes
+    // what they start (a chimney's top among its walls, the side walls of
+    // a dormer between its roof, top and front), however small, down to
+    // a hundredth of the floor. Each round may add caps that the next
+    // round's regions border, so repeat until none is added.
+    let mut candidate: Vec<bool> = regions
+        .iter()
+        .enumerate()
+        .map(|(r, region)| {
+            !important[r]
+                && !closing[r]
+                && !neighbours[r].is_empty()
+                && region.area >= CAP_SHARE * floor[region.faces[0].index()]
+                && clean(region)
+        })
+        .collect();
+    loop {
+        let caps: Vec<usize> = (0..regions.len())
+            .filter(|&r| {
+                candidate[r]
+                    && neighbours[r]
+                        .iter()
+                        .all(|&q| (clean_important[q] || closing[q]) && off(r, q))
+            })
+            .collect();
+        if caps.is_empty() {
+            return closing;
+        }
+        for r in caps {
+            closing[r] = true;
+            candidate[r] = false;
+        }
+    }
 }
 
 /// How far a component's box is enlarged (a share of its diagonal) when
@@ -462,7 +499,7 @@ impl Structure {
             let unit = (norm(n.plane.normal) - 1.0).abs() <= 1e-9;
             let sorted = n.faces.windows(2).all(|w| w[0] < w[1]) && !n.faces.is_empty();
             let least = if n.closing {
-                CLOSING_SHARE * self.min_area
+                CAP_SHARE * self.min_area
             } else {
                 self.min_area
             };
@@ -636,10 +673,13 @@ mod tests {
             expected < a.segmentation.regions.len(),
             "nothing was unimportant"
         );
-        // The dormer's walls, under the threshold, close its important top.
+        // The dormer's walls, under the threshold, close its important top;
+        // the chimney's top, a cap that borders only the chimney's closing
+        // walls, closes them.
         let closing: Vec<_> = nodes().filter(|n| n.closing).collect();
-        assert!(!closing.is_empty());
-        assert!(closing.iter().all(|n| n.area < min && n.area >= 0.1 * min));
+        assert!(closing.iter().any(|n| n.area >= 0.1 * min));
+        assert!(closing.iter().any(|n| n.plane.normal[2] > 0.99));
+        assert!(closing.iter().all(|n| n.area < min && n.area >= 0.01 * min));
         // At noise no region is clean, so nothing closes.
         let noisy = generate(&SynthParams {
             kind: Kind::ChimneyDormer,

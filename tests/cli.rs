@@ -1057,14 +1057,16 @@ fn a_cityjson_building_of_parts_touching_along_edges_reads_as_its_surfaces() {
 /// Noise-free buildings at national-grid coordinates are the hard case:
 /// without corner merging (`--corners 0`), four-plane corners come out as
 /// two exact points 1e-10 m apart, which rounding to f64 leaves distinct
-/// but degenerate, and 4 of these 6 OBJ files are refused; with it (the
-/// default) every file is written.
+/// but moves off their polygons' planes, and 4 of these 6 OBJ files did not
+/// pass as polygons; the writer's repair writes those polygons as their
+/// exact triangles (`written.polygons_split`). With corner merging (the
+/// default) every file is written with its polygons whole.
 #[test]
 fn what_simplify_writes_is_certified_as_written_or_nothing_is_written() {
     let dir = tempfile::tempdir().unwrap();
     let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
     let (mut written, mut refused) = (0, 0);
-    let mut refused_without_corners = 0;
+    let mut split_without_corners = 0;
     for kind in ["gable", "hip", "l-hip", "t-hip", "pair", "parapet"] {
         let input = path(&format!("{kind}.off"));
         succeed(&[
@@ -1079,9 +1081,28 @@ fn what_simplify_writes_is_certified_as_written_or_nothing_is_written() {
             &input,
         ]);
         let plain = path(&format!("{kind}.plain.obj"));
-        let run = structura(&["simplify", &input, "-o", &plain, "--corners", "0", "-q"]);
-        if run.status.code() == Some(7) {
-            refused_without_corners += 1;
+        let report = path(&format!("{kind}.plain.report.json"));
+        let run = structura(&[
+            "simplify",
+            &input,
+            "-o",
+            &plain,
+            "--report",
+            &report,
+            "--corners",
+            "0",
+            "-q",
+        ]);
+        if run.status.code() == Some(0) {
+            let info = info_json(Path::new(&plain));
+            assert_eq!(info["watertight"], true, "{kind} without corner merging");
+            assert_eq!(info["manifold"], true, "{kind} without corner merging");
+            let split = read_json(Path::new(&report))["written"]["polygons_split"]
+                .as_u64()
+                .unwrap();
+            split_without_corners += usize::from(split > 0);
+        } else {
+            assert_eq!(run.status.code(), Some(7), "{kind} without corner merging");
             assert!(!Path::new(&plain).exists());
         }
         for extension in ["obj", "json"] {
@@ -1098,6 +1119,7 @@ fn what_simplify_writes_is_certified_as_written_or_nothing_is_written() {
                     assert_eq!(r["written"]["file"], output.as_str());
                     assert_eq!(r["written"]["certificate"]["report"]["watertight"], true);
                     assert_eq!(r["written"]["certificate"]["self_intersections"], 0);
+                    assert_eq!(r["written"]["polygons_split"], 0, "{kind}.{extension}");
                 }
                 Some(7) => {
                     refused += 1;
@@ -1114,7 +1136,7 @@ fn what_simplify_writes_is_certified_as_written_or_nothing_is_written() {
     }
     assert_eq!(refused, 0, "{written} written, {refused} refused");
     assert!(
-        refused_without_corners > 0,
-        "the check refuses nothing without corner merging either"
+        split_without_corners > 0,
+        "no polygon needed splitting without corner merging either"
     );
 }

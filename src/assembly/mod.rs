@@ -130,6 +130,17 @@ impl Assembled {
     /// The model as polygons; a polygon with holes is written as its
     /// triangles (OFF, OBJ and PLY faces have no holes).
     pub fn polygon_mesh<N: Number>(&self, scaffold: &Scaffold<N>) -> PolygonMesh {
+        self.polygon_mesh_with(scaffold, |_| false).0
+    }
+
+    /// As [`Assembled::polygon_mesh`], with the polygons for whose rounded
+    /// outer corners `as_triangles` holds written as their exact
+    /// triangles too; also returns how many polygons without holes were.
+    pub fn polygon_mesh_with<N: Number>(
+        &self,
+        scaffold: &Scaffold<N>,
+        as_triangles: impl Fn(&[[f64; 3]]) -> bool,
+    ) -> (PolygonMesh, usize) {
         let (order, index) = self.used_points();
         let mut mesh = PolygonMesh {
             positions: order
@@ -138,15 +149,23 @@ impl Assembled {
                 .collect(),
             ..PolygonMesh::default()
         };
+        let mut split = 0;
         for (p, triangles) in self.polygons.iter().zip(&self.triangles) {
-            if p.holes.is_empty() {
+            let corners: Vec<[f64; 3]> = p
+                .outer
+                .iter()
+                .map(|v| scaffold.vertices[v.index()].rounded)
+                .collect();
+            let whole = p.holes.is_empty() && !(corners.len() > 3 && as_triangles(&corners));
+            if whole {
                 mesh.push_face(p.outer.iter().map(|v| VertexId(index[v])));
             } else {
+                split += usize::from(p.holes.is_empty());
                 for t in triangles {
                     mesh.push_face(t.map(|v| VertexId(index[&v])));
                 }
             }
         }
-        mesh
+        (mesh, split)
     }
 }

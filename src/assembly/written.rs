@@ -18,7 +18,7 @@
 
 use std::path::Path;
 
-use crate::exact::Rational;
+use crate::exact::{Number, Rational, Sign};
 use crate::input::{CITYJSON_PLANARITY, InputError, InputFormat, building_mesh};
 use crate::mesh::{self, HygieneCounts, MeshReport, PolygonMesh, TriangleMesh};
 use crate::simplify::Certificate;
@@ -148,6 +148,41 @@ pub struct Welded {
     pub faces_dropped: usize,
 }
 
+/// Whether `points`, their f64 coordinates taken as exact rationals, lie
+/// on one plane (true for fewer than four points, or all on one line).
+/// Rounding a polygon's corners to f64 can move them off its plane; a
+/// reader then triangulates it its own way, which may cross a neighbour,
+/// so such polygons are written as their exact triangles instead.
+pub fn exactly_coplanar(points: &[[f64; 3]]) -> bool {
+    let exact: Vec<[Rational; 3]> = points
+        .iter()
+        .map(|p| p.map(|c| Rational::from_f64(c).expect("written coordinates are finite")))
+        .collect();
+    let Some(a) = exact.first() else {
+        return true;
+    };
+    let minus = |p: &[Rational; 3]| [0, 1, 2].map(|i| p[i].sub(&a[i]));
+    let cross = |u: &[Rational; 3], v: &[Rational; 3]| {
+        [0, 1, 2].map(|i| {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            u[j].mul(&v[k]).sub(&u[k].mul(&v[j]))
+        })
+    };
+    let dot = |u: &[Rational; 3], v: &[Rational; 3]| {
+        u[0].mul(&v[0]).add(&u[1].mul(&v[1])).add(&u[2].mul(&v[2]))
+    };
+    let edges: Vec<[Rational; 3]> = exact[1..].iter().map(minus).collect();
+    let Some(normal) = edges.iter().enumerate().find_map(|(i, u)| {
+        edges[i + 1..]
+            .iter()
+            .map(|v| cross(u, v))
+            .find(|n| n.iter().any(|c| c.sign() != Sign::Zero))
+    }) else {
+        return true;
+    };
+    edges.iter().all(|e| dot(&normal, e).sign() == Sign::Zero)
+}
+
 /// `mesh` with the vertices at equal positions made one (distinct exact
 /// corners that rounding to f64 put on one point, where four planes
 /// nearly meet), faces losing repeated consecutive corners, and faces left
@@ -270,6 +305,41 @@ mod tests {
         let c = certify_mesh(&two);
         assert!(c.report.watertight && c.outward);
         assert!(c.self_intersections > 0);
+    }
+
+    #[test]
+    fn coplanarity_of_rounded_corners_is_decided_exactly() {
+        let (x, y) = (5.8e6, 4.0e5);
+        let square = [
+            [x, y, 10.0],
+            [x + 1.0, y, 10.0],
+            [x + 1.0, y + 1.0, 11.0],
+            [x, y + 1.0, 11.0],
+        ];
+        assert!(exactly_coplanar(&square));
+        // One corner a unit in the last place off the plane.
+        let mut off = square;
+        off[2][2] = f64::from_bits(off[2][2].to_bits() + 1);
+        assert!(!exactly_coplanar(&off));
+        // Collinear leading corners, repeated corners and triangles.
+        let line = [
+            [0.0; 3],
+            [1.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [2.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ];
+        assert!(exactly_coplanar(&line));
+        assert!(exactly_coplanar(&[
+            [0.0; 3],
+            [0.0; 3],
+            [1.0, 2.0, 3.0],
+            [1.0, 2.0, 3.0]
+        ]));
+        assert!(exactly_coplanar(&off[..3]));
+        let mut bent = line;
+        bent[4][2] = 1e-300;
+        assert!(!exactly_coplanar(&bent));
     }
 
     #[test]

@@ -234,6 +234,10 @@ struct Written<'a> {
     file: String,
     /// Corners rounding put on one point, welded before writing (OFF, OBJ, PLY).
     welded: written::Welded,
+    /// Polygons written as their exact triangles (OFF, OBJ, PLY): rounding
+    /// moved their corners off one plane, and the file with them whole
+    /// did not pass.
+    polygons_split: usize,
     certificate: &'a Certificate,
 }
 
@@ -393,21 +397,37 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
     // The model's bytes, certified as a reader will read them back
     // (rounding to the file's coordinates must not break the certificate).
     // Corners that rounding puts on one point are welded first.
-    let polygons = |triangulate: bool| -> (PolygonMesh, written::Welded) {
-        let mut out: PolygonMesh = if triangulate {
-            PolygonMesh::from_triangles(&result.mesh)
-        } else {
-            result.assembled.polygon_mesh(&result.scaffold)
+    // `Split` writes the polygons whose rounded corners leave their plane
+    // as their exact triangles: the repair when the polygons as they are
+    // do not pass.
+    #[derive(Clone, Copy, PartialEq)]
+    enum Faces {
+        Polygons,
+        Split,
+        Triangles,
+    }
+    let polygons = |faces: Faces| -> (PolygonMesh, written::Welded, usize) {
+        let (mut out, split) = match faces {
+            Faces::Triangles => (PolygonMesh::from_triangles(&result.mesh), 0),
+            Faces::Polygons => (result.assembled.polygon_mesh(&result.scaffold), 0),
+            Faces::Split => result
+                .assembled
+                .polygon_mesh_with(&result.scaffold, |c| !written::exactly_coplanar(c)),
         };
         out.positions
             .iter_mut()
             .for_each(|p| *p = args.up.z_to_up(*p));
-        written::weld(&out)
+        let (out, welded) = written::weld(&out);
+        (out, welded, split)
     };
-    let (model, welded) = if cityjson {
-        (PolygonMesh::default(), written::Welded::default())
+    let first = match args.triangulate {
+        true => Faces::Triangles,
+        false => Faces::Polygons,
+    };
+    let (model, mut welded, mut polygons_split) = if cityjson {
+        (PolygonMesh::default(), written::Welded::default(), 0)
     } else {
-        polygons(args.triangulate)
+        polygons(first)
     };
     let bytes = if cityjson {
         let stem = args
@@ -433,7 +453,8 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         Ok(b) => b,
         Err(e) => return fail(1, &e),
     };
-    let written_certificate = match written::certify_bytes(&args.output, &bytes) {
+    let mut bytes = bytes;
+    let mut written_certificate = match written::certify_bytes(&args.output, &bytes) {
         Ok(c) => c,
         Err(e) => {
             let message =
@@ -441,10 +462,20 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
             return fail(EXIT_NOT_CERTIFIED_AS_WRITTEN, &message);
         }
     };
+    if !written_certificate.is_valid() && !cityjson && first == Faces::Polygons {
+        let (split, split_welded, count) = polygons(Faces::Split);
+        if count > 0
+            && let Ok(b) = written::mesh_bytes(&args.output, &split)
+            && let Ok(c) = written::certify_bytes(&args.output, &b)
+            && c.is_valid()
+        {
+            (welded, polygons_split, bytes, written_certificate) = (split_welded, count, b, c);
+        }
+    }
     if !written_certificate.is_valid() {
         // Triangles keep the exact triangulation; say so when they would pass.
         let hint = (!cityjson && !args.triangulate)
-            .then(|| written::mesh_bytes(&args.output, &polygons(true).0).ok())
+            .then(|| written::mesh_bytes(&args.output, &polygons(Faces::Triangles).0).ok())
             .flatten()
             .and_then(|b| written::certify_bytes(&args.output, &b).ok())
             .filter(Certificate::is_valid)
@@ -492,6 +523,7 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         written: Written {
             file: args.output.display().to_string(),
             welded,
+            polygons_split,
             certificate: &written_certificate,
         },
     };
@@ -507,12 +539,12 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         return fail(1, &e);
     }
     if !args.quiet {
-        print_summary(&args, &report.counts, &result);
+        print_summary(&args, &report.counts, &result, polygons_split);
     }
     ExitCode::SUCCESS
 }
 
-fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified) {
+fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified, polygons_split: usize) {
     let t = &s.times;
     say!("{} -> {}", args.input.display(), args.output.display());
     say!(
@@ -564,10 +596,16 @@ fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified) {
     );
     let r = &s.certificate.report;
     say!(
-        "  certificate       watertight, 2-manifold, outward, no self-intersections; {} component(s), genus {}; of {} as written and read back",
+        "  certificate       watertight, 2-manifold, outward, no self-intersections; {} component(s), genus {}; of {} as written and read back{}",
         r.components,
         r.genus.map_or("-".into(), |g| g.to_string()),
-        args.output.display()
+        args.output.display(),
+        match polygons_split {
+            0 => String::new(),
+            n => format!(
+                " ({n} polygon(s) written as their triangles: rounding moved their corners off one plane)"
+            ),
+        }
     );
     say!(
         "  times             analysis {:.3} s, scaffold {:.3} s, arrangement {:.3} s, coverage {:.3} s, selection {:.3} s, assembly {:.3} s",
