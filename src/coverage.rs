@@ -175,10 +175,7 @@ fn cross(a: Point2, b: Point2, c: Point2) -> f64 {
 }
 
 fn signed_area(ring: &[Point2]) -> f64 {
-    let n = ring.len();
-    0.5 * (0..n)
-        .map(|i| ring[i][0] * ring[(i + 1) % n][1] - ring[i][1] * ring[(i + 1) % n][0])
-        .sum::<f64>()
+    0.5 * crate::exact::twice_area_f64(ring.iter().copied())
 }
 
 /// The part of `ring` left of each edge of the counter-clockwise triangle `t`.

@@ -1,6 +1,6 @@
 //! Property tests of `simplify` over random generator buildings (needs
 //! `--features testing`): every kind, noise, holes, open bottom, rotation,
-//! translation up to 1e6 and scale 1e-2 to 1e3 (`synth::testing::wide_params`).
+//! translation up to 6e6 and scale 1e-9 to 1e6 (`synth::testing::wide_params`).
 //!
 //! - Generator buildings get certified models: a result is certified, an
 //!   error is `NoModel` (any other fails the case), and at most 5 % of
@@ -10,7 +10,8 @@
 //!   they say nothing about invariance) up to vertex and polygon order, vertices within
 //!   [`rounding_tolerance`]: the fitted planes sum the same points in
 //!   another order, so they differ in their last bits; nothing else may.
-//! - Translating the input by up to 1e6 and the result back gives the same
+//! - Translating the input by up to 6e6 times its scale (at most 6e6) and
+//!   the result back gives the same
 //!   model within the same tolerance (the scaffold box moves with the mesh:
 //!   `an_arbitrary_translation_gives_the_same_model` keeps the case that
 //!   showed it did not when its bounds were rounded to a fixed grid).
@@ -210,19 +211,18 @@ fn written_certificates(
     &'static str,
     Result<structura::simplify::Certificate, String>,
 )> {
-    use structura::assembly::written::{certify_bytes, mesh_bytes, weld};
-    let polygons = weld(&r.assembled.polygon_mesh(&r.scaffold)).0;
-    let triangles = weld(&structura::mesh::PolygonMesh::from_triangles(&r.mesh)).0;
+    use structura::assembly::written::{certify_bytes, mesh_file};
     let mut out = Vec::new();
-    for (name, mesh) in [
-        ("m.off", &polygons),
-        ("m.obj", &polygons),
-        ("m.ply", &polygons),
-        ("t.obj", &triangles),
+    for (name, triangulate) in [
+        ("m.off", false),
+        ("m.obj", false),
+        ("m.ply", false),
+        ("t.obj", true),
     ] {
         let path = std::path::Path::new(name);
-        let bytes = mesh_bytes(path, mesh).expect("writable");
-        out.push((name, certify_bytes(path, &bytes).map_err(|e| e.to_string())));
+        let file =
+            mesh_file(path, &r.assembled, &r.scaffold, triangulate, |p| p).expect("writable");
+        out.push((name, file.certificate.map_err(|e| e.to_string())));
     }
     let mut city = Vec::new();
     structura::assembly::cityjson::write_cityjson_to(
@@ -345,13 +345,12 @@ const NO_MODEL_SHARE: f64 = 0.05;
 /// Every model is certified, and so is every file it would be written as
 /// (OFF, OBJ and PLY polygons, OBJ triangles, CityJSON), read back by
 /// structura's readers, with the model's Euler characteristic and its
-/// bounding box to the written grid. Measured
-/// 2026-12-16: all written files of 291 certified models of 300 cases.
-/// (At translations up to 6e6, and for the permutation property's noisier
-/// cases, some files are not: an OFF whose polygons the reader
-/// re-triangulates into 11 crossing triangles at 4e6 m, a CityJSON face
-/// that the 1 mm grid makes not simple; `simplify` refuses those with
-/// exit 7.)
+/// bounding box to the written grid. The polygon files are rendered as
+/// `simplify` renders them ([`mesh_file`](structura::assembly::written::mesh_file):
+/// polygons that rounding bent are split when the file needs it).
+/// Measured 2026-12-17 over scales 1e-9–1e6 and translations to 6e6: all
+/// written files of 199 certified models of 201 cases
+/// (`PROPTEST_CASES=200 PROPTEST_RNG_SEED=17`).
 #[test]
 fn generator_buildings_get_certified_models() {
     let (cases, certified) = (Cell::new(0u32), Cell::new(0u32));
@@ -491,11 +490,13 @@ impl Tally {
 }
 
 #[test]
-fn translating_by_up_to_1e6_gives_the_same_model() {
+fn translating_by_up_to_6e6_gives_the_same_model() {
     let tally = Tally::default();
     let mut runner = TestRunner::new(config(CASES, "translation"));
-    let strategy = (testing::wide_params(), prop::array::uniform3(-1e6..1e6f64));
+    let strategy = (testing::wide_params(), prop::array::uniform3(-1.0..1.0f64));
     let run = runner.run(&strategy, |(params, t)| {
+        // As far as `wide_params` puts buildings of this scale.
+        let t = t.map(|c| c * 6e6 * params.scale.min(1.0));
         let params = SynthParams {
             translate: [0.0; 3],
             ..params

@@ -323,12 +323,7 @@ impl<N: Number> PlaneGraph<N> {
     /// Twice the signed area of a closed walk, in f64 from the rounded
     /// coordinates: a score (as [`Frame::area_factor`] says), not a sign.
     fn twice_area_f64(&self, walk: &[usize]) -> f64 {
-        walk.iter()
-            .map(|&h| {
-                let (p, q) = (self.approx[self.origin(h)], self.approx[self.dest(h)]);
-                p[0] * q[1] - p[1] * q[0]
-            })
-            .sum()
+        crate::exact::twice_area_f64(walk.iter().map(|&h| self.approx[self.origin(h)]))
     }
 
     fn candidate(&self, outer: Vec<usize>, holes: Vec<Vec<usize>>) -> TracedFace {

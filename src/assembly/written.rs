@@ -21,7 +21,10 @@ use std::path::Path;
 use crate::exact::{Number, Rational, Sign};
 use crate::input::{CITYJSON_PLANARITY, InputError, InputFormat, building_mesh};
 use crate::mesh::{self, HygieneCounts, MeshReport, PolygonMesh, TriangleMesh};
+use crate::scaffold::Scaffold;
 use crate::simplify::Certificate;
+
+use super::Assembled;
 
 /// Why a file as read back does not lie where the model does: its
 /// bounding box `read` farther than `step` (the written grid) from the
@@ -222,6 +225,99 @@ pub fn weld(mesh: &PolygonMesh) -> (PolygonMesh, Welded) {
         }
     }
     (out, welded)
+}
+
+/// How a model's faces are written to OFF, OBJ and PLY.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Faces {
+    /// Its polygons (one with holes as its triangles: these formats have
+    /// no holes).
+    Polygons,
+    /// Its polygons, those whose rounded corners are not exactly coplanar
+    /// ([`exactly_coplanar`]) as their exact triangles.
+    Split,
+    /// Its exact triangles.
+    Triangles,
+}
+
+/// A model's mesh file (OFF, OBJ, PLY) as [`mesh_file`] renders it.
+#[derive(Debug)]
+pub struct MeshFile {
+    /// The file's bytes.
+    pub bytes: Vec<u8>,
+    /// How its faces were written.
+    pub faces: Faces,
+    /// What welding changed.
+    pub welded: Welded,
+    /// Polygons without holes written as their exact triangles.
+    pub polygons_split: usize,
+    /// The certificate of the bytes as read back ([`certify_bytes`]).
+    pub certificate: Result<Certificate, InputError>,
+}
+
+/// The model's faces as `faces` asks, each position mapped by `to_file`
+/// (the output's axes) and welded ([`weld`]), with the number of polygons
+/// split.
+pub fn model_mesh<N: Number>(
+    assembled: &Assembled,
+    scaffold: &Scaffold<N>,
+    faces: Faces,
+    to_file: impl Fn([f64; 3]) -> [f64; 3],
+) -> (PolygonMesh, Welded, usize) {
+    let (mut mesh, split) = match faces {
+        Faces::Polygons => (assembled.polygon_mesh(scaffold), 0),
+        Faces::Split => assembled.polygon_mesh_with(scaffold, |c| !exactly_coplanar(c)),
+        Faces::Triangles => (
+            PolygonMesh::from_triangles(&assembled.triangle_mesh(scaffold)),
+            0,
+        ),
+    };
+    mesh.positions.iter_mut().for_each(|p| *p = to_file(*p));
+    let (mesh, welded) = weld(&mesh);
+    (mesh, welded, split)
+}
+
+/// The model as the mesh file `path` names, certified as read back: its
+/// exact triangles when `triangulate`, else its polygons, and when those
+/// do not pass, the polygons that rounding bent split into their exact
+/// triangles ([`Faces::Split`]; kept only when that file passes). The
+/// caller writes the bytes only when the certificate is valid.
+///
+/// # Errors
+/// The writer's error kind (an unknown format, an invalid mesh).
+pub fn mesh_file<N: Number>(
+    path: &Path,
+    assembled: &Assembled,
+    scaffold: &Scaffold<N>,
+    triangulate: bool,
+    to_file: impl Fn([f64; 3]) -> [f64; 3] + Copy,
+) -> Result<MeshFile, mesh::WriteError> {
+    let render = |faces| -> Result<MeshFile, mesh::WriteError> {
+        let (mesh, welded, polygons_split) = model_mesh(assembled, scaffold, faces, to_file);
+        let bytes = mesh_bytes(path, &mesh)?;
+        let certificate = certify_bytes(path, &bytes);
+        Ok(MeshFile {
+            bytes,
+            faces,
+            welded,
+            polygons_split,
+            certificate,
+        })
+    };
+    if triangulate {
+        return render(Faces::Triangles);
+    }
+    let whole = render(Faces::Polygons)?;
+    if whole.certificate.as_ref().is_ok_and(Certificate::is_valid) {
+        return Ok(whole);
+    }
+    let split = render(Faces::Split)?;
+    let passes = split.certificate.as_ref().is_ok_and(Certificate::is_valid);
+    Ok(if passes && split.polygons_split > 0 {
+        split
+    } else {
+        whole
+    })
 }
 
 /// The bytes of `mesh` in the format of `path`'s extension, as

@@ -14,7 +14,7 @@ use clap::{Args, ValueEnum};
 use serde::Serialize;
 use structura::assembly::cityjson::{ReferenceSystem, write_cityjson_to};
 use structura::assembly::written;
-use structura::mesh::{self, PolygonMesh};
+use structura::mesh;
 use structura::params::{Ground, Params};
 use structura::scaffold::debug::write_debug_files;
 use structura::scaffold::{Extent, LineSet};
@@ -396,40 +396,10 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
     }
     // The model's bytes, certified as a reader will read them back
     // (rounding to the file's coordinates must not break the certificate).
-    // Corners that rounding puts on one point are welded first.
-    // `Split` writes the polygons whose rounded corners leave their plane
-    // as their exact triangles: the repair when the polygons as they are
-    // do not pass.
-    #[derive(Clone, Copy, PartialEq)]
-    enum Faces {
-        Polygons,
-        Split,
-        Triangles,
-    }
-    let polygons = |faces: Faces| -> (PolygonMesh, written::Welded, usize) {
-        let (mut out, split) = match faces {
-            Faces::Triangles => (PolygonMesh::from_triangles(&result.mesh), 0),
-            Faces::Polygons => (result.assembled.polygon_mesh(&result.scaffold), 0),
-            Faces::Split => result
-                .assembled
-                .polygon_mesh_with(&result.scaffold, |c| !written::exactly_coplanar(c)),
-        };
-        out.positions
-            .iter_mut()
-            .for_each(|p| *p = args.up.z_to_up(*p));
-        let (out, welded) = written::weld(&out);
-        (out, welded, split)
-    };
-    let first = match args.triangulate {
-        true => Faces::Triangles,
-        false => Faces::Polygons,
-    };
-    let (model, mut welded, mut polygons_split) = if cityjson {
-        (PolygonMesh::default(), written::Welded::default(), 0)
-    } else {
-        polygons(first)
-    };
-    let bytes = if cityjson {
+    // Corners that rounding puts on one point are welded first, and
+    // polygons that rounding bent are split when the file needs it.
+    let to_file = |p| args.up.z_to_up(p);
+    let file = if cityjson {
         let stem = args
             .output
             .file_stem()
@@ -444,17 +414,35 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
             id,
             args.crs.as_ref(),
         )
-        .map(|()| bytes)
+        .map(|()| written::MeshFile {
+            certificate: written::certify_bytes(&args.output, &bytes),
+            bytes,
+            faces: written::Faces::Polygons,
+            welded: written::Welded::default(),
+            polygons_split: 0,
+        })
         .map_err(|e| e.to_string())
     } else {
-        written::mesh_bytes(&args.output, &model).map_err(|e| e.to_string())
+        written::mesh_file(
+            &args.output,
+            &result.assembled,
+            &result.scaffold,
+            args.triangulate,
+            to_file,
+        )
+        .map_err(|e| e.to_string())
     };
-    let bytes = match bytes {
-        Ok(b) => b,
+    let written::MeshFile {
+        bytes,
+        welded,
+        polygons_split,
+        certificate,
+        ..
+    } = match file {
+        Ok(f) => f,
         Err(e) => return fail(1, &e),
     };
-    let mut bytes = bytes;
-    let mut written_certificate = match written::certify_bytes(&args.output, &bytes) {
+    let written_certificate = match certificate {
         Ok(c) => c,
         Err(e) => {
             let message =
@@ -462,22 +450,21 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
             return fail(EXIT_NOT_CERTIFIED_AS_WRITTEN, &message);
         }
     };
-    if !written_certificate.is_valid() && !cityjson && first == Faces::Polygons {
-        let (split, split_welded, count) = polygons(Faces::Split);
-        if count > 0
-            && let Ok(b) = written::mesh_bytes(&args.output, &split)
-            && let Ok(c) = written::certify_bytes(&args.output, &b)
-            && c.is_valid()
-        {
-            (welded, polygons_split, bytes, written_certificate) = (split_welded, count, b, c);
-        }
-    }
     if !written_certificate.is_valid() {
         // Triangles keep the exact triangulation; say so when they would pass.
         let hint = (!cityjson && !args.triangulate)
-            .then(|| written::mesh_bytes(&args.output, &polygons(Faces::Triangles).0).ok())
+            .then(|| {
+                written::mesh_file(
+                    &args.output,
+                    &result.assembled,
+                    &result.scaffold,
+                    true,
+                    to_file,
+                )
+                .ok()
+            })
             .flatten()
-            .and_then(|b| written::certify_bytes(&args.output, &b).ok())
+            .and_then(|f| f.certificate.ok())
             .filter(Certificate::is_valid)
             .map_or("", |_| " (with --triangulate it would be)");
         let message = format!(

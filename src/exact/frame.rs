@@ -75,6 +75,26 @@ impl Frame {
     }
 }
 
+/// Twice the signed area of the closed ring of f64 2D `corners`
+/// (counter-clockwise positive), a score, not a sign. Summed about the
+/// first corner, so that a small face far from the origin (a 1e-8 m
+/// building 18 m away, a 1 m face at national-grid coordinates) does not
+/// lose its area to the cancellation of products of large coordinates.
+pub fn twice_area_f64(corners: impl IntoIterator<Item = [f64; 2]>) -> f64 {
+    let mut corners = corners.into_iter();
+    let Some(o) = corners.next() else {
+        return 0.0;
+    };
+    let mut twice = 0.0;
+    let mut last = [0.0; 2];
+    for c in corners {
+        let p = [c[0] - o[0], c[1] - o[1]];
+        twice += last[0] * p[1] - last[1] * p[0];
+        last = p;
+    }
+    twice
+}
+
 /// The orientation of the 2D triangle `(a, b, c)`: positive when counter-clockwise.
 pub fn orient2d<N: Number>(a: &[N; 2], b: &[N; 2], c: &[N; 2]) -> Sign {
     let (ux, uy) = (b[0].sub(&a[0]), b[1].sub(&a[1]));

@@ -48,7 +48,7 @@ mod rug_backend;
 
 pub use frame::{
     Direction2, Frame, Point2, angle_half, area_sign_filtered, cmp_angle, cmp_angle_filtered,
-    cmp_turn_filtered, inside_polygon, orient2d, segments_meet, sides,
+    cmp_turn_filtered, inside_polygon, orient2d, segments_meet, sides, twice_area_f64,
 };
 pub use line::Line;
 pub(crate) use line::cross;

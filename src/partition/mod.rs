@@ -394,13 +394,8 @@ impl<N: Number> Points<N> {
 /// True 3D area of a ring on `plane` (f64, a score).
 fn area<N: Number>(plane: &ExactPlane<N>, ring: &[PointId], rounded: &[[f64; 3]]) -> f64 {
     let frame = Frame::of(plane);
-    let at = |v: &PointId| frame.project_f64(&rounded[v.index()]);
-    let twice: f64 = (0..ring.len())
-        .map(|k| {
-            let (p, q) = (at(&ring[k]), at(&ring[(k + 1) % ring.len()]));
-            p[0] * q[1] - p[1] * q[0]
-        })
-        .sum();
+    let twice =
+        crate::exact::twice_area_f64(ring.iter().map(|v| frame.project_f64(&rounded[v.index()])));
     twice.abs() / 2.0 * frame.area_factor()
 }
 

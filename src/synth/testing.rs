@@ -76,23 +76,26 @@ pub fn params() -> impl Strategy<Value = SynthParams> {
 }
 
 /// Parameters over the whole range `simplify` must handle: any kind and
-/// size, scale log-uniform in 1e-2–1e3 (edge length 0.4–1.0 and noise up to
+/// size, scale log-uniform in 1e-9–1e6 (edge length 0.4–1.0 and noise up to
 /// 0.3 edge lengths, both scaled with it), an open bottom half of the time,
 /// holes (up to 5 % of the area) a third of the time, any rotation and a
-/// translation up to 1e6 per axis.
+/// translation per axis up to 6e6 times the scale, at most 6e6 (national
+/// grids reach 6e6 m; a building of 1e-8 m 6e6 from the origin would span
+/// a few units in the last place of its coordinates).
 pub fn wide_params() -> impl Strategy<Value = SynthParams> {
     (
         clean_params(),
-        -2.0..3.0f64,
+        -9.0..6.0f64,
         0.0..0.3f64,
         any::<bool>(),
         prop_oneof![2 => Just(0.0), 1 => 0.0..0.05f64],
         0.0..360.0f64,
-        prop::array::uniform3(-1e6..1e6f64),
+        prop::array::uniform3(-1.0..1.0f64),
     )
         .prop_map(
             |(p, log_scale, noise, open_bottom, holes, rotation_degrees, translate)| {
                 let scale = 10f64.powf(log_scale);
+                let translate = translate.map(|t| t * 6e6 * scale.min(1.0));
                 let edge_length = p.edge_length * scale;
                 SynthParams {
                     scale,
