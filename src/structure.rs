@@ -19,8 +19,10 @@
 //! edge with important regions and lies more than the merge angle off
 //! each of them, is a node too ([`ImportantRegion::closing`]), so that
 //! selection can close what an important plane starts: the walls of a
-//! dormer whose top is important, a parapet's inner walls. Only clean
-//! meshes (CAD, noise-free) have them (see `closing_regions`).
+//! dormer whose top is important, a parapet's inner walls. So is a clean
+//! region of at least a hundredth of the threshold whose every neighbour
+//! is a clean node (a cap: a chimney's top among its closing walls). Only
+//! clean meshes (CAD, noise-free) have them (see `closing_regions`).
 //!
 //! Coplanar important regions then share one supporting plane
 //! ([`crate::regularise`]); most regions keep their own fitted plane.
@@ -312,7 +314,9 @@ const CAP_SHARE: f64 = 0.01;
 /// faces with an edge-neighbour whose normal is within 1° of their own
 /// hold at least half the area). They let selection close what an
 /// important plane starts, such as the walls of a dormer whose top is
-/// important. Only clean regions qualify: at noise, fragments of the large
+/// important. Then caps, down to a hundredth of `floor` (`CAP_SHARE`):
+/// clean regions whose every neighbour is a clean node, added in rounds
+/// until none is. Only clean regions qualify: at noise, fragments of the large
 /// planes along their edges pass the other tests, and a prototype that
 /// took them (docs/segmentation-notebook.md) selected planes of noise.
 fn closing_regions(
