@@ -258,7 +258,7 @@ pub struct MeshFile {
 /// The model's faces as `faces` asks, each position mapped by `to_file`
 /// (the output's axes) and welded ([`weld`]), with the number of polygons
 /// split.
-pub fn model_mesh<N: Number>(
+fn model_mesh<N: Number>(
     assembled: &Assembled,
     scaffold: &Scaffold<N>,
     faces: Faces,
