@@ -89,6 +89,13 @@ pub struct Params {
     /// over their vertices (default: a quarter of the mean edge length; 0
     /// turns it off). Not in the thesis; see [`crate::regularise`].
     pub coplanar: Distance,
+    /// Two classes of coplanar regions facing opposite ways (the two sides
+    /// of a slab too thin to model, such as the wall that two parts of a
+    /// building share) get one plane, oriented each its own way, when it
+    /// lies within this root-mean-square distance of each of their planes
+    /// (default: a fortieth of the mean edge length, a tenth of `coplanar`;
+    /// 0 turns it off). See [`crate::regularise`].
+    pub opposite_coplanar: Distance,
     /// Supporting planes whose normal lies within this angle of horizontal
     /// (walls) or vertical (flat roofs and floors) are snapped to exactly
     /// vertical or horizontal planes, with exact zero components, through
@@ -148,6 +155,7 @@ impl Default for Params {
             merge_angle_degrees: 10.0,
             merge_fraction: 0.2,
             coplanar: Distance::MeanEdgeLength(0.25),
+            opposite_coplanar: Distance::MeanEdgeLength(0.025),
             snap_angle_degrees: 0.0,
             corners: crate::corners::CornerParams::default(),
             scaffold: crate::scaffold::ScaffoldParams::default(),
@@ -209,6 +217,10 @@ impl Params {
         let (coplanar_name, coplanar) = self
             .coplanar
             .named(["coplanar.mean_edge_length", "coplanar.absolute"]);
+        let (opposite_name, opposite) = self.opposite_coplanar.named([
+            "opposite_coplanar.mean_edge_length",
+            "opposite_coplanar.absolute",
+        ]);
         let (corners_name, corners) = self.corners.tolerance.named([
             "corners.tolerance.mean_edge_length",
             "corners.tolerance.absolute",
@@ -261,6 +273,12 @@ impl Params {
                 coplanar_name,
                 coplanar,
                 coplanar.is_finite() && coplanar >= 0.0,
+                ">= 0 and finite",
+            ),
+            (
+                opposite_name,
+                opposite,
+                opposite.is_finite() && opposite >= 0.0,
                 ">= 0 and finite",
             ),
             (

@@ -39,6 +39,21 @@
 //! tries the classes whose normal is within [`Params::merge_angle_degrees`](crate::params::Params::merge_angle_degrees)
 //! of the region's, so the cost is O(R · C · m) for R regions, C classes
 //! and m members a class has.
+//!
+//! **Opposite sides of one plane.** A class never takes a region facing
+//! the other way, but two classes facing opposite ways may share a plane:
+//! the two sides of a slab too thin to model, such as the wall two parts
+//! of a building share, which CAD and LoD2 meshes give both ways (fitted
+//! to different extents, a Den Haag building's sides of one wall are
+//! 0.0017° and 0.1 mm apart). Given as two planes, they make the model a
+//! slit 0.1 mm wide, which no file's rounding keeps; given as one exact
+//! plane (the second oriented as the reverse of the first), they make one
+//! wall or none. Classes are taken in decreasing area, and each pairs with
+//! the unpaired opposite class whose members, with its own, lie closest to
+//! one plane, when all lie within [`Params::opposite_coplanar`](crate::params::Params::opposite_coplanar)
+//! of it (the same RMS test as above). Its default, a tenth of
+//! `coplanar`, keeps the two sides of any slab more than a twentieth of
+//! the mean edge length thick: a real parapet or thin wall is modelled.
 
 use crate::mesh::{FaceId, Point3, TriangleMesh};
 use crate::pca::Moments;
@@ -62,29 +77,59 @@ struct Projected {
     weighted_normal: Point3,
 }
 
-/// The supporting planes of `members` (one per class, in order of the
-/// class's first member by index) and each member's class. A tolerance of
-/// 0 gives every member a class of its own, with its own plane. Then each
-/// plane whose normal is within `snap_degrees` of horizontal (a wall) or of
-/// vertical (a flat roof or floor) is snapped: its normal's vertical
-/// component, or both horizontal ones, become exactly zero, and the plane
-/// passes through the centroid of its regions' projected vertices (0
-/// snaps nothing). Returns how many planes were snapped too.
+/// What [`supporting_planes`] gives.
+pub(crate) struct Supporting {
+    /// One plane per class, in order of the class's first member by index.
+    pub planes: Vec<FittedPlane>,
+    /// Each member's class.
+    pub class_of: Vec<usize>,
+    /// How many planes were snapped to exactly vertical or horizontal.
+    pub snapped: usize,
+    /// How many pairs of classes facing opposite ways share one plane.
+    pub opposite_pairs: usize,
+}
+
+/// The tolerances of [`supporting_planes`].
+pub(crate) struct Tolerances {
+    /// RMS distance within which regions facing one way share a plane (0: none do).
+    pub coplanar: f64,
+    /// RMS distance within which classes facing opposite ways (the two
+    /// sides of a slab too thin to model) share a plane (0: none do).
+    pub opposite: f64,
+    /// Classes are compared only with normals within this angle (or of
+    /// its negation, for opposite ones).
+    pub merge_angle_degrees: f64,
+    /// Normals within this angle of horizontal or vertical are snapped (0: none are).
+    pub snap_degrees: f64,
+}
+
+/// A class of members: their indices, summed moments and area-weighted normal.
+type Class = (Vec<usize>, Moments, Point3);
+
+/// The supporting planes of `members` and each member's class. A
+/// coplanar tolerance of 0 gives every member a class of its own, with its
+/// own plane. Two classes facing opposite ways whose planes agree within
+/// the opposite tolerance (the two sides of a wall between two parts of a
+/// building, fitted to slightly different extents) are given one plane,
+/// oriented each its own way, so that the scaffold sees one exact plane
+/// and no sliver between two. Then each plane whose normal is within the
+/// snap angle of horizontal (a wall) or of vertical (a flat roof or floor)
+/// is snapped: its normal's vertical component, or both horizontal ones,
+/// become exactly zero, and the plane passes through the centroid of its
+/// regions' projected vertices.
 pub(crate) fn supporting_planes(
     mesh: &TriangleMesh,
     members: &[Member],
-    tolerance: f64,
-    merge_angle_degrees: f64,
-    snap_degrees: f64,
-) -> (Vec<FittedPlane>, Vec<usize>, usize) {
+    tolerances: &Tolerances,
+) -> Supporting {
     let origin = crate::mesh::bounding_box(&mesh.positions).centre();
     let projected: Vec<Projected> = members.iter().map(|m| project(mesh, m, origin)).collect();
-    let near = merge_angle_degrees.to_radians().cos();
+    let near = tolerances.merge_angle_degrees.to_radians().cos();
+    let tolerance = tolerances.coplanar;
     let mut order: Vec<usize> = (0..members.len()).collect();
     order.sort_by(|&a, &b| members[b].area.total_cmp(&members[a].area).then(a.cmp(&b)));
 
-    // Classes as member lists with their summed moments and normals.
-    let mut classes: Vec<(Vec<usize>, Moments, Point3)> = Vec::new();
+    let mut classes: Vec<Class> = Vec::new();
     for &m in &order {
         let own = &projected[m];
         let mut best: Option<(f64, usize)> = None;
@@ -118,40 +163,135 @@ pub(crate) fn supporting_planes(
         }
     }
 
-    // Classes in order of their first member; a class of one keeps its plane.
+    // Classes in order of their first member.
     for class in &mut classes {
         class.0.sort_unstable();
     }
     classes.sort_by_key(|c| c.0[0]);
     let mut class_of = vec![0; members.len()];
+    for (c, (list, _, _)) in classes.iter().enumerate() {
+        list.iter().for_each(|&m| class_of[m] = c);
+    }
+    let partner = opposite_partners(&classes, &projected, members, near, tolerances.opposite);
+
+    // Each class's plane (a class of one keeps its member's), then snapped;
+    // the second of a pair takes the first's plane reversed.
     let mut snapped = 0;
-    let planes = classes
-        .iter()
-        .enumerate()
-        .map(|(c, (list, moments, normal))| {
-            list.iter().for_each(|&m| class_of[m] = c);
-            let plane = match list.as_slice() {
-                [single] => members[*single].plane,
+    let mut planes: Vec<Option<FittedPlane>> = vec![None; classes.len()];
+    for (c, (list, moments, normal)) in classes.iter().enumerate() {
+        let (plane, moments) = match partner[c] {
+            Some(p) if p < c => continue,
+            Some(p) => {
+                let merged = moments.merged(&classes[p].1);
+                let local = fit(&merged, sub(*normal, classes[p].2))
+                    .expect("a pair that passed the test has a plane");
+                (global(&local, origin), merged)
+            }
+            None => match list.as_slice() {
+                [single] => (members[*single].plane, *moments),
                 _ => {
                     let local =
                         fit(moments, *normal).expect("a class that passed the test has a plane");
-                    FittedPlane {
-                        normal: local.normal,
-                        offset: local.offset - dot(local.normal, origin),
-                    }
+                    (global(&local, origin), *moments)
                 }
-            };
-            let centroid = moments.centroid().map(|c| add(c, origin));
-            match centroid.and_then(|c| snap(&plane, c, snap_degrees)) {
-                Some(s) => {
-                    snapped += 1;
-                    s
-                }
-                None => plane,
+            },
+        };
+        let centroid = moments.centroid().map(|c| add(c, origin));
+        let plane = match centroid.and_then(|c| snap(&plane, c, tolerances.snap_degrees)) {
+            Some(s) => {
+                snapped += 1 + usize::from(partner[c].is_some());
+                s
             }
-        })
-        .collect();
-    (planes, class_of, snapped)
+            None => plane,
+        };
+        planes[c] = Some(plane);
+        if let Some(p) = partner[c] {
+            planes[p] = Some(FittedPlane {
+                normal: plane.normal.map(|x| -x),
+                offset: -plane.offset,
+            });
+        }
+    }
+    Supporting {
+        planes: planes
+            .into_iter()
+            .map(|p| p.expect("every class has a plane"))
+            .collect(),
+        class_of,
+        snapped,
+        opposite_pairs: partner.iter().flatten().count() / 2,
+    }
+}
+
+/// For each class, the class facing the opposite way it shares a plane
+/// with: classes are taken in decreasing area (ties by index), and each
+/// pairs with the unpaired one whose members, with the first's, lie
+/// closest to one plane (least worst RMS distance, each member from the
+/// plane oriented its way), if that is within `tolerance`.
+fn opposite_partners(
+    classes: &[Class],
+    projected: &[Projected],
+    members: &[Member],
+    near: f64,
+    tolerance: f64,
+) -> Vec<Option<usize>> {
+    let mut partner = vec![None; classes.len()];
+    if tolerance <= 0.0 {
+        return partner;
+    }
+    let area = |c: &Class| c.0.iter().map(|&m| members[m].area).sum::<f64>();
+    let mut order: Vec<usize> = (0..classes.len()).collect();
+    order.sort_by(|&a, &b| {
+        area(&classes[b])
+            .total_cmp(&area(&classes[a]))
+            .then(a.cmp(&b))
+    });
+    for (i, &a) in order.iter().enumerate() {
+        if partner[a].is_some() {
+            continue;
+        }
+        let (first, moments, normal) = &classes[a];
+        let mut best: Option<(f64, usize)> = None;
+        for &b in &order[i + 1..] {
+            let (second, other_moments, other_normal) = &classes[b];
+            if partner[b].is_some() || dot(unit(*normal), unit(*other_normal)) >= -near {
+                continue;
+            }
+            let Some(plane) = fit(&moments.merged(other_moments), sub(*normal, *other_normal))
+            else {
+                continue;
+            };
+            let reversed = LocalPlane {
+                normal: plane.normal.map(|x| -x),
+                offset: -plane.offset,
+            };
+            let worst = first
+                .iter()
+                .map(|&m| deviation(&projected[m], &members[m].plane, &plane))
+                .chain(
+                    second
+                        .iter()
+                        .map(|&m| deviation(&projected[m], &members[m].plane, &reversed)),
+                )
+                .fold(0.0, f64::max);
+            if worst <= tolerance && best.is_none_or(|(w, _)| worst < w) {
+                best = Some((worst, b));
+            }
+        }
+        if let Some((_, b)) = best {
+            partner[a] = Some(b);
+            partner[b] = Some(a);
+        }
+    }
+    partner
+}
+
+/// A plane relative to `origin` in absolute coordinates.
+fn global(local: &LocalPlane, origin: Point3) -> FittedPlane {
+    FittedPlane {
+        normal: local.normal,
+        offset: local.offset - dot(local.normal, origin),
+    }
 }
 
 /// `plane` snapped to a vertical or horizontal plane through `centroid`
@@ -294,6 +434,15 @@ mod tests {
         }
     }
 
+    fn tolerances(coplanar: f64, opposite: f64, snap_degrees: f64) -> Tolerances {
+        Tolerances {
+            coplanar,
+            opposite,
+            merge_angle_degrees: 10.0,
+            snap_degrees,
+        }
+    }
+
     /// The supporting planes of regions on `squares`, and each one's class.
     fn classes(squares: &[Square], tolerance: f64) -> (Vec<FittedPlane>, Vec<usize>) {
         let mut mesh = TriangleMesh::default();
@@ -307,8 +456,8 @@ mod tests {
                 faces: f,
             })
             .collect();
-        let (planes, class_of, _) = supporting_planes(&mesh, &members, tolerance, 10.0, 0.0);
-        (planes, class_of)
+        let s = supporting_planes(&mesh, &members, &tolerances(tolerance, 0.0, 0.0));
+        (s.planes, s.class_of)
     }
 
     #[test]
@@ -358,8 +507,13 @@ mod tests {
                 area: 4.0,
                 faces: &faces,
             };
-            let (planes, _, snapped) =
-                supporting_planes(&mesh, std::slice::from_ref(&member), 0.0, 10.0, 1.0);
+            let Supporting {
+                planes, snapped, ..
+            } = supporting_planes(
+                &mesh,
+                std::slice::from_ref(&member),
+                &tolerances(0.0, 0.0, 1.0),
+            );
             assert_eq!(snapped == 1, snaps, "{normal:?}");
             if snaps {
                 assert_eq!(planes[0].normal, expected);
@@ -376,7 +530,8 @@ mod tests {
             area: 4.0,
             faces: &faces,
         };
-        assert_eq!(supporting_planes(&mesh, &[member], 0.0, 10.0, 0.0).2, 0);
+        let tolerances = tolerances(0.0, 0.0, 0.0);
+        assert_eq!(supporting_planes(&mesh, &[member], &tolerances).snapped, 0);
     }
 
     #[test]
@@ -421,7 +576,8 @@ mod tests {
 
     #[test]
     fn opposite_orientations_never_merge() {
-        // The two sides of a slab 1 mm thick.
+        // The two sides of a slab 1 mm thick are never one class (with the
+        // opposite tolerance they may share a plane: the next test).
         let squares = [
             flat([0.0, 0.0, 1.0]),
             Square {
@@ -431,6 +587,52 @@ mod tests {
         ];
         let (planes, class) = classes(&squares, 1.0);
         assert_eq!((planes.len(), class), (2, vec![0, 1]));
+    }
+
+    #[test]
+    fn the_two_sides_of_a_wall_too_thin_to_model_share_one_plane() {
+        // The wall two parts of a building share, fitted from each side:
+        // 0.1 mm apart and 0.002° off.
+        let sides = |gap: f64| {
+            [
+                flat([0.0, 0.0, 1.0]),
+                Square {
+                    up: false,
+                    lift: gap,
+                    tilt: 0.002f64.to_radians(),
+                    ..flat([0.0, 0.0, 1.0])
+                },
+            ]
+        };
+        let classes_with = |squares: &[Square], opposite: f64| {
+            let mut mesh = TriangleMesh::default();
+            let faces: Vec<Vec<FaceId>> = squares.iter().map(|s| s.add_to(&mut mesh)).collect();
+            let members: Vec<Member> = squares
+                .iter()
+                .zip(&faces)
+                .map(|(s, f)| Member {
+                    plane: s.plane(),
+                    area: 4.0,
+                    faces: f,
+                })
+                .collect();
+            supporting_planes(&mesh, &members, &tolerances(0.05, opposite, 0.0))
+        };
+        let thin = classes_with(&sides(1e-4), 0.0125);
+        assert_eq!(
+            (thin.class_of.as_slice(), thin.opposite_pairs),
+            ([0, 1].as_slice(), 1)
+        );
+        let [a, b] = [thin.planes[0], thin.planes[1]];
+        assert_eq!(b.normal, a.normal.map(|x| -x));
+        assert_eq!(b.offset, -a.offset);
+        assert!(a.normal[2] > 0.0 && a.distance([1.0, 1.0, 1.0]).abs() < 1e-4);
+        // Off at 0, and a slab 0.2 thick keeps its two sides.
+        let own: Vec<FittedPlane> = sides(1e-4).iter().map(Square::plane).collect();
+        assert_eq!(classes_with(&sides(1e-4), 0.0).planes, own);
+        let slab = classes_with(&sides(-0.2), 0.0125);
+        assert_eq!(slab.opposite_pairs, 0);
+        assert_eq!(slab.planes, sides(-0.2).map(|s| s.plane()));
     }
 
     #[test]

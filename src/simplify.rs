@@ -106,6 +106,9 @@ pub struct Counts {
     pub supporting_planes: usize,
     /// Supporting planes snapped to exactly vertical or horizontal (`--snap-angle`).
     pub planes_snapped: usize,
+    /// Pairs of supporting planes facing opposite ways made one exact
+    /// plane, oriented each its own way (`--opposite-coplanar`).
+    pub opposite_pairs: usize,
     /// What corner merging did (`--corners`).
     pub corners: CornerFigures,
     /// Adjacencies of the structure graph.
@@ -151,6 +154,7 @@ impl Counts {
             regions_closing: graph.node_weights().filter(|n| n.closing).count(),
             supporting_planes: s.analysis.structure.planes.len(),
             planes_snapped: s.analysis.structure.snapped_planes,
+            opposite_pairs: s.analysis.structure.opposite_pairs,
             corners: s.corners,
             graph_edges: graph.edge_count(),
             ground_plane_added: s.ground_added,

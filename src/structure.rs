@@ -57,7 +57,7 @@ use serde::Serialize;
 use crate::mesh::{EdgeId, FaceId, Topology, TriangleMesh};
 use crate::params::{Params, ParamsError};
 use crate::planarity::{self, Planarity};
-use crate::regularise::{Member, supporting_planes};
+use crate::regularise::{Member, Tolerances, supporting_planes};
 use crate::segment::{self, FittedPlane, RegionId, Segmentation};
 use crate::synth::geometry::{dot, norm, sub};
 use crate::timed;
@@ -98,6 +98,9 @@ pub struct Structure {
     /// How many supporting planes were snapped to exactly vertical or
     /// horizontal ([`Params::snap_angle_degrees`]).
     pub snapped_planes: usize,
+    /// How many pairs of supporting planes facing opposite ways share one
+    /// exact plane ([`Params::opposite_coplanar`]).
+    pub opposite_pairs: usize,
     /// The mesh's surface area.
     pub surface_area: f64,
     /// The least area of an important region in the smallest building
@@ -217,20 +220,27 @@ pub fn build(
             faces: &n.faces,
         })
         .collect();
-    let (planes, support, snapped_planes) = supporting_planes(
+    let coplanar = params.coplanar.resolve(segmentation.mean_edge_length);
+    let supporting = supporting_planes(
         mesh,
         &members,
-        params.coplanar.resolve(segmentation.mean_edge_length),
-        params.merge_angle_degrees,
-        params.snap_angle_degrees,
+        &Tolerances {
+            coplanar,
+            opposite: params
+                .opposite_coplanar
+                .resolve(segmentation.mean_edge_length),
+            merge_angle_degrees: params.merge_angle_degrees,
+            snap_degrees: params.snap_angle_degrees,
+        },
     );
-    for (n, s) in graph.node_weights_mut().zip(support) {
+    for (n, &s) in graph.node_weights_mut().zip(&supporting.class_of) {
         n.support = s;
     }
     let structure = Structure {
         graph,
-        planes,
-        snapped_planes,
+        planes: supporting.planes,
+        snapped_planes: supporting.snapped,
+        opposite_pairs: supporting.opposite_pairs,
         surface_area,
         min_area,
     };

@@ -1051,6 +1051,55 @@ fn a_cityjson_building_of_parts_touching_along_edges_reads_as_its_surfaces() {
     );
 }
 
+/// Two Den Haag buildings whose parts share a wall: the mesh `synth`
+/// makes of them has that wall both ways, fitted to different extents, so
+/// its two sides are planes 0.0017° and 0.1 mm apart. As two planes they
+/// made the model a slit 0.1 mm wide, which the 1 mm CityJSON grid folds,
+/// and the written-file certificate refused it (exit 7); as one exact plane
+/// (`opposite_coplanar`) the model is the parts' union and is written.
+#[test]
+fn a_wall_two_parts_share_becomes_one_plane_and_the_cityjson_is_written() {
+    let Some(den_haag) = lod2("cjio-DH_01_subs.city.json") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    for id in [
+        "GUID_13974D93-CB4F-4B5A-AB1E-577DD9928CF2",
+        "GUID_8CE54418-E2F7-49A7-9A8D-C3D172BA62C4",
+    ] {
+        let mesh = dir.path().join(format!("{id}.off"));
+        let out = dir.path().join(format!("{id}.city.json"));
+        let report = dir.path().join(format!("{id}.json"));
+        succeed(&[
+            "synth",
+            "--cityjson",
+            den_haag.to_str().unwrap(),
+            "--id",
+            id,
+            "-o",
+            mesh.to_str().unwrap(),
+        ]);
+        succeed(&[
+            "simplify",
+            "-q",
+            mesh.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--report",
+            report.to_str().unwrap(),
+        ]);
+        let report = read_json(&report);
+        assert!(
+            report["counts"]["opposite_pairs"].as_u64().unwrap() >= 1,
+            "{id}: {}",
+            report["counts"]
+        );
+        let back = info_json(&out);
+        assert_eq!(back["watertight"], true, "{id}: {back}");
+        assert_eq!(back["manifold"], true, "{id}: {back}");
+    }
+}
+
 /// What `simplify` writes is certified as written: its bytes, read back
 /// by structura's readers, are watertight, 2-manifold, outward and free of
 /// self-intersections, or nothing is written and the exit code is 7.

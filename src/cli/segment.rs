@@ -55,6 +55,14 @@ pub struct ModelArgs {
     /// The same as a multiple of the mean edge length (default 0.25).
     #[arg(long, value_name = "M")]
     coplanar_multiple: Option<f64>,
+    /// Coplanar regions facing opposite ways (the two sides of a slab too
+    /// thin to model) get one plane when it lies within this RMS distance
+    /// of each, in model units (0: never).
+    #[arg(long, value_name = "D", conflicts_with = "opposite_coplanar_multiple")]
+    opposite_coplanar: Option<f64>,
+    /// The same as a multiple of the mean edge length (default 0.025).
+    #[arg(long, value_name = "M")]
+    opposite_coplanar_multiple: Option<f64>,
     /// Snap supporting planes within this angle (degrees) of vertical or
     /// horizontal to exactly vertical or horizontal planes (default 0: off).
     #[arg(long, value_name = "DEGREES")]
@@ -91,6 +99,12 @@ impl ModelArgs {
         }
         if let Some(m) = self.coplanar_multiple {
             p.coplanar = Distance::MeanEdgeLength(m);
+        }
+        if let Some(d) = self.opposite_coplanar {
+            p.opposite_coplanar = Distance::Absolute(d);
+        }
+        if let Some(m) = self.opposite_coplanar_multiple {
+            p.opposite_coplanar = Distance::MeanEdgeLength(m);
         }
         p.k_ring = self.k_ring.unwrap_or(p.k_ring);
         p.importance = self.importance.unwrap_or(p.importance);
