@@ -884,6 +884,69 @@ fn bench_measures_every_mesh_and_writes_the_results() {
     assert!(!missing.exists());
 }
 
+/// `bench --only-lod2 --lod2-params FILE` runs the LoD2 round trip with
+/// the file's parameters and says so; out-of-range ones are a usage error
+/// that leaves the results file as it was.
+#[test]
+fn the_lod2_round_trip_runs_with_the_parameters_it_is_given() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    std::fs::create_dir(dir.path().join("lod2")).unwrap();
+    succeed(&[
+        "synth",
+        "--kind",
+        "box",
+        "--seed",
+        "1",
+        "-o",
+        &path("box.off"),
+    ]);
+    succeed(&[
+        "simplify",
+        "-q",
+        &path("box.off"),
+        "-o",
+        &path("lod2/box.city.json"),
+    ]);
+    let results = path("results.md");
+    std::fs::write(&results, "# Results\n\n## LoD2 round trip\n\nold\n").unwrap();
+    let bench = |params: &str| {
+        structura(&[
+            "bench",
+            "--only-lod2",
+            "--lod2",
+            &path("lod2"),
+            "--lod2-params",
+            params,
+            "-o",
+            &results,
+            "--work",
+            &path("work"),
+        ])
+    };
+    // Each of a box's six planes is a sixth of its area: at importance 0.5
+    // none is important, so both rows say why they were not measured.
+    std::fs::write(path("half.toml"), "importance = 0.5\n").unwrap();
+    let out = bench(&path("half.toml"));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&results).unwrap();
+    assert!(text.contains("with the parameters of `"), "{text}");
+    assert_eq!(
+        text.matches("not measured: no important region").count(),
+        2,
+        "{text}"
+    );
+    std::fs::write(path("bad.toml"), "importance = 5\n").unwrap();
+    let out = bench(&path("bad.toml"));
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("importance"));
+    assert_eq!(std::fs::read_to_string(&results).unwrap(), text);
+}
+
 #[test]
 fn a_district_gives_one_solid_per_house_and_reports_its_parts() {
     let dir = tempfile::tempdir().unwrap();

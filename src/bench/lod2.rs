@@ -81,13 +81,19 @@ impl Measured {
     }
 }
 
-/// The round trip of one building's true model at noise `noise`.
-pub fn round_trip(file: &Path, id: &str, model: &PolygonalModel, noise: f64) -> RoundTrip {
+/// The round trip of one building's true model at noise `noise`, simplified with `params`.
+pub fn round_trip(
+    file: &Path,
+    id: &str,
+    model: &PolygonalModel,
+    noise: f64,
+    params: &Params,
+) -> RoundTrip {
     let name = file.file_name().map_or_else(
         || file.display().to_string(),
         |n| n.to_string_lossy().into(),
     );
-    let outcome = measure(file, id, model, noise);
+    let outcome = measure(file, id, model, noise, params);
     RoundTrip {
         file: name,
         id: id.to_string(),
@@ -96,7 +102,13 @@ pub fn round_trip(file: &Path, id: &str, model: &PolygonalModel, noise: f64) -> 
     }
 }
 
-fn measure(file: &Path, id: &str, model: &PolygonalModel, noise: f64) -> Result<Measured, String> {
+fn measure(
+    file: &Path,
+    id: &str,
+    model: &PolygonalModel,
+    noise: f64,
+    params: &Params,
+) -> Result<Measured, String> {
     let synth = SynthParams {
         noise,
         seed: 1,
@@ -109,7 +121,7 @@ fn measure(file: &Path, id: &str, model: &PolygonalModel, noise: f64) -> Result<
     };
     let house = synthesize(model, source, &synth).map_err(|e| e.to_string())?;
     let start = Instant::now();
-    let result = simplify(&house.mesh, &Params::default()).map_err(|e| e.to_string())?;
+    let result = simplify(&house.mesh, params).map_err(|e| e.to_string())?;
     let seconds = start.elapsed().as_secs_f64();
     let truth = crate::synth::triangulate(&house.model)
         .map_err(|e| format!("the true model's own triangulation: {e}"))?;
@@ -232,12 +244,13 @@ pub fn recovered_planes(
 }
 
 /// The section: a row per building and noise level, and the acceptance
-/// figures of issue 19 at σ = 0.05.
-pub fn section(rows: &[RoundTrip], measured: &str) -> String {
+/// figures of issue 19 at σ = 0.05; `params` says how `simplify` ran
+/// ("at defaults", or "with the parameters of FILE").
+pub fn section(rows: &[RoundTrip], measured: &str, params: &str) -> String {
     let mut out = format!(
         "{TITLE}\n\nMeasured {measured}. Every building of `../shared/data/lod2` that converts \
          (`synth --cityjson`, with the reader's repairs), meshed with the generator's default edge \
-         length (0.5 m), without noise and with σ = 0.05 (seed 1), through `simplify` at defaults, \
+         length (0.5 m), without noise and with σ = 0.05 (seed 1), through `simplify` {params}, \
          against its true model. Planes: true planes of at least 1 % of the area, recovered / counted \
          (normal within max(3°, 1.5 × the oracle's angle), where the oracle is the least-squares \
          plane of the true patch's noisy vertices; offset within max(2σ, 1 % of the edge length)); \
@@ -355,7 +368,7 @@ mod tests {
                 ..row("c", 0.05, 0, 0.0)
             },
         ];
-        let text = section(&rows, "today");
+        let text = section(&rows, "today", "at defaults");
         // Bound at σ 0.05 on a 20 m diagonal: 0.25 + 0.2 = 0.45.
         assert!(
             text.contains("recovered on 1 of 3 buildings (33 %, target 90 %); Hausdorff within the bound on 2 of 3"),

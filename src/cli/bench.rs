@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-use super::{EXIT_BAD_INPUT, fail, say};
+use super::{EXIT_BAD_INPUT, EXIT_USAGE, fail, say};
 use clap::Args;
 use structura::bench::lod2;
 use structura::bench::results::{Entry, Header, markdown};
@@ -71,6 +71,10 @@ pub struct BenchArgs {
     /// output, keeping the rest of the file.
     #[arg(long, conflicts_with = "only_throughput")]
     only_lod2: bool,
+    /// Parameters of the LoD2 round trip's `simplify` runs (TOML or JSON, as
+    /// `simplify --params`; default: the defaults), for measuring settings.
+    #[arg(long, value_name = "FILE")]
+    lod2_params: Option<PathBuf>,
     /// Runs per mesh (medians are reported).
     #[arg(long, default_value_t = 5)]
     runs: usize,
@@ -231,13 +235,28 @@ fn measure_lod2(args: &BenchArgs) -> Result<String, Failure> {
         })
         .collect();
     files.sort();
+    let (params, how) = match &args.lod2_params {
+        Some(path) => (
+            Params::from_file(path)
+                .and_then(|p| p.validate().map(|()| p))
+                .map_err(|e| Failure {
+                    code: match e {
+                        structura::params::ParamsError::OutOfRange { .. } => EXIT_USAGE,
+                        _ => EXIT_BAD_INPUT,
+                    },
+                    message: e.to_string(),
+                })?,
+            format!("with the parameters of `{}`", path.display()),
+        ),
+        None => (Params::default(), "at defaults".to_string()),
+    };
     let mut rows = Vec::new();
     for file in &files {
         let buildings = synth::read_cityjson(file, SynthParams::default().planarity_tolerance)?;
         for b in &buildings {
             let Ok(model) = &b.model else { continue };
             for noise in lod2::NOISES {
-                let row = lod2::round_trip(file, &b.id, model, noise);
+                let row = lod2::round_trip(file, &b.id, model, noise, &params);
                 match &row.outcome {
                     Ok(m) => say!(
                         "{} {} σ {noise}: {}/{} planes, Hausdorff {:.3}",
@@ -253,7 +272,7 @@ fn measure_lod2(args: &BenchArgs) -> Result<String, Failure> {
             }
         }
     }
-    Ok(lod2::section(&rows, &measured_on()))
+    Ok(lod2::section(&rows, &measured_on(), &how))
 }
 
 /// The throughput buildings' kinds: the first ten of [`Kind::ALL`] (the
