@@ -1114,14 +1114,92 @@ fn a_cityjson_building_of_parts_touching_along_edges_reads_as_its_surfaces() {
     );
 }
 
-/// Two Den Haag buildings whose parts share a wall: the mesh `synth`
-/// makes of them has that wall both ways, fitted to different extents, so
-/// its two sides are planes 0.0017° and 0.1 mm apart. As two planes they
-/// made the model a slit 0.1 mm wide, which the 1 mm CityJSON grid folds,
-/// and the written-file certificate refused it (exit 7); as one exact plane
-/// (`opposite_coplanar`) the model is the parts' union and is written.
+/// Two closed boxes touching along a wall, 0.1 mm apart, as CAD and LoD2
+/// meshes give the parts of one building: the wall is in the mesh both
+/// ways. As two planes the model is two solids with a 0.1 mm slit between
+/// them (on a Den Haag building, whose walls are not exactly parallel,
+/// that slit became a spike the 1 mm CityJSON grid folds, and the file was
+/// refused); as one exact plane (`opposite_coplanar`) it is one solid, the
+/// boxes' union.
 #[test]
-fn a_wall_two_parts_share_becomes_one_plane_and_the_cityjson_is_written() {
+fn a_wall_two_parts_share_becomes_one_plane_and_the_model_one_solid() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    succeed(&[
+        "synth",
+        "--kind",
+        "box",
+        "--dimensions",
+        "10,8,6,6",
+        "-o",
+        &path("a.off"),
+    ]);
+    succeed(&[
+        "synth",
+        "--kind",
+        "box",
+        "--dimensions",
+        "6,4,4,4",
+        "--rotate-deg",
+        "90",
+        "--translate",
+        "9.0001,2,0",
+        "-o",
+        &path("b.off"),
+    ]);
+    let (_, mut both) = structura::mesh::read_mesh(Path::new(&path("a.off"))).unwrap();
+    let (_, annex) = structura::mesh::read_mesh(Path::new(&path("b.off"))).unwrap();
+    let (base, start) = (both.positions.len() as u32, both.indices.len());
+    assert!(
+        annex
+            .positions
+            .iter()
+            .all(|p| p[0] >= 10.0001 && p[0] <= 14.0001)
+    );
+    both.positions.extend(&annex.positions);
+    both.indices.extend(
+        annex
+            .indices
+            .iter()
+            .map(|v| structura::mesh::VertexId(v.0 + base)),
+    );
+    both.offsets
+        .extend(annex.offsets[1..].iter().map(|o| o + start));
+    structura::mesh::write_mesh(Path::new(&path("both.off")), &both).unwrap();
+    let components = |extra: &[&str]| {
+        let out = path("model.obj");
+        let report = path("report.json");
+        let args = [
+            "simplify",
+            "-q",
+            &path("both.off"),
+            "-o",
+            &out,
+            "--report",
+            &report,
+        ];
+        succeed(&[&args[..], extra].concat());
+        let back = info_json(Path::new(&out));
+        assert_eq!(
+            (back["watertight"].clone(), back["manifold"].clone()),
+            (true.into(), true.into())
+        );
+        let counts = read_json(Path::new(&report))["counts"].clone();
+        (
+            counts["opposite_pairs"].as_u64().unwrap(),
+            back["components"].as_u64().unwrap(),
+        )
+    };
+    assert_eq!(components(&[]), (1, 1));
+    assert_eq!(components(&["--opposite-coplanar", "0"]), (0, 2));
+}
+
+/// Den Haag buildings whose parts share only part of a wall (a lower
+/// annex against a taller block): `synth --cityjson` cuts the shared part
+/// out of both walls, so the true model and its dense mesh are the parts'
+/// union, one closed 2-manifold surface without inner walls.
+#[test]
+fn parts_that_share_part_of_a_wall_make_one_closed_surface() {
     let Some(den_haag) = lod2("cjio-DH_01_subs.city.json") else {
         return;
     };
@@ -1130,9 +1208,8 @@ fn a_wall_two_parts_share_becomes_one_plane_and_the_cityjson_is_written() {
         "GUID_13974D93-CB4F-4B5A-AB1E-577DD9928CF2",
         "GUID_8CE54418-E2F7-49A7-9A8D-C3D172BA62C4",
     ] {
-        let mesh = dir.path().join(format!("{id}.off"));
-        let out = dir.path().join(format!("{id}.city.json"));
-        let report = dir.path().join(format!("{id}.json"));
+        let mesh = dir.path().join("mesh.off");
+        let truth = dir.path().join("truth.obj");
         succeed(&[
             "synth",
             "--cityjson",
@@ -1141,25 +1218,18 @@ fn a_wall_two_parts_share_becomes_one_plane_and_the_cityjson_is_written() {
             id,
             "-o",
             mesh.to_str().unwrap(),
+            "--model",
+            truth.to_str().unwrap(),
         ]);
-        succeed(&[
-            "simplify",
-            "-q",
-            mesh.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--report",
-            report.to_str().unwrap(),
-        ]);
-        let report = read_json(&report);
-        assert!(
-            report["counts"]["opposite_pairs"].as_u64().unwrap() >= 1,
-            "{id}: {}",
-            report["counts"]
-        );
-        let back = info_json(&out);
-        assert_eq!(back["watertight"], true, "{id}: {back}");
-        assert_eq!(back["manifold"], true, "{id}: {back}");
+        for file in [&mesh, &truth] {
+            let info = info_json(file);
+            assert_eq!(
+                (&info["watertight"], &info["manifold"], &info["components"]),
+                (&true.into(), &true.into(), &1.into()),
+                "{id}: {}: {info}",
+                file.display()
+            );
+        }
     }
 }
 

@@ -10,7 +10,11 @@
 //! - Semantic surfaces give roof / wall / ground; other surface types and
 //!   surfaces without semantics are classified by their normal.
 //! - Faces that appear twice with the same corners (walls shared by two
-//!   parts) cancel, so touching parts become one closed surface.
+//!   parts) cancel, and, except in the strict reading, coplanar faces
+//!   facing opposite ways cancel where they overlap (a lower annex against
+//!   a taller block: the block's wall keeps the strips the annex does not
+//!   cover; [`super::shared_walls`]), so touching parts become one closed
+//!   surface.
 //! - What LoD2 producers commonly emit is repaired ([`repair`]): corners
 //!   within the tolerance welded, repeated corners and spikes dropped,
 //!   rings under three distinct corners dropped, T-junctions split, gaps
@@ -300,7 +304,7 @@ fn building(
             lods: all_lods(&all),
         })
     } else {
-        collect_surfaces(&sources, vertices)
+        collect_surfaces(&sources, vertices, repairing.then_some(tolerance))
     };
     let model = match &polygons {
         Ok(p) if repairing => {
@@ -340,16 +344,25 @@ fn building(
     }
 }
 
-/// The surfaces of every source geometry, faces two parts share left out.
+/// The surfaces of every source geometry, what two parts share left out:
+/// faces with the same corners, and, when `overlaps` gives a tolerance
+/// (the lenient reading), the overlap of coplanar faces facing opposite
+/// ways within it ([`super::shared_walls`]). The strict reading, which
+/// certifies written files, reads them as they are.
 fn collect_surfaces(
     sources: &[(&Value, String)],
     vertices: &[Point3],
+    overlaps: Option<f64>,
 ) -> Result<Vec<Polygon3>, Unusable> {
     let mut polygons = Vec::new();
     for (geometry, _) in sources {
         polygons.extend(surfaces(geometry, vertices)?);
     }
-    Ok(cancel_shared_faces(polygons))
+    let polygons = cancel_shared_faces(polygons);
+    Ok(match overlaps {
+        Some(tolerance) => super::shared_walls::cancel_overlaps(polygons, tolerance).0,
+        None => polygons,
+    })
 }
 
 /// The surfaces of one geometry with their semantics.

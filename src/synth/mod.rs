@@ -33,6 +33,7 @@ mod perturb;
 mod procedural;
 mod repair;
 pub(crate) mod rng;
+mod shared_walls;
 #[cfg(feature = "testing")]
 pub mod testing;
 mod truth;

@@ -167,6 +167,39 @@ pub fn repair_with(
     (polygons, repairs)
 }
 
+/// `polygons` with every edge that a corner of another face lies on
+/// (within `tolerance`) split there, and nothing else changed: how the
+/// faces of parts whose shared walls were cut ([`super::shared_walls`])
+/// are joined, which is not a repair of the file.
+pub(super) fn join_t_junctions(polygons: Vec<Polygon3>, tolerance: f64) -> Vec<Polygon3> {
+    let mut welder = Welder::new(0.0);
+    let mut faces: Faces = polygons
+        .iter()
+        .map(|polygon| {
+            let rings = std::iter::once(&polygon.outer)
+                .chain(&polygon.holes)
+                .map(|ring| ring.iter().map(|&p| welder.id(p)).collect())
+                .collect();
+            (rings, polygon.semantic)
+        })
+        .collect();
+    let points = welder.points;
+    split_t_junctions(&mut faces, &points, tolerance, &mut Repairs::default());
+    faces
+        .into_iter()
+        .map(|(rings, semantic)| {
+            let mut rings = rings
+                .into_iter()
+                .map(|r| r.into_iter().map(|i| points[i]).collect::<Vec<_>>());
+            Polygon3 {
+                outer: rings.next().unwrap_or_default(),
+                holes: rings.collect(),
+                semantic,
+            }
+        })
+        .collect()
+}
+
 /// Numbers corners: equal coordinates, or within the tolerance of an
 /// earlier corner, get that corner's number.
 struct Welder {
