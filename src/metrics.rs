@@ -31,6 +31,9 @@ pub struct OneSided {
     pub rms: f64,
     /// Samples taken.
     pub samples: usize,
+    /// The sample farthest from the other mesh (the first of the farthest;
+    /// the origin when there are no samples).
+    pub farthest: Point3,
 }
 
 /// Distances between meshes `a` and `b`.
@@ -151,7 +154,10 @@ fn one_sided(samples: &[Point3], target: &TriangleMesh) -> OneSided {
         })
         .collect();
     let n = distances.len().max(1) as f64;
-    let max = distances.iter().copied().fold(0.0, f64::max);
+    let (max, farthest) = distances.iter().zip(samples).fold(
+        (0.0, [0.0; 3]),
+        |(m, at), (&d, p)| if d > m { (d, *p) } else { (m, at) },
+    );
     let mean = distances.iter().sum::<f64>() / n;
     let rms = (distances.iter().map(|d| d * d).sum::<f64>() / n).sqrt();
     OneSided {
@@ -159,6 +165,7 @@ fn one_sided(samples: &[Point3], target: &TriangleMesh) -> OneSided {
         mean,
         rms,
         samples: distances.len(),
+        farthest,
     }
 }
 
@@ -201,7 +208,8 @@ impl PointDistance for Triangle {
 
 /// The closest point of triangle `t` to `p`, by the Voronoi regions of its
 /// corners, edges and face (Ericson, *Real-Time Collision Detection*, §5.1.5).
-fn closest_point([a, b, c]: &[Point3; 3], p: Point3) -> Point3 {
+/// The point of triangle `[a, b, c]` closest to `p`.
+pub fn closest_point([a, b, c]: &[Point3; 3], p: Point3) -> Point3 {
     let (ab, ac, ap) = (sub(*b, *a), sub(*c, *a), sub(p, *a));
     let (d1, d2) = (dot(ab, ap), dot(ac, ap));
     if d1 <= 0.0 && d2 <= 0.0 {
@@ -298,6 +306,9 @@ mod tests {
             "{:?}",
             d.b_to_a
         );
+        // The farthest outer samples are its corners (vertices are samples).
+        let corner = d.b_to_a.farthest;
+        assert!(corner.iter().all(|&c| c == -0.5 || c == 1.5), "{corner:?}");
         // On the outer faces, most points lie over the inner faces (0.5 away); the mean is above 0.5.
         assert!(d.b_to_a.mean > 0.5 && d.b_to_a.mean < 0.6, "{:?}", d.b_to_a);
         assert!((d.hausdorff - 0.5 * 3f64.sqrt()).abs() < 1e-12);

@@ -66,6 +66,19 @@ pub struct Measured {
     pub certified: bool,
     /// Seconds of `simplify` (meshing and measuring left out).
     pub seconds: f64,
+    /// Where the Hausdorff distance is attained.
+    pub farthest: Farthest,
+}
+
+/// Where a round trip's Hausdorff distance is attained: what the model
+/// lost or what it added.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Farthest {
+    /// On the true model, on a true plane of this share of the area (a
+    /// feature the model lost; a small share names a small feature).
+    TruePlane(f64),
+    /// On the model (something the model adds).
+    Model,
 }
 
 impl Measured {
@@ -126,6 +139,11 @@ fn measure(
     let truth = crate::synth::triangulate(&house.model)
         .map_err(|e| format!("the true model's own triangulation: {e}"))?;
     let d = crate::metrics::distances(&truth, &result.mesh, None, 1);
+    let farthest = if d.a_to_b.max >= d.b_to_a.max {
+        Farthest::TruePlane(share_at(&house, d.a_to_b.farthest))
+    } else {
+        Farthest::Model
+    };
     let tolerance = (2.0 * noise).max(0.01 * synth.edge_length);
     let (true_planes, recovered, largest_missed) = recovered_planes(&house, &result, tolerance);
     let volume = result.certificate.report.volume.unwrap_or(f64::NAN);
@@ -146,6 +164,31 @@ fn measure(
         volume_change: volume / house.model.volume() - 1.0,
         certified: result.certificate.is_valid(),
         seconds,
+        farthest,
+    })
+}
+
+/// Each true plane's share of the area of `house`'s dense mesh.
+fn plane_shares(house: &Synthetic) -> Vec<f64> {
+    let mut area = vec![0.0; house.model.planes.len()];
+    for (t, plane) in house.triangle_planes.iter().enumerate() {
+        area[plane.index()] += house.mesh.face_area(FaceId(t as u32));
+    }
+    let total: f64 = area.iter().sum();
+    area.iter().map(|a| a / total).collect()
+}
+
+/// The area share of the true plane of the dense triangle nearest `p`.
+fn share_at(house: &Synthetic, p: Point3) -> f64 {
+    let nearest = (0..house.mesh.triangles.len())
+        .map(|t| {
+            let q = crate::metrics::closest_point(&house.mesh.corners(FaceId(t as u32)), p);
+            let gap = [0, 1, 2].map(|i| q[i] - p[i]);
+            (dot(gap, gap), t)
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    nearest.map_or(0.0, |(_, t)| {
+        plane_shares(house)[house.triangle_planes[t].index()]
     })
 }
 
@@ -209,19 +252,17 @@ pub fn recovered_planes(
     tolerance: f64,
 ) -> (usize, usize, f64) {
     let planes = &house.model.planes;
-    let mut area = vec![0.0; planes.len()];
+    let shares = plane_shares(house);
     let mut moments = vec![Moments::default(); planes.len()];
     for (t, plane) in house.triangle_planes.iter().enumerate() {
-        area[plane.index()] += house.mesh.face_area(FaceId(t as u32));
         for v in house.mesh.triangles[t] {
             moments[plane.index()].add(house.mesh.positions[v.index()]);
         }
     }
-    let total: f64 = area.iter().sum();
     let fitted = model_planes(result);
     let (mut counted, mut recovered, mut largest_missed) = (0, 0, 0.0_f64);
     for (t, plane) in planes.iter().enumerate() {
-        let share = area[t] / total;
+        let share = shares[t];
         if share < LEAST_SHARE {
             continue;
         }
@@ -256,9 +297,10 @@ pub fn section(rows: &[RoundTrip], measured: &str, params: &str) -> String {
          plane of the true patch's noisy vertices; offset within max(2σ, 1 % of the edge length)); \
          missed: the largest share of the area among those missed. Distances to the true model, \
          symmetric, in metres and % of the diagonal. Bound: Hausdorff ≤ 5σ + 1 % of the diagonal. \
-         Time: `simplify` alone.\n\n\
-         | file | building | σ | planes | missed | model planes | Hausdorff | mean | volume | certified | bound | time (s) |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|\n"
+         Farthest: where the Hausdorff distance is attained, on a true plane (its share of the area: \
+         what the model lost) or on the model (what it added). Time: `simplify` alone.\n\n\
+         | file | building | σ | planes | missed | model planes | Hausdorff | farthest | mean | volume | certified | bound | time (s) |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
     );
     for r in rows {
         let _ = write!(out, "| {} | {} | {} |", r.file, short_id(&r.id), r.noise);
@@ -267,7 +309,7 @@ pub fn section(rows: &[RoundTrip], measured: &str, params: &str) -> String {
                 let pct = |x: f64| 100.0 * x / m.diagonal;
                 let _ = writeln!(
                     out,
-                    " {}/{} | {} | {} | {:.3} ({:.2} %) | {:.3} ({:.3} %) | {:+.2} % | {} | {} | {:.2} |",
+                    " {}/{} | {} | {} | {:.3} ({:.2} %) | {} | {:.3} ({:.3} %) | {:+.2} % | {} | {} | {:.2} |",
                     m.recovered,
                     m.true_planes,
                     if m.all_recovered() {
@@ -278,6 +320,11 @@ pub fn section(rows: &[RoundTrip], measured: &str, params: &str) -> String {
                     m.model_planes,
                     m.hausdorff,
                     pct(m.hausdorff),
+                    match m.farthest {
+                        Farthest::TruePlane(share) =>
+                            format!("true plane of {:.2} %", 100.0 * share),
+                        Farthest::Model => "model".to_string(),
+                    },
                     m.mean,
                     pct(m.mean),
                     100.0 * m.volume_change,
@@ -293,7 +340,7 @@ pub fn section(rows: &[RoundTrip], measured: &str, params: &str) -> String {
             Err(e) => {
                 let _ = writeln!(
                     out,
-                    " not measured: {} | | | | | | | | |",
+                    " not measured: {} | | | | | | | | | |",
                     e.replace('|', "/")
                 );
             }
@@ -353,6 +400,11 @@ mod tests {
                 volume_change: 0.001,
                 certified: true,
                 seconds: 0.1,
+                farthest: if recovered < 10 {
+                    Farthest::TruePlane(0.05)
+                } else {
+                    Farthest::Model
+                },
             }),
         }
     }
@@ -379,6 +431,11 @@ mod tests {
             "{text}"
         );
         assert!(text.contains("| b | 0.05 | 9/10 | 5.0 % |"), "{text}");
+        assert!(
+            text.contains("| 0.300 (1.50 %) | true plane of 5.00 % |"),
+            "{text}"
+        );
+        assert!(text.contains("| 0.400 (2.00 %) | model |"), "{text}");
         assert!(text.contains("not measured: no"), "{text}");
     }
 }
