@@ -30,6 +30,12 @@
 //!    plane at all, is left as it is; otherwise it is merged and its
 //!    planes are settled.
 //!
+//! A plane that is exactly another's reverse (the two sides of a wall two
+//! building parts share, which regularisation makes one plane: see
+//! [`crate::regularise`]) takes no part of its own: the first of the two
+//! stands in for both, with both one's adjacencies, and the other is set
+//! to its reverse at the end, so the two stay one plane.
+//!
 //! Round a hip roof the four eave corners form a cycle: with the normals
 //! as fitted, the fourth corner's condition follows from the other three
 //! only approximately, and no small change of offsets makes all four hold
@@ -113,10 +119,43 @@ pub fn make_concurrent<N: Number>(
     tolerance: f64,
     angle_degrees: f64,
 ) -> CornerFigures {
-    let mut figures = CornerFigures::default();
     if tolerance.is_nan() || tolerance <= 0.0 || planes.len() < 4 {
-        return figures;
+        return CornerFigures::default();
     }
+    // A plane that is exactly another's reverse (the two sides of a wall
+    // two building parts share, made one plane by regularisation) stands
+    // in for both: its twin takes no part, and follows it at the end.
+    let twin_of: Vec<Option<usize>> = (0..planes.len())
+        .map(|i| {
+            let reverse = planes[i].flipped();
+            (0..i).find(|&j| planes[j] == reverse)
+        })
+        .collect();
+    let stand_in = |i: usize| twin_of[i].unwrap_or(i);
+    let adjacency: Vec<[PlaneId; 2]> = adjacency
+        .iter()
+        .map(|&[a, b]| [a, b].map(|p| PlaneId(stand_in(p.index()) as u32)))
+        .filter(|[a, b]| a != b)
+        .collect();
+    let figures = concurrent(planes, &adjacency, regions, tolerance, angle_degrees);
+    for (i, twin) in twin_of.iter().enumerate() {
+        if let Some(j) = twin {
+            planes[i] = planes[*j].flipped();
+        }
+    }
+    figures
+}
+
+/// [`make_concurrent`] once twins stand in for each other (a twin has no
+/// adjacency, so no corner).
+fn concurrent<N: Number>(
+    planes: &mut [ExactPlane<N>],
+    adjacency: &[[PlaneId; 2]],
+    regions: &[Option<([f64; 3], f64)>],
+    tolerance: f64,
+    angle_degrees: f64,
+) -> CornerFigures {
+    let mut figures = CornerFigures::default();
     let approx: Vec<Approx> = planes.iter().map(ExactPlane::to_f64).collect();
     let adjacent = adjacency_lists(planes.len(), adjacency);
     let corners = corners(&approx, &adjacent);
@@ -581,6 +620,20 @@ mod tests {
         for wall in &planes[..4] {
             assert!(wall.coefficients()[2].is_zero());
         }
+    }
+
+    #[test]
+    fn a_plane_and_its_exact_reverse_stay_one_plane() {
+        // Wall 0 given both ways (the wall two parts share), its reverse
+        // adjacent to roof 5 only: the wall moves, and its twin with it.
+        let (mut planes, mut adjacency) = hip(1e-4);
+        planes.push(planes[0].flipped());
+        adjacency.push([PlaneId(8), PlaneId(5)]);
+        let before = planes[0].clone();
+        let figures = make_concurrent(&mut planes, &adjacency, &[], 0.05, 2.0);
+        assert_eq!(figures.merged, 4, "{figures:?}");
+        assert_ne!(planes[0], before);
+        assert_eq!(planes[8], planes[0].flipped());
     }
 
     #[test]
