@@ -443,8 +443,8 @@ mod tests {
         }
     }
 
-    /// The supporting planes of regions on `squares`, and each one's class.
-    fn classes(squares: &[Square], tolerance: f64) -> (Vec<FittedPlane>, Vec<usize>) {
+    /// What regularisation makes of regions on `squares`.
+    fn supporting(squares: &[Square], tolerances: &Tolerances) -> Supporting {
         let mut mesh = TriangleMesh::default();
         let faces: Vec<Vec<FaceId>> = squares.iter().map(|s| s.add_to(&mut mesh)).collect();
         let members: Vec<Member> = squares
@@ -456,7 +456,12 @@ mod tests {
                 faces: f,
             })
             .collect();
-        let s = supporting_planes(&mesh, &members, &tolerances(tolerance, 0.0, 0.0));
+        supporting_planes(&mesh, &members, tolerances)
+    }
+
+    /// The supporting planes of regions on `squares`, and each one's class.
+    fn classes(squares: &[Square], tolerance: f64) -> (Vec<FittedPlane>, Vec<usize>) {
+        let s = supporting(squares, &tolerances(tolerance, 0.0, 0.0));
         (s.planes, s.class_of)
     }
 
@@ -605,18 +610,7 @@ mod tests {
             ]
         };
         let classes_with = |squares: &[Square], opposite: f64| {
-            let mut mesh = TriangleMesh::default();
-            let faces: Vec<Vec<FaceId>> = squares.iter().map(|s| s.add_to(&mut mesh)).collect();
-            let members: Vec<Member> = squares
-                .iter()
-                .zip(&faces)
-                .map(|(s, f)| Member {
-                    plane: s.plane(),
-                    area: 4.0,
-                    faces: f,
-                })
-                .collect();
-            supporting_planes(&mesh, &members, &tolerances(0.05, opposite, 0.0))
+            supporting(squares, &tolerances(0.05, opposite, 0.0))
         };
         let thin = classes_with(&sides(1e-4), 0.0125);
         assert_eq!(

@@ -107,15 +107,7 @@ pub fn repair_with(
 ) -> (Vec<Polygon3>, Repairs) {
     let mut repairs = Repairs::default();
     let mut welder = Welder::new(tolerance);
-    // Faces as rings of corner numbers, with their semantics.
-    let mut faces: Vec<(Vec<Vec<usize>>, Option<super::Semantic>)> = Vec::new();
-    for polygon in &polygons {
-        let rings: Vec<Vec<usize>> = std::iter::once(&polygon.outer)
-            .chain(&polygon.holes)
-            .map(|ring| ring.iter().map(|&p| welder.id(p)).collect())
-            .collect();
-        faces.push((rings, polygon.semantic));
-    }
+    let faces = numbered(&polygons, &mut welder);
     let points = welder.points;
     repairs.corners_welded = welder.welded;
     let mut kept = Vec::with_capacity(faces.len());
@@ -151,29 +143,12 @@ pub fn repair_with(
             faces.extend(pieces.into_iter().map(|ring| (vec![ring], None)));
         }
     }
-    let polygons = faces
-        .into_iter()
-        .map(|(rings, semantic)| {
-            let mut rings = rings
-                .into_iter()
-                .map(|r| r.into_iter().map(|i| points[i]).collect::<Vec<_>>());
-            Polygon3 {
-                outer: rings.next().unwrap_or_default(),
-                holes: rings.collect(),
-                semantic,
-            }
-        })
-        .collect();
-    (polygons, repairs)
+    (polygons_of(faces, &points), repairs)
 }
 
-/// `polygons` with every edge that a corner of another face lies on
-/// (within `tolerance`) split there, and nothing else changed: how the
-/// faces of parts whose shared walls were cut ([`super::shared_walls`])
-/// are joined, which is not a repair of the file.
-pub(super) fn join_t_junctions(polygons: Vec<Polygon3>, tolerance: f64) -> Vec<Polygon3> {
-    let mut welder = Welder::new(0.0);
-    let mut faces: Faces = polygons
+/// Faces as rings of corner numbers (the welder's), with their semantics.
+fn numbered(polygons: &[Polygon3], welder: &mut Welder) -> Faces {
+    polygons
         .iter()
         .map(|polygon| {
             let rings = std::iter::once(&polygon.outer)
@@ -182,9 +157,11 @@ pub(super) fn join_t_junctions(polygons: Vec<Polygon3>, tolerance: f64) -> Vec<P
                 .collect();
             (rings, polygon.semantic)
         })
-        .collect();
-    let points = welder.points;
-    split_t_junctions(&mut faces, &points, tolerance, &mut Repairs::default());
+        .collect()
+}
+
+/// Numbered faces as polygons of `points`.
+fn polygons_of(faces: Faces, points: &[Point3]) -> Vec<Polygon3> {
     faces
         .into_iter()
         .map(|(rings, semantic)| {
@@ -198,6 +175,18 @@ pub(super) fn join_t_junctions(polygons: Vec<Polygon3>, tolerance: f64) -> Vec<P
             }
         })
         .collect()
+}
+
+/// `polygons` with every edge that a corner of another face lies on
+/// (within `tolerance`) split there, and nothing else changed: how the
+/// faces of parts whose shared walls were cut ([`super::shared_walls`])
+/// are joined, which is not a repair of the file.
+pub(super) fn join_t_junctions(polygons: Vec<Polygon3>, tolerance: f64) -> Vec<Polygon3> {
+    let mut welder = Welder::new(0.0);
+    let mut faces = numbered(&polygons, &mut welder);
+    let points = welder.points;
+    split_t_junctions(&mut faces, &points, tolerance, &mut Repairs::default());
+    polygons_of(faces, &points)
 }
 
 /// Numbers corners: equal coordinates, or within the tolerance of an
