@@ -359,11 +359,14 @@ fn closing_regions(
         n.sort_unstable();
         n.dedup();
     }
-    let clean = |region: &crate::segment::Region| segment::is_clean(mesh, topology, &region.faces);
-    let clean_important: Vec<bool> = regions
+    let clean: Vec<bool> = regions
+        .iter()
+        .map(|region| segment::is_clean(mesh, topology, &region.faces))
+        .collect();
+    let clean_important: Vec<bool> = clean
         .iter()
         .zip(important)
-        .map(|(region, &important)| important && clean(region))
+        .map(|(&clean, &important)| important && clean)
         .collect();
     let off = |r: usize, q: usize| {
         dot(regions[q].plane.normal, regions[r].plane.normal).abs() < min_alignment
@@ -376,9 +379,7 @@ fn closing_regions(
                 return false;
             }
             let mut beside = neighbours[r].iter().filter(|&&q| important[q]).peekable();
-            beside.peek().is_some()
-                && beside.all(|&q| clean_important[q] && off(r, q))
-                && clean(region)
+            beside.peek().is_some() && beside.all(|&q| clean_important[q] && off(r, q)) && clean[r]
         })
         .collect();
     // Caps: a clean region whose every neighbour is a clean node closes
@@ -394,7 +395,7 @@ fn closing_regions(
                 && !closing[r]
                 && !neighbours[r].is_empty()
                 && region.area >= CAP_SHARE * floor[region.faces[0].index()]
-                && clean(region)
+                && clean[r]
         })
         .collect();
     loop {

@@ -151,12 +151,15 @@ impl Assembled {
         };
         let mut split = 0;
         for (p, triangles) in self.polygons.iter().zip(&self.triangles) {
-            let corners: Vec<[f64; 3]> = p
-                .outer
-                .iter()
-                .map(|v| scaffold.vertices[v.index()].rounded)
-                .collect();
-            let whole = p.holes.is_empty() && !(corners.len() > 3 && as_triangles(&corners));
+            let whole = p.holes.is_empty()
+                && !(p.outer.len() > 3 && {
+                    let corners: Vec<[f64; 3]> = p
+                        .outer
+                        .iter()
+                        .map(|v| scaffold.vertices[v.index()].rounded)
+                        .collect();
+                    as_triangles(&corners)
+                });
             if whole {
                 mesh.push_face(p.outer.iter().map(|v| VertexId(index[v])));
             } else {

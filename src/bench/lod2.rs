@@ -139,13 +139,15 @@ fn measure(
     let truth = crate::synth::triangulate(&house.model)
         .map_err(|e| format!("the true model's own triangulation: {e}"))?;
     let d = crate::metrics::distances(&truth, &result.mesh, None, 1);
+    let shares = plane_shares(&house);
     let farthest = if d.a_to_b.max >= d.b_to_a.max {
-        Farthest::TruePlane(share_at(&house, d.a_to_b.farthest))
+        Farthest::TruePlane(share_at(&house, &shares, d.a_to_b.farthest))
     } else {
         Farthest::Model
     };
     let tolerance = (2.0 * noise).max(0.01 * synth.edge_length);
-    let (true_planes, recovered, largest_missed) = recovered_planes(&house, &result, tolerance);
+    let (true_planes, recovered, largest_missed) =
+        recovered_planes(&house, &shares, &result, tolerance);
     let volume = result.certificate.report.volume.unwrap_or(f64::NAN);
     Ok(Measured {
         true_planes,
@@ -169,7 +171,7 @@ fn measure(
 }
 
 /// Each true plane's share of the area of `house`'s dense mesh.
-fn plane_shares(house: &Synthetic) -> Vec<f64> {
+pub fn plane_shares(house: &Synthetic) -> Vec<f64> {
     let mut area = vec![0.0; house.model.planes.len()];
     for (t, plane) in house.triangle_planes.iter().enumerate() {
         area[plane.index()] += house.mesh.face_area(FaceId(t as u32));
@@ -178,8 +180,9 @@ fn plane_shares(house: &Synthetic) -> Vec<f64> {
     area.iter().map(|a| a / total).collect()
 }
 
-/// The area share of the true plane of the dense triangle nearest `p`.
-fn share_at(house: &Synthetic, p: Point3) -> f64 {
+/// The area share (of `shares`, each true plane's) of the true plane of
+/// the dense triangle nearest `p`.
+fn share_at(house: &Synthetic, shares: &[f64], p: Point3) -> f64 {
     let nearest = (0..house.mesh.triangles.len())
         .map(|t| {
             let q = crate::metrics::closest_point(&house.mesh.corners(FaceId(t as u32)), p);
@@ -187,9 +190,7 @@ fn share_at(house: &Synthetic, p: Point3) -> f64 {
             (dot(gap, gap), t)
         })
         .min_by(|a, b| a.0.total_cmp(&b.0));
-    nearest.map_or(0.0, |(_, t)| {
-        plane_shares(house)[house.triangle_planes[t].index()]
-    })
+    nearest.map_or(0.0, |(_, t)| shares[house.triangle_planes[t].index()])
 }
 
 fn dot(a: Point3, b: Point3) -> f64 {
@@ -245,14 +246,16 @@ pub fn model_planes(result: &Simplified) -> Vec<ModelPlane> {
 }
 
 /// (true planes of at least 1 % of the area, those recovered, the largest
-/// share missed) for the model `result` of `house`, offsets within `tolerance`.
+/// share missed) for the model `result` of `house`, offsets within
+/// `tolerance`; `shares` is each true plane's share of the area
+/// ([`plane_shares`]).
 pub fn recovered_planes(
     house: &Synthetic,
+    shares: &[f64],
     result: &Simplified,
     tolerance: f64,
 ) -> (usize, usize, f64) {
     let planes = &house.model.planes;
-    let shares = plane_shares(house);
     let mut moments = vec![Moments::default(); planes.len()];
     for (t, plane) in house.triangle_planes.iter().enumerate() {
         for v in house.mesh.triangles[t] {
