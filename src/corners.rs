@@ -53,6 +53,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::exact::{ExactPlane, ExactPoint, Number, triple_point};
 use crate::params::Distance;
+use crate::regularity::{RegularityFigures, RegularityParams, regularise};
 use crate::scaffold::PlaneId;
 
 /// Corner merging's parameters.
@@ -111,16 +112,21 @@ type Approx = ([f64; 3], f64);
 /// about the mean of its corners), and a corner's point weighs each plane
 /// by its area, so that large planes move least (planes without regions,
 /// such as an added ground plane, weigh as much as all the others
-/// together). A tolerance of 0 does nothing.
+/// together). First, when `regularity` asks for it, the normals of the
+/// planes with regions are made parallel, orthogonal or symmetric
+/// ([`crate::regularity`]); those normals are then kept. A tolerance of 0
+/// merges no corner.
 pub fn make_concurrent<N: Number>(
     planes: &mut [ExactPlane<N>],
     adjacency: &[[PlaneId; 2]],
     regions: &[Option<([f64; 3], f64)>],
     tolerance: f64,
     angle_degrees: f64,
-) -> CornerFigures {
-    if tolerance.is_nan() || tolerance <= 0.0 || planes.len() < 4 {
-        return CornerFigures::default();
+    regularity: &RegularityParams,
+) -> (CornerFigures, RegularityFigures) {
+    let corners = !tolerance.is_nan() && tolerance > 0.0 && planes.len() >= 4;
+    if !corners && !regularity.any() {
+        return (CornerFigures::default(), RegularityFigures::default());
     }
     // A plane that is exactly another's reverse (the two sides of a wall
     // two building parts share, made one plane by regularisation) stands
@@ -137,13 +143,30 @@ pub fn make_concurrent<N: Number>(
         .map(|&[a, b]| [a, b].map(|p| PlaneId(stand_in(p.index()) as u32)))
         .filter(|[a, b]| a != b)
         .collect();
-    let figures = concurrent(planes, &adjacency, regions, tolerance, angle_degrees);
+    let (fixed, regular) = regularise(planes, regions, &twin_of, angle_degrees, regularity);
+    let figures = if corners {
+        let sites = Sites {
+            regions,
+            fixed: &fixed,
+        };
+        concurrent(planes, &adjacency, &sites, tolerance, angle_degrees)
+    } else {
+        CornerFigures::default()
+    };
     for (i, twin) in twin_of.iter().enumerate() {
         if let Some(j) = twin {
             planes[i] = planes[*j].flipped();
         }
     }
-    figures
+    (figures, regular)
+}
+
+/// What [`concurrent`] knows of each plane beyond its equation.
+struct Sites<'a> {
+    /// Its regions' centroid and area, when it has regions.
+    regions: &'a [Option<([f64; 3], f64)>],
+    /// Its normal on the grid when regularity set it (kept as it is).
+    fixed: &'a [Option<[f64; 3]>],
 }
 
 /// [`make_concurrent`] once twins stand in for each other (a twin has no
@@ -151,7 +174,7 @@ pub fn make_concurrent<N: Number>(
 fn concurrent<N: Number>(
     planes: &mut [ExactPlane<N>],
     adjacency: &[[PlaneId; 2]],
-    regions: &[Option<([f64; 3], f64)>],
+    sites: &Sites,
     tolerance: f64,
     angle_degrees: f64,
 ) -> CornerFigures {
@@ -197,14 +220,22 @@ fn concurrent<N: Number>(
     }
     let sin = angle_degrees.to_radians().sin();
     let cos = angle_degrees.to_radians().cos();
+    let regions = sites.regions;
     let walls: Vec<Option<[f64; 3]>> = approx
         .iter()
-        .map(|(n, _)| (n[2].abs() <= sin).then(|| wall_normal(*n)).flatten())
+        .zip(sites.fixed)
+        .map(|((n, _), fixed)| match fixed {
+            Some(g) => (g[2] == 0.0).then_some(*g),
+            None => (n[2].abs() <= sin).then(|| wall_normal(*n)).flatten(),
+        })
         .collect();
     for i in 0..planes.len() {
         let Some((sum, count)) = pivots[i] else {
             continue;
         };
+        if sites.fixed[i].is_some() {
+            continue;
+        }
         let pivot = regions
             .get(i)
             .copied()
@@ -412,7 +443,8 @@ fn roof_normal(n: [f64; 3], walls: impl Iterator<Item = [f64; 3]>, cos: f64) -> 
     }
 }
 
-fn grid(x: f64) -> f64 {
+/// `x` rounded to the grid of regularised normals' components.
+pub(crate) fn grid(x: f64) -> f64 {
     (x * NORMAL_GRID).round() / NORMAL_GRID
 }
 
@@ -421,7 +453,7 @@ fn on_grid(n: [f64; 3]) -> [f64; 3] {
 }
 
 /// The plane of normal `normal` through the f64 point `p`, exactly.
-fn through<N: Number>(normal: [f64; 3], p: [f64; 3]) -> Option<ExactPlane<N>> {
+pub(crate) fn through<N: Number>(normal: [f64; 3], p: [f64; 3]) -> Option<ExactPlane<N>> {
     let n = normal.map(N::from_f64);
     let q = p.map(N::from_f64);
     let [Some(a), Some(b), Some(c)] = n else {
@@ -602,7 +634,15 @@ mod tests {
         // Before: wall 0, wall 1, roof 4 and roof 5 do not meet in a point.
         let p = triple_point(&planes[0], &planes[1], &planes[4]).unwrap();
         assert!(!planes[5].contains(&p));
-        let figures = make_concurrent(&mut planes, &adjacency, &[], 0.05, 2.0);
+        let figures = make_concurrent(
+            &mut planes,
+            &adjacency,
+            &[],
+            0.05,
+            2.0,
+            &RegularityParams::OFF,
+        )
+        .0;
         assert_eq!(figures.clusters, 4, "{figures:?}");
         assert_eq!(figures.merged, 4, "{figures:?}");
         assert!(figures.largest_change < 0.05, "{figures:?}");
@@ -630,7 +670,15 @@ mod tests {
         planes.push(planes[0].flipped());
         adjacency.push([PlaneId(8), PlaneId(5)]);
         let before = planes[0].clone();
-        let figures = make_concurrent(&mut planes, &adjacency, &[], 0.05, 2.0);
+        let figures = make_concurrent(
+            &mut planes,
+            &adjacency,
+            &[],
+            0.05,
+            2.0,
+            &RegularityParams::OFF,
+        )
+        .0;
         assert_eq!(figures.merged, 4, "{figures:?}");
         assert_ne!(planes[0], before);
         assert_eq!(planes[8], planes[0].flipped());
@@ -641,12 +689,20 @@ mod tests {
         let (planes, adjacency) = hip(1e-4);
         let mut same = planes.clone();
         assert_eq!(
-            make_concurrent(&mut same, &adjacency, &[], 0.0, 2.0),
+            make_concurrent(&mut same, &adjacency, &[], 0.0, 2.0, &RegularityParams::OFF).0,
             CornerFigures::default()
         );
         assert_eq!(same, planes);
         // Corners 1e-4 m apart are not one corner at 1e-7.
-        let figures = make_concurrent(&mut same, &adjacency, &[], 1e-7, 2.0);
+        let figures = make_concurrent(
+            &mut same,
+            &adjacency,
+            &[],
+            1e-7,
+            2.0,
+            &RegularityParams::OFF,
+        )
+        .0;
         assert_eq!(figures.merged, 0, "{figures:?}");
         assert_eq!(same, planes);
     }

@@ -115,6 +115,7 @@ mod pca;
 pub mod planarity;
 pub mod reference;
 pub mod regularise;
+pub mod regularity;
 pub mod scaffold;
 pub mod segment;
 pub mod selection;

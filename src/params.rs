@@ -107,6 +107,9 @@ pub struct Params {
     /// vertical, horizontal or an adjacent wall are regularised (default:
     /// a quarter of the mean edge length and 2°; see [`crate::corners`]).
     pub corners: crate::corners::CornerParams,
+    /// Parallel, orthogonal and symmetric normals made exact, each within
+    /// its angle (default: all off; see [`crate::regularity`]).
+    pub regularity: crate::regularity::RegularityParams,
     /// The exact scaffold: box margin, line extent, which plane pairs make lines.
     pub scaffold: crate::scaffold::ScaffoldParams,
     /// Face selection: the energies' weights and the solver's time limit.
@@ -158,6 +161,7 @@ impl Default for Params {
             opposite_coplanar: Distance::MeanEdgeLength(0.025),
             snap_angle_degrees: 0.0,
             corners: crate::corners::CornerParams::default(),
+            regularity: crate::regularity::RegularityParams::default(),
             scaffold: crate::scaffold::ScaffoldParams::default(),
             selection: crate::selection::SelectionParams::default(),
             ground: Ground::Auto,
@@ -236,6 +240,24 @@ impl Params {
                 "corners.angle_degrees",
                 self.corners.angle_degrees,
                 (0.0..45.0).contains(&self.corners.angle_degrees),
+                "in [0, 45)",
+            ),
+            (
+                "regularity.parallel_degrees",
+                self.regularity.parallel_degrees,
+                (0.0..45.0).contains(&self.regularity.parallel_degrees),
+                "in [0, 45)",
+            ),
+            (
+                "regularity.orthogonal_degrees",
+                self.regularity.orthogonal_degrees,
+                (0.0..45.0).contains(&self.regularity.orthogonal_degrees),
+                "in [0, 45)",
+            ),
+            (
+                "regularity.symmetric_degrees",
+                self.regularity.symmetric_degrees,
+                (0.0..45.0).contains(&self.regularity.symmetric_degrees),
                 "in [0, 45)",
             ),
             ("k_ring", self.k_ring as f64, self.k_ring >= 1, ">= 1"),

@@ -20,6 +20,7 @@ use crate::exact::{ExactPlane, Rational};
 use crate::mesh::{FaceId, HygieneCounts, MeshReport, Point3, TriangleMesh};
 use crate::params::{Ground, Params};
 use crate::partition::{Basis, PartitionFigures, Zone, ZonePolygon, partition, partition_within};
+use crate::regularity::RegularityFigures;
 use crate::scaffold::{
     Extent, PlaneId, Scaffold, ScaffoldError, ScaffoldInput, build_scaffold, build_scaffold_within,
 };
@@ -111,6 +112,8 @@ pub struct Counts {
     pub opposite_pairs: usize,
     /// What corner merging did (`--corners`).
     pub corners: CornerFigures,
+    /// What normal regularity did (`--parallel`, `--orthogonal`, `--symmetric`).
+    pub regularity: RegularityFigures,
     /// Adjacencies of the structure graph.
     pub graph_edges: usize,
     /// Whether a ground plane was added (open meshes).
@@ -156,6 +159,7 @@ impl Counts {
             planes_snapped: s.analysis.structure.snapped_planes,
             opposite_pairs: s.analysis.structure.opposite_pairs,
             corners: s.corners,
+            regularity: s.regularity,
             graph_edges: graph.edge_count(),
             ground_plane_added: s.ground_added,
             terrain_removed: s.terrain.is_some(),
@@ -188,6 +192,8 @@ pub struct Simplified {
     pub partition: Option<PartitionFigures>,
     /// What corner merging did ([`Params::corners`]).
     pub corners: CornerFigures,
+    /// What normal regularity did ([`Params::regularity`]).
+    pub regularity: RegularityFigures,
     /// Candidate faces and edge fans.
     pub candidates: Candidates,
     /// Coverage of each candidate.
@@ -240,7 +246,7 @@ pub fn simplify_with_progress(
     progress("exact scaffold");
     // What the exact kernel does, from the exact planes to the candidates.
     let mut kernel = KernelCounts::default();
-    let (input, source, corners) = timed(&mut times.scaffold, || {
+    let (input, source, (corners, regularity)) = timed(&mut times.scaffold, || {
         tally(&mut kernel, || concurrent_input(mesh, &analysis, params))
     })?;
     let ground_added = source.ground.is_some();
@@ -315,6 +321,7 @@ pub fn simplify_with_progress(
         scaffold,
         partition,
         corners,
+        regularity,
         candidates,
         coverage,
         program_size: (program.variables.len(), program.constraints.len()),
@@ -327,9 +334,18 @@ pub fn simplify_with_progress(
     })
 }
 
-/// [`scaffold_input`] with near-concurrent corners made exactly
-/// concurrent ([`make_concurrent`], as [`Params::corners`] asks): the
-/// exact planes the scaffold or the partition of [`simplify`] receives.
+/// What [`concurrent_input`] gives: the scaffold's input, where its
+/// planes' triangles come from, and what corner merging and regularity did.
+pub type ConcurrentInput = (
+    ScaffoldInput<Rational>,
+    CoverageSource,
+    (CornerFigures, RegularityFigures),
+);
+
+/// [`scaffold_input`] with normals made regular and near-concurrent
+/// corners exactly concurrent ([`make_concurrent`], as
+/// [`Params::regularity`] and [`Params::corners`] ask): the exact planes
+/// the scaffold or the partition of [`simplify`] receives.
 ///
 /// # Errors
 /// As [`scaffold_input`].
@@ -337,7 +353,7 @@ pub fn concurrent_input(
     mesh: &TriangleMesh,
     analysis: &Analysis,
     params: &Params,
-) -> Result<(ScaffoldInput<Rational>, CoverageSource, CornerFigures), ScaffoldError> {
+) -> Result<ConcurrentInput, ScaffoldError> {
     let (mut input, source) = scaffold_input(mesh, analysis, params)?;
     let tolerance = params
         .corners
@@ -351,6 +367,7 @@ pub fn concurrent_input(
         &regions,
         tolerance,
         params.corners.angle_degrees,
+        &params.regularity,
     );
     Ok((input, source, corners))
 }

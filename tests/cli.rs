@@ -1322,3 +1322,53 @@ fn what_simplify_writes_is_certified_as_written_or_nothing_is_written() {
         "no polygon needed splitting without corner merging either"
     );
 }
+
+/// `--parallel`, `--orthogonal` and `--symmetric` reach the report, and an
+/// angle out of range is refused before anything is written.
+#[test]
+fn regularity_flags_are_reported_and_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_owned();
+    succeed(&[
+        "synth",
+        "--kind",
+        "hip",
+        "--seed",
+        "1",
+        "--noise",
+        "0.05",
+        "-o",
+        &path("hip.off"),
+    ]);
+    let flags = ["--parallel", "3", "--orthogonal", "3", "--symmetric", "3"];
+    let args = [
+        "simplify",
+        "-q",
+        &path("hip.off"),
+        "-o",
+        &path("m.obj"),
+        "--report",
+        &path("r.json"),
+    ];
+    succeed(&[&args[..], &flags[..]].concat());
+    let report = read_json(Path::new(&path("r.json")));
+    let figures = &report["counts"]["regularity"];
+    assert!(figures["walls"].as_u64().unwrap() >= 4, "{figures}");
+    assert!(
+        figures["symmetric_classes"].as_u64().unwrap() >= 1,
+        "{figures}"
+    );
+    assert_eq!(report["params"]["regularity"]["orthogonal_degrees"], 3.0);
+    let refused = structura(&[
+        "simplify",
+        &path("hip.off"),
+        "-o",
+        &path("n.obj"),
+        "--parallel",
+        "45",
+    ]);
+    assert_eq!(refused.status.code(), Some(2));
+    let message = String::from_utf8_lossy(&refused.stderr);
+    assert!(message.contains("regularity.parallel_degrees"), "{message}");
+    assert!(!Path::new(&path("n.obj")).exists());
+}

@@ -79,6 +79,18 @@ pub struct ModelArgs {
     /// horizontal or an adjacent wall are regularised (default 2).
     #[arg(long, value_name = "DEGREES")]
     corner_angle: Option<f64>,
+    /// Make horizontal directions (of walls, and of roofs in plan) within
+    /// this angle (degrees) of one another exactly parallel (default 0: off).
+    #[arg(long, value_name = "DEGREES")]
+    parallel: Option<f64>,
+    /// Make directions within this angle (degrees) of perpendicular to a
+    /// larger plane's exactly perpendicular (default 0: off).
+    #[arg(long, value_name = "DEGREES")]
+    orthogonal: Option<f64>,
+    /// Give sloped planes whose slopes are within this angle (degrees) one
+    /// slope (default 0: off).
+    #[arg(long, value_name = "DEGREES")]
+    symmetric: Option<f64>,
 }
 
 impl ModelArgs {
@@ -119,6 +131,10 @@ impl ModelArgs {
             p.corners.tolerance = Distance::MeanEdgeLength(m);
         }
         p.corners.angle_degrees = self.corner_angle.unwrap_or(p.corners.angle_degrees);
+        let r = &mut p.regularity;
+        r.parallel_degrees = self.parallel.unwrap_or(r.parallel_degrees);
+        r.orthogonal_degrees = self.orthogonal.unwrap_or(r.orthogonal_degrees);
+        r.symmetric_degrees = self.symmetric.unwrap_or(r.symmetric_degrees);
         p.validate()?;
         Ok(p)
     }
