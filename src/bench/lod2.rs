@@ -288,11 +288,12 @@ pub fn recovered_planes(
 }
 
 /// The section: a row per building and noise level, and the acceptance
-/// figures of issue 19 at σ = 0.05; `params` says how `simplify` ran
-/// ("at defaults", or "with the parameters of FILE").
-pub fn section(rows: &[RoundTrip], measured: &str, params: &str) -> String {
+/// figures of issue 19 at σ = 0.05; `source` names the directory read and
+/// `params` says how `simplify` ran ("at defaults", or "with the
+/// parameters of FILE").
+pub fn section(rows: &[RoundTrip], measured: &str, source: &str, params: &str) -> String {
     let mut out = format!(
-        "{TITLE}\n\nMeasured {measured}. Every building of `../shared/data/lod2` that converts \
+        "{TITLE}\n\nMeasured {measured}. Every building of `{source}` that converts \
          (`synth --cityjson`, with the reader's repairs), meshed with the generator's default edge \
          length (0.5 m), without noise and with σ = 0.05 (seed 1), through `simplify` {params}, \
          against its true model. Planes: true planes of at least 1 % of the area, recovered / counted \
@@ -423,7 +424,11 @@ mod tests {
                 ..row("c", 0.05, 0, 0.0)
             },
         ];
-        let text = section(&rows, "today", "at defaults");
+        let text = section(&rows, "today", "../elsewhere", "at defaults");
+        assert!(
+            text.contains("Every building of `../elsewhere` that"),
+            "{text}"
+        );
         // Bound at σ 0.05 on a 20 m diagonal: 0.25 + 0.2 = 0.45.
         assert!(
             text.contains("recovered on 1 of 3 buildings (33 %, target 90 %); Hausdorff within the bound on 2 of 3"),

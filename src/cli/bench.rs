@@ -272,7 +272,8 @@ fn measure_lod2(args: &BenchArgs) -> Result<String, Failure> {
             }
         }
     }
-    Ok(lod2::section(&rows, &measured_on(), &how))
+    let source = args.lod2.display().to_string();
+    Ok(lod2::section(&rows, &measured_on(), &source, &how))
 }
 
 /// The throughput buildings' kinds: the first ten of [`Kind::ALL`] (the
