@@ -253,12 +253,7 @@ fn concurrent<N: Number>(
             // A plane made to coincide with another (the two sides of a
             // thin wall, once both are exactly vertical) keeps its fit:
             // coincident planes share one set of facets in the partition.
-            let flipped = plane.flipped();
-            let coincides = planes
-                .iter()
-                .enumerate()
-                .any(|(j, q)| j != i && (*q == plane || *q == flipped));
-            if coincides {
+            if coincides(planes, i, &plane) {
                 figures.normals_kept += 1;
             } else if plane != planes[i] {
                 figures.normals_regularised += 1;
@@ -452,6 +447,20 @@ fn on_grid(n: [f64; 3]) -> [f64; 3] {
     n.map(grid)
 }
 
+/// Whether `plane`, put in place of plane `i`, would be another of
+/// `planes` or its exact reverse.
+pub(crate) fn coincides<N: Number>(
+    planes: &[ExactPlane<N>],
+    i: usize,
+    plane: &ExactPlane<N>,
+) -> bool {
+    let flipped = plane.flipped();
+    planes
+        .iter()
+        .enumerate()
+        .any(|(j, q)| j != i && (q == plane || *q == flipped))
+}
+
 /// The plane of normal `normal` through the f64 point `p`, exactly.
 pub(crate) fn through<N: Number>(normal: [f64; 3], p: [f64; 3]) -> Option<ExactPlane<N>> {
     let n = normal.map(N::from_f64);
@@ -592,6 +601,23 @@ mod tests {
     use super::*;
     use crate::exact::Rational;
 
+    /// [`make_concurrent`] without regions, at the default angle, without regularity.
+    fn merge(
+        planes: &mut [ExactPlane<Rational>],
+        adjacency: &[[PlaneId; 2]],
+        tolerance: f64,
+    ) -> CornerFigures {
+        make_concurrent(
+            planes,
+            adjacency,
+            &[],
+            tolerance,
+            2.0,
+            &RegularityParams::OFF,
+        )
+        .0
+    }
+
     /// The planes of a hip roof on a 10 × 6 footprint with eaves at 3 and
     /// slopes of 1 in 1, each slightly off as a fit leaves it: four walls
     /// (x = 0, x = 10, y = 0, y = 6), four roofs, and the adjacency of a
@@ -634,15 +660,7 @@ mod tests {
         // Before: wall 0, wall 1, roof 4 and roof 5 do not meet in a point.
         let p = triple_point(&planes[0], &planes[1], &planes[4]).unwrap();
         assert!(!planes[5].contains(&p));
-        let figures = make_concurrent(
-            &mut planes,
-            &adjacency,
-            &[],
-            0.05,
-            2.0,
-            &RegularityParams::OFF,
-        )
-        .0;
+        let figures = merge(&mut planes, &adjacency, 0.05);
         assert_eq!(figures.clusters, 4, "{figures:?}");
         assert_eq!(figures.merged, 4, "{figures:?}");
         assert!(figures.largest_change < 0.05, "{figures:?}");
@@ -670,15 +688,7 @@ mod tests {
         planes.push(planes[0].flipped());
         adjacency.push([PlaneId(8), PlaneId(5)]);
         let before = planes[0].clone();
-        let figures = make_concurrent(
-            &mut planes,
-            &adjacency,
-            &[],
-            0.05,
-            2.0,
-            &RegularityParams::OFF,
-        )
-        .0;
+        let figures = merge(&mut planes, &adjacency, 0.05);
         assert_eq!(figures.merged, 4, "{figures:?}");
         assert_ne!(planes[0], before);
         assert_eq!(planes[8], planes[0].flipped());
@@ -688,21 +698,10 @@ mod tests {
     fn nothing_changes_without_a_tolerance_or_beyond_it() {
         let (planes, adjacency) = hip(1e-4);
         let mut same = planes.clone();
-        assert_eq!(
-            make_concurrent(&mut same, &adjacency, &[], 0.0, 2.0, &RegularityParams::OFF).0,
-            CornerFigures::default()
-        );
+        assert_eq!(merge(&mut same, &adjacency, 0.0), CornerFigures::default());
         assert_eq!(same, planes);
         // Corners 1e-4 m apart are not one corner at 1e-7.
-        let figures = make_concurrent(
-            &mut same,
-            &adjacency,
-            &[],
-            1e-7,
-            2.0,
-            &RegularityParams::OFF,
-        )
-        .0;
+        let figures = merge(&mut same, &adjacency, 1e-7);
         assert_eq!(figures.merged, 0, "{figures:?}");
         assert_eq!(same, planes);
     }

@@ -40,7 +40,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::corners::{grid, through};
+use crate::corners::{coincides, grid, through};
 use crate::exact::{ExactPlane, Number};
 
 /// Which normal relations are made exact, each within its angle in
@@ -279,12 +279,7 @@ pub(crate) fn regularise<N: Number>(
         let Some(plane) = through::<N>(*normal, pivot) else {
             continue;
         };
-        let flipped = plane.flipped();
-        let coincides = planes
-            .iter()
-            .enumerate()
-            .any(|(j, q)| j != i && (*q == plane || *q == flipped));
-        if coincides {
+        if coincides(planes, i, &plane) {
             figures.normals_kept += 1;
             continue;
         }
