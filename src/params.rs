@@ -99,8 +99,9 @@ pub struct Params {
     /// Supporting planes whose normal lies within this angle of horizontal
     /// (walls) or vertical (flat roofs and floors) are snapped to exactly
     /// vertical or horizontal planes, with exact zero components, through
-    /// their regions' centroid (default 0: off, until measured on
-    /// accuracy; see [`crate::regularise`]).
+    /// their regions' centroid (default 1; 0 turns it off; see
+    /// [`crate::regularise`] and docs/benchmarks.md, "Snapping walls and
+    /// flat roofs").
     pub snap_angle_degrees: f64,
     /// Near-concurrent corners made exactly concurrent: corner points
     /// within the tolerance are one corner, normals within the angle of
@@ -159,7 +160,7 @@ impl Default for Params {
             merge_fraction: 0.2,
             coplanar: Distance::MeanEdgeLength(0.25),
             opposite_coplanar: Distance::MeanEdgeLength(0.025),
-            snap_angle_degrees: 0.0,
+            snap_angle_degrees: 1.0,
             corners: crate::corners::CornerParams::default(),
             regularity: crate::regularity::RegularityParams::default(),
             scaffold: crate::scaffold::ScaffoldParams::default(),

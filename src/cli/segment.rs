@@ -64,7 +64,7 @@ pub struct ModelArgs {
     #[arg(long, value_name = "M")]
     opposite_coplanar_multiple: Option<f64>,
     /// Snap supporting planes within this angle (degrees) of vertical or
-    /// horizontal to exactly vertical or horizontal planes (default 0: off).
+    /// horizontal to exactly vertical or horizontal planes (default 1; 0: off).
     #[arg(long, value_name = "DEGREES")]
     snap_angle: Option<f64>,
     /// Make near-concurrent corners exact: corner points of plane triples
