@@ -74,9 +74,9 @@ impl RegularityParams {
 /// What regularity did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct RegularityFigures {
-    /// Planes made exactly vertical.
+    /// Planes taken as walls: given an exactly vertical normal (unless kept).
     pub walls: usize,
-    /// Planes made exactly horizontal.
+    /// Planes taken as flat: given an exactly horizontal normal (unless kept).
     pub flats: usize,
     /// Classes of parallel directions with more than one plane.
     pub parallel_classes: usize,
