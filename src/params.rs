@@ -111,6 +111,11 @@ pub struct Params {
     /// Parallel, orthogonal and symmetric normals made exact, each within
     /// its angle (default: all off; see [`crate::regularity`]).
     pub regularity: crate::regularity::RegularityParams,
+    /// Closing planes: regions under the importance threshold that may
+    /// close what important planes start (default: a tenth of the
+    /// threshold beside important regions, a hundredth for caps; see
+    /// [`crate::structure::ClosingParams`]).
+    pub closing: crate::structure::ClosingParams,
     /// The exact scaffold: box margin, line extent, which plane pairs make lines.
     pub scaffold: crate::scaffold::ScaffoldParams,
     /// Face selection: the energies' weights and the solver's time limit.
@@ -163,6 +168,7 @@ impl Default for Params {
             snap_angle_degrees: 1.0,
             corners: crate::corners::CornerParams::default(),
             regularity: crate::regularity::RegularityParams::default(),
+            closing: crate::structure::ClosingParams::default(),
             scaffold: crate::scaffold::ScaffoldParams::default(),
             selection: crate::selection::SelectionParams::default(),
             ground: Ground::Auto,
@@ -260,6 +266,18 @@ impl Params {
                 self.regularity.symmetric_degrees,
                 (0.0..45.0).contains(&self.regularity.symmetric_degrees),
                 "in [0, 45)",
+            ),
+            (
+                "closing.share",
+                self.closing.share,
+                self.closing.share > 0.0 && self.closing.share <= 1.0,
+                "in (0, 1]",
+            ),
+            (
+                "closing.cap_share",
+                self.closing.cap_share,
+                self.closing.cap_share > 0.0 && self.closing.cap_share <= 1.0,
+                "in (0, 1]",
             ),
             ("k_ring", self.k_ring as f64, self.k_ring >= 1, ">= 1"),
             (

@@ -15,7 +15,8 @@
 //!
 //! **Closing planes** (not in the thesis; issue 19's decision 3): a clean
 //! region under the threshold, at least a tenth of it (and of the default
-//! importance's threshold, at finer importance), that shares a mesh
+//! importance's threshold, at finer importance; both shares in
+//! [`Params::closing`](crate::params::Params::closing)), that shares a mesh
 //! edge with important regions and lies more than the merge angle off
 //! each of them, is a node too ([`ImportantRegion::closing`]), so that
 //! selection can close what an important plane starts: the walls of a
@@ -52,7 +53,7 @@ use std::collections::BTreeMap;
 use std::time::Duration;
 
 use petgraph::graph::{NodeIndex, UnGraph};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::mesh::{EdgeId, FaceId, Topology, TriangleMesh};
 use crate::params::{Params, ParamsError};
@@ -106,6 +107,34 @@ pub struct Structure {
     /// The least area of an important region in the smallest building
     /// (importance × that component's area; see [`importance_areas`]).
     pub min_area: f64,
+    /// The least area a closing plane may have anywhere (see [`ClosingParams`]).
+    pub min_closing_area: f64,
+}
+
+/// Closing planes (issue 19's decision 3): regions under the importance
+/// threshold that join the structure graph so that selection can close
+/// what an important plane starts (a dormer's walls beside its important
+/// top, a chimney's top among its walls). Both shares are of the
+/// importance threshold at the default importance or above (a finer
+/// `importance` does not lower them; see [`closing_regions`]'s caller).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ClosingParams {
+    /// Least area of a clean region bordering important ones, in (0, 1]
+    /// (default 0.1, the issue's tenth; 1 takes none).
+    pub share: f64,
+    /// Least area of a cap, a clean region whose every neighbour is a
+    /// clean node, in (0, 1] (default 0.01; 1 takes none).
+    pub cap_share: f64,
+}
+
+impl Default for ClosingParams {
+    fn default() -> Self {
+        ClosingParams {
+            share: 0.1,
+            cap_share: 0.01,
+        }
+    }
 }
 
 /// Why the structure could not be built.
@@ -184,7 +213,10 @@ pub fn build(
         &important,
         &closing_floor,
         params.merge_angle_degrees,
+        &params.closing,
     );
+    let min_closing_area =
+        min_area * default_scale * params.closing.share.min(params.closing.cap_share);
     for (r, region) in segmentation.regions.iter().enumerate() {
         if important[r] || closing[r] {
             node[r] = Some(graph.add_node(ImportantRegion {
@@ -243,6 +275,7 @@ pub fn build(
         opposite_pairs: supporting.opposite_pairs,
         surface_area,
         min_area,
+        min_closing_area,
     };
     debug_assert_eq!(structure.sanity_check(), Ok(()));
     Ok(structure)
@@ -308,23 +341,18 @@ pub fn importance_areas(mesh: &TriangleMesh, topology: &Topology, importance: f6
         .collect()
 }
 
-/// The least share of the importance threshold a closing plane's area has.
-const CLOSING_SHARE: f64 = 0.1;
-
-/// The least share of the importance threshold a cap's area has: a
-/// closing plane all of whose neighbours are nodes (`closing_regions`).
-const CAP_SHARE: f64 = 0.01;
-
 /// The closing planes (issue 19's decision 3): regions under the
-/// importance threshold (`important` false) but at least a tenth of
-/// `floor` (per face: the threshold at the default importance or above),
+/// importance threshold (`important` false) but at least
+/// [`ClosingParams::share`] (a tenth) of `floor` (per face: the threshold
+/// at the default importance or above),
 /// that share a mesh edge with an important region, lie more than the
 /// merge angle off every important region they share an edge with, and
 /// are clean, as those important regions are ([`segment::is_clean`]:
 /// faces with an edge-neighbour whose normal is within 1° of their own
 /// hold at least half the area). They let selection close what an
 /// important plane starts, such as the walls of a dormer whose top is
-/// important. Then caps, down to a hundredth of `floor` (`CAP_SHARE`):
+/// important. Then caps, down to [`ClosingParams::cap_share`] (a
+/// hundredth) of `floor`:
 /// clean regions whose every neighbour is a clean node, added in rounds
 /// until none is. Only clean regions qualify: at noise, fragments of the large
 /// planes along their edges pass the other tests, and a prototype that
@@ -336,6 +364,7 @@ fn closing_regions(
     important: &[bool],
     floor: &[f64],
     merge_angle_degrees: f64,
+    shares: &ClosingParams,
 ) -> Vec<bool> {
     let min_alignment = merge_angle_degrees.to_radians().cos();
     let regions = &segmentation.regions;
@@ -375,7 +404,7 @@ fn closing_regions(
         .iter()
         .enumerate()
         .map(|(r, region)| {
-            if important[r] || region.area < CLOSING_SHARE * floor[region.faces[0].index()] {
+            if important[r] || region.area < shares.share * floor[region.faces[0].index()] {
                 return false;
             }
             let mut beside = neighbours[r].iter().filter(|&&q| important[q]).peekable();
@@ -394,7 +423,7 @@ fn closing_regions(
             !important[r]
                 && !closing[r]
                 && !neighbours[r].is_empty()
-                && region.area >= CAP_SHARE * floor[region.faces[0].index()]
+                && region.area >= shares.cap_share * floor[region.faces[0].index()]
                 && clean[r]
         })
         .collect();
@@ -514,7 +543,7 @@ impl Structure {
             let unit = (norm(n.plane.normal) - 1.0).abs() <= 1e-9;
             let sorted = n.faces.windows(2).all(|w| w[0] < w[1]) && !n.faces.is_empty();
             let least = if n.closing {
-                CAP_SHARE * self.min_area
+                self.min_closing_area
             } else {
                 self.min_area
             };
@@ -695,6 +724,42 @@ mod tests {
         assert!(closing.iter().any(|n| n.area >= 0.1 * min));
         assert!(closing.iter().any(|n| n.plane.normal[2] > 0.99));
         assert!(closing.iter().all(|n| n.area < min && n.area >= 0.01 * min));
+        // With caps off the chimney's top is no node; with both off, none closes.
+        let tops = |closing: ClosingParams| {
+            let params = Params {
+                closing,
+                ..Params::default()
+            };
+            let a = analyse(&s.mesh, &params).unwrap();
+            let nodes: Vec<_> = a
+                .structure
+                .graph
+                .node_weights()
+                .filter(|n| n.closing)
+                .cloned()
+                .collect();
+            (
+                nodes.len(),
+                nodes.iter().filter(|n| n.plane.normal[2] > 0.99).count(),
+            )
+        };
+        let (all, all_tops) = tops(ClosingParams::default());
+        let (without_caps, without_caps_tops) = tops(ClosingParams {
+            cap_share: 1.0,
+            ..ClosingParams::default()
+        });
+        assert_eq!(all, closing.len());
+        assert!(
+            without_caps < all && without_caps_tops < all_tops,
+            "{all} {without_caps}"
+        );
+        assert_eq!(
+            tops(ClosingParams {
+                share: 1.0,
+                cap_share: 1.0
+            }),
+            (0, 0)
+        );
         // At noise no region is clean, so nothing closes.
         let noisy = generate(&SynthParams {
             kind: Kind::ChimneyDormer,
