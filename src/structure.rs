@@ -116,7 +116,7 @@ pub struct Structure {
 /// what an important plane starts (a dormer's walls beside its important
 /// top, a chimney's top among its walls). Both shares are of the
 /// importance threshold at the default importance or above (a finer
-/// `importance` does not lower them; see [`closing_regions`]'s caller).
+/// `importance` does not lower them; see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ClosingParams {
