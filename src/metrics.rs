@@ -206,9 +206,8 @@ impl PointDistance for Triangle {
     }
 }
 
-/// The closest point of triangle `t` to `p`, by the Voronoi regions of its
+/// The point of triangle `[a, b, c]` closest to `p`, by the Voronoi regions of its
 /// corners, edges and face (Ericson, *Real-Time Collision Detection*, §5.1.5).
-/// The point of triangle `[a, b, c]` closest to `p`.
 pub fn closest_point([a, b, c]: &[Point3; 3], p: Point3) -> Point3 {
     let (ab, ac, ap) = (sub(*b, *a), sub(*c, *a), sub(p, *a));
     let (d1, d2) = (dot(ab, ap), dot(ac, ap));

@@ -260,8 +260,7 @@ pub(crate) fn regularise<N: Number>(
     level_degrees: f64,
     params: &RegularityParams,
 ) -> (Vec<Option<[f64; 3]>>, RegularityFigures) {
-    let approx: Vec<([f64; 3], f64)> = planes.iter().map(ExactPlane::to_f64).collect();
-    let normals: Vec<[f64; 3]> = approx.iter().map(|(n, _)| *n).collect();
+    let normals: Vec<[f64; 3]> = planes.iter().map(|p| p.to_f64().0).collect();
     let weights: Vec<f64> = (0..planes.len())
         .map(
             |i| match (regions.get(i).copied().flatten(), twin_of.get(i)) {
