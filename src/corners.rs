@@ -29,6 +29,21 @@
 //!    point would move a plane by more than the tolerance, or a settled
 //!    plane at all, is left as it is; otherwise it is merged and its
 //!    planes are settled.
+//! 4. **Shared lines.** Three pairwise adjacent planes whose normals are
+//!    nearly dependent (no two nearly parallel) have nearly parallel
+//!    lines and no well-defined corner; where the third passes within the
+//!    tolerance of the other two's line (at the point of it nearest their
+//!    regions' centroids, or at a cluster that holds the other two), the
+//!    three are nearly one line: a roof's ridge on the top of a wall that
+//!    rises from it. Left so, the two roofs and the wall meet in a sliver
+//!    a fraction of a millimetre wide, which rounding for a file folds.
+//!    One of them (the one that turns least, within the angle, but never
+//!    an exactly vertical or horizontal plane) turns about its pivot so
+//!    that the three normals are exactly dependent; a cluster holding two
+//!    of them takes the third too, so its one point puts all three
+//!    through one line; a line no cluster made is then made by moving,
+//!    normal kept, a plane no cluster settled (the smallest first, within
+//!    the tolerance) through the line of the other two.
 //!
 //! A plane that is exactly another's reverse (the two sides of a wall two
 //! building parts share, which regularisation makes one plane: see
@@ -51,7 +66,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::exact::{ExactPlane, ExactPoint, Number, triple_point};
+use crate::exact::{self, ExactPlane, ExactPoint, Number, triple_point};
 use crate::params::Distance;
 use crate::regularity::{RegularityFigures, RegularityParams, regularise};
 use crate::scaffold::PlaneId;
@@ -94,6 +109,11 @@ pub struct CornerFigures {
     pub planes_moved: usize,
     /// The largest distance a plane moved at its corners, in model units.
     pub largest_change: f64,
+    /// Triples of planes that nearly share a line (a roof's ridge on the
+    /// top of a wall) at a near-concurrent corner.
+    pub lines: usize,
+    /// Of them, made to share one line exactly.
+    pub lines_shared: usize,
 }
 
 /// Triples whose unit normals' determinant is below this make no corner.
@@ -195,9 +215,6 @@ fn concurrent<N: Number>(
         })
         .collect();
     figures.clusters = clusters.len();
-    if clusters.is_empty() {
-        return figures;
-    }
     // In an order of their places, not of the planes' numbers (which
     // follow the input's order): the greedy pass below depends on it.
     let place = |centre: &[f64; 3]| centre.map(|c| (c / tolerance).floor() as i64);
@@ -207,6 +224,8 @@ fn concurrent<N: Number>(
             .cmp(&place(&b.1))
             .then(a.0.len().cmp(&b.0.len()))
     });
+    let lines = near_lines(&approx, &adjacent, sites.regions, &mut clusters, tolerance);
+    figures.lines = lines.len();
 
     // Normals, each plane turning about its centre (or the mean of its
     // cluster corners).
@@ -229,18 +248,17 @@ fn concurrent<N: Number>(
             None => (n[2].abs() <= sin).then(|| wall_normal(*n)).flatten(),
         })
         .collect();
+    let pivot = |i: usize| match regions.get(i).copied().flatten() {
+        Some((centre, _)) => Some(centre),
+        None => pivots[i].map(|(sum, count)| sum.map(|c| c / count)),
+    };
     for i in 0..planes.len() {
-        let Some((sum, count)) = pivots[i] else {
+        let Some(pivot) = pivots[i].and(pivot(i)) else {
             continue;
         };
         if sites.fixed[i].is_some() {
             continue;
         }
-        let pivot = regions
-            .get(i)
-            .copied()
-            .flatten()
-            .map_or(sum.map(|c| c / count), |(centre, _)| centre);
         let (n, _) = approx[i];
         let normal = if let Some(w) = walls[i] {
             w
@@ -260,6 +278,12 @@ fn concurrent<N: Number>(
                 planes[i] = plane;
             }
         }
+    }
+
+    // Three planes that nearly share a line get exactly dependent normals,
+    // so that a cluster's one point puts all three through one line.
+    for line in &lines {
+        make_dependent(planes, *line, sites.fixed, &pivot, angle_degrees);
     }
 
     // Offsets, cluster by cluster in breadth-first order through shared planes.
@@ -307,7 +331,182 @@ fn concurrent<N: Number>(
         members.iter().for_each(|&i| settled[i] = true);
         figures.merged += 1;
     }
+    // A line not shared yet: a plane no cluster settled moves (normal
+    // kept) through the line of the other two, the smallest first.
+    for &line in &lines {
+        if share_line(planes, line) {
+            continue;
+        }
+        let mut order = [0, 1, 2];
+        order.sort_by(|&x, &y| {
+            weights[line[x]]
+                .total_cmp(&weights[line[y]])
+                .then(x.cmp(&y))
+        });
+        for j in order.into_iter().filter(|&j| !settled[line[j]]) {
+            let (k, a, b) = (line[j], line[(j + 1) % 3], line[(j + 2) % 3]);
+            let Some(moved) = through_line(planes, a, b, k) else {
+                continue;
+            };
+            let change = distance_between(&planes[k], &moved);
+            if change <= tolerance {
+                planes[k] = moved;
+                figures.planes_moved += 1;
+                figures.largest_change = figures.largest_change.max(change);
+                line.iter().for_each(|&i| settled[i] = true);
+                break;
+            }
+        }
+    }
+    figures.lines_shared = lines.iter().filter(|l| share_line(planes, **l)).count();
     figures
+}
+
+/// Triples of pairwise adjacent planes whose normals are nearly dependent,
+/// no two nearly parallel, so that their lines are nearly parallel: those
+/// whose lines are nearly one (a roof's ridge on the top of a wall), as the
+/// third plane passes within `tolerance` of the line of the other two at
+/// the point of that line nearest their regions' centroids, or of a
+/// cluster that holds the other two. Where a cluster holds two of them and
+/// its centre lies within `tolerance` of the third, the third joins it.
+fn near_lines(
+    planes: &[Approx],
+    adjacent: &[Vec<usize>],
+    regions: &[Option<([f64; 3], f64)>],
+    clusters: &mut [(Vec<usize>, [f64; 3])],
+    tolerance: f64,
+) -> Vec<[usize; 3]> {
+    let near = |k: usize, p: [f64; 3]| (dot(planes[k].0, p) + planes[k].1).abs() <= tolerance;
+    let mut lines = Vec::new();
+    for a in 0..planes.len() {
+        for &b in adjacent[a].iter().filter(|&&b| b > a) {
+            for &c in adjacent[b].iter().filter(|&&c| c > b) {
+                let n = [a, b, c].map(|i| planes[i].0);
+                if adjacent[a].binary_search(&c).is_err()
+                    || determinant(n[0], n[1], n[2]).abs() >= MIN_DETERMINANT
+                    || (0..3).any(|k| norm(cross(n[k], n[(k + 1) % 3])) < MIN_DETERMINANT)
+                {
+                    continue;
+                }
+                let centroids: Vec<[f64; 3]> = [a, b, c]
+                    .iter()
+                    .filter_map(|&i| regions.get(i).copied().flatten().map(|(p, _)| p))
+                    .collect();
+                let mut joined = !centroids.is_empty() && {
+                    let m = centroids.len() as f64;
+                    let mean = [0, 1, 2].map(|k| centroids.iter().map(|p| p[k]).sum::<f64>() / m);
+                    let u = cross(n[0], n[1]);
+                    let across = (u, -dot(u, mean));
+                    point(&planes[a], &planes[b], &across).is_some_and(|p| near(c, p))
+                };
+                for (members, centre) in clusters.iter_mut() {
+                    let missing: Vec<usize> = [a, b, c]
+                        .into_iter()
+                        .filter(|i| members.binary_search(i).is_err())
+                        .collect();
+                    match missing[..] {
+                        [] => joined = true,
+                        [k] if near(k, *centre) => {
+                            let at = members.partition_point(|&i| i < k);
+                            members.insert(at, k);
+                            joined = true;
+                        }
+                        _ => {}
+                    }
+                }
+                if joined {
+                    lines.push([a, b, c]);
+                }
+            }
+        }
+    }
+    lines
+}
+
+/// Turns one plane of `line` about its pivot so that the three normals are
+/// exactly dependent: the one that turns least, within `angle_degrees`,
+/// among those regularity did not fix and that are neither exactly
+/// vertical nor exactly horizontal (those stay so). Nothing when none can.
+fn make_dependent<N: Number>(
+    planes: &mut [ExactPlane<N>],
+    line: [usize; 3],
+    fixed: &[Option<[f64; 3]>],
+    pivot: &impl Fn(usize) -> Option<[f64; 3]>,
+    angle_degrees: f64,
+) {
+    let normals = line.map(|i| planes[i].normal());
+    let levelled = |n: &[N; 3]| n[2].is_zero() || (n[0].is_zero() && n[1].is_zero());
+    let length = |n: &[N; 3]| norm(n.each_ref().map(Number::to_f64));
+    let mut best: Option<(f64, usize, [N; 3])> = None;
+    for k in 0..3 {
+        let n = &normals[k];
+        if fixed[line[k]].is_some() || levelled(n) {
+            continue;
+        }
+        let m = exact::cross(&normals[(k + 1) % 3], &normals[(k + 2) % 3]);
+        let off = exact::dot(n, &m);
+        if off.is_zero() {
+            return;
+        }
+        let sine = off.to_f64().abs() / (length(n) * length(&m));
+        if sine <= angle_degrees.to_radians().sin() && best.as_ref().is_none_or(|b| sine < b.0) {
+            let along = off.div(&exact::dot(&m, &m));
+            best = Some((sine, k, [0, 1, 2].map(|c| n[c].sub(&along.mul(&m[c])))));
+        }
+    }
+    let Some((_, k, normal)) = best else {
+        return;
+    };
+    let i = line[k];
+    let Some(point) = pivot(i).and_then(ExactPoint::<N>::from_f64) else {
+        return;
+    };
+    let offset = exact::dot(&normal, &point.coords).neg();
+    let [a, b, c] = normal;
+    if let Some(plane) = ExactPlane::from_coefficients([a, b, c, offset])
+        && !coincides(planes, i, &plane)
+    {
+        planes[i] = plane;
+    }
+}
+
+/// A point of the line of planes `a` and `b`, None when they are parallel.
+fn line_point<N: Number>(planes: &[ExactPlane<N>], a: usize, b: usize) -> Option<ExactPoint<N>> {
+    let [x, y, z] = exact::cross(&planes[a].normal(), &planes[b].normal());
+    let across = ExactPlane::from_coefficients([x, y, z, N::zero()])?;
+    triple_point(&planes[a], &planes[b], &across)
+}
+
+/// Plane `k` moved (normal kept) to hold the line of planes `a` and `b`;
+/// None when its normal is not exactly dependent on theirs.
+fn through_line<N: Number>(
+    planes: &[ExactPlane<N>],
+    a: usize,
+    b: usize,
+    k: usize,
+) -> Option<ExactPlane<N>> {
+    let m = exact::cross(&planes[a].normal(), &planes[b].normal());
+    if !exact::dot(&planes[k].normal(), &m).is_zero() {
+        return None;
+    }
+    let p = line_point(planes, a, b)?;
+    let [x, y, z, d] = planes[k].coefficients().clone();
+    let value = planes[k].eval(&p);
+    ExactPlane::from_coefficients([x, y, z, d.sub(&value)])
+}
+
+/// The distance between two parallel planes (the first's normal).
+fn distance_between<N: Number>(p: &ExactPlane<N>, q: &ExactPlane<N>) -> f64 {
+    let (n, d) = p.to_f64();
+    let (m, e) = q.to_f64();
+    (d - e * dot(n, m).signum()).abs()
+}
+
+/// Whether the three planes of `line` share one line exactly.
+fn share_line<N: Number>(planes: &[ExactPlane<N>], [a, b, c]: [usize; 3]) -> bool {
+    let m = exact::cross(&planes[a].normal(), &planes[b].normal());
+    exact::dot(&planes[c].normal(), &m).is_zero()
+        && line_point(planes, a, b).is_some_and(|p| planes[c].contains(&p))
 }
 
 /// The exact point a cluster's planes are to pass through: on every
@@ -360,7 +559,7 @@ fn cluster_point<N: Number>(
             // The least-squares point projected exactly onto the plane.
             let x = ExactPoint::<N>::from_f64(free)?;
             let n = planes[i].normal();
-            let scale = planes[i].eval(&x).div(&dot_exact(&n, &n));
+            let scale = planes[i].eval(&x).div(&exact::dot(&n, &n));
             Some(ExactPoint {
                 coords: [0, 1, 2].map(|k| x.coords[k].sub(&scale.mul(&n[k]))),
             })
@@ -402,10 +601,6 @@ fn least_squares(planes: &[(Approx, f64)]) -> Option<[f64; 3]> {
     let x = m.lu().solve(&r)?;
     let x = [x[0], x[1], x[2]];
     x.iter().all(|c| c.is_finite()).then_some(x)
-}
-
-fn dot_exact<N: Number>(u: &[N; 3], v: &[N; 3]) -> N {
-    u[0].mul(&v[0]).add(&u[1].mul(&v[1])).add(&u[2].mul(&v[2]))
 }
 
 fn norm(u: [f64; 3]) -> f64 {
@@ -692,6 +887,88 @@ mod tests {
         assert_eq!(figures.merged, 4, "{figures:?}");
         assert_ne!(planes[0], before);
         assert_eq!(planes[8], planes[0].flipped());
+    }
+
+    /// A plane's regions' centroid and area.
+    type Region = Option<([f64; 3], f64)>;
+
+    /// Two roofs meeting in a ridge at x = 5, z = 8 along y, and the wall
+    /// x = 5 of a taller part rising from that ridge, fitted a little off:
+    /// the wall tilted about z by `wobble` and `gap` away from the ridge.
+    /// Each plane has a region about its middle. A fourth plane, the end
+    /// wall y = 0, is adjacent to the three when `end` (their corners there
+    /// are then a near-concurrent corner), else to none.
+    fn ridge_on_wall(
+        wobble: f64,
+        gap: f64,
+        end: bool,
+    ) -> (Vec<ExactPlane<Rational>>, Vec<[PlaneId; 2]>, Vec<Region>) {
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        let l = 1.0f64.hypot(wobble);
+        let planes = [
+            ([-s, 0.0, s], -3.0 * s),
+            ([s, 0.0, s], -13.0 * s),
+            ([-1.0 / l, wobble / l, 0.0], (5.0 + gap) / l),
+            ([0.0, -1.0, 0.0], 0.0),
+        ]
+        .map(|(n, d)| ExactPlane::from_f64(n, d).unwrap())
+        .to_vec();
+        let mut adjacency = vec![
+            [PlaneId(0), PlaneId(1)],
+            [PlaneId(0), PlaneId(2)],
+            [PlaneId(1), PlaneId(2)],
+        ];
+        if end {
+            adjacency.extend((0..3).map(|i| [PlaneId(i), PlaneId(3)]));
+        }
+        let regions = vec![
+            Some(([2.5, 5.0, 5.5], 50.0)),
+            Some(([7.5, 5.0, 5.5], 50.0)),
+            Some(([5.0, 5.0, 9.0], 10.0)),
+            Some(([5.0, 0.0, 5.0], 60.0)),
+        ];
+        (planes, adjacency, regions)
+    }
+
+    #[test]
+    fn a_ridge_on_the_top_of_a_wall_becomes_one_line() {
+        for end in [false, true] {
+            let (mut planes, adjacency, regions) = ridge_on_wall(1e-4, 3e-4, end);
+            assert!(!share_line(&planes, [0, 1, 2]));
+            let (figures, _) = make_concurrent(
+                &mut planes,
+                &adjacency,
+                &regions,
+                0.05,
+                2.0,
+                &RegularityParams::OFF,
+            );
+            assert_eq!((figures.lines, figures.lines_shared), (1, 1), "{figures:?}");
+            assert_eq!(figures.merged, usize::from(end), "{figures:?}");
+            assert!(figures.largest_change < 0.05, "{figures:?}");
+            assert!(share_line(&planes, [0, 1, 2]), "end wall {end}");
+            // The wall stays exactly vertical: a roof turned instead.
+            assert!(planes[2].coefficients()[2].is_zero());
+            // The line is the ridge, to the fit's accuracy.
+            let [x, _, z] = line_point(&planes, 0, 1).unwrap().to_f64();
+            assert!((x - 5.0).abs() < 1e-2 && (z - 8.0).abs() < 1e-2, "{x} {z}");
+        }
+    }
+
+    #[test]
+    fn a_wall_beyond_the_tolerance_of_the_ridge_stays_apart() {
+        let (planes, adjacency, regions) = ridge_on_wall(1e-4, 0.2, false);
+        let mut same = planes.clone();
+        let (figures, _) = make_concurrent(
+            &mut same,
+            &adjacency,
+            &regions,
+            0.05,
+            2.0,
+            &RegularityParams::OFF,
+        );
+        assert_eq!(figures.lines, 0, "{figures:?}");
+        assert_eq!(same, planes);
     }
 
     #[test]

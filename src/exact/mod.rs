@@ -51,7 +51,7 @@ pub use frame::{
     cmp_turn_filtered, inside_polygon, orient2d, segments_meet, sides, twice_area_f64,
 };
 pub use line::Line;
-pub(crate) use line::cross;
+pub(crate) use line::{cross, dot};
 pub use number::{Number, Sign};
 pub use plane::{ApproxPlane, ExactPlane, Quantisation};
 pub(crate) use point::det3;
