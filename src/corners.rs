@@ -109,8 +109,8 @@ pub struct CornerFigures {
     pub planes_moved: usize,
     /// The largest distance a plane moved at its corners, in model units.
     pub largest_change: f64,
-    /// Triples of planes that nearly share a line (a roof's ridge on the
-    /// top of a wall) at a near-concurrent corner.
+    /// Triples of pairwise adjacent planes with nearly dependent normals
+    /// that nearly share a line (a roof's ridge on the top of a wall).
     pub lines: usize,
     /// Of them, made to share one line exactly.
     pub lines_shared: usize,
