@@ -130,9 +130,12 @@ fn den_haag_buildings_convert_from_their_building_parts() {
 
 /// Rotterdam's row houses leave out the walls they share with their
 /// neighbours, and have degenerate rings, T-junctions and corners one
-/// millimetre apart: 15 of the 16 convert after repair, each with its
-/// missing party walls closed, and a wall two houses of the file share is
-/// filled in both.
+/// millimetre apart: all 16 convert after repair, each with its missing
+/// party walls closed, and a wall two houses of the file share is filled
+/// in both. One house has a flap of wall standing on its lower roof (the
+/// neighbour's wall above it) inside the loop of a missing party wall: the
+/// face closing that loop and the flap are cut where they overlap, and
+/// no other house needs that.
 #[test]
 fn rotterdam_row_houses_convert_with_their_party_walls_closed() {
     let ids = [
@@ -154,18 +157,15 @@ fn rotterdam_row_houses_convert_with_their_party_walls_closed() {
         "{DE77E78F-B110-43D2-A55C-8B61911192DE}",
     ];
     let Some(dir) = lod2_dir() else { return };
-    // One house has a loop of open edges round a flap of its wall: the
-    // faces that would close it overlap the flap, so its gaps stay open.
     let flap = "{64A9018E-4F56-47CD-941F-43F6F0C4285B}";
-    let open = "not closed: 14 edges with one face (gaps or T-junctions), 0 with more than two";
-    let got = assert_all_convert(
-        "cjio-rotterdam_subset.city.json",
-        &ids,
-        &ids,
-        &[(flap, open)],
-    );
+    let got = assert_all_convert("cjio-rotterdam_subset.city.json", &ids, &ids, &[]);
     for (id, repairs) in &got {
-        assert_eq!(repairs.gaps_closed >= 1, id != flap, "{id}: {repairs}");
+        assert!(repairs.gaps_closed >= 1, "{id}: {repairs}");
+        assert_eq!(
+            repairs.faces_cut,
+            if id == flap { 2 } else { 0 },
+            "{id}: {repairs}"
+        );
     }
     let file = dir.join("cjio-rotterdam_subset.city.json");
     shared_walls_match(&file);

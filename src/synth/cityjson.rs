@@ -312,7 +312,11 @@ fn building(
             let mut made = PolygonalModel::from_polygons(&repaired, tolerance);
             // Faces closing a gap can overlap the file's own faces in their
             // plane (a loop round a flap of wall): the model then does not
-            // triangulate closed on its own corners, and the gaps stay open.
+            // triangulate closed on its own corners. Where such a face
+            // faces the other way (a flap standing on a lower roof where
+            // the neighbour's wall was left out), the two cancel where they
+            // overlap, as parts' shared walls do; otherwise, or if that
+            // does not close it, the gaps stay open.
             let overlapping = |m: &PolygonalModel| {
                 matches!(
                     super::triangulate(m),
@@ -320,8 +324,19 @@ fn building(
                 )
             };
             if done.faces_added > 0 && made.as_ref().is_ok_and(overlapping) {
-                (repaired, done) = repair_with(p.clone(), tolerance, false);
-                made = PolygonalModel::from_polygons(&repaired, tolerance);
+                let (cut, faces_cut) =
+                    super::shared_walls::cancel_overlaps(repaired.clone(), tolerance);
+                let closed = (faces_cut > 0)
+                    .then(|| PolygonalModel::from_polygons(&cut, tolerance))
+                    .and_then(Result::ok)
+                    .filter(|m| !overlapping(m));
+                if let Some(m) = closed {
+                    done.faces_cut = faces_cut;
+                    (repaired, made) = (cut, Ok(m));
+                } else {
+                    (repaired, done) = repair_with(p.clone(), tolerance, false);
+                    made = PolygonalModel::from_polygons(&repaired, tolerance);
+                }
             }
             repairs = done;
             polygons = Ok(repaired);
@@ -536,6 +551,55 @@ mod tests {
             buildings[2].model,
             Err(Unusable::NoLod2 { lods: "1.2".into() })
         );
+    }
+
+    /// A lower part (x 0–2, height 1) against a higher one (x 2–4, height
+    /// 2), y 0–1, its north wall left out (a party wall), and a flap on
+    /// that plane standing on the lower roof (x 1–2, z 1–2, facing south:
+    /// the neighbour's wall above it).
+    const FLAP: &str = r#"{"type":"CityJSON","version":"2.0",
+      "transform":{"scale":[0.001,0.001,0.001],"translate":[0,0,0]},
+      "vertices":[[0,0,0],[4000,0,0],[4000,1000,0],[0,1000,0],
+                  [0,0,1000],[2000,0,1000],[2000,1000,1000],[0,1000,1000],
+                  [2000,0,2000],[4000,0,2000],[4000,1000,2000],[2000,1000,2000],
+                  [1000,1000,1000],[1000,1000,2000]],
+      "CityObjects":{
+        "a":{"type":"Building","geometry":[{"type":"MultiSurface","lod":"2.2","boundaries":[
+          [[0,3,2,1]],[[4,5,6,7]],[[8,9,10,11]],[[5,8,11,6]],[[0,4,7,3]],[[1,2,10,9]],
+          [[0,1,9,8,5,4]],[[12,6,11,13]]]}]}}}"#;
+
+    #[test]
+    fn a_party_walls_gap_round_a_flap_closes_with_the_flap_cut_out() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = write(&dir, "flap.city.json", FLAP);
+        let buildings = read_cityjson(&path, 0.01).unwrap();
+        let a = &buildings[0];
+        let model = a.model.as_ref().unwrap();
+        assert!((model.volume() - 6.0).abs() < 1e-9, "{}", model.volume());
+        assert_eq!(
+            (a.repairs.gaps_closed, a.repairs.faces_cut),
+            (1, 2),
+            "{}",
+            a.repairs
+        );
+        // The north wall is what the gap's face keeps: x 0–4 up to z 1,
+        // x 2–4 up to z 2 (area 6), and no face is left over the flap.
+        let north: f64 = model
+            .planes
+            .iter()
+            .filter(|p| p.normal[1] > 0.5)
+            .map(|p| p.area)
+            .sum();
+        let south_of_north = model
+            .planes
+            .iter()
+            .filter(|p| p.normal[1] < -0.5 && (p.offset + 1.0).abs() < 1e-9)
+            .count();
+        assert_eq!(south_of_north, 0);
+        assert!((north - 6.0).abs() < 1e-9, "{north}");
+        // The strict reading repairs nothing, so the building stays open.
+        let strict = read_cityjson_bytes_strict(&path, FLAP.as_bytes(), 0.01).unwrap();
+        assert!(strict[0].model.is_err());
     }
 
     #[test]

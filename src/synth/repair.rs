@@ -54,6 +54,10 @@ pub struct Repairs {
     pub gaps_closed: usize,
     /// Faces added to close them.
     pub faces_added: usize,
+    /// Faces cut where a face closing a gap overlaps a face of the file
+    /// in its plane, facing the other way (the reader's last resort, when
+    /// the closed model would overlap itself: a flap of wall); both count.
+    pub faces_cut: usize,
 }
 
 impl Repairs {
@@ -82,6 +86,7 @@ impl std::fmt::Display for Repairs {
         say(self.edges_split, "corners inserted at T-junctions");
         say(self.gaps_closed, "gaps closed");
         say(self.faces_added, "faces added to close them");
+        say(self.faces_cut, "faces cut where they overlap");
         if parts.is_empty() {
             write!(f, "nothing repaired")
         } else {
