@@ -66,7 +66,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::exact::{self, ExactPlane, ExactPoint, Number, triple_point};
+use crate::exact::{self, ExactPlane, ExactPoint, Line, Number, triple_point};
 use crate::params::Distance;
 use crate::regularity::{RegularityFigures, RegularityParams, regularise};
 use crate::scaffold::PlaneId;
@@ -470,13 +470,6 @@ fn make_dependent<N: Number>(
     }
 }
 
-/// A point of the line of planes `a` and `b`, None when they are parallel.
-fn line_point<N: Number>(planes: &[ExactPlane<N>], a: usize, b: usize) -> Option<ExactPoint<N>> {
-    let [x, y, z] = exact::cross(&planes[a].normal(), &planes[b].normal());
-    let across = ExactPlane::from_coefficients([x, y, z, N::zero()])?;
-    triple_point(&planes[a], &planes[b], &across)
-}
-
 /// Plane `k` moved (normal kept) to hold the line of planes `a` and `b`;
 /// None when its normal is not exactly dependent on theirs.
 fn through_line<N: Number>(
@@ -485,13 +478,12 @@ fn through_line<N: Number>(
     b: usize,
     k: usize,
 ) -> Option<ExactPlane<N>> {
-    let m = exact::cross(&planes[a].normal(), &planes[b].normal());
-    if !exact::dot(&planes[k].normal(), &m).is_zero() {
+    let line = Line::of(&planes[a], &planes[b])?;
+    if !exact::dot(&planes[k].normal(), line.direction()).is_zero() {
         return None;
     }
-    let p = line_point(planes, a, b)?;
     let [x, y, z, d] = planes[k].coefficients().clone();
-    let value = planes[k].eval(&p);
+    let value = planes[k].eval(line.point());
     ExactPlane::from_coefficients([x, y, z, d.sub(&value)])
 }
 
@@ -504,9 +496,10 @@ fn distance_between<N: Number>(p: &ExactPlane<N>, q: &ExactPlane<N>) -> f64 {
 
 /// Whether the three planes of `line` share one line exactly.
 fn share_line<N: Number>(planes: &[ExactPlane<N>], [a, b, c]: [usize; 3]) -> bool {
-    let m = exact::cross(&planes[a].normal(), &planes[b].normal());
-    exact::dot(&planes[c].normal(), &m).is_zero()
-        && line_point(planes, a, b).is_some_and(|p| planes[c].contains(&p))
+    Line::of(&planes[a], &planes[b]).is_some_and(|line| {
+        exact::dot(&planes[c].normal(), line.direction()).is_zero()
+            && planes[c].contains(line.point())
+    })
 }
 
 /// The exact point a cluster's planes are to pass through: on every
@@ -950,7 +943,8 @@ mod tests {
             // The wall stays exactly vertical: a roof turned instead.
             assert!(planes[2].coefficients()[2].is_zero());
             // The line is the ridge, to the fit's accuracy.
-            let [x, _, z] = line_point(&planes, 0, 1).unwrap().to_f64();
+            let line = Line::of(&planes[0], &planes[1]).unwrap();
+            let [x, _, z] = line.point().to_f64();
             assert!((x - 5.0).abs() < 1e-2 && (z - 8.0).abs() < 1e-2, "{x} {z}");
         }
     }

@@ -325,7 +325,7 @@ fn building(
             };
             if done.faces_added > 0 && made.as_ref().is_ok_and(overlapping) {
                 let (cut, faces_cut) =
-                    super::shared_walls::cancel_overlaps(repaired.clone(), tolerance);
+                    super::shared_walls::cancel_overlaps(std::mem::take(&mut repaired), tolerance);
                 let closed = (faces_cut > 0)
                     .then(|| PolygonalModel::from_polygons(&cut, tolerance))
                     .and_then(Result::ok)
