@@ -14,6 +14,8 @@ use structura::params::Params;
 use structura::structure::{Analysis, analyse};
 use structura::synth::{Kind, SynthParams, Synthetic, generate};
 
+/// The kinds of the acceptance test; box and gable first (they pass at
+/// every noise level: see the tests below).
 const KINDS: [Kind; 8] = [
     Kind::Box,
     Kind::Gable,
@@ -215,26 +217,34 @@ fn check(kind: Kind, seed: u64, noise: f64) -> String {
     )
 }
 
-/// Runs `check` on every case, printing a line each, and fails listing the failures.
-fn check_all(kinds: &[Kind], seeds: &[u64], noises: &[f64]) {
-    let mut failures = Vec::new();
+/// Runs `check` on every case, printing a line each; returns the failures'
+/// messages by case ("kind seed S noise N").
+fn failures(kinds: &[Kind], seeds: &[u64], noises: &[f64]) -> BTreeMap<String, String> {
+    let mut failures = BTreeMap::new();
     for &kind in kinds {
         for &seed in seeds {
             for &noise in noises {
                 match std::panic::catch_unwind(|| check(kind, seed, noise)) {
                     Ok(line) => println!("{line}"),
                     Err(e) => {
-                        failures.push(e.downcast_ref::<String>().cloned().unwrap_or_default())
+                        let message = e.downcast_ref::<String>().cloned().unwrap_or_default();
+                        failures.insert(format!("{kind} seed {seed} noise {noise}"), message);
                     }
                 }
             }
         }
     }
+    failures
+}
+
+/// Runs `check` on every case and fails listing the failures.
+fn check_all(kinds: &[Kind], seeds: &[u64], noises: &[f64]) {
+    let failures = failures(kinds, seeds, noises);
     assert!(
         failures.is_empty(),
         "{} failures:\n{}",
         failures.len(),
-        failures.join("\n")
+        failures.into_values().collect::<Vec<_>>().join("\n")
     );
 }
 
@@ -243,7 +253,7 @@ const NOISES: [f64; 3] = [0.0, 0.25 * EDGE_LENGTH, 0.5 * EDGE_LENGTH];
 /// Box and gable at both noise levels (without noise, every kind is checked below).
 #[test]
 fn box_and_gable_planes_and_adjacency_are_recovered_with_noise() {
-    check_all(&[Kind::Box, Kind::Gable], &[0, 1, 2, 3], &NOISES[1..]);
+    check_all(&KINDS[..2], &[0, 1, 2, 3], &NOISES[1..]);
 }
 
 /// Every kind without noise. (A dormer's top lies within the distance
@@ -254,14 +264,62 @@ fn every_kind_without_noise_planes_and_adjacency_are_recovered() {
     check_all(&KINDS, &[0, 1, 2, 3], &[0.0]);
 }
 
-/// The issue's full acceptance test: every kind at every noise level,
-/// seeds 0–3; 18 of the 96 cases fail with issue 19's decisions 1 and 2
-/// (measured 2026-12-16; 26 before them). Run with `--ignored`.
-/// Attempts to make it pass: docs/segmentation-notebook.md.
+/// The cases of issue 19's acceptance that fail today, as (kind, seed, σ
+/// as a share of the edge length), measured 2026-12-24; the causes are in
+/// docs/segmentation-notebook.md. Issue 19 is open until this is empty.
+const ISSUE_19_OPEN: [(Kind, u64, f64); 18] = [
+    (Kind::Hip, 1, 0.5),
+    (Kind::Hip, 2, 0.5),
+    (Kind::LHip, 0, 0.25),
+    (Kind::LHip, 0, 0.5),
+    (Kind::LHip, 1, 0.25),
+    (Kind::LHip, 2, 0.25),
+    (Kind::LHip, 2, 0.5),
+    (Kind::LHip, 3, 0.5),
+    (Kind::TGable, 0, 0.5),
+    (Kind::TGable, 1, 0.25),
+    (Kind::TGable, 1, 0.5),
+    (Kind::TGable, 2, 0.5),
+    (Kind::ChimneyDormer, 1, 0.25),
+    (Kind::ChimneyDormer, 2, 0.25),
+    (Kind::ChimneyDormer, 3, 0.25),
+    (Kind::Twin, 0, 0.25),
+    (Kind::Twin, 2, 0.25),
+    (Kind::Twin, 2, 0.5),
+];
+
+/// The rest of the issue's acceptance: the six other kinds at both noise
+/// levels, seeds 0–3 (with the two tests above, all 96 cases). Every case
+/// passes but those of [`ISSUE_19_OPEN`], and those still fail: a new
+/// failure fails the test, and so does an open case that now passes (then
+/// take it off the list).
 #[test]
-#[ignore = "issue 19, open: 18 of 96 cases fail (docs/segmentation-notebook.md lists them)"]
-fn every_kind_planes_and_adjacency_are_recovered() {
-    check_all(&KINDS, &[0, 1, 2, 3], &NOISES);
+fn every_other_kind_with_noise_passes_but_issue_19s_open_cases() {
+    let kinds = &KINDS[2..];
+    let failures = failures(kinds, &[0, 1, 2, 3], &NOISES[1..]);
+    let open: BTreeSet<String> = ISSUE_19_OPEN
+        .iter()
+        .map(|&(kind, seed, share)| format!("{kind} seed {seed} noise {}", share * EDGE_LENGTH))
+        .collect();
+    let new: Vec<&String> = failures
+        .iter()
+        .filter(|(case, _)| !open.contains(*case))
+        .map(|(_, message)| message)
+        .collect();
+    assert!(
+        new.is_empty(),
+        "{} new failures:\n{}",
+        new.len(),
+        new.iter()
+            .map(|m| m.as_str())
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+    let mended: Vec<&String> = open.iter().filter(|c| !failures.contains_key(*c)).collect();
+    assert!(
+        mended.is_empty(),
+        "open cases that now pass (take them off ISSUE_19_OPEN): {mended:?}"
+    );
 }
 
 /// Planarity bits, face labels and graph edges (endpoints, length bits).

@@ -1,7 +1,7 @@
 //! `simplify` end to end on generator buildings: every kind, closed and
 //! with an open bottom, without noise and with σ = 0.3 × the mean edge
-//! length, gives a certified model; for the kinds segmentation recovers
-//! (issue 5), the model's planes correspond one to one to the true planes
+//! length, gives a certified model; but in the cases issue 19 leaves open,
+//! the model's planes correspond one to one to the true planes
 //! of at least 1 % of the area (2 % at the higher noise), normals within
 //! max(3°, 1.5 × the best possible fit's angle) (issue 19's decisions).
 
@@ -14,25 +14,20 @@ use structura::params::Params;
 use structura::simplify::{Simplified, simplify};
 use structura::synth::{Kind, SynthParams, Synthetic, generate};
 
-/// The kinds whose models' planes correspond one to one to the true planes
-/// in all four cases below, with issue 19's decisions 1 and 2 (measured
-/// 2026-12-16) and closing planes on clean meshes (chimney-dormer, from
-/// 2026-12-17). Of the others, t-hip tilts a plane and parapet loses its
-/// top at σ = 0.3 × the edge length. A pair's two houses share roof planes
-/// that are separate regions (they do not touch); coplanar regularisation
-/// gives them one plane.
-const ONE_TO_ONE_KINDS: [Kind; 10] = [
-    Kind::Box,
-    Kind::Gable,
-    Kind::Hip,
-    Kind::Shed,
-    Kind::LGable,
-    Kind::LHip,
-    Kind::TGable,
-    Kind::Twin,
-    Kind::Pair,
-    Kind::ChimneyDormer,
+/// The cases whose models' planes do not correspond one to one to the
+/// true planes today, as (kind, σ as a share of the edge length, open
+/// bottom), measured 2026-12-24: t-hip tilts a plane and parapet loses its
+/// top at σ = 0.3 × the edge length (docs/segmentation-notebook.md).
+/// Issue 19 is open until this is empty.
+const ISSUE_19_OPEN: [(Kind, f64, bool); 4] = [
+    (Kind::THip, 0.3, false),
+    (Kind::THip, 0.3, true),
+    (Kind::Parapet, 0.3, false),
+    (Kind::Parapet, 0.3, true),
 ];
+
+/// The generator's edge length in every case.
+const EDGE_LENGTH: f64 = 0.5;
 
 /// A true plane (equal equations merged: the aligned walls of a `pair`) and
 /// the mesh's area on it.
@@ -146,9 +141,10 @@ fn planes_correspond(
 
 /// Simplifies every kind, closed and open, without noise and with
 /// σ = 0.3 × the edge length; returns the failures of certification and
-/// volume, and those of the plane correspondence, each with its kind.
-fn simplify_every_case() -> (Vec<String>, Vec<(Kind, String)>) {
-    let edge_length = 0.5;
+/// volume, and those of the plane correspondence, each with its case
+/// ("kind noise N open B").
+fn simplify_every_case() -> (Vec<String>, Vec<(String, String)>) {
+    let edge_length = EDGE_LENGTH;
     let mut failures = Vec::new();
     let mut planes = Vec::new();
     for kind in Kind::ALL {
@@ -175,7 +171,7 @@ fn simplify_every_case() -> (Vec<String>, Vec<(Kind, String)>) {
                             0.02
                         };
                         if let Err(e) = planes_correspond(&house, &result, tolerance, least) {
-                            planes.push((kind, format!("{case}: {e}")));
+                            planes.push((case.clone(), format!("{case}: {e}")));
                         }
                         assert_eq!(
                             result.ground_added, open_bottom,
@@ -202,32 +198,35 @@ fn simplify_every_case() -> (Vec<String>, Vec<(Kind, String)>) {
     (failures, planes)
 }
 
+/// Every case gives a certified model with the bulk of the true volume,
+/// and its model's planes correspond one to one to the true planes but in
+/// the cases of [`ISSUE_19_OPEN`], which still do not: a new mismatch
+/// fails the test, and so does an open case that now matches (then take
+/// it off the list).
 #[test]
 fn every_kind_closed_or_open_with_or_without_noise_gives_a_certified_model() {
     let (failures, planes) = simplify_every_case();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    for (_, e) in &planes {
-        println!("planes: {e}");
-    }
-    let wrong: Vec<&String> = planes
+    let open: BTreeSet<String> = ISSUE_19_OPEN
         .iter()
-        .filter(|(kind, _)| ONE_TO_ONE_KINDS.contains(kind))
+        .map(|&(kind, share, open_bottom)| {
+            format!("{kind} noise {} open {open_bottom}", share * EDGE_LENGTH)
+        })
+        .collect();
+    let new: Vec<&String> = planes
+        .iter()
+        .filter(|(case, _)| !open.contains(case))
         .map(|(_, e)| e)
         .collect();
-    assert!(wrong.is_empty(), "{wrong:#?}");
-}
-
-/// Issue 7's full test: the planes of every kind's models correspond one to
-/// one to the true planes; 4 of the 48 cases fail (measured 2026-12-17,
-/// with closing planes; 6 with issue 19's decisions 1 and 2 alone, 11
-/// before them; the test above prints them). Run with `--ignored`.
-/// Attempts to make it pass: docs/segmentation-notebook.md.
-#[test]
-#[ignore = "issue 19, open: 4 of 48 cases fail (t-hip and parapet at noise; docs/segmentation-notebook.md)"]
-fn every_kinds_model_planes_correspond_one_to_one_to_the_true_planes() {
-    let (_, planes) = simplify_every_case();
-    let all: Vec<&String> = planes.iter().map(|(_, e)| e).collect();
-    assert!(all.is_empty(), "{} cases: {all:#?}", all.len());
+    assert!(new.is_empty(), "{new:#?}");
+    let mended: Vec<&String> = open
+        .iter()
+        .filter(|case| !planes.iter().any(|(c, _)| c == *case))
+        .collect();
+    assert!(
+        mended.is_empty(),
+        "open cases that now match (take them off ISSUE_19_OPEN): {mended:?}"
+    );
 }
 
 #[test]
