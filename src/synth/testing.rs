@@ -1,7 +1,7 @@
 //! proptest strategies over the generator (cargo feature `testing`), so
 //! property tests of later stages can draw random buildings with known truth.
 //!
-//! ```ignore
+//! ```no_run
 //! use proptest::prelude::*;
 //! use structura::synth::testing;
 //!
