@@ -25,7 +25,8 @@ use crate::scaffold::{
     Extent, PlaneId, Scaffold, ScaffoldError, ScaffoldInput, build_scaffold, build_scaffold_within,
 };
 use crate::selection::{
-    BinaryProgram, CbcSolver, Normalisation, Selection, SelectionError, cut_start, select_within,
+    BinaryProgram, CbcSolver, Costs, LabellingFigures, Normalisation, Selection, SelectionError,
+    SelectionMethod, Solver, SolverLimits, label_cells, select_parts, select_start, select_within,
 };
 use crate::structure::{Analysis, analyse};
 use crate::timed;
@@ -200,6 +201,8 @@ pub struct Simplified {
     pub coverage: Vec<Coverage>,
     /// The binary program's size: variables and constraints.
     pub program_size: (usize, usize),
+    /// What the cell labelling did (partition candidates only).
+    pub labelling: Option<LabellingFigures>,
     /// The chosen faces.
     pub selection: Selection,
     /// The assembled model.
@@ -236,6 +239,23 @@ pub fn simplify(mesh: &TriangleMesh, params: &Params) -> Result<Simplified, crat
 pub fn simplify_with_progress(
     mesh: &TriangleMesh,
     params: &Params,
+    progress: &mut dyn FnMut(&'static str),
+) -> Result<Simplified, crate::Error> {
+    let solver = CbcSolver {
+        time_limit_seconds: params.selection.time_limit_seconds,
+    };
+    simplify_with(mesh, params, &solver, progress)
+}
+
+/// As [`simplify_with_progress`], the binary program solved by `solver`
+/// (CBC in [`simplify`]).
+///
+/// # Errors
+/// As [`simplify`].
+pub fn simplify_with(
+    mesh: &TriangleMesh,
+    params: &Params,
+    solver: &dyn Solver,
     progress: &mut dyn FnMut(&'static str),
 ) -> Result<Simplified, crate::Error> {
     let mut times = Times::default();
@@ -286,27 +306,45 @@ pub fn simplify_with_progress(
         })
     });
     budget.check("coverage")?;
-    progress("face selection (CBC)");
-    let program = timed(&mut times.selection, || {
-        let mut program = BinaryProgram::new(
+    progress("face selection");
+    let (program, labelling) = timed(&mut times.selection, || {
+        let costs = Costs::new(
             &candidates,
             &coverage,
             normalisation(mesh),
             &params.selection,
         );
-        program.start = cut_start(&program, &candidates);
-        program
+        let mut program = BinaryProgram::of_costs(&candidates, &costs);
+        // The ground plane's coverage is the whole mesh projected onto it:
+        // it says nothing of the side the building is on.
+        let two_sided: Vec<PlaneId> = match source.ground {
+            Some(_) => vec![PlaneId(input.planes.len() as u32 - 1)],
+            None => Vec::new(),
+        };
+        let labelling = label_cells(&candidates, &costs, &two_sided);
+        program.start = labelling
+            .as_ref()
+            .map(|l| program.assignment_of(&l.chosen))
+            .filter(|a| program.feasible(a));
+        (program, labelling)
     });
-    let solver = CbcSolver {
-        time_limit_seconds: params.selection.time_limit_seconds,
-    };
-    let selection = timed(&mut times.selection, || {
-        select_within(
+    let selection = timed(&mut times.selection, || match params.selection.method {
+        SelectionMethod::Cut => select_start(&program),
+        SelectionMethod::Program => select_within(
             &program,
             Some(&candidates),
-            &solver,
+            solver,
             Some(budget.for_selection()),
-        )
+        ),
+        SelectionMethod::Auto => select_parts(
+            &program,
+            Some(&candidates),
+            solver,
+            SolverLimits {
+                deadline: Some(budget.for_selection()),
+                largest_part: Some(params.selection.program_variables),
+            },
+        ),
     })
     .map_err(|cause| Box::new(NoModel::new(&input, &candidates, cause)))?;
     progress("assembly and certificate");
@@ -325,6 +363,7 @@ pub fn simplify_with_progress(
         candidates,
         coverage,
         program_size: (program.variables.len(), program.constraints.len()),
+        labelling: labelling.map(|l| l.figures),
         selection,
         assembled,
         mesh: out,

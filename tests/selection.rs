@@ -15,8 +15,9 @@ use structura::coverage::{Coverage, coverage};
 use structura::exact::Rational;
 use structura::scaffold::{Extent, Scaffold, ScaffoldInput, ScaffoldParams, build_scaffold};
 use structura::selection::{
-    BinaryProgram, BruteForce, CbcSolver, Constraint, Normalisation, SelectionError,
-    SelectionParams, Solved, Solver, select, select_within,
+    Answer, BinaryProgram, BruteForce, CbcSolver, Constraint, Costs, Normalisation, SelectionError,
+    SelectionMethod, SelectionParams, Solved, Solver, label_cells, select, select_start,
+    select_within,
 };
 use structura::synth::{Kind, SynthParams, Synthetic, generate};
 
@@ -428,10 +429,19 @@ fn faces_that_pinch_at_a_vertex_are_cut_off() {
     };
     let pinched = select(&program, &CBC).unwrap();
     assert_eq!(pinched.faces.len(), 12);
-    // These planes all face +x, +y or +z, so half the cube faces point in:
-    // the cut's start is feasible but no better than the optimum.
-    let start = structura::selection::cut_start(&program, &candidates).unwrap();
+    // The labelling's selection is feasible, 2-manifold, and no better
+    // than the optimum (which pinches).
+    let costs = Costs::new(&candidates, &cover, scale, &SelectionParams::default());
+    let labelling = label_cells(&candidates, &costs, &[]).unwrap();
+    let start = program.assignment_of(&labelling.chosen);
     assert!(program.feasible(&start) && program.value(&start) >= pinched.energy - 1e-12);
+    let mut started = program.clone();
+    started.start = Some(start);
+    let r = report(&select_start(&started).unwrap());
+    assert!(
+        r.watertight && r.manifold && r.non_manifold_vertices == 0,
+        "{r:?}"
+    );
     assert_eq!(report(&pinched).non_manifold_vertices, 1);
     let cut = select_within(&program, Some(&candidates), &CBC, None).unwrap();
     assert!(cut.parts[0].pinch_cuts >= 1 && cut.optimal);
@@ -444,8 +454,8 @@ fn faces_that_pinch_at_a_vertex_are_cut_off() {
 }
 
 #[test]
-fn the_cut_start_of_a_clean_building_is_its_optimum() {
-    // Fitted planes face out of the building, as the start assumes.
+fn the_labelling_of_a_clean_building_is_the_programs_optimum() {
+    // Fitted planes face out of the building, as the cut assumes.
     for kind in [Kind::Box, Kind::Gable, Kind::Hip, Kind::LHip, Kind::TGable] {
         let house = generate(&SynthParams {
             kind,
@@ -455,19 +465,226 @@ fn the_cut_start_of_a_clean_building_is_its_optimum() {
         .unwrap();
         let params = structura::params::Params::default();
         let r = structura::simplify::simplify(&house.mesh, &params).unwrap();
-        let program = BinaryProgram::new(
+        let costs = Costs::new(
             &r.candidates,
             &r.coverage,
             normalisation(&house),
             &params.selection,
         );
-        let start = structura::selection::cut_start(&program, &r.candidates).unwrap();
+        let program = BinaryProgram::of_costs(&r.candidates, &costs);
+        let labelling = label_cells(&r.candidates, &costs, &[]).unwrap();
+        let start = program.assignment_of(&labelling.chosen);
         assert!(program.feasible(&start), "{kind}");
+        assert!((program.value(&start) - program.constant - labelling.energy).abs() < 1e-12);
         let optimum = select(&program, &CBC).unwrap().energy;
         assert!(
             (program.value(&start) - optimum).abs() < 1e-9,
-            "{kind}: start {} optimum {optimum}",
+            "{kind}: labelling {} optimum {optimum}",
             program.value(&start)
         );
+    }
+}
+
+/// Every labelling of the free cells, the least energy.
+fn least_labelling(energy: &structura::selection::cut::CutEnergy) -> f64 {
+    // Cells of no facet (split in the partition) change nothing.
+    let mut free: Vec<usize> = energy
+        .terms()
+        .iter()
+        .flat_map(|t| [t.inner, t.outer])
+        .filter(|&c| !energy.fixed(c))
+        .map(|c| c as usize)
+        .collect();
+    free.sort_unstable();
+    free.dedup();
+    assert!((4..=20).contains(&free.len()), "{} free cells", free.len());
+    (0u64..1 << free.len())
+        .map(|mask| {
+            let mut inside = vec![false; energy.cells()];
+            for (bit, &c) in free.iter().enumerate() {
+                inside[c] = mask >> bit & 1 == 1;
+            }
+            energy.value(&inside)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// A block of 3 × 2 × 2 unit cubes, as exact planes, partitioned: 12
+/// cells inside the box's border of cells.
+fn cubes() -> (Scaffold<Rational>, Candidates) {
+    let mut planes: Vec<([f64; 3], f64)> = Vec::new();
+    for (axis, count) in [(0, 4), (1, 3), (2, 3)] {
+        for k in 0..count {
+            let mut n = [0.0; 3];
+            n[axis] = 1.0;
+            planes.push((n, -(k as f64)));
+        }
+    }
+    let input = common::exact_input::<Rational>(&planes, &[], [[-0.5; 3], [3.5, 2.5, 2.5]]);
+    let (scaffold, candidates, _) = structura::partition::partition(
+        &input,
+        &ScaffoldParams {
+            extent: Extent::Local,
+            ..ScaffoldParams::default()
+        },
+    )
+    .unwrap();
+    (scaffold, candidates)
+}
+
+#[test]
+fn the_cut_is_the_least_energy_of_every_labelling_of_a_partition() {
+    let (_, candidates) = cubes();
+    let mut seed = 11u64;
+    let mut unit = move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..20 {
+        let n = candidates.faces.len();
+        let costs = Costs {
+            fitting: (0..n).map(|_| -unit()).collect(),
+            coverage: (0..n).map(|_| unit() * unit()).collect(),
+            sharp: unit() * 0.1,
+            constant: 0.43,
+        };
+        let energy = structura::selection::cell_energy(&candidates, &costs).unwrap();
+        let cut = energy.minimum();
+        let best = least_labelling(&energy);
+        assert!(
+            (energy.value(&cut) - best).abs() < 1e-12,
+            "cut {} brute force {best}",
+            energy.value(&cut)
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 24,
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct("proptest-regressions/selection.txt"))),
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn labellings_are_closed_and_2_manifold_whatever_the_energy(kind in 0usize..12, seed in 1u64..4, noise in prop::sample::select(vec![0.0, 0.05]), energies in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64), 64), sharp in 0.0..0.2f64) {
+        let kind = Kind::ALL[kind];
+        let house = generate(&SynthParams { kind, seed, noise, ..SynthParams::default() }).unwrap();
+        let params = structura::params::Params::default();
+        let r = structura::simplify::simplify(&house.mesh, &params).unwrap();
+        // Made-up costs, drawn from the list in turn: cells inside and
+        // outside in patches, which touch along edges and at vertices.
+        let n = r.candidates.faces.len();
+        let costs = Costs {
+            fitting: (0..n).map(|f| -energies[(f * 13 + seed as usize) % 64].0).collect(),
+            coverage: (0..n).map(|f| energies[(f * 7) % 64].1 * 0.6).collect(),
+            sharp,
+            constant: 0.43,
+        };
+        let labelling = label_cells(&r.candidates, &costs, &[]).unwrap();
+        let mut program = BinaryProgram::of_costs(&r.candidates, &costs);
+        let start = program.assignment_of(&labelling.chosen);
+        prop_assert!(program.feasible(&start), "{kind} seed {seed}: the labelling breaks a constraint");
+        program.start = Some(start);
+        match select_start(&program) {
+            Ok(selection) => {
+                let assembled = structura::assembly::assemble(&r.scaffold, &r.candidates, &selection).unwrap();
+                let mesh = assembled.triangle_mesh(&r.scaffold);
+                let report = structura::mesh::MeshReport::new(&mesh, &structura::mesh::HygieneCounts::default());
+                prop_assert!(report.watertight && report.manifold && report.non_manifold_vertices == 0 && report.consistently_oriented, "{kind} seed {seed}: {report:?}");
+            }
+            Err(SelectionError::Empty { .. }) => prop_assert!(labelling.chosen.iter().all(|&c| !c)),
+            Err(e) => prop_assert!(false, "{kind} seed {seed}: {e}"),
+        }
+    }
+}
+
+/// A program too hard for its budget: the solver never answers in time.
+struct NeverInTime;
+
+impl Solver for NeverInTime {
+    fn solve(&self, program: &BinaryProgram) -> Result<Solved, SelectionError> {
+        Err(SelectionError::TimeOut {
+            seconds: 0.0,
+            variables: program.variables.len(),
+            constraints: program.constraints.len(),
+        })
+    }
+}
+
+#[test]
+fn a_program_out_of_time_gives_the_labellings_model_flagged() {
+    let house = generate(&SynthParams {
+        kind: Kind::TGable,
+        seed: 2,
+        noise: 0.05,
+        ..SynthParams::default()
+    })
+    .unwrap();
+    for method in [SelectionMethod::Program, SelectionMethod::Auto] {
+        let mut params = structura::params::Params::default();
+        params.selection.method = method;
+        let r = structura::simplify::simplify_with(&house.mesh, &params, &NeverInTime, &mut |_| {})
+            .unwrap();
+        assert!(r.certificate.is_valid(), "{method}");
+        assert_eq!(r.selection.answer, Answer::Cut, "{method}");
+        // Auto runs the program on parts this small, so both stopped.
+        assert!(
+            r.selection.parts.iter().all(|p| p.stopped && !p.optimal),
+            "{method}"
+        );
+        assert!(
+            r.selection
+                .parts
+                .iter()
+                .all(|p| p.program_energy.is_none() && p.cut_energy.is_some())
+        );
+        let cut = {
+            params.selection.method = SelectionMethod::Cut;
+            structura::simplify::simplify(&house.mesh, &params).unwrap()
+        };
+        assert_eq!(cut.selection.faces, r.selection.faces, "{method}");
+        assert!(
+            cut.selection
+                .parts
+                .iter()
+                .all(|p| !p.stopped && p.seconds == 0.0)
+        );
+    }
+}
+
+#[test]
+fn auto_keeps_the_programs_answer_where_it_is_lower_and_the_cut_on_large_parts() {
+    let house = generate(&SynthParams {
+        kind: Kind::Pair,
+        seed: 2,
+        noise: 0.05,
+        open_bottom: true,
+        ..SynthParams::default()
+    })
+    .unwrap();
+    let mut params = structura::params::Params {
+        importance: 0.002,
+        ..Default::default()
+    };
+    let auto = structura::simplify::simplify(&house.mesh, &params).unwrap();
+    params.selection.method = SelectionMethod::Program;
+    let program = structura::simplify::simplify(&house.mesh, &params).unwrap();
+    assert!(program.selection.optimal);
+    assert!(auto.selection.energy >= program.selection.energy - 1e-12);
+    for (a, p) in auto.selection.parts.iter().zip(&program.selection.parts) {
+        assert_eq!(a.variables, p.variables);
+        let cut = a.cut_energy.unwrap();
+        match a.variables <= params.selection.program_variables {
+            // The program ran, and the kept answer is the lower.
+            true => {
+                let solved = a.program_energy.unwrap();
+                assert!(a.optimal && (a.answer == Answer::Program) == (solved < cut));
+                assert!((solved - p.program_energy.unwrap()).abs() < 1e-9);
+            }
+            false => assert!(a.answer == Answer::Cut && a.program_energy.is_none() && !a.stopped),
+        }
     }
 }

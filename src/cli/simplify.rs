@@ -18,7 +18,7 @@ use structura::mesh;
 use structura::params::{Ground, Params};
 use structura::scaffold::debug::write_debug_files;
 use structura::scaffold::{Extent, LineSet};
-use structura::selection::SelectionError;
+use structura::selection::{SelectionError, SelectionMethod};
 use structura::simplify::{Certificate, Counts, Simplified, Times, simplify_with_progress};
 
 use super::segment::ModelArgs;
@@ -96,6 +96,17 @@ pub struct PipelineArgs {
     /// written and flagged; before, the run stops with exit code 5.
     #[arg(long, value_name = "SECONDS")]
     time_limit: Option<f64>,
+    /// Face selection: auto (default: the cell labelling by one minimum
+    /// cut, then the binary program on each independent part of at most
+    /// --program-variables variables, kept where its energy is lower), cut
+    /// (the labelling alone) or program (the binary program on every
+    /// part, started from the labelling, within the whole budget).
+    #[arg(long, value_enum, value_name = "METHOD")]
+    selection: Option<SelectionArg>,
+    /// With --selection auto, the largest independent part, in variables,
+    /// the binary program runs on (default 1500).
+    #[arg(long, value_name = "N")]
+    program_variables: Option<usize>,
     /// λ_f, weight of data fitting in face selection, in [0, 1] (default 0.43).
     #[arg(long, value_name = "WEIGHT", allow_negative_numbers = true)]
     lambda_fitting: Option<f64>,
@@ -107,6 +118,13 @@ pub struct PipelineArgs {
     lambda_complexity: Option<f64>,
     #[command(flatten)]
     model: ModelArgs,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SelectionArg {
+    Auto,
+    Cut,
+    Program,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -196,6 +214,14 @@ impl PipelineArgs {
         s.lambda_fitting = self.lambda_fitting.unwrap_or(s.lambda_fitting);
         s.lambda_coverage = self.lambda_coverage.unwrap_or(s.lambda_coverage);
         s.lambda_complexity = self.lambda_complexity.unwrap_or(s.lambda_complexity);
+        s.program_variables = self.program_variables.unwrap_or(s.program_variables);
+        if let Some(m) = self.selection {
+            s.method = match m {
+                SelectionArg::Auto => SelectionMethod::Auto,
+                SelectionArg::Cut => SelectionMethod::Cut,
+                SelectionArg::Program => SelectionMethod::Program,
+            };
+        }
         p.validate().map_err(|e| e.to_string())?;
         Ok(p)
     }
@@ -213,11 +239,24 @@ struct Report<'a> {
     counts: Counts,
     /// The partition's size (`--extent local`).
     partition: Option<&'a structura::partition::PartitionFigures>,
+    /// How the faces were selected: the method asked for, whose answer
+    /// was kept, the energy, and what the cell labelling did.
+    selection: SelectionSummary<'a>,
     /// The binary program's independent parts and how each was solved.
     selection_parts: &'a [structura::selection::PartOutcome],
     certificate: &'a Certificate,
     /// The certificate of the file as written and read back.
     written: Written<'a>,
+}
+
+/// How the faces were selected.
+#[derive(Serialize)]
+struct SelectionSummary<'a> {
+    method: SelectionMethod,
+    answer: structura::selection::Answer,
+    energy: f64,
+    optimal: bool,
+    labelling: Option<&'a structura::selection::LabellingFigures>,
 }
 
 /// The exact kernel's counters, and whether the filters ran.
@@ -505,6 +544,13 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         },
         counts,
         partition: result.partition.as_ref(),
+        selection: SelectionSummary {
+            method: params.selection.method,
+            answer: result.selection.answer,
+            energy: result.selection.energy,
+            optimal: result.selection.optimal,
+            labelling: result.labelling.as_ref(),
+        },
         selection_parts: &result.selection.parts,
         certificate: &result.certificate,
         written: Written {
@@ -525,10 +571,30 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
     if let Err(e) = mesh::commit_all(staged) {
         return fail(1, &e);
     }
+    let stopped = result.selection.parts.iter().filter(|p| p.stopped).count();
+    if stopped > 0 {
+        eprintln!(
+            "warning: {}: the time limit stopped the binary program on {stopped} of {} part(s) before it proved its answer optimal; the best selection found is written ({})",
+            args.input.display(),
+            result.selection.parts.len(),
+            result.selection.answer
+        );
+    }
     if !args.quiet {
         print_summary(&args, &report.counts, &result, polygons_split);
     }
     ExitCode::SUCCESS
+}
+
+/// How many parts each method answered: `3 parts: 2 by the cut, 1 by the program`.
+fn parts_by_answer(parts: &[structura::selection::PartOutcome]) -> String {
+    use structura::selection::Answer;
+    let count = |a: Answer| parts.iter().filter(|p| p.answer == a).count();
+    let (cut, program) = (count(Answer::Cut), count(Answer::Program));
+    match parts.len() {
+        1 => "1 part".to_string(),
+        n => format!("{n} parts: {cut} by the cut, {program} by the program"),
+    }
 }
 
 fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified, polygons_split: usize) {
@@ -569,15 +635,19 @@ fn print_summary(args: &SimplifyArgs, c: &Counts, s: &Simplified, polygons_split
         c.selection_parts
     );
     say!(
-        "  output            {} faces selected{}, {} polygons, {} triangles",
-        c.selected_faces,
+        "  selection         by {} ({}), energy {:.6}{}",
+        s.selection.answer,
+        parts_by_answer(&s.selection.parts),
+        s.selection.energy,
         match (c.selection_proven_optimal, c.selection_parts_unsolved) {
-            (true, _) => String::new(),
-            (false, 0) => " (the best found in the time limit, not proven optimal)".into(),
-            (false, n) => format!(
-                " (the best found in the time limit, not proven optimal; {n} part(s) left out unsolved)"
-            ),
-        },
+            (true, _) => ", proven optimal".to_string(),
+            (false, 0) => String::new(),
+            (false, n) => format!("; {n} part(s) left out unsolved"),
+        }
+    );
+    say!(
+        "  output            {} faces selected, {} polygons, {} triangles",
+        c.selected_faces,
         c.output_polygons,
         c.output_triangles
     );

@@ -20,11 +20,21 @@
 //! test oracle. [`select_within`] solves its independent parts
 //! ([`BinaryProgram::parts`]) one by one under a shared deadline, cuts
 //! off selections that pinch at a vertex, and reports each part
-//! ([`PartOutcome`]); [`cut_start`] gives the solver a feasible start.
+//! ([`PartOutcome`]).
+//!
+//! Candidates from the partition can also be selected without a solver:
+//! [`label_cells`] labels the partition's cells inside or outside by one
+//! minimum cut, repaired and improved into a 2-manifold boundary (the
+//! [`labelling`] module), which is a closed selection the program accepts.
+//! [`SelectionMethod`] says which answers: the labelling alone, the
+//! program (started from the labelling), or both (the default: the
+//! program where it finds a lower energy than the labelling within its
+//! share of the time).
 
 mod brute;
 mod cbc;
-mod start;
+pub mod cut;
+pub mod labelling;
 
 use serde::{Deserialize, Serialize};
 
@@ -33,9 +43,9 @@ use crate::coverage::Coverage;
 
 pub use brute::BruteForce;
 pub use cbc::CbcSolver;
-pub use start::cut_start;
+pub use labelling::{Labelling, LabellingFigures, cell_energy, label_cells};
 
-/// Weights of the three energies and the solver's limits.
+/// Weights of the three energies, the method and the solver's limits.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SelectionParams {
@@ -50,6 +60,16 @@ pub struct SelectionParams {
     /// among the program's independent parts. [`CbcSolver`] used on its
     /// own takes it as its limit per program.
     pub time_limit_seconds: f64,
+    /// Which method selects the faces (default [`SelectionMethod::Auto`]).
+    pub method: SelectionMethod,
+    /// With [`SelectionMethod::Auto`], the largest independent part (in
+    /// variables) the program is run on (default 1500); larger parts keep
+    /// the cell labelling's selection. CBC's time grows steeply with a
+    /// part's size (tens of milliseconds below 1,000 variables, seconds
+    /// above 3,000 on the shared meshes, docs/benchmarks.md), so the rule
+    /// keeps selection fast; being a count, not a clock, it gives the same
+    /// model on any machine and any number of threads.
+    pub program_variables: usize,
 }
 
 impl Default for SelectionParams {
@@ -59,7 +79,37 @@ impl Default for SelectionParams {
             lambda_coverage: 0.27,
             lambda_complexity: 0.30,
             time_limit_seconds: 60.0,
+            method: SelectionMethod::Auto,
+            program_variables: 1500,
         }
+    }
+}
+
+/// How the faces are selected.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SelectionMethod {
+    /// The cell labelling alone ([`label_cells`]): no solver, a closed,
+    /// 2-manifold model in near-linear time. Needs the partition's
+    /// candidates (`--extent local`).
+    Cut,
+    /// The binary program on each independent part, started from the
+    /// labelling where there is one, within the whole run's budget.
+    Program,
+    /// The labelling, then the program on each part of at most
+    /// [`SelectionParams::program_variables`] variables, kept where its
+    /// energy is lower. Without the partition's cells, the program alone.
+    #[default]
+    Auto,
+}
+
+impl std::fmt::Display for SelectionMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            SelectionMethod::Cut => "cut",
+            SelectionMethod::Program => "program",
+            SelectionMethod::Auto => "auto",
+        })
     }
 }
 
@@ -70,6 +120,51 @@ pub struct Normalisation {
     pub input_faces: usize,
     /// Surface area of the input's bounding box (`area(M)` in `E_c`).
     pub model_area: f64,
+}
+
+/// Each candidate's share of the objective, as the program
+/// ([`BinaryProgram::of_costs`]) and the cell labelling ([`label_cells`])
+/// both read it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Costs {
+    /// `−λ_f · support_f / F` per candidate (at most 0): data fitting.
+    pub fitting: Vec<f64>,
+    /// `λ_c · (area_f − covered_f) / area(M)` per candidate (at least 0): coverage.
+    pub coverage: Vec<f64>,
+    /// `λ_m / |E|`: the cost of one sharp edge.
+    pub sharp: f64,
+    /// `λ_f`: the constant of `E_f`.
+    pub constant: f64,
+}
+
+impl Costs {
+    /// The costs of the design (module documentation) for these candidates and coverage.
+    pub fn new(
+        candidates: &Candidates,
+        coverage: &[Coverage],
+        scale: Normalisation,
+        params: &SelectionParams,
+    ) -> Self {
+        let fitting = params.lambda_fitting / scale.input_faces.max(1) as f64;
+        let covering = params.lambda_coverage / scale.model_area.max(f64::MIN_POSITIVE);
+        let (fit, cover) = candidates
+            .faces
+            .iter()
+            .zip(coverage)
+            .map(|(face, c)| {
+                (
+                    -fitting * c.support as f64,
+                    covering * (face.area - c.covered_area).max(0.0),
+                )
+            })
+            .unzip();
+        Costs {
+            fitting: fit,
+            coverage: cover,
+            sharp: params.lambda_complexity / candidates.fans.len().max(1) as f64,
+            constant: params.lambda_fitting,
+        }
+    }
 }
 
 /// What a variable stands for.
@@ -107,7 +202,9 @@ pub struct BinaryProgram {
     pub constraints: Vec<Constraint>,
     /// A constant added to the objective (the 1 of `E_f`, times λ_f).
     pub constant: f64,
-    /// A feasible assignment the solver may start from ([`cut_start`]).
+    /// A feasible assignment the solver starts from (the cell labelling's,
+    /// [`label_cells`] and [`BinaryProgram::assignment_of`]): the answer
+    /// wherever the solver finds nothing better.
     pub start: Option<Vec<bool>>,
 }
 
@@ -119,28 +216,44 @@ impl BinaryProgram {
         scale: Normalisation,
         params: &SelectionParams,
     ) -> Self {
+        Self::of_costs(candidates, &Costs::new(candidates, coverage, scale, params))
+    }
+
+    /// The program of the design for these candidates and costs.
+    pub fn of_costs(candidates: &Candidates, costs: &Costs) -> Self {
         let mut program = BinaryProgram {
             variables: Vec::new(),
             objective: Vec::new(),
             fixed_to_zero: Vec::new(),
             constraints: Vec::new(),
-            constant: params.lambda_fitting,
+            constant: costs.constant,
             start: None,
         };
-        let fitting = params.lambda_fitting / scale.input_faces.max(1) as f64;
-        let covering = params.lambda_coverage / scale.model_area.max(f64::MIN_POSITIVE);
-        for (f, (face, c)) in candidates.faces.iter().zip(coverage).enumerate() {
-            let cost =
-                -fitting * c.support as f64 + covering * (face.area - c.covered_area).max(0.0);
+        for f in 0..candidates.faces.len() {
+            let cost = costs.fitting[f] + costs.coverage[f];
             program.push(Variable::Face(CandidateId(f as u32)), cost);
         }
-        let sharp_cost = params.lambda_complexity / candidates.fans.len().max(1) as f64;
         for (e, fan) in candidates.fans.iter().enumerate() {
-            program.add_edge(e as u32, fan, candidates, sharp_cost);
+            program.add_edge(e as u32, fan, candidates, costs.sharp);
         }
         program.fixed_to_zero.sort_unstable();
         program.fixed_to_zero.dedup();
         program
+    }
+
+    /// The assignment that chooses exactly the candidates `chosen` (one
+    /// flag per candidate), edge and sharp variables set to match.
+    pub fn assignment_of(&self, chosen: &[bool]) -> Vec<bool> {
+        let mut assignment: Vec<bool> = self
+            .variables
+            .iter()
+            .map(|v| match v {
+                Variable::Face(f) => chosen[f.index()],
+                _ => false,
+            })
+            .collect();
+        brute::complete(self, &mut assignment);
+        assignment
     }
 
     fn push(&mut self, variable: Variable, cost: f64) -> usize {
@@ -326,6 +439,10 @@ pub enum SelectionError {
     /// The solver failed or returned an infeasible assignment (a bug: report it).
     #[error("the solver failed: {0}")]
     Solver(String),
+    /// The cell labelling was asked for, but the candidates come from no
+    /// partition: use `--extent local`, or `--selection program`.
+    #[error("the cut selection needs the partition's cells (extent local)")]
+    NoStart,
     /// The brute-force oracle was given too many face variables.
     #[error("{0} face variables are too many for brute force (at most 22)")]
     TooLarge(usize),
@@ -367,6 +484,32 @@ pub struct Solved {
     pub bound: Option<f64>,
 }
 
+/// Which method's answer a part (or a selection) keeps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Answer {
+    /// The cell labelling's.
+    Cut,
+    /// The binary program's.
+    Program,
+    /// Some parts the labelling's, others the program's.
+    Both,
+    /// None: the part chose nothing (no start, and the solver found
+    /// nothing in time).
+    None,
+}
+
+impl std::fmt::Display for Answer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Answer::Cut => "the cut",
+            Answer::Program => "the program",
+            Answer::Both => "the cut and the program",
+            Answer::None => "nothing",
+        })
+    }
+}
+
 /// How one independent part of the program was solved.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PartOutcome {
@@ -376,16 +519,28 @@ pub struct PartOutcome {
     pub constraints: usize,
     /// The faces it chose.
     pub faces: usize,
+    /// Whose answer it kept.
+    pub answer: Answer,
+    /// The energy of the labelling's selection of the part (the
+    /// program's objective; None without a labelling).
+    pub cut_energy: Option<f64>,
+    /// The energy of the program's answer (None when the program did not
+    /// run or found nothing in time).
+    pub program_energy: Option<f64>,
     /// Whether its selection is proven optimal.
     pub optimal: bool,
     /// Its objective minus the solver's lower bound (0 when optimal; None
-    /// when the solver gave no bound, or found nothing in time).
+    /// when the solver gave no bound, did not run, or found nothing in time).
     pub gap: Option<f64>,
-    /// Whether a solution was found in time (false: the part chose nothing).
+    /// Whether it has a selection (false: it chose nothing).
     pub solved: bool,
+    /// Whether the time limit stopped the program on it before it proved
+    /// its answer optimal (the part then keeps the better of the start and
+    /// the program's best).
+    pub stopped: bool,
     /// Cuts added against vertices where the chosen faces pinched.
     pub pinch_cuts: usize,
-    /// Wall-clock seconds spent on it.
+    /// Wall-clock seconds the program spent on it (0 when it did not run).
     pub seconds: f64,
 }
 
@@ -398,9 +553,10 @@ pub struct Selection {
     pub energy: f64,
     /// Sharp edges of the result.
     pub sharp_edges: usize,
-    /// Whether the solver proved the selection optimal (false after a
-    /// time-out that left a feasible but unproven selection).
+    /// Whether every part's selection is proven optimal.
     pub optimal: bool,
+    /// Whose answers it keeps.
+    pub answer: Answer,
     /// The independent parts the program fell into, in order of their
     /// first variable, and how each was solved.
     pub parts: Vec<PartOutcome>,
@@ -415,6 +571,34 @@ pub fn select(program: &BinaryProgram, solver: &dyn Solver) -> Result<Selection,
     select_within(program, None, solver, None)
 }
 
+/// Where and for how long the solver runs on a program's parts.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SolverLimits {
+    /// When every part must be done (none: no limit).
+    pub deadline: Option<std::time::Instant>,
+    /// Parts of more variables that have a start keep it, unsolved (none: every part is solved).
+    pub largest_part: Option<usize>,
+}
+
+/// The selection of the program's start alone (the cell labelling's),
+/// part by part, without a solver.
+///
+/// # Errors
+/// [`SelectionError::NoStart`] without a start, [`SelectionError::Empty`]
+/// when it chooses nothing, [`SelectionError::Solver`] when it breaks a
+/// constraint.
+pub fn select_start(program: &BinaryProgram) -> Result<Selection, SelectionError> {
+    let Some(start) = &program.start else {
+        return Err(SelectionError::NoStart);
+    };
+    let outcomes = program
+        .parts()
+        .into_iter()
+        .map(|part| start_of(part.program).1)
+        .collect();
+    read_out(program, start, outcomes)
+}
+
 /// The most rounds of cuts against pinched vertices per part.
 const PINCH_ROUNDS: usize = 32;
 
@@ -425,12 +609,14 @@ const PINCH_ROUNDS: usize = 32;
 /// of faces round the vertex and is solved again (lazily, up to
 /// 32 times), so the result is 2-manifold at vertices too.
 /// With a `deadline`, each part gets the time left shared by the parts'
-/// sizes (a part done early leaves its time to the rest); a part that
-/// finds nothing in time chooses nothing and is flagged.
+/// sizes (a part done early leaves its time to the rest). A part keeps
+/// the program's start (the labelling's selection) unless the solver
+/// finds a lower energy; a part without a start that finds nothing in
+/// time chooses nothing and is flagged.
 ///
 /// # Errors
 /// The solver's [`SelectionError`] for a part (other than a time-out),
-/// [`SelectionError::TimeOut`] when no part found a solution in time,
+/// [`SelectionError::TimeOut`] when no part has a selection,
 /// [`SelectionError::Empty`] when nothing is chosen, and
 /// [`SelectionError::Solver`] for an infeasible answer.
 pub fn select_within(
@@ -439,17 +625,51 @@ pub fn select_within(
     solver: &dyn Solver,
     deadline: Option<std::time::Instant>,
 ) -> Result<Selection, SelectionError> {
+    let limits = SolverLimits {
+        deadline,
+        largest_part: None,
+    };
+    select_parts(program, candidates, solver, limits)
+}
+
+/// As [`select_within`], the solver running only on the parts that
+/// `limits` allow: a part of more variables than
+/// [`SolverLimits::largest_part`] keeps its start.
+///
+/// # Errors
+/// As [`select_within`].
+pub fn select_parts(
+    program: &BinaryProgram,
+    candidates: Option<&Candidates>,
+    solver: &dyn Solver,
+    limits: SolverLimits,
+) -> Result<Selection, SelectionError> {
     let parts = program.parts();
+    let solved = |p: &ProgramPart| {
+        p.program.start.is_none()
+            || limits
+                .largest_part
+                .is_none_or(|n| p.program.variables.len() <= n)
+    };
     let mut assignment = vec![false; program.variables.len()];
     let mut outcomes = Vec::with_capacity(parts.len());
-    let mut left: usize = parts.iter().map(|p| p.program.variables.len()).sum();
+    let mut left: usize = parts
+        .iter()
+        .filter(|p| solved(p))
+        .map(|p| p.program.variables.len())
+        .sum();
     for part in parts {
-        let share = part.program.variables.len() as f64 / left.max(1) as f64;
-        left -= part.program.variables.len();
-        let (solved, outcome) = solve_part(part.program, candidates, solver, deadline, share)?;
-        if let Some(solved) = solved {
+        let (kept, outcome) = match solved(&part) {
+            true => {
+                let share = part.program.variables.len() as f64 / left.max(1) as f64;
+                left -= part.program.variables.len();
+                solve_part(part.program, candidates, solver, limits.deadline, share)?
+            }
+            false => start_of(part.program),
+        };
+        if let Some(kept) = kept {
             for (local, &global) in part.variables.iter().enumerate() {
-                assignment[global] = solved.assignment[local];
+                assignment[global] = kept[local];
             }
         }
         outcomes.push(outcome);
@@ -464,27 +684,69 @@ pub fn select_within(
     read_out(program, &assignment, outcomes)
 }
 
-/// One part: solved, its pinched vertices cut off and solved again.
+/// A part that keeps its start, unsolved.
+fn start_of(program: BinaryProgram) -> (Option<Vec<bool>>, PartOutcome) {
+    let start = program.start.clone().filter(|s| program.feasible(s));
+    let energy = start.as_ref().map(|s| program.value(s));
+    let outcome = PartOutcome {
+        variables: program.variables.len(),
+        constraints: program.constraints.len(),
+        faces: start.as_ref().map_or(0, |s| chosen_faces(&program, s)),
+        answer: if start.is_some() {
+            Answer::Cut
+        } else {
+            Answer::None
+        },
+        cut_energy: energy,
+        program_energy: None,
+        optimal: false,
+        gap: None,
+        solved: start.is_some(),
+        stopped: false,
+        pinch_cuts: 0,
+        seconds: 0.0,
+    };
+    (start, outcome)
+}
+
+/// How many face variables an assignment sets.
+fn chosen_faces(program: &BinaryProgram, assignment: &[bool]) -> usize {
+    program
+        .variables
+        .iter()
+        .zip(assignment)
+        .filter(|(v, x)| matches!(v, Variable::Face(_)) && **x)
+        .count()
+}
+
+/// One part: solved, its pinched vertices cut off and solved again; the
+/// solver's answer or the start, whichever has the lower energy.
 fn solve_part(
     mut program: BinaryProgram,
     candidates: Option<&Candidates>,
     solver: &dyn Solver,
     deadline: Option<std::time::Instant>,
     share: f64,
-) -> Result<(Option<Solved>, PartOutcome), SelectionError> {
+) -> Result<(Option<Vec<bool>>, PartOutcome), SelectionError> {
     let started = std::time::Instant::now();
     let seconds = deadline.map_or(f64::INFINITY, |d| {
         d.saturating_duration_since(started).as_secs_f64() * share
     });
+    let start = program.start.clone().filter(|s| program.feasible(s));
     let mut cuts = 0;
-    let mut solved = None;
+    let mut solved: Option<Solved> = None;
+    let mut stopped = false;
     for _ in 0..=PINCH_ROUNDS {
         let spent = started.elapsed().as_secs_f64();
         let attempt = match solver.solve_within(&program, (seconds - spent).max(0.0)) {
             Ok(s) => s,
-            Err(SelectionError::TimeOut { .. }) => break,
+            Err(SelectionError::TimeOut { .. }) => {
+                stopped = true;
+                break;
+            }
             Err(e) => return Err(e),
         };
+        stopped = !attempt.optimal;
         if !program.feasible(&attempt.assignment) {
             return Err(SelectionError::Solver(
                 "the assignment breaks a constraint".into(),
@@ -492,38 +754,52 @@ fn solve_part(
         }
         let pinches =
             candidates.map_or_else(Vec::new, |c| pinch_cuts(&program, c, &attempt.assignment));
-        solved = Some(attempt);
         if pinches.is_empty() {
+            solved = Some(attempt);
             break;
         }
         cuts += pinches.len();
         program.constraints.extend(pinches);
     }
+    let cut_energy = start.as_ref().map(|s| program.value(s));
+    let program_energy = solved.as_ref().map(|s| program.value(&s.assignment));
+    // The solver's answer when it is lower than the start's; on a tie the
+    // start stays, proven optimal when the solver proved its answer.
+    let program_wins = match (program_energy, cut_energy) {
+        (Some(p), Some(c)) => p < c,
+        (Some(_), None) => true,
+        (None, _) => false,
+    };
+    let bound = solved.as_ref().and_then(|s| s.bound);
+    let optimal = solved.as_ref().is_some_and(|s| s.optimal);
+    let (kept, answer) = match (program_wins, solved, start) {
+        (true, Some(s), _) => (Some(s.assignment), Answer::Program),
+        (_, _, Some(start)) => (Some(start), Answer::Cut),
+        _ => (None, Answer::None),
+    };
+    let value = kept.as_ref().map(|k| program.value(k));
     let outcome = PartOutcome {
         variables: program.variables.len(),
         constraints: program.constraints.len(),
-        faces: solved.as_ref().map_or(0, |s| {
-            program
-                .variables
-                .iter()
-                .zip(&s.assignment)
-                .filter(|(v, x)| matches!(v, Variable::Face(_)) && **x)
-                .count()
-        }),
-        optimal: solved.as_ref().is_some_and(|s| s.optimal),
-        gap: solved.as_ref().and_then(|s| {
-            let value = program.value(&s.assignment);
-            if s.optimal {
-                Some(0.0)
-            } else {
-                s.bound.map(|b| (value - b).max(0.0))
-            }
-        }),
-        solved: solved.is_some(),
+        faces: kept.as_ref().map_or(0, |k| chosen_faces(&program, k)),
+        answer,
+        cut_energy,
+        program_energy,
+        optimal: optimal
+            && value
+                .zip(program_energy)
+                .is_some_and(|(v, p)| v <= p + 1e-12 * p.abs().max(1.0)),
+        gap: match (optimal, value, bound) {
+            (true, Some(_), _) => Some(0.0),
+            (false, Some(v), Some(b)) => Some((v - b).max(0.0)),
+            _ => None,
+        },
+        solved: kept.is_some(),
+        stopped,
         pinch_cuts: cuts,
         seconds: started.elapsed().as_secs_f64(),
     };
-    Ok((solved, outcome))
+    Ok((kept, outcome))
 }
 
 /// For every vertex where the chosen faces of `assignment` form more than
@@ -638,11 +914,19 @@ fn read_out(
         .zip(assignment)
         .filter(|(v, x)| matches!(v, Variable::Sharp(_)) && **x)
         .count();
+    let cut = parts.iter().any(|p| p.answer == Answer::Cut);
+    let solver = parts.iter().any(|p| p.answer == Answer::Program);
     Ok(Selection {
         faces,
         energy: program.value(assignment),
         sharp_edges,
         optimal: parts.iter().all(|p| p.optimal),
+        answer: match (cut, solver) {
+            (true, true) => Answer::Both,
+            (true, false) => Answer::Cut,
+            (false, true) => Answer::Program,
+            (false, false) => Answer::None,
+        },
         parts,
     })
 }
