@@ -848,6 +848,10 @@ fn bench_measures_every_mesh_and_writes_the_results() {
         "gable",
         "--scaling",
         "none",
+        "--districts",
+        "1,3",
+        "--lod2",
+        "/nonexistent",
     ];
     let out = structura(
         &[
@@ -868,6 +872,10 @@ fn bench_measures_every_mesh_and_writes_the_results() {
         "Each mesh runs 2 times",
         "## Targets",
         "certified",
+        "## Selection: the cut, the program and auto",
+        "| noisy-gable | 0.002 |",
+        "| district-3 | 0.002 |",
+        "Real meshes at importance 0.002 and 0.001, auto: certified",
     ] {
         assert!(text.contains(expected), "no '{expected}' in\n{text}");
     }

@@ -95,6 +95,13 @@ fn report(s: &Simplified, cleaned: &Cleaned, params: &Params) -> Value {
         },
         "counts": Counts::of(s, &cleaned.mesh),
         "partition": s.partition,
+        "selection": {
+            "method": params.selection.method,
+            "answer": s.selection.answer,
+            "energy": s.selection.energy,
+            "optimal": s.selection.optimal,
+            "labelling": s.labelling,
+        },
         "selection_parts": s.selection.parts,
     })
 }

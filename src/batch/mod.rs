@@ -434,6 +434,11 @@ pub struct Counts {
     pub volume: f64,
     /// Whether the selection was proven optimal.
     pub selection_proven_optimal: bool,
+    /// Whose selection the model is: the cell labelling's, the binary
+    /// program's, or both (by part); absent from lines written before it
+    /// was recorded.
+    #[serde(default)]
+    pub selection_answer: Option<crate::selection::Answer>,
 }
 
 /// Models one building's triangles: the input hygiene of files, the
@@ -460,6 +465,7 @@ pub fn run_one(triangles: &TriangleMesh, params: &Params) -> Result<Done, Failur
         components: model.component_count(),
         volume: s.certificate.report.volume.unwrap_or(f64::NAN),
         selection_proven_optimal: s.selection.optimal,
+        selection_answer: Some(s.selection.answer),
     };
     Ok(Done {
         model,

@@ -115,13 +115,17 @@ pub fn round_trip(
     }
 }
 
-fn measure(
+/// The dense mesh of the section: `model` (building `id` of `file`)
+/// meshed at the default edge length with noise `noise`, seed 1.
+///
+/// # Errors
+/// The generator's, as a message.
+pub fn noisy(
     file: &Path,
     id: &str,
     model: &PolygonalModel,
     noise: f64,
-    params: &Params,
-) -> Result<Measured, String> {
+) -> Result<Synthetic, String> {
     let synth = SynthParams {
         noise,
         seed: 1,
@@ -132,7 +136,18 @@ fn measure(
         id: id.to_string(),
         repairs: Default::default(),
     };
-    let house = synthesize(model, source, &synth).map_err(|e| e.to_string())?;
+    synthesize(model, source, &synth).map_err(|e| e.to_string())
+}
+
+fn measure(
+    file: &Path,
+    id: &str,
+    model: &PolygonalModel,
+    noise: f64,
+    params: &Params,
+) -> Result<Measured, String> {
+    let synth = SynthParams::default();
+    let house = noisy(file, id, model, noise)?;
     let start = Instant::now();
     let result = simplify(&house.mesh, params).map_err(|e| e.to_string())?;
     let seconds = start.elapsed().as_secs_f64();

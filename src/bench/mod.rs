@@ -12,6 +12,7 @@ pub mod memory;
 mod planes;
 pub mod results;
 pub mod run;
+pub mod selection;
 pub mod throughput;
 
 use serde::Serialize;

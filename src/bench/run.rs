@@ -30,7 +30,7 @@ const ANNOUNCED: [(&str, usize); 6] = [
     ("exact scaffold", 2),
     ("arrangements", 3),
     ("coverage", 4),
-    ("face selection (CBC)", 5),
+    ("face selection", 5),
     ("assembly and certificate", 6),
 ];
 

@@ -7,10 +7,10 @@ use std::process::{Command, ExitCode};
 
 use super::{EXIT_BAD_INPUT, EXIT_USAGE, fail, say};
 use clap::Args;
-use structura::bench::lod2;
 use structura::bench::results::{Entry, Header, markdown};
 use structura::bench::throughput::{self, Way};
 use structura::bench::{Outcome, Run, accuracy, run::run};
+use structura::bench::{lod2, selection};
 use structura::exact::{Number, Rational};
 use structura::mesh::{self, Format, PlyEncoding, PolygonMesh, TriangleMesh, WriteOptions};
 use structura::params::Params;
@@ -71,6 +71,12 @@ pub struct BenchArgs {
     /// output, keeping the rest of the file.
     #[arg(long, conflicts_with = "only_throughput")]
     only_lod2: bool,
+    /// Measure only the selection section (the cut, the program and auto
+    /// on the real meshes by importance, the districts and the LoD2 round
+    /// trip at importance 0.002) and replace it in the output, keeping the
+    /// rest of the file.
+    #[arg(long, conflicts_with_all = ["only_throughput", "only_lod2"])]
+    only_selection: bool,
     /// Parameters of the LoD2 round trip's `simplify` runs (TOML or JSON, as
     /// `simplify --params`; default: the defaults), for measuring settings.
     #[arg(long, value_name = "FILE")]
@@ -156,13 +162,15 @@ impl<E: std::fmt::Display> From<E> for Failure {
 }
 
 fn measure(args: &BenchArgs) -> Result<(), Failure> {
-    if args.only_throughput || args.only_lod2 {
+    if args.only_throughput || args.only_lod2 || args.only_selection {
         let old = std::fs::read_to_string(&args.output).map_err(|e| Failure {
             code: EXIT_BAD_INPUT,
             message: format!("{}: {e}", args.output.display()),
         })?;
         let text = if args.only_lod2 {
             throughput::replace_titled(&old, lod2::TITLE, &measure_lod2(args)?)
+        } else if args.only_selection {
+            throughput::replace_titled(&old, selection::TITLE, &measure_selection(args)?)
         } else {
             throughput::replace_section(&old, &measure_throughput(args)?)
         };
@@ -215,6 +223,7 @@ fn measure(args: &BenchArgs) -> Result<(), Failure> {
     if args.lod2.is_dir() {
         text = throughput::replace_titled(&text, lod2::TITLE, &measure_lod2(args)?);
     }
+    text = throughput::replace_titled(&text, selection::TITLE, &measure_selection(args)?);
     mesh::write_file_atomically(&args.output, text.as_bytes())?;
     say!("{}", args.output.display());
     Ok(())
@@ -274,6 +283,157 @@ fn measure_lod2(args: &BenchArgs) -> Result<String, Failure> {
     }
     let source = args.lod2.display().to_string();
     Ok(lod2::section(&rows, &measured_on(), &source, &how))
+}
+
+/// The importance of the selection section's districts and LoD2 buildings.
+const SELECTION_IMPORTANCE: f64 = 0.002;
+/// The selection-heavy LoD2 buildings (file, id) whose batch runs the
+/// selection section times on one and two threads, two copies each.
+const SELECTION_HEAVY: [(&str, &str); 2] = [
+    ("cjio-multi_lod.city.json", "408703"),
+    ("cjio-multi_lod.city.json", "3194274"),
+];
+
+/// The selection section: the real meshes at each importance of
+/// `args.importances`, the districts of `args.districts` and every LoD2
+/// building at σ 0.05 at importance 0.002, each by the three methods;
+/// then `structura batch` on one and two threads over the
+/// selection-heavy buildings.
+fn measure_selection(args: &BenchArgs) -> Result<String, Failure> {
+    let mut rows = Vec::new();
+    let levels = list::<f64>(&args.importances)?;
+    for input in real_meshes(&args.data)? {
+        let mesh = mesh::load(&input.path)?.cleaned.mesh;
+        for &importance in &levels {
+            eprintln!("bench: selection, {} at {importance}", input.name);
+            let params = Params {
+                importance,
+                ..Params::default()
+            };
+            rows.push(selection::measure(&input.name, "real", &mesh, &params));
+        }
+    }
+    let params = Params {
+        importance: SELECTION_IMPORTANCE,
+        ..Params::default()
+    };
+    for count in list::<usize>(&args.districts)? {
+        eprintln!("bench: selection, district of {count}");
+        let house = generate(&SynthParams {
+            kind: Kind::District,
+            count,
+            seed: 1,
+            noise: DISTRICT_NOISE,
+            open_bottom: true,
+            ..SynthParams::default()
+        })?;
+        let name = format!("district-{count}");
+        rows.push(selection::measure(&name, "district", &house.mesh, &params));
+    }
+    for (file, id, house) in lod2_meshes(args)? {
+        eprintln!("bench: selection, {file} {id}");
+        let name = format!("{file} {id}");
+        rows.push(selection::measure(&name, "lod2", &house.mesh, &params));
+    }
+    let batch = match args.lod2.is_dir() {
+        true => Some(selection_batch(args)?),
+        false => None,
+    };
+    let how = format!(
+        "districts (seed 1, σ {DISTRICT_NOISE}, open bottoms) and LoD2 buildings (σ 0.05, seed 1) at importance {SELECTION_IMPORTANCE}"
+    );
+    Ok(selection::section(
+        &rows,
+        batch.as_deref(),
+        &measured_on(),
+        &how,
+    ))
+}
+
+/// Every building of the LoD2 files that converts, meshed at σ 0.05 (seed 1).
+fn lod2_meshes(args: &BenchArgs) -> Result<Vec<(String, String, synth::Synthetic)>, Failure> {
+    let mut out = Vec::new();
+    if !args.lod2.is_dir() {
+        return Ok(out);
+    }
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&args.lod2)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json" || x == "jsonl"))
+        .collect();
+    files.sort();
+    for file in &files {
+        let name = stem(file);
+        for b in synth::read_cityjson(file, SynthParams::default().planarity_tolerance)? {
+            let Ok(model) = &b.model else { continue };
+            let house = lod2::noisy(file, &b.id, model, 0.05)?;
+            out.push((name.clone(), b.id.clone(), house));
+        }
+    }
+    Ok(out)
+}
+
+/// `structura batch` on one and two threads, alternately, over two copies
+/// each of [`SELECTION_HEAVY`] at importance 0.002: the medians and their ratio.
+fn selection_batch(args: &BenchArgs) -> Result<String, Failure> {
+    let dir = args.work.join("selection-batch");
+    let input = dir.join("buildings");
+    if input.exists() {
+        std::fs::remove_dir_all(&input)?;
+    }
+    std::fs::create_dir_all(&input)?;
+    for (file, id) in SELECTION_HEAVY {
+        let path = args.lod2.join(file);
+        let buildings = synth::read_cityjson(&path, SynthParams::default().planarity_tolerance)?;
+        let Some(Ok(model)) = buildings.iter().find(|b| b.id == id).map(|b| &b.model) else {
+            return Err(format!("{}: no usable building {id}", path.display()).into());
+        };
+        let house = lod2::noisy(&path, id, model, 0.05)?;
+        for copy in 1..=2 {
+            let out = input.join(format!("{id}-{copy}.off"));
+            mesh::write_mesh(&out, &PolygonMesh::from_triangles(&house.mesh))?;
+        }
+    }
+    let exe = std::env::current_exe()?;
+    let mut seconds = [Vec::new(), Vec::new()];
+    for k in 0..args.runs {
+        for (j, jobs) in [1, 2].into_iter().enumerate() {
+            eprintln!(
+                "bench: selection batch, --jobs {jobs} run {}/{}",
+                k + 1,
+                args.runs
+            );
+            let out = dir.join(format!("out-{jobs}.city.json"));
+            let start = std::time::Instant::now();
+            let status = Command::new(&exe)
+                .arg("batch")
+                .arg(&input)
+                .arg("-o")
+                .arg(&out)
+                .args(["--jobs", &jobs.to_string(), "-q", "--importance"])
+                .arg(SELECTION_IMPORTANCE.to_string())
+                .status()?;
+            // Exit 6: some buildings failed (their models not certified
+            // as written, say); the time is still the batch's.
+            if !matches!(status.code(), Some(0 | 6)) {
+                return Err(format!("selection batch --jobs {jobs} failed ({status})").into());
+            }
+            seconds[j].push(start.elapsed().as_secs_f64());
+        }
+    }
+    let [one, two] = seconds.map(|s| structura::bench::median(&s).unwrap_or(f64::NAN));
+    let ids: Vec<String> = SELECTION_HEAVY
+        .iter()
+        .map(|(_, id)| id.to_string())
+        .collect();
+    Ok(format!(
+        "`structura batch DIR -o OUT --importance {SELECTION_IMPORTANCE}` over two copies each of \
+         multi_lod {} (σ 0.05, seed 1), median of {} runs: `--jobs 1` {one:.2} s, `--jobs 2` \
+         {two:.2} s, **{:.2}×** (target 1.7×: **{}**).\n",
+        ids.join(" and "),
+        args.runs,
+        one / two,
+        if one / two >= 1.7 { "met" } else { "not met" }
+    ))
 }
 
 /// The throughput buildings' kinds: the first ten of [`Kind::ALL`] (the

@@ -485,7 +485,7 @@ pub struct Solved {
 }
 
 /// Which method's answer a part (or a selection) keeps.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Answer {
     /// The cell labelling's.
