@@ -307,7 +307,7 @@ mod tests {
             measured(0.1, 0.2, 1.01, false),
             measured(3.0, 0.2, 1.0, true),
         );
-        let text = targets(&[fast_close.clone()]);
+        let text = targets(std::slice::from_ref(&fast_close));
         assert_eq!(text.matches("**met**").count(), 2, "{text}");
         // Slower than the rest of the run at a fine level.
         let slow = row(
