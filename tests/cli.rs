@@ -574,6 +574,69 @@ fn simplify_failures_write_nothing_and_say_why() {
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
 
+/// A program too hard for its time: easy3d-building at importance 0.002
+/// takes CBC seconds to prove (2.6 s measured), given half a second more
+/// than half the time the run takes before selection. The run writes the
+/// labelling's model, certified, says so on stderr and in the report, and
+/// exits 0.
+#[test]
+fn a_program_stopped_by_the_time_limit_writes_the_labellings_model_flagged() {
+    let Some(input) = easy3d_building() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let (out, report) = (dir.path().join("m.obj"), dir.path().join("r.json"));
+    let run = |method: &str, limit: &str| {
+        structura(&[
+            "simplify",
+            input.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--report",
+            report.to_str().unwrap(),
+            "--importance",
+            "0.002",
+            "--selection",
+            method,
+            "--time-limit",
+            limit,
+        ])
+    };
+    assert!(run("cut", "60").status.success());
+    let cut = read_json(&report);
+    let t = &cut["times_seconds"];
+    let before: f64 = ["analysis", "scaffold", "arrangement", "coverage"]
+        .iter()
+        .map(|s| t[s].as_f64().unwrap())
+        .sum();
+    // Selection gets 90 % of the limit less what comes before it.
+    let limit = (1.5 * before + 0.5) / 0.9;
+    let stopped = run("program", &format!("{limit:.3}"));
+    let stderr = String::from_utf8_lossy(&stopped.stderr);
+    assert_eq!(stopped.status.code(), Some(0), "{stderr}");
+    assert!(
+        stderr.contains("the time limit stopped the binary program on 1 of 1 part(s)"),
+        "{stderr}"
+    );
+    let r = read_json(&report);
+    assert_eq!(r["selection"]["method"], "program");
+    assert_eq!(r["selection"]["answer"], "cut");
+    let part = &r["selection_parts"][0];
+    assert_eq!(part["stopped"], true);
+    assert_eq!(part["answer"], "cut");
+    assert_eq!(r["selection"]["energy"], cut["selection"]["energy"]);
+    assert!(info_json(&out)["watertight"].as_bool().unwrap());
+    // Given the whole budget, the program proves a lower energy.
+    assert!(run("program", "60").status.success());
+    let proven = read_json(&report);
+    assert_eq!(proven["selection"]["answer"], "program");
+    assert_eq!(proven["selection"]["optimal"], true);
+    assert!(
+        proven["selection"]["energy"].as_f64().unwrap()
+            < cut["selection"]["energy"].as_f64().unwrap()
+    );
+}
+
 #[test]
 fn cityjson_output_reads_back_into_the_same_solid() {
     use structura::synth::{Semantic, read_cityjson};

@@ -626,11 +626,12 @@ fn a_program_out_of_time_gives_the_labellings_model_flagged() {
     for method in [SelectionMethod::Program, SelectionMethod::Auto] {
         let mut params = structura::params::Params::default();
         params.selection.method = method;
+        // Auto runs the program on every part.
+        params.selection.program_variables = usize::MAX;
         let r = structura::simplify::simplify_with(&house.mesh, &params, &NeverInTime, &mut |_| {})
             .unwrap();
         assert!(r.certificate.is_valid(), "{method}");
         assert_eq!(r.selection.answer, Answer::Cut, "{method}");
-        // Auto runs the program on parts this small, so both stopped.
         assert!(
             r.selection.parts.iter().all(|p| p.stopped && !p.optimal),
             "{method}"
@@ -669,6 +670,8 @@ fn auto_keeps_the_programs_answer_where_it_is_lower_and_the_cut_on_large_parts()
         importance: 0.002,
         ..Default::default()
     };
+    // Parts of 871 and 2,345 variables: the program runs on the first.
+    params.selection.program_variables = 1000;
     let auto = structura::simplify::simplify(&house.mesh, &params).unwrap();
     params.selection.method = SelectionMethod::Program;
     let program = structura::simplify::simplify(&house.mesh, &params).unwrap();

@@ -175,10 +175,11 @@ pub fn section(rows: &[Row], batch: Option<&str>, measured: &str, how: &str) -> 
         let auto_cells = match auto {
             None => "no model | – | – | – | –".into(),
             Some(a) => format!(
-                "{} | {} | {} | {:.4} | {}",
+                "{} | {} | {}{} | {:.4} | {}",
                 seconds(a.selection),
                 seconds(a.rest),
                 a.answer,
+                if a.optimal { " (opt.)" } else { "" },
                 a.mean,
                 a.triangles
             ),

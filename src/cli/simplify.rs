@@ -104,7 +104,7 @@ pub struct PipelineArgs {
     #[arg(long, value_enum, value_name = "METHOD")]
     selection: Option<SelectionArg>,
     /// With --selection auto, the largest independent part, in variables,
-    /// the binary program runs on (default 1500).
+    /// the binary program runs on (default 500).
     #[arg(long, value_name = "N")]
     program_variables: Option<usize>,
     /// λ_f, weight of data fitting in face selection, in [0, 1] (default 0.43).

@@ -63,12 +63,13 @@ pub struct SelectionParams {
     /// Which method selects the faces (default [`SelectionMethod::Auto`]).
     pub method: SelectionMethod,
     /// With [`SelectionMethod::Auto`], the largest independent part (in
-    /// variables) the program is run on (default 1500); larger parts keep
+    /// variables) the program is run on (default 500); larger parts keep
     /// the cell labelling's selection. CBC's time grows steeply with a
-    /// part's size (tens of milliseconds below 1,000 variables, seconds
-    /// above 3,000 on the shared meshes, docs/benchmarks.md), so the rule
-    /// keeps selection fast; being a count, not a clock, it gives the same
-    /// model on any machine and any number of threads.
+    /// part's size (up to a few tens of milliseconds below 800 variables,
+    /// seconds above 3,000 on the shared meshes, docs/benchmarks.md), so
+    /// the rule keeps selection no longer than the rest of a run; being a
+    /// count, not a clock, it gives the same model on any machine and any
+    /// number of threads.
     pub program_variables: usize,
 }
 
@@ -80,7 +81,7 @@ impl Default for SelectionParams {
             lambda_complexity: 0.30,
             time_limit_seconds: 60.0,
             method: SelectionMethod::Auto,
-            program_variables: 1500,
+            program_variables: 500,
         }
     }
 }
