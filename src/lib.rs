@@ -18,7 +18,7 @@
 //! | scaffold | [`scaffold`] | supporting planes made exact + adjacency → exact scaffold (plane-triple vertices, merged lines, edges) |
 //! | arrangement | [`arrangement`] | scaffold → per-plane candidate faces (with holes) and edge fans |
 //! | coverage | [`coverage`] | candidates + the regions' triangles → covered area and support per candidate |
-//! | selection | [`selection`] | candidates + coverage → binary program solved by CBC → chosen faces |
+//! | selection | [`selection`] | candidates + coverage → cell labelling by a minimum cut (closed, 2-manifold) and the binary program solved by CBC where it pays → chosen faces |
 //! | assembly | [`assembly`] | chosen faces → merged, outward polygons, exact triangulation, certificate, CityJSON |
 //! | pipeline | [`simplify`] | mesh → every stage above ([`simplify::simplify`]) |
 //! | (test data) | [`synth`] | procedural kind or CityJSON building → dense, perturbed mesh + ground truth ([`synth::Synthetic`]) |

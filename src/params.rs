@@ -191,6 +191,10 @@ pub enum ParamsError {
         /// The allowed range.
         expected: &'static str,
     },
+    /// Two parameters that do not go together. Remedy: change one of them,
+    /// as the message says.
+    #[error("{0}")]
+    Conflict(&'static str),
     /// The parameter file cannot be read. Remedy: check the path and permissions.
     #[error("{}: cannot read the parameter file: {source}", path.display())]
     Io {
@@ -354,14 +358,22 @@ impl Params {
                 "> 0 and finite",
             ),
         ];
-        match checks.into_iter().find(|c| !c.2) {
-            Some((name, value, _, expected)) => Err(ParamsError::OutOfRange {
+        if let Some((name, value, _, expected)) = checks.into_iter().find(|c| !c.2) {
+            return Err(ParamsError::OutOfRange {
                 name,
                 value,
                 expected,
-            }),
-            None => Ok(()),
+            });
         }
+        if self.selection.method == crate::selection::SelectionMethod::Cut
+            && self.scaffold.extent != crate::scaffold::Extent::Local
+        {
+            return Err(ParamsError::Conflict(
+                "selection.method = cut needs scaffold.extent = local (--extent local): the box \
+                 and vertices extents have no cells to label",
+            ));
+        }
+        Ok(())
     }
 
     /// Reads parameters from a `.toml` or `.json` file and validates them.
@@ -408,6 +420,18 @@ mod tests {
         );
         // Not in the thesis: a quarter of the default distance threshold.
         assert_eq!(p.coplanar, Distance::MeanEdgeLength(0.25));
+    }
+
+    #[test]
+    fn the_cut_selection_without_cells_is_refused() {
+        let mut p = Params::default();
+        p.selection.method = crate::selection::SelectionMethod::Cut;
+        p.validate().unwrap();
+        p.scaffold.extent = crate::scaffold::Extent::Box;
+        let e = p.validate().unwrap_err();
+        assert!(matches!(e, ParamsError::Conflict(_)) && e.to_string().contains("--extent local"));
+        p.selection.method = crate::selection::SelectionMethod::Auto;
+        p.validate().unwrap();
     }
 
     #[test]

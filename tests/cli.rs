@@ -569,6 +569,18 @@ fn simplify_failures_write_nothing_and_say_why() {
         String::from_utf8_lossy(&run.stderr)
             .contains("--ground takes auto, lowest, none or z=VALUE")
     );
+    let run = structura(&[
+        "simplify",
+        &fixture("noisy-gable.off"),
+        "-o",
+        out.to_str().unwrap(),
+        "--selection",
+        "cut",
+        "--extent",
+        "box",
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("needs scaffold.extent = local"));
     let run = structura(&["simplify", "/no/such.off", "-o", out.to_str().unwrap()]);
     assert_eq!(run.status.code(), Some(3));
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);

@@ -11,8 +11,6 @@ use crate::params::Params;
 
 /// The district series' targets: whole run and peak memory at its largest count.
 const DISTRICT_TARGET: (f64, f64) = (20.0, 1e9);
-/// At most this multiple of the default-importance run at importance 0.002.
-const DETAIL_TARGET: (f64, f64) = (0.002, 3.0);
 
 fn model(e: &Entry) -> Option<&ModelSummary> {
     match &e.runs[0].outcome {
@@ -211,36 +209,11 @@ fn growth(planes: &[Entry]) -> String {
     out + "\n"
 }
 
-/// The targets of issue 16 that these figures decide.
+/// The district target of issue 16 that these figures decide. (Its
+/// target for importance 0.002 against the default run was replaced by
+/// the selection section's, on the owner's decision in issue 32.)
 pub(super) fn targets(planes: &[Entry]) -> String {
     let mut out = String::new();
-    let (level, limit) = DETAIL_TARGET;
-    for e in planes
-        .iter()
-        .filter(|e| (importance(e) - level).abs() < 1e-12)
-    {
-        let (Some(s), Some(d)) = (e.summary(), default_run(planes, e).and_then(Entry::summary))
-        else {
-            continue;
-        };
-        let ratio = s.total_seconds / d.total_seconds;
-        let optimal = model(e).is_some_and(|m| m.optimal);
-        let met = optimal && ratio <= limit;
-        let _ = writeln!(
-            out,
-            "- {} at importance {level}: certified{}, whole run {ratio:.1}× the default run ({} against {}), \
-             target {limit}×: **{}**.",
-            mesh(e),
-            if optimal {
-                ", proven optimal"
-            } else {
-                ", not proven optimal"
-            },
-            seconds(s.total_seconds),
-            seconds(d.total_seconds),
-            if met { "met" } else { "not met" }
-        );
-    }
     let series = districts(planes);
     if let Some((e, p, s)) = series.last() {
         let (seconds_limit, bytes_limit) = DISTRICT_TARGET;

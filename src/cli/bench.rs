@@ -250,7 +250,8 @@ fn measure_lod2(args: &BenchArgs) -> Result<String, Failure> {
                 .and_then(|p| p.validate().map(|()| p))
                 .map_err(|e| Failure {
                     code: match e {
-                        structura::params::ParamsError::OutOfRange { .. } => EXIT_USAGE,
+                        structura::params::ParamsError::OutOfRange { .. }
+                        | structura::params::ParamsError::Conflict(_) => EXIT_USAGE,
                         _ => EXIT_BAD_INPUT,
                     },
                     message: e.to_string(),

@@ -80,20 +80,19 @@ pub struct Labelling {
 /// The labelling of `candidates`' cells for these costs (see the module
 /// documentation), `two_sided` being the planes whose support says
 /// nothing of the side the solid is on; None when the candidates come
-/// from no partition (no cells).
+/// from no partition (no cells), or a cost is not finite.
 pub fn label_cells(
     candidates: &Candidates,
     costs: &Costs,
     two_sided: &[PlaneId],
 ) -> Option<Labelling> {
     let surface = Surface::new(candidates, costs)?;
-    let mut best = surface.labelling(false, two_sided);
+    let mut best = surface.labelling(false, two_sided)?;
     let reversed_matters = candidates
         .faces
         .iter()
         .any(|f| two_sided.contains(&f.plane));
-    if reversed_matters {
-        let other = surface.labelling(true, two_sided);
+    if reversed_matters && let Some(other) = surface.labelling(true, two_sided) {
         if other.energy < best.energy {
             best = other;
         }
@@ -102,9 +101,10 @@ pub fn label_cells(
 }
 
 /// The cut's energy over `candidates`' cells (step 1 of the module
-/// documentation, no plane reversed), or None without cells.
+/// documentation, no plane reversed), or None without cells (or with a
+/// cost that is not finite).
 pub fn cell_energy(candidates: &Candidates, costs: &Costs) -> Option<CutEnergy> {
-    Surface::new(candidates, costs).map(|s| s.cut_energy(false, &[]))
+    Surface::new(candidates, costs)?.cut_energy(false, &[])
 }
 
 /// The most rounds of the descent over all cells.
@@ -181,9 +181,9 @@ impl<'a> Surface<'a> {
     }
 
     /// The three steps from the cut, with the `two_sided` planes
-    /// `reversed` or not.
-    fn labelling(&self, reversed: bool, two_sided: &[PlaneId]) -> Labelling {
-        let energy = self.cut_energy(reversed, two_sided);
+    /// `reversed` or not; None when a cost is not finite.
+    fn labelling(&self, reversed: bool, two_sided: &[PlaneId]) -> Option<Labelling> {
+        let energy = self.cut_energy(reversed, two_sided)?;
         let mut surface = self.clone();
         surface.inside = energy.minimum();
         let cut_energy = energy.value(&surface.inside);
@@ -200,7 +200,7 @@ impl<'a> Surface<'a> {
             .map(|f| self.cost[f])
             .sum::<f64>()
             + self.sharp * sharp_edges as f64;
-        Labelling {
+        Some(Labelling {
             figures: LabellingFigures {
                 cells: surface.inside.len(),
                 inside_cells: surface.inside.iter().filter(|&&x| x).count(),
@@ -212,13 +212,15 @@ impl<'a> Surface<'a> {
             inside: surface.inside,
             chosen,
             energy,
-        }
+        })
     }
 
     /// The cut's energy (step 1): each facet's cost facing out, its
     /// coverage less its fitting facing in; the `two_sided` planes'
-    /// facets the other way round when `reversed`.
-    fn cut_energy(&self, reversed: bool, two_sided: &[PlaneId]) -> CutEnergy {
+    /// facets the other way round when `reversed`. None when a cost is not
+    /// finite or a coverage negative (a bug upstream: the program refuses
+    /// it too).
+    fn cut_energy(&self, reversed: bool, two_sided: &[PlaneId]) -> Option<CutEnergy> {
         let faces = &self.candidates.faces;
         let terms = (0..faces.len())
             .map(|f| {
@@ -234,8 +236,7 @@ impl<'a> Surface<'a> {
                 }
             })
             .collect();
-        CutEnergy::new(self.inside.len(), self.fixed.clone(), terms)
-            .expect("coverage is at least 0, and the cells are the partition's")
+        CutEnergy::new(self.inside.len(), self.fixed.clone(), terms).ok()
     }
 
     fn at(&self, c: u32) -> bool {
