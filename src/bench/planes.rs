@@ -28,6 +28,16 @@ fn mesh(e: &Entry) -> &str {
     e.name.split(" @ ").next().unwrap_or(&e.name)
 }
 
+/// Whose selection a model is, and whether it is proven optimal (or its gap).
+fn selection_verdict(m: &ModelSummary) -> String {
+    let by = m.answer.map_or("–".into(), |a| a.to_string());
+    match (m.optimal, m.gap > 0.0) {
+        (true, _) => format!("{by}, optimal"),
+        (false, true) => format!("{by}, gap {:.2e}", m.gap),
+        (false, false) => by,
+    }
+}
+
 /// The run of the same mesh at the default importance, when measured.
 fn default_run<'a>(planes: &'a [Entry], e: &Entry) -> Option<&'a Entry> {
     let default = Params::default().importance;
@@ -42,7 +52,7 @@ pub(super) fn tables(planes: &[Entry]) -> String {
         "## Plane-count scaling\n\nThe real meshes at several importance levels (the least area of a \
          plane's regions, as a share of the building's surface) and districts of N generated houses. \
          × default: the whole run against the same mesh's at the default importance, measured beside it.\n\n\
-         | mesh | importance | planes | candidates | variables | parts | analysis | scaffold | coverage | selection | assembly | total | × default | peak MB | optimal (gap) | triangles |\n\
+         | mesh | importance | planes | candidates | variables | parts | analysis | scaffold | coverage | selection | assembly | total | × default | peak MB | selection | triangles |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for e in planes {
@@ -67,13 +77,7 @@ pub(super) fn tables(planes: &[Entry]) -> String {
             .map_or("–".into(), |d| {
                 format!("{:.1}×", s.total_seconds / d.total_seconds)
             });
-        let verdict = model(e).map_or_else(
-            || "no model".into(),
-            |m| match m.optimal {
-                true => "yes".into(),
-                false => format!("no ({:.2e})", m.gap),
-            },
-        );
+        let verdict = model(e).map_or_else(|| "no model".into(), selection_verdict);
         let _ = writeln!(
             out,
             " **{}** | {ratio} | {} | {verdict} | {} |",
@@ -129,11 +133,11 @@ fn default_choice(planes: &[Entry]) -> String {
         );
     }
     out + "\nA lower level adds roof parts and annexes (on the generator's l-hip and t-hip, hip ends of \
-           about 0.7 % of the area), but its cost is CBC's and hard to bound: on easy3d-building one \
-           program of 476 candidates takes a second, and a coarse, very noisy mesh (592 faces, σ a \
-           third of the edge length) gets 66 planes and no proven optimum within the 60 s limit at \
-           0.005, against 10 planes and 0.06 s at 0.01 (docs/benchmarks.md, \"Default importance\"). \
-           Ask for detail with `--importance 0.005` or `0.002`.\n\n"
+           about 0.7 % of the area). Selection no longer holds it back (the cell labelling answers in \
+           milliseconds where CBC took seconds: section \"Selection\"), but finer is not always closer \
+           to the input, as the figures above show, and noise becomes planes on small meshes \
+           (docs/benchmarks.md, \"Default importance\"). Ask for detail with `--importance 0.005` or \
+           `0.002`.\n\n"
 }
 
 /// Triangles against distance, beside QEM at the same count: the detail curves.

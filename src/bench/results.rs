@@ -354,7 +354,7 @@ fn targets(entries: &[Entry], scaling: &[Entry]) -> String {
             let _ = writeln!(
                 out,
                 "- Whole pipeline on {name} under {limit} s: **{verdict}** (median {}; \
-                 of which selection with CBC {}, everything else {}).",
+                 of which selection {}, everything else {}).",
                 seconds(s.total_seconds),
                 seconds(selection),
                 seconds(s.total_seconds - selection)

@@ -112,6 +112,9 @@ pub struct ModelSummary {
     /// The parts' gaps added up (0 when all are optimal; unsolved parts not counted).
     #[serde(default)]
     pub gap: f64,
+    /// Whose selection the model is (absent from records made before it was recorded).
+    #[serde(default)]
+    pub answer: Option<crate::selection::Answer>,
     /// Chosen faces.
     pub selected: usize,
     /// Connected components of the model.
@@ -224,6 +227,7 @@ fn summarise(result: &Simplified, model: &Path) -> Result<Outcome, crate::Error>
         parts: result.selection.parts.len(),
         optimal: result.selection.optimal,
         gap: result.selection.parts.iter().filter_map(|p| p.gap).sum(),
+        answer: Some(result.selection.answer),
         selected: result.selection.faces.len(),
         components: c.report.components,
         genus: c.report.genus,
