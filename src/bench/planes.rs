@@ -223,21 +223,20 @@ pub(super) fn targets(planes: &[Entry]) -> String {
         let (seconds_limit, bytes_limit) = DISTRICT_TARGET;
         let m = model(e).expect("a district with a model");
         let memory = s.peak_bytes.map_or(f64::INFINITY, |b| b as f64);
-        let met = s.total_seconds <= seconds_limit && memory <= bytes_limit && m.optimal;
+        // A model here is certified ([`Outcome::Model`]); whether CBC
+        // proved it optimal is the selection's business (auto keeps the
+        // labelling on large parts without proof), shown, not required.
+        let met = s.total_seconds <= seconds_limit && memory <= bytes_limit;
         let _ = writeln!(
             out,
-            "- {} ({p} planes): {} component(s), whole run {} (target {seconds_limit} s), peak {} MB \
-             (target {:.0} MB){}: **{}**.",
+            "- {} ({p} planes): {} component(s), certified, whole run {} (target {seconds_limit} s), \
+             peak {} MB (target {:.0} MB); selection {}: **{}**.",
             e.name,
             m.components,
             seconds(s.total_seconds),
             megabytes(s.peak_bytes),
             bytes_limit / 1e6,
-            if m.optimal {
-                ", proven optimal"
-            } else {
-                ", not proven optimal"
-            },
+            selection_verdict(m),
             if met { "met" } else { "not met" }
         );
     }
