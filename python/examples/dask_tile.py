@@ -92,6 +92,7 @@ def figures(model: structura.Model) -> dict:
             "components": max(model.components, default=-1) + 1,
             "volume": model.certificate["report"]["volume"],
             "selection_proven_optimal": counts["selection_proven_optimal"],
+            "selection_answer": model.report["selection"]["answer"],
         },
         "certificate": certificate,
     }
