@@ -38,16 +38,16 @@ demo: deps
 
 # --all-features runs the kernel's tests on both exact backends (rug and
 # num-rational) and compares them; the third line checks the pure-Rust
-# build, and the fourth its whole pipeline (selection and output included)
+# build: its kernel and its whole pipeline (selection and output included)
 # against the reference results, which the first line checks with rug;
 # the next two fail on any rustdoc warning (broken links) in the default
 # and the pure-Rust builds; the last builds the Python module and runs its
-# tests, the Dask one included (python-test, below).
+# tests, the Dask one included (python-test, below). Where the time goes:
+# docs/benchmarks.md, "The time of make test".
 test: deps
 	$(CARGO) test --all-targets --all-features
 	$(CARGO) test --doc --all-features
-	$(CARGO) test --lib --no-default-features --features num-rational exact::
-	$(CARGO) test --no-default-features --features num-rational --test reference
+	$(CARGO) test --no-default-features --features num-rational --test exact_kernel --test reference
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps --no-default-features --features num-rational
 	$(MAKE) --no-print-directory python-test
@@ -56,18 +56,20 @@ test: deps
 test-long: deps
 	PROPTEST_CASES=256 $(CARGO) test --release --features testing --test simplify_properties -- --nocapture
 
-# The Python bindings (python/): builds the wheel with maturin, installs it
-# into a venv of the pinned test tools, and runs pytest. STRUCTURA_BIN is
-# the CLI the tests compare with (simplify, batch), built from the same tree.
-# The wheel links the system's Cbc (--auditwheel skip): bundling it is for
-# wheels that leave the machine (python/README.md).
+# The Python bindings (python/): builds the module with maturin (the
+# pytest profile of Cargo.toml), installs it into a venv of the pinned test
+# tools, and runs pytest. STRUCTURA_BIN is the CLI the tests compare with
+# (simplify, batch), built from the same tree as `cargo test` builds it (a
+# no-op after the first line of `make test`). The wheel links the system's
+# Cbc (--auditwheel skip): bundling it is for wheels that leave the machine
+# (python/README.md).
 python-test: deps $(PY_VENV)/.installed
-	$(CARGO) build --release --quiet
+	$(CARGO) test --all-features --no-run --quiet --test cli
 	rm -rf $(PY_WHEEL)
-	PATH="$(CURDIR)/$(PY_VENV)/bin:$$PATH" maturin build --release --quiet --auditwheel skip \
+	PATH="$(CURDIR)/$(PY_VENV)/bin:$$PATH" maturin build --profile pytest --quiet --auditwheel skip \
 	  -m python/Cargo.toml -o $(PY_WHEEL)
 	$(PY_VENV)/bin/pip install --quiet --force-reinstall --no-deps $(PY_WHEEL)/*.whl
-	STRUCTURA_BIN="$(CURDIR)/target/release/structura" timeout 900 $(PY_VENV)/bin/python -m pytest -q python/tests
+	STRUCTURA_BIN="$(CURDIR)/target/debug/structura" timeout 900 $(PY_VENV)/bin/python -m pytest -q python/tests
 
 # The venv, remade when the pins change. Debian's python3 makes venvs only
 # with python3-venv, installed when making one fails.

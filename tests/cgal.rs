@@ -17,7 +17,7 @@ use common::Rng;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex, OnceLock};
 
 use std::collections::HashMap;
 
@@ -29,13 +29,26 @@ use structura::scaffold::{
 
 /// Builds `tests/cgal/NAME.cpp` once per test process (atomically, as
 /// several processes may race), or reuses a build newer than its source
-/// and the header the arrangement programs share.
+/// and the header the arrangement programs share. Different programs build
+/// at once (g++ takes most of this test's time); tests that need the same
+/// one wait for it.
 fn program(name: &str) -> PathBuf {
-    static BUILT: Mutex<Vec<(String, PathBuf)>> = Mutex::new(Vec::new());
-    let mut built = BUILT.lock().unwrap();
-    if let Some((_, path)) = built.iter().find(|(n, _)| n == name) {
-        return path.clone();
-    }
+    static BUILT: Mutex<Vec<(String, Arc<OnceLock<PathBuf>>)>> = Mutex::new(Vec::new());
+    let cell = {
+        let mut built = BUILT.lock().unwrap();
+        match built.iter().find(|(n, _)| n == name) {
+            Some((_, cell)) => Arc::clone(cell),
+            None => {
+                let cell = Arc::new(OnceLock::new());
+                built.push((name.to_string(), Arc::clone(&cell)));
+                cell
+            }
+        }
+    };
+    cell.get_or_init(|| build(name)).clone()
+}
+
+fn build(name: &str) -> PathBuf {
     let source = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/cgal/{name}.cpp"));
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cgal");
     std::fs::create_dir_all(&dir).unwrap();
@@ -61,7 +74,6 @@ fn program(name: &str) -> PathBuf {
         );
         std::fs::rename(&partial, &binary).unwrap();
     }
-    built.push((name.to_string(), binary.clone()));
     binary
 }
 
