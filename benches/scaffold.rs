@@ -14,13 +14,13 @@ mod common;
 
 use common::{Planes, scaffold_input, triangles_by_plane};
 use divan::Bencher;
-use structura::arrangement::arrange;
-use structura::coverage::coverage;
+use structura::candidates::arrangement::arrange;
+use structura::candidates::coverage::coverage;
+use structura::candidates::partition::partition;
+use structura::candidates::scaffold::{Extent, ScaffoldInput, ScaffoldParams, build_scaffold};
 use structura::exact::Rational;
 use structura::exact::filter::{counted, set_filters};
 use structura::mesh::Point3;
-use structura::partition::partition;
-use structura::scaffold::{Extent, ScaffoldInput, ScaffoldParams, build_scaffold};
 use structura::synth::{Kind, SynthParams, Synthetic, generate};
 
 fn main() {
@@ -84,13 +84,13 @@ fn easy3d(file: &str, importance: f64) -> Case {
         };
     };
     let mesh = &loaded.cleaned.mesh;
-    let params = structura::params::Params {
+    let params = structura::pipeline::params::Params {
         importance,
-        ..structura::params::Params::default()
+        ..structura::pipeline::params::Params::default()
     };
-    let analysis = structura::structure::analyse(mesh, &params).unwrap();
+    let analysis = structura::analysis::structure::analyse(mesh, &params).unwrap();
     let (input, source, _) =
-        structura::simplify::concurrent_input(mesh, &analysis, &params).unwrap();
+        structura::pipeline::simplify::concurrent_input(mesh, &analysis, &params).unwrap();
     let triangles = (0..input.planes.len())
         .map(|p| {
             let mut triangles = Vec::new();

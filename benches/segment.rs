@@ -11,11 +11,11 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use divan::Bencher;
+use structura::analysis::planarity::{self, Planarity};
+use structura::analysis::segment::{self, Segmentation};
+use structura::analysis::structure;
 use structura::mesh::{Topology, TriangleMesh};
-use structura::params::Params;
-use structura::planarity::{self, Planarity};
-use structura::segment::{self, Segmentation};
-use structura::structure;
+use structura::pipeline::params::Params;
 use structura::synth::{Kind, SynthParams, generate};
 
 fn main() {

@@ -16,10 +16,10 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::process::ExitCode;
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use structura::analysis::segment::RegionId;
+use structura::analysis::structure::analyse;
 use structura::mesh::{FaceId, Point3};
-use structura::params::Params;
-use structura::segment::RegionId;
-use structura::structure::analyse;
+use structura::pipeline::params::Params;
 use structura::synth::{Kind, SynthParams, Synthetic, generate};
 
 fn main() -> ExitCode {

@@ -9,8 +9,8 @@
 
 use std::path::Path;
 
-use structura::params::Params;
-use structura::simplify::simplify;
+use structura::pipeline::params::Params;
+use structura::pipeline::simplify::simplify;
 use structura::synth::{Kind, SynthParams, generate};
 
 fn main() {

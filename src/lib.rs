@@ -6,22 +6,25 @@
 //! Simplification* (TU Delft, 2019).
 //!
 //! The pipeline is a one-way flow of plain data between stages; see
-//! `docs/ARCHITECTURE.md` for the module map. What exists today:
+//! `docs/ARCHITECTURE.md` for the module map. The modules below are
+//! declared in pipeline order, and each imports only from those before it
+//! (`tests/layout.rs` checks it):
 //!
-//! | stage | module | input → output |
+//! | phase | module | input → output |
 //! |---|---|---|
-//! | mesh | [`mesh`] | file → indexed triangle mesh, hygiene counts, adjacency ([`mesh::Topology`]), validity report ([`mesh::MeshReport`]) |
 //! | exact kernel | [`exact`] | f64 planes → exact planes, plane-triple points, lines, exact sign predicates (two backends) |
-//! | planarity | [`planarity`] | mesh → per-vertex k-ring PCA planarity, per-face mean |
-//! | segmentation | [`segment`] | mesh + planarity → planar regions (region growing, refinement, settling, splitting, robust refit) |
-//! | structure | [`structure`] | regions → important regions + structure graph (petgraph) + supporting planes (coplanar regions share one, [`regularise`]); [`structure::analyse`] runs these three |
-//! | scaffold | [`scaffold`] | supporting planes made exact + adjacency → exact scaffold (plane-triple vertices, merged lines, edges) |
-//! | arrangement | [`arrangement`] | scaffold → per-plane candidate faces (with holes) and edge fans |
-//! | coverage | [`coverage`] | candidates + the regions' triangles → covered area and support per candidate |
+//! | mesh | [`mesh`] | file → indexed triangle mesh, hygiene counts, adjacency ([`mesh::Topology`]), validity report ([`mesh::MeshReport`]) |
+//! | geometry | [`geometry`] | f64 vector helpers shared by the stages |
+//! | input | [`io`] | any input the commands take (a mesh file, a CityJSON building) → triangle mesh |
+//! | analysis | [`analysis`] | mesh → per-vertex planarity ([`analysis::planarity`]), planar regions ([`analysis::segment`]), important regions + structure graph + supporting planes ([`analysis::structure`], [`analysis::regularise`]); [`analysis::structure::analyse`] runs these |
+//! | planes | [`planes`] | supporting planes → exact planes with concurrent corners ([`planes::corners`]) and regular normals ([`planes::regularity`]) |
+//! | candidates | [`candidates`] | exact planes → exact scaffold ([`candidates::scaffold`]), candidate faces from per-plane arrangements ([`candidates::arrangement`]) or an adaptive convex partition ([`candidates::partition`]), and their coverage by the input ([`candidates::coverage`]) |
 //! | selection | [`selection`] | candidates + coverage → cell labelling by a minimum cut (closed, 2-manifold) and the binary program solved by CBC where it pays → chosen faces |
-//! | assembly | [`assembly`] | chosen faces → merged, outward polygons, exact triangulation, certificate, CityJSON |
-//! | pipeline | [`simplify`] | mesh → every stage above ([`simplify::simplify`]) |
+//! | assembly | [`assembly`] | chosen faces → merged, outward polygons, exact triangulation, CityJSON |
+//! | certificate | [`certify`] | the model → its exact certificate; a written file → the certificate of what its reader gets |
+//! | pipeline | [`pipeline`] | mesh + [`pipeline::params::Params`] → every stage above ([`pipeline::simplify::simplify`]) |
 //! | (test data) | [`synth`] | procedural kind or CityJSON building → dense, perturbed mesh + ground truth ([`synth::Synthetic`]) |
+//! | tools | [`tools`] | batch runs, benchmarks, baselines, metrics, reference documents, debug output |
 //!
 //! # Example
 //!
@@ -52,12 +55,12 @@
 //! ```
 //! use structura::assembly::cityjson::write_cityjson_to;
 //! use structura::mesh::{Format, PlyEncoding, write_mesh_to};
-//! use structura::params::Params;
+//! use structura::pipeline::params::Params;
 //! use structura::synth::{Kind, SynthParams, generate};
 //!
 //! // A dense, noisy hip-roofed house and its true model.
 //! let house = generate(&SynthParams { kind: Kind::Hip, noise: 0.02, ..SynthParams::default() })?;
-//! let result = structura::simplify::simplify(&house.mesh, &Params::default())?;
+//! let result = structura::pipeline::simplify::simplify(&house.mesh, &Params::default())?;
 //! assert!(result.certificate.is_valid()); // watertight, 2-manifold, outward, no self-intersections
 //!
 //! // Its polygons as OBJ, and as a CityJSON Building with roof, wall and
@@ -97,31 +100,46 @@ pub(crate) fn timed<T>(time: &mut std::time::Duration, f: impl FnOnce() -> T) ->
     out
 }
 
-pub mod arrangement;
-pub mod assembly;
-pub mod baseline;
-pub mod batch;
-pub mod bench;
-pub mod corners;
-pub mod coverage;
-pub mod debug;
+/// The exact kernel: rational planes, points and lines, exact predicates.
 pub mod exact;
-pub mod input;
+/// Meshes: reading, hygiene, topology, validity reports and writing.
 pub mod mesh;
-pub mod metrics;
-pub mod params;
-pub mod partition;
-mod pca;
-pub mod planarity;
-pub mod reference;
-pub mod regularise;
-pub mod regularity;
-pub mod scaffold;
-pub mod segment;
+/// Plain f64 vector helpers shared by the stages.
+pub mod geometry;
+/// Input dispatch: a mesh file or a building of a CityJSON file.
+pub mod io;
+/// Analysis (f64): planarity, segmentation, supporting planes, structure graph.
+pub mod analysis;
+/// Exact planes: concurrent corners and regular normals.
+pub mod planes;
+/// Candidate faces: scaffold, arrangements or partition, and coverage.
+pub mod candidates;
+/// Face selection: the cell labelling and the binary program.
 pub mod selection;
-pub mod simplify;
-pub mod structure;
+/// Assembly: merged, oriented, triangulated polygons; CityJSON output.
+pub mod assembly;
+/// Certificates of the model and of the file written.
+pub mod certify;
+/// The whole pipeline under one budget, and its parameters.
+pub mod pipeline;
+/// Test data: synthetic buildings with their ground truth.
 pub mod synth;
+/// Tools: batch, benchmarks, baselines, metrics, reference, debug output.
+pub mod tools;
+
+// The paths of the flat layout before issue 31, kept for one release.
+#[doc(hidden)]
+pub use analysis::{planarity, regularise, segment, structure};
+#[doc(hidden)]
+pub use candidates::{arrangement, coverage, partition, scaffold};
+#[doc(hidden)]
+pub use io as input;
+#[doc(hidden)]
+pub use pipeline::{params, simplify};
+#[doc(hidden)]
+pub use planes::{corners, regularity};
+#[doc(hidden)]
+pub use tools::{baseline, batch, bench, debug, metrics, reference};
 
 pub use mesh::error::{ReadError, WriteError};
 
@@ -143,31 +161,31 @@ pub enum Error {
     /// A synthetic building could not be generated (see [`synth::SynthError`]).
     #[error(transparent)]
     Synth(#[from] synth::SynthError),
-    /// Parameters are out of range or a parameter file is unusable (see [`params::ParamsError`]).
+    /// Parameters are out of range or a parameter file is unusable (see [`pipeline::params::ParamsError`]).
     #[error(transparent)]
-    Params(#[from] params::ParamsError),
-    /// Segmentation failed (see [`segment::SegmentError`]).
+    Params(#[from] pipeline::params::ParamsError),
+    /// Segmentation failed (see [`analysis::segment::SegmentError`]).
     #[error(transparent)]
-    Segment(#[from] segment::SegmentError),
-    /// The structure graph could not be built (see [`structure::StructureError`]).
+    Segment(#[from] analysis::segment::SegmentError),
+    /// The structure graph could not be built (see [`analysis::structure::StructureError`]).
     #[error(transparent)]
-    Structure(#[from] structure::StructureError),
-    /// The scaffold could not be built (see [`scaffold::ScaffoldError`]).
+    Structure(#[from] analysis::structure::StructureError),
+    /// The scaffold could not be built (see [`candidates::scaffold::ScaffoldError`]).
     #[error(transparent)]
-    Scaffold(#[from] scaffold::ScaffoldError),
-    /// Coverage was given the wrong triangles (see [`coverage::CoverageError`]).
+    Scaffold(#[from] candidates::scaffold::ScaffoldError),
+    /// Coverage was given the wrong triangles (see [`candidates::coverage::CoverageError`]).
     #[error(transparent)]
-    Coverage(#[from] coverage::CoverageError),
+    Coverage(#[from] candidates::coverage::CoverageError),
     /// No model was selected (see [`selection::SelectionError`]).
     #[error(transparent)]
     Selection(#[from] selection::SelectionError),
-    /// The pipeline found no model; the error carries what it found (see [`simplify::NoModel`]).
+    /// The pipeline found no model; the error carries what it found (see [`pipeline::simplify::NoModel`]).
     #[error(transparent)]
-    NoModel(#[from] Box<simplify::NoModel>),
+    NoModel(#[from] Box<pipeline::simplify::NoModel>),
     /// The chosen faces could not be assembled (see [`assembly::AssemblyError`]).
     #[error(transparent)]
     Assembly(#[from] assembly::AssemblyError),
-    /// The run's time limit passed before a model was found (see [`simplify::TimeLimit`]).
+    /// The run's time limit passed before a model was found (see [`pipeline::simplify::TimeLimit`]).
     #[error(transparent)]
-    TimeLimit(#[from] simplify::TimeLimit),
+    TimeLimit(#[from] pipeline::simplify::TimeLimit),
 }

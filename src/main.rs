@@ -13,7 +13,7 @@ use clap::{Parser, Subcommand};
 
 mod cli;
 use cli::say;
-use structura::input::{InputFormat, Pick, load_input, load_input_picking};
+use structura::io::{InputFormat, Pick, load_input, load_input_picking};
 use structura::mesh::{self, MeshReport};
 
 #[derive(Parser)]
@@ -150,7 +150,7 @@ fn qem(input: &std::path::Path, faces: usize, output: &std::path::Path) -> ExitC
             return ExitCode::from(EXIT_BAD_INPUT);
         }
     };
-    let simplified = structura::baseline::qem(&loaded.cleaned.mesh, faces);
+    let simplified = structura::tools::baseline::qem(&loaded.cleaned.mesh, faces);
     if let Err(e) = mesh::write_mesh(output, &mesh::PolygonMesh::from_triangles(&simplified)) {
         eprintln!("error: {e}");
         return ExitCode::FAILURE;
@@ -185,7 +185,7 @@ fn compare(
             return ExitCode::from(EXIT_BAD_INPUT);
         }
     };
-    let d = structura::metrics::distances(&ma, &mb, samples, seed);
+    let d = structura::tools::metrics::distances(&ma, &mb, samples, seed);
     if json {
         say!(
             "{}",

@@ -4,13 +4,13 @@
 mod common;
 
 use common::{Planes, scaffold_input, triangles_by_plane};
-use structura::arrangement::arrange;
 use structura::assembly::assemble;
-use structura::assembly::certificate::self_intersections;
-use structura::coverage::coverage;
+use structura::candidates::arrangement::arrange;
+use structura::candidates::coverage::coverage;
+use structura::candidates::scaffold::{ScaffoldParams, build_scaffold};
+use structura::certify::certificate::self_intersections;
 use structura::exact::Rational;
 use structura::mesh::{HygieneCounts, MeshReport};
-use structura::scaffold::{ScaffoldParams, build_scaffold};
 use structura::selection::{BinaryProgram, CbcSolver, Normalisation, SelectionParams, select};
 use structura::synth::{Kind, SynthParams, generate};
 

@@ -10,9 +10,9 @@ use std::process::{Command, Output};
 
 use common::cjval_verdict;
 
-use structura::batch::{ReportLine, Status, run_one};
 use structura::mesh::{self, PolygonMesh, TriangleMesh, VertexId};
-use structura::params::Params;
+use structura::pipeline::params::Params;
+use structura::tools::batch::{ReportLine, Status, run_one};
 
 fn structura(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_structura"))
@@ -251,7 +251,7 @@ fn every_lod2_file_gives_valid_cityjson_and_a_line_per_building() {
                     let kind = line.error.as_ref().map(|e| e.kind);
                     assert_eq!(
                         kind,
-                        Some(structura::batch::FailureKind::NotCertifiedAsWritten),
+                        Some(structura::tools::batch::FailureKind::NotCertifiedAsWritten),
                         "{name}: {}",
                         line.id
                     );
@@ -466,7 +466,7 @@ fn one_building_failing_leaves_the_others_written() {
     let line = |id: &str| lines.iter().find(|l| l.id == id).unwrap();
     assert_eq!(line("good").status, Status::Ok);
     let broken = line("broken").error.clone().unwrap();
-    assert_eq!(broken.kind, structura::batch::FailureKind::BadInput);
+    assert_eq!(broken.kind, structura::tools::batch::FailureKind::BadInput);
     assert!(broken.message.contains("broken.off"), "{}", broken.message);
     assert_eq!(line("flat").status, Status::Error);
     let files: Vec<String> = std::fs::read_dir(&out)

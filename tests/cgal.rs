@@ -21,11 +21,11 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use std::collections::HashMap;
 
-use structura::arrangement::arrange;
-use structura::exact::{ExactPlane, ExactPoint, Frame, Number, Sign, triple_point};
-use structura::scaffold::{
+use structura::candidates::arrangement::arrange;
+use structura::candidates::scaffold::{
     Extent, LineSet, PlaneId, PointId, Scaffold, ScaffoldInput, ScaffoldParams, build_scaffold,
 };
+use structura::exact::{ExactPlane, ExactPoint, Frame, Number, Sign, triple_point};
 
 /// Builds `tests/cgal/NAME.cpp` once per test process (atomically, as
 /// several processes may race), or reuses a build newer than its source
@@ -556,9 +556,9 @@ fn face_cases<N: Number>() -> Vec<(String, Scaffold<N>)> {
             ));
         }
     }
-    let params = structura::params::Params::default();
+    let params = structura::pipeline::params::Params::default();
     for (name, input) in pipeline_inputs() {
-        let input: ScaffoldInput<N> = structura::reference::convert_input(input);
+        let input: ScaffoldInput<N> = structura::tools::reference::convert_input(input);
         cases.push((
             name.clone(),
             build_scaffold(&input, &params.scaffold).unwrap(),
@@ -574,10 +574,10 @@ fn pipeline_inputs() -> &'static [(String, ScaffoldInput<structura::exact::Ratio
     static INPUTS: std::sync::OnceLock<Vec<(String, ScaffoldInput<structura::exact::Rational>)>> =
         std::sync::OnceLock::new();
     INPUTS.get_or_init(|| {
-        let params = structura::params::Params::default();
+        let params = structura::pipeline::params::Params::default();
         let input = |mesh: &structura::mesh::TriangleMesh| {
-            let analysis = structura::structure::analyse(mesh, &params).unwrap();
-            structura::simplify::scaffold_input(mesh, &analysis, &params)
+            let analysis = structura::analysis::structure::analyse(mesh, &params).unwrap();
+            structura::pipeline::simplify::scaffold_input(mesh, &analysis, &params)
                 .unwrap()
                 .0
         };

@@ -5,8 +5,8 @@
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence, RngSeed};
-use structura::params::Params;
-use structura::simplify::simplify;
+use structura::pipeline::params::Params;
+use structura::pipeline::simplify::simplify;
 use structura::synth::{Kind, SynthParams, generate};
 
 /// The kinds, with a district of three houses last.

@@ -1,10 +1,10 @@
-//! Near-concurrent corners made exact (`structura::corners`, on by
+//! Near-concurrent corners made exact (`structura::planes::corners`, on by
 //! default): where four planes meet, the model has one vertex, as the true
 //! model does, at the origin and at national-grid coordinates, noise-free
 //! and noisy.
 
-use structura::params::Params;
-use structura::simplify::simplify;
+use structura::pipeline::params::Params;
+use structura::pipeline::simplify::simplify;
 use structura::synth::{Kind, SynthParams, generate};
 
 /// Kinds whose corners join four planes (hip roofs' eaves), all of whose
@@ -12,7 +12,7 @@ use structura::synth::{Kind, SynthParams, generate};
 const FOUR_PLANE_KINDS: [Kind; 4] = [Kind::Hip, Kind::LHip, Kind::THip, Kind::Pair];
 
 /// The model's distinct vertices and its shortest polygon edge.
-fn vertices_and_shortest_edge(result: &structura::simplify::Simplified) -> (usize, f64) {
+fn vertices_and_shortest_edge(result: &structura::pipeline::simplify::Simplified) -> (usize, f64) {
     let mesh = result.assembled.polygon_mesh(&result.scaffold);
     let mut shortest = f64::INFINITY;
     for f in 0..mesh.offsets.len() - 1 {
@@ -96,7 +96,7 @@ fn without_corner_merging_the_corners_split() {
     })
     .unwrap();
     let mut params = Params::default();
-    params.corners.tolerance = structura::params::Distance::Absolute(0.0);
+    params.corners.tolerance = structura::pipeline::params::Distance::Absolute(0.0);
     let result = simplify(&house.mesh, &params).unwrap();
     let (vertices, shortest) = vertices_and_shortest_edge(&result);
     assert!(vertices > house.model.vertices.len(), "{vertices}");

@@ -2,11 +2,11 @@
 
 mod common;
 
-use structura::arrangement::Candidates;
-use structura::coverage::{CoverageError, coverage};
+use structura::candidates::arrangement::Candidates;
+use structura::candidates::coverage::{CoverageError, coverage};
+use structura::candidates::scaffold::{PlaneId, Scaffold};
 use structura::exact::Rational;
 use structura::mesh::Point3;
-use structura::scaffold::{PlaneId, Scaffold};
 
 /// Candidates of the roof with a chimney (vertices mode: the chimney is an island of the roof).
 fn roof_with_chimney() -> (Scaffold<Rational>, Candidates) {

@@ -213,8 +213,11 @@ fn write_cityjson_corpus(dir: &Path) {
         ..SynthParams::default()
     })
     .unwrap();
-    let r =
-        structura::simplify::simplify(&house.mesh, &structura::params::Params::default()).unwrap();
+    let r = structura::pipeline::simplify::simplify(
+        &house.mesh,
+        &structura::pipeline::params::Params::default(),
+    )
+    .unwrap();
     let path = dir.join("cityjson").join("hip.city.json");
     structura::assembly::cityjson::write_cityjson(&path, &r.scaffold, &r.assembled, "hip", None)
         .unwrap();

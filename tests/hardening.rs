@@ -266,14 +266,17 @@ fn rings_next_to_a_fan_centre_are_bounded_and_the_caps_still_segment() {
     let mut walker = RingWalker::new(&topology);
     let (mut full, mut capped) = (Vec::new(), Vec::new());
     walker.vertex_ring(&topology, &[VertexId(0)], 3, &mut full);
-    let cap = structura::planarity::MAX_RING_VERTICES;
+    let cap = structura::analysis::planarity::MAX_RING_VERTICES;
     walker.vertex_ring_at_most(&topology, &[VertexId(0)], 3, cap, &mut capped);
     assert!(full.len() > 20_000, "{}", full.len());
     assert_eq!(capped.len(), cap);
     assert_eq!(capped, full[..cap]);
 
-    let analysis =
-        structura::structure::analyse(&mesh, &structura::params::Params::default()).unwrap();
+    let analysis = structura::analysis::structure::analyse(
+        &mesh,
+        &structura::pipeline::params::Params::default(),
+    )
+    .unwrap();
     let horizontal = analysis
         .structure
         .planes
@@ -288,21 +291,23 @@ fn rings_next_to_a_fan_centre_are_bounded_and_the_caps_still_segment() {
 /// the deadline (the partition of the local extent already did).
 #[test]
 fn the_scaffold_and_arrangements_stop_at_a_passed_deadline() {
-    use structura::arrangement::{arrange, arrange_within};
-    use structura::scaffold::{Extent, ScaffoldError, build_scaffold, build_scaffold_within};
+    use structura::candidates::arrangement::{arrange, arrange_within};
+    use structura::candidates::scaffold::{
+        Extent, ScaffoldError, build_scaffold, build_scaffold_within,
+    };
     let house = structura::synth::generate(&structura::synth::SynthParams {
         kind: structura::synth::Kind::Hip,
         ..Default::default()
     })
     .unwrap();
-    let params = structura::params::Params::default();
-    let analysis = structura::structure::analyse(&house.mesh, &params).unwrap();
-    let input = structura::simplify::scaffold_input(&house.mesh, &analysis, &params)
+    let params = structura::pipeline::params::Params::default();
+    let analysis = structura::analysis::structure::analyse(&house.mesh, &params).unwrap();
+    let input = structura::pipeline::simplify::scaffold_input(&house.mesh, &analysis, &params)
         .unwrap()
         .0;
     let passed = Some(std::time::Instant::now());
     for extent in [Extent::Box, Extent::Vertices, Extent::Local] {
-        let scaffold_params = structura::scaffold::ScaffoldParams {
+        let scaffold_params = structura::candidates::scaffold::ScaffoldParams {
             extent,
             ..params.scaffold
         };
@@ -418,7 +423,11 @@ fn a_polygon_with_a_sliver_ear_triangulates_consistently_oriented() {
 
 /// The CityJSON document of `mesh` simplified at the defaults.
 fn cityjson_of(mesh: &TriangleMesh, dir: &Path) -> serde_json::Value {
-    let r = structura::simplify::simplify(mesh, &structura::params::Params::default()).unwrap();
+    let r = structura::pipeline::simplify::simplify(
+        mesh,
+        &structura::pipeline::params::Params::default(),
+    )
+    .unwrap();
     assert!(r.certificate.is_valid());
     let path = dir.join("m.city.json");
     structura::assembly::cityjson::write_cityjson(&path, &r.scaffold, &r.assembled, "m", None)

@@ -6,10 +6,10 @@
 mod common;
 
 use common::{Planes, scaffold_input};
-use structura::arrangement::Candidates;
+use structura::candidates::arrangement::Candidates;
+use structura::candidates::partition::{Basis, Zone, ZonePolygon, partition};
+use structura::candidates::scaffold::{Extent, Scaffold, ScaffoldInput, ScaffoldParams};
 use structura::exact::Rational;
-use structura::partition::{Basis, Zone, ZonePolygon, partition};
-use structura::scaffold::{Extent, Scaffold, ScaffoldInput, ScaffoldParams};
 use structura::synth::{Kind, PolygonalModel, SynthParams, generate};
 
 fn local() -> ScaffoldParams {
@@ -224,7 +224,7 @@ fn candidates_grow_far_slower_than_with_the_box_extent() {
     .unwrap();
     let input = true_input(&district.model);
     let (_, local_candidates, _) = partition(&input, &local()).unwrap();
-    let (_, boxed) = structura::simplify::scaffold_and_candidates(
+    let (_, boxed) = structura::pipeline::simplify::scaffold_and_candidates(
         &input,
         &ScaffoldParams {
             extent: Extent::Box,

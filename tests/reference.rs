@@ -16,9 +16,9 @@ use std::path::{Path, PathBuf};
 use structura::exact::Number;
 use structura::exact::filter::set_filters;
 use structura::mesh::{TriangleMesh, load};
-use structura::params::Params;
-use structura::reference::{document, first_difference};
+use structura::pipeline::params::Params;
 use structura::synth::{Kind, SynthParams, generate};
+use structura::tools::reference::{document, first_difference};
 
 /// Generator buildings of the reference set: (name, kind, noise, open bottom).
 /// Seed 3, edge length 0.5.

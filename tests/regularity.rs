@@ -1,16 +1,16 @@
-//! Parallel, orthogonal and symmetric normals (`structura::regularity`,
+//! Parallel, orthogonal and symmetric normals (`structura::planes::regularity`,
 //! off by default): on noisy generator buildings, whose true walls are
 //! parallel or at right angles and whose roofs have one slope, the exact
 //! planes the scaffold receives have those relations exactly, and the
 //! model is closer to the true one than without them.
 
+use structura::candidates::scaffold::PlaneKind;
 use structura::exact::{ExactPlane, Number, Rational};
-use structura::metrics::distances;
-use structura::params::Params;
-use structura::regularity::RegularityParams;
-use structura::scaffold::PlaneKind;
-use structura::simplify::simplify;
+use structura::pipeline::params::Params;
+use structura::pipeline::simplify::simplify;
+use structura::planes::regularity::RegularityParams;
 use structura::synth::{Kind, SynthParams, generate};
+use structura::tools::metrics::distances;
 
 const ON: RegularityParams = RegularityParams {
     parallel_degrees: 3.0,
@@ -22,7 +22,7 @@ const ON: RegularityParams = RegularityParams {
 /// all share one slope.
 const KINDS: [Kind; 4] = [Kind::Gable, Kind::Hip, Kind::LGable, Kind::TGable];
 
-fn region_normals(result: &structura::simplify::Simplified) -> Vec<[Rational; 3]> {
+fn region_normals(result: &structura::pipeline::simplify::Simplified) -> Vec<[Rational; 3]> {
     let scaffold = &result.scaffold;
     scaffold
         .planes
@@ -41,7 +41,7 @@ fn square(x: &Rational) -> Rational {
 /// exactly: walls exactly vertical, every direction in plan exactly
 /// parallel or perpendicular to the first wall's, every sloped plane the
 /// first one's slope.
-fn relations(result: &structura::simplify::Simplified) -> Result<(), String> {
+fn relations(result: &structura::pipeline::simplify::Simplified) -> Result<(), String> {
     let normals = region_normals(result);
     let (walls, sloped): (Vec<_>, Vec<_>) = normals
         .iter()

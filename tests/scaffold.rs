@@ -7,11 +7,11 @@ use std::collections::HashSet;
 
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
-use structura::arrangement::{Candidates, arrange};
-use structura::exact::{ExactPoint, Frame, Number, Sign, cmp_angle, triple_point};
-use structura::scaffold::{
+use structura::candidates::arrangement::{Candidates, arrange};
+use structura::candidates::scaffold::{
     Extent, LineSet, PlaneId, Scaffold, ScaffoldInput, ScaffoldParams, build_scaffold,
 };
+use structura::exact::{ExactPoint, Frame, Number, Sign, cmp_angle, triple_point};
 
 type Plane64 = ([f64; 3], f64);
 
@@ -212,7 +212,7 @@ on_every_backend!(
 fn twice_area<N: Number>(
     s: &Scaffold<N>,
     frame: &Frame,
-    ring: &[structura::scaffold::PointId],
+    ring: &[structura::candidates::scaffold::PointId],
 ) -> N {
     let p: Vec<[N; 2]> = ring
         .iter()
@@ -403,7 +403,7 @@ proptest! {
 
 #[test]
 fn debug_files_show_the_scaffold_and_the_candidates() {
-    use structura::scaffold::debug::write_debug_files;
+    use structura::candidates::scaffold::debug::write_debug_files;
     let (planes, adjacency) = common::gable_house_planes();
     let (s, c) = build(
         &input::<structura::exact::Rational>(&planes, &adjacency, [[0.0; 3], [10.0, 6.0, 5.0]]),

@@ -7,7 +7,7 @@ use std::collections::HashSet;
 
 use common::{Planes, scaffold_input, triangles_by_plane};
 
-use structura::coverage::coverage;
+use structura::candidates::coverage::coverage;
 use structura::exact::ExactPoint;
 use structura::synth::{Dimensions, Kind, PolygonalModel, SynthParams, generate};
 

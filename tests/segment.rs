@@ -9,9 +9,9 @@ mod common;
 
 use std::collections::{BTreeMap, BTreeSet};
 
+use structura::analysis::structure::{Analysis, analyse};
 use structura::mesh::{EdgeId, FaceId, Topology};
-use structura::params::Params;
-use structura::structure::{Analysis, analyse};
+use structura::pipeline::params::Params;
 use structura::synth::{Kind, SynthParams, Synthetic, generate};
 
 /// The kinds of the acceptance test; box and gable first (they pass at

@@ -10,10 +10,12 @@ use common::{Planes, scaffold_input, triangles_by_plane};
 
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
-use structura::arrangement::{Candidates, arrange};
-use structura::coverage::{Coverage, coverage};
+use structura::candidates::arrangement::{Candidates, arrange};
+use structura::candidates::coverage::{Coverage, coverage};
+use structura::candidates::scaffold::{
+    Extent, Scaffold, ScaffoldInput, ScaffoldParams, build_scaffold,
+};
 use structura::exact::Rational;
-use structura::scaffold::{Extent, Scaffold, ScaffoldInput, ScaffoldParams, build_scaffold};
 use structura::selection::{
     Answer, BinaryProgram, BruteForce, CbcSolver, Constraint, Costs, Normalisation, SelectionError,
     SelectionMethod, SelectionParams, Solved, Solver, label_cells, select, select_start,
@@ -125,7 +127,7 @@ fn the_true_faces_of_generator_buildings_are_selected() {
         // The fully covered candidates are exactly the ones tiling the model's faces.
         let covered: Vec<_> = (0..candidates.faces.len())
             .filter(|&i| cover[i].covered_area > 0.999 * candidates.faces[i].area)
-            .map(|i| structura::arrangement::CandidateId(i as u32))
+            .map(|i| structura::candidates::arrangement::CandidateId(i as u32))
             .collect();
         assert_eq!(selection.faces, covered, "{kind}");
         assert_true_area(kind, &house, &candidates, &selection);
@@ -386,7 +388,7 @@ fn faces_that_pinch_at_a_vertex_are_cut_off() {
         })
         .collect();
     let input = common::exact_input::<Rational>(&planes, &[], [[-0.5; 3], [2.5; 3]]);
-    let (scaffold, candidates, _) = structura::partition::partition(
+    let (scaffold, candidates, _) = structura::candidates::partition::partition(
         &input,
         &ScaffoldParams {
             extent: Extent::Local,
@@ -463,8 +465,8 @@ fn the_labelling_of_a_clean_building_is_the_programs_optimum() {
             ..SynthParams::default()
         })
         .unwrap();
-        let params = structura::params::Params::default();
-        let r = structura::simplify::simplify(&house.mesh, &params).unwrap();
+        let params = structura::pipeline::params::Params::default();
+        let r = structura::pipeline::simplify::simplify(&house.mesh, &params).unwrap();
         let costs = Costs::new(
             &r.candidates,
             &r.coverage,
@@ -521,7 +523,7 @@ fn cubes() -> (Scaffold<Rational>, Candidates) {
         }
     }
     let input = common::exact_input::<Rational>(&planes, &[], [[-0.5; 3], [3.5, 2.5, 2.5]]);
-    let (scaffold, candidates, _) = structura::partition::partition(
+    let (scaffold, candidates, _) = structura::candidates::partition::partition(
         &input,
         &ScaffoldParams {
             extent: Extent::Local,
@@ -572,8 +574,8 @@ proptest! {
     fn labellings_are_closed_and_2_manifold_whatever_the_energy(kind in 0usize..12, seed in 1u64..4, noise in prop::sample::select(vec![0.0, 0.05]), energies in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64), 64), sharp in 0.0..0.2f64) {
         let kind = Kind::ALL[kind];
         let house = generate(&SynthParams { kind, seed, noise, ..SynthParams::default() }).unwrap();
-        let params = structura::params::Params::default();
-        let r = structura::simplify::simplify(&house.mesh, &params).unwrap();
+        let params = structura::pipeline::params::Params::default();
+        let r = structura::pipeline::simplify::simplify(&house.mesh, &params).unwrap();
         // Made-up costs, drawn from the list in turn: cells inside and
         // outside in patches, which touch along edges and at vertices.
         let n = r.candidates.faces.len();
@@ -624,12 +626,17 @@ fn a_program_out_of_time_gives_the_labellings_model_flagged() {
     })
     .unwrap();
     for method in [SelectionMethod::Program, SelectionMethod::Auto] {
-        let mut params = structura::params::Params::default();
+        let mut params = structura::pipeline::params::Params::default();
         params.selection.method = method;
         // Auto runs the program on every part.
         params.selection.program_variables = usize::MAX;
-        let r = structura::simplify::simplify_with(&house.mesh, &params, &NeverInTime, &mut |_| {})
-            .unwrap();
+        let r = structura::pipeline::simplify::simplify_with(
+            &house.mesh,
+            &params,
+            &NeverInTime,
+            &mut |_| {},
+        )
+        .unwrap();
         assert!(r.certificate.is_valid(), "{method}");
         assert_eq!(r.selection.answer, Answer::Cut, "{method}");
         assert!(
@@ -644,7 +651,7 @@ fn a_program_out_of_time_gives_the_labellings_model_flagged() {
         );
         let cut = {
             params.selection.method = SelectionMethod::Cut;
-            structura::simplify::simplify(&house.mesh, &params).unwrap()
+            structura::pipeline::simplify::simplify(&house.mesh, &params).unwrap()
         };
         assert_eq!(cut.selection.faces, r.selection.faces, "{method}");
         assert!(
@@ -666,15 +673,15 @@ fn auto_keeps_the_programs_answer_where_it_is_lower_and_the_cut_on_large_parts()
         ..SynthParams::default()
     })
     .unwrap();
-    let mut params = structura::params::Params {
+    let mut params = structura::pipeline::params::Params {
         importance: 0.002,
         ..Default::default()
     };
     // Parts of 871 and 2,345 variables: the program runs on the first.
     params.selection.program_variables = 1000;
-    let auto = structura::simplify::simplify(&house.mesh, &params).unwrap();
+    let auto = structura::pipeline::simplify::simplify(&house.mesh, &params).unwrap();
     params.selection.method = SelectionMethod::Program;
-    let program = structura::simplify::simplify(&house.mesh, &params).unwrap();
+    let program = structura::pipeline::simplify::simplify(&house.mesh, &params).unwrap();
     assert!(program.selection.optimal);
     assert!(auto.selection.energy >= program.selection.energy - 1e-12);
     for (a, p) in auto.selection.parts.iter().zip(&program.selection.parts) {

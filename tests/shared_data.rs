@@ -229,9 +229,11 @@ fn a_mesh_round_trips_through_every_writer() {
 fn easy3d_building_simplifies_to_a_certified_model_of_under_300_triangles() {
     let Some(data) = data_dir() else { return };
     let loaded = load(&data.join("real/easy3d-building.off")).unwrap();
-    let result =
-        structura::simplify::simplify(&loaded.cleaned.mesh, &structura::params::Params::default())
-            .unwrap();
+    let result = structura::pipeline::simplify::simplify(
+        &loaded.cleaned.mesh,
+        &structura::pipeline::params::Params::default(),
+    )
+    .unwrap();
     assert!(result.certificate.is_valid(), "{:?}", result.certificate);
     assert!(
         result.ground_added,

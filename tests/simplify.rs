@@ -10,8 +10,8 @@ mod common;
 use std::collections::BTreeSet;
 
 use structura::mesh::{HygieneCounts, MeshReport};
-use structura::params::Params;
-use structura::simplify::{Simplified, simplify};
+use structura::pipeline::params::Params;
+use structura::pipeline::simplify::{Simplified, simplify};
 use structura::synth::{Kind, SynthParams, Synthetic, generate};
 
 /// The cases whose models' planes do not correspond one to one to the
@@ -101,7 +101,7 @@ fn planes_correspond(
     let truth = true_planes(house);
     let total: f64 = truth.iter().map(|t| t.area).sum();
     let mut matched = vec![0; truth.len()];
-    for m in structura::bench::lod2::model_planes(result) {
+    for m in structura::tools::bench::lod2::model_planes(result) {
         let (p, normal, centroid) = (m.index, m.normal, m.centroid);
         let best = truth
             .iter()
@@ -354,7 +354,7 @@ fn the_default_ground_models_the_house_without_the_terrain() {
     );
     // At the lowest vertex the model encloses the terrain down to its rim.
     let lowest = Params {
-        ground: structura::params::Ground::Lowest,
+        ground: structura::pipeline::params::Ground::Lowest,
         ..Params::default()
     };
     let result = simplify(&mesh, &lowest).unwrap();

@@ -28,8 +28,8 @@ use std::cell::Cell;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence, RngSeed, TestCaseError, TestRunner};
 use structura::mesh::{Point3, PolygonMesh, TriangleMesh, VertexId};
-use structura::params::Params;
-use structura::simplify::{Simplified, simplify};
+use structura::pipeline::params::Params;
+use structura::pipeline::simplify::{Simplified, simplify};
 use structura::synth::{SynthParams, generate, testing};
 
 /// Cases per property in `make test`.
@@ -206,12 +206,12 @@ fn outcome(mesh: &TriangleMesh, shift: Point3) -> Result<Model, Failure> {
 /// as polygons, OBJ as triangles, CityJSON) and read back by structura's
 /// readers, as `structura simplify` checks before it writes.
 fn written_certificates(
-    r: &structura::simplify::Simplified,
+    r: &structura::pipeline::simplify::Simplified,
 ) -> Vec<(
     &'static str,
-    Result<structura::simplify::Certificate, String>,
+    Result<structura::certify::Certificate, String>,
 )> {
-    use structura::assembly::written::{certify_bytes, mesh_file};
+    use structura::certify::written::{certify_bytes, mesh_file};
     let mut out = Vec::new();
     for (name, triangulate) in [
         ("m.off", false),
@@ -311,7 +311,7 @@ fn require_model(a: &Result<Model, Failure>) -> Result<(), TestCaseError> {
 /// distance within 1 % of the diagonal, volumes within 5 %. The modelling
 /// bound for results whose combinatorics differ (see the translation test).
 fn check_close(a: &Model, b: &Model) -> Result<(), TestCaseError> {
-    let d = structura::metrics::distances(&a.mesh, &b.mesh, Some(4000), 1);
+    let d = structura::tools::metrics::distances(&a.mesh, &b.mesh, Some(4000), 1);
     prop_assert!(
         d.mean <= 0.01 * d.diagonal,
         "mean distance {:e} of diagonal {:e}",
@@ -346,7 +346,7 @@ const NO_MODEL_SHARE: f64 = 0.05;
 /// (OFF, OBJ and PLY polygons, OBJ triangles, CityJSON), read back by
 /// structura's readers, with the model's Euler characteristic and its
 /// bounding box to the written grid. The polygon files are rendered as
-/// `simplify` renders them ([`mesh_file`](structura::assembly::written::mesh_file):
+/// `simplify` renders them ([`mesh_file`](structura::certify::written::mesh_file):
 /// polygons that rounding bent are split when the file needs it).
 /// Measured 2026-12-17 over scales 1e-9–1e6 and translations to 6e6: all
 /// written files of 199 certified models of 201 cases

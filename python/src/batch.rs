@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use structura::assembly::cityjson::{BuildingModel, ReferenceSystem};
-use structura::batch::{Output, Split, jobs, write_models};
+use structura::tools::batch::{Output, Split, jobs, write_models};
 
 use crate::arrays::to_numpy;
 use crate::errors::{InputError, ParamsError, StructuraError};
@@ -72,7 +72,7 @@ pub fn read_buildings<'py>(
 /// `polygons`, `surfaces` and `components` (a `BuildingModel`), as one
 /// CityJSON 2.0 file with a `Building` per pair, in `crs` (`EPSG:CODE`
 /// or an OGC URL) when given, certified as written, as `structura batch`
-/// writes its output ([`structura::batch::write_models`]): a building
+/// writes its output ([`structura::tools::batch::write_models`]): a building
 /// whose certificate rounding to the file's grid breaks is left out and
 /// the rest written again. Returns the `(id, message)` of those left out.
 #[pyfunction]

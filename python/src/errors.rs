@@ -12,9 +12,9 @@ pyo3::import_exception!(structura, ParamsError);
 pyo3::import_exception!(structura, NoModelError);
 pyo3::import_exception!(structura, TimeLimitError);
 
-/// The exception for an error of [`structura::simplify::simplify`], by
+/// The exception for an error of [`structura::pipeline::simplify::simplify`], by
 /// `structura simplify`'s exit codes (and `structura batch`'s failure
-/// kinds, [`structura::batch::Failure::of`]): a solver time-out or the
+/// kinds, [`structura::tools::batch::Failure::of`]): a solver time-out or the
 /// run's time limit is `TimeLimitError` (exit 5), no model `NoModelError`
 /// (exit 4), bad parameters `ParamsError` and an input with no usable
 /// structure `InputError` (exit 3), anything else `StructuraError` (exit 1).

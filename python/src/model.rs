@@ -4,9 +4,10 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde_json::{Value, json};
 use structura::assembly::cityjson::BuildingModel;
+use structura::certify::Certificate;
 use structura::mesh::{Cleaned, PolygonMesh, clean};
-use structura::params::Params;
-use structura::simplify::{Certificate, Counts, Simplified, simplify};
+use structura::pipeline::params::Params;
+use structura::pipeline::simplify::{Counts, Simplified, simplify};
 
 use crate::arrays::n_by_3;
 use crate::errors::{InputError, NoModelError, raise};

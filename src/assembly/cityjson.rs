@@ -31,9 +31,9 @@ use std::str::FromStr;
 use serde_json::json;
 
 use super::Assembled;
+use crate::candidates::scaffold::{PlaneId, PointId, Scaffold};
 use crate::exact::Number;
 use crate::mesh::{StagedFile, WriteError, WriteErrorKind, stage_bytes};
-use crate::scaffold::{PlaneId, PointId, Scaffold};
 
 /// The `transform` scale of written CityJSON: 1 mm for models in metres
 /// (for models under 10 m across, see [`grid_scale`]).

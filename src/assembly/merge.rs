@@ -4,9 +4,9 @@
 use std::collections::{HashMap, HashSet};
 
 use super::OutputPolygon;
-use crate::arrangement::{CandidateId, Candidates};
+use crate::candidates::arrangement::{CandidateId, Candidates};
+use crate::candidates::scaffold::{PlaneId, PointId, Scaffold};
 use crate::exact::{Frame, Number, Sign, cmp_angle, inside_polygon, orient2d};
-use crate::scaffold::{PlaneId, PointId, Scaffold};
 
 /// One polygon per connected set of chosen faces on each plane.
 pub(super) fn merge_coplanar<N: Number>(

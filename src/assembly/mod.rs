@@ -12,19 +12,17 @@
 //! Every vertex stays a scaffold vertex (an exact plane triple); f64 appears
 //! only when the result is written out.
 
-pub mod certificate;
 pub mod cityjson;
 mod merge;
 mod orient;
 mod triangulate;
-pub mod written;
 
 use serde::Serialize;
 
-use crate::arrangement::Candidates;
+use crate::candidates::arrangement::Candidates;
+use crate::candidates::scaffold::{PlaneId, PointId, Scaffold};
 use crate::exact::Number;
 use crate::mesh::{PolygonMesh, TriangleMesh, VertexId};
-use crate::scaffold::{PlaneId, PointId, Scaffold};
 use crate::selection::Selection;
 
 /// One output polygon: a merged set of chosen faces on one plane.

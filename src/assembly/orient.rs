@@ -3,8 +3,8 @@
 use std::collections::{HashMap, VecDeque};
 
 use super::OutputPolygon;
+use crate::candidates::scaffold::{PointId, Scaffold};
 use crate::exact::Number;
-use crate::scaffold::{PointId, Scaffold};
 
 /// Flips polygons so that every edge shared by two polygons is traversed
 /// in opposite directions, then flips each connected component whose exact

@@ -5,8 +5,8 @@
 
 use super::OutputPolygon;
 use super::merge::{inside, twice_area};
+use crate::candidates::scaffold::{PointId, Scaffold};
 use crate::exact::{Frame, Number, Sign, orient2d, segments_meet};
-use crate::scaffold::{PointId, Scaffold};
 
 type Ring = Vec<PointId>;
 

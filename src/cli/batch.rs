@@ -1,4 +1,4 @@
-//! `structura batch`: many buildings per run (see [`structura::batch`]).
+//! `structura batch`: many buildings per run (see [`structura::tools::batch`]).
 //!
 //! Exit codes: 0 every building modelled, 6 some buildings failed (each
 //! has its error in the report; the others are written), 2 usage, 3 the
@@ -10,7 +10,7 @@ use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
 use structura::assembly::cityjson::ReferenceSystem;
-use structura::batch::{
+use structura::tools::batch::{
     BatchOptions, Output, ReportLine, Split, Status, jobs, run_batch, write_output,
 };
 

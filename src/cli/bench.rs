@@ -7,14 +7,14 @@ use std::process::{Command, ExitCode};
 
 use super::{EXIT_BAD_INPUT, EXIT_USAGE, fail, say};
 use clap::Args;
-use structura::bench::results::{Entry, Header, markdown};
-use structura::bench::throughput::{self, Way};
-use structura::bench::{Outcome, Run, accuracy, run::run};
-use structura::bench::{lod2, selection};
 use structura::exact::{Number, Rational};
 use structura::mesh::{self, Format, PlyEncoding, PolygonMesh, TriangleMesh, WriteOptions};
-use structura::params::Params;
+use structura::pipeline::params::Params;
 use structura::synth::{self, Kind, SynthParams, generate, triangulate};
+use structura::tools::bench::results::{Entry, Header, markdown};
+use structura::tools::bench::throughput::{self, Way};
+use structura::tools::bench::{Outcome, Run, accuracy, run::run};
+use structura::tools::bench::{lod2, selection};
 
 /// Seed of the distance samples.
 const SAMPLE_SEED: u64 = 1;
@@ -250,8 +250,8 @@ fn measure_lod2(args: &BenchArgs) -> Result<String, Failure> {
                 .and_then(|p| p.validate().map(|()| p))
                 .map_err(|e| Failure {
                     code: match e {
-                        structura::params::ParamsError::OutOfRange { .. }
-                        | structura::params::ParamsError::Conflict(_) => EXIT_USAGE,
+                        structura::pipeline::params::ParamsError::OutOfRange { .. }
+                        | structura::pipeline::params::ParamsError::Conflict(_) => EXIT_USAGE,
                         _ => EXIT_BAD_INPUT,
                     },
                     message: e.to_string(),
@@ -421,7 +421,7 @@ fn selection_batch(args: &BenchArgs) -> Result<String, Failure> {
             seconds[j].push(start.elapsed().as_secs_f64());
         }
     }
-    let [one, two] = seconds.map(|s| structura::bench::median(&s).unwrap_or(f64::NAN));
+    let [one, two] = seconds.map(|s| structura::tools::bench::median(&s).unwrap_or(f64::NAN));
     let ids: Vec<String> = SELECTION_HEAVY
         .iter()
         .map(|(_, id)| id.to_string())

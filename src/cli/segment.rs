@@ -5,9 +5,9 @@ use std::process::ExitCode;
 
 use super::{EXIT_BAD_INPUT, EXIT_USAGE, fail, say};
 use clap::Args;
+use structura::analysis::structure::{Analysis, analyse};
 use structura::mesh;
-use structura::params::{Distance, Params};
-use structura::structure::{Analysis, analyse};
+use structura::pipeline::params::{Distance, Params};
 
 /// Arguments of `structura segment`.
 #[derive(Args)]
@@ -95,7 +95,7 @@ pub struct ModelArgs {
 
 impl ModelArgs {
     /// The parameters: the file's (or the defaults), then the flags.
-    pub fn params(&self) -> Result<Params, structura::params::ParamsError> {
+    pub fn params(&self) -> Result<Params, structura::pipeline::params::ParamsError> {
         let mut p = match &self.params {
             Some(path) => Params::from_file(path)?,
             None => Params::default(),
@@ -144,7 +144,9 @@ impl ModelArgs {
 pub fn run(args: SegmentArgs) -> ExitCode {
     let params = match args.model.params() {
         Ok(p) => p,
-        Err(e @ structura::params::ParamsError::OutOfRange { .. }) => return fail(EXIT_USAGE, &e),
+        Err(e @ structura::pipeline::params::ParamsError::OutOfRange { .. }) => {
+            return fail(EXIT_USAGE, &e);
+        }
         Err(e) => return fail(EXIT_BAD_INPUT, &e),
     };
     let loaded = match mesh::load(&args.file) {
@@ -158,7 +160,7 @@ pub fn run(args: SegmentArgs) -> ExitCode {
     };
     print_report(&args, mesh.face_count(), &analysis);
     if let Some(dir) = &args.debug_dir {
-        if let Err(e) = structura::debug::write_debug(dir, mesh, &analysis) {
+        if let Err(e) = structura::tools::debug::write_debug(dir, mesh, &analysis) {
             return fail(1, &e);
         }
         say!("debug files     {}", dir.display());

@@ -13,13 +13,14 @@ use super::{EXIT_BAD_INPUT, EXIT_USAGE, fail, say};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 use structura::assembly::cityjson::{ReferenceSystem, write_cityjson_to};
-use structura::assembly::written;
+use structura::candidates::scaffold::debug::write_debug_files;
+use structura::candidates::scaffold::{Extent, LineSet};
+use structura::certify::Certificate;
+use structura::certify::written;
 use structura::mesh;
-use structura::params::{Ground, Params};
-use structura::scaffold::debug::write_debug_files;
-use structura::scaffold::{Extent, LineSet};
+use structura::pipeline::params::{Ground, Params};
+use structura::pipeline::simplify::{Counts, Simplified, Times, simplify_with_progress};
 use structura::selection::{SelectionError, SelectionMethod};
-use structura::simplify::{Certificate, Counts, Simplified, Times, simplify_with_progress};
 
 use super::segment::ModelArgs;
 
@@ -238,7 +239,7 @@ struct Report<'a> {
     kernel: Kernel,
     counts: Counts,
     /// The partition's size (`--extent local`).
-    partition: Option<&'a structura::partition::PartitionFigures>,
+    partition: Option<&'a structura::candidates::partition::PartitionFigures>,
     /// How the faces were selected: the method asked for, whose answer
     /// was kept, the energy, and what the cell labelling did.
     selection: SelectionSummary<'a>,
@@ -374,7 +375,7 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         return fail(EXIT_USAGE, &message);
     }
     let max_faces = args.max_faces.unwrap_or(usize::MAX);
-    let loaded = match structura::input::load_input(&args.input, args.id.as_deref(), max_faces) {
+    let loaded = match structura::io::load_input(&args.input, args.id.as_deref(), max_faces) {
         Ok(l) => l,
         Err(e) => return fail(EXIT_BAD_INPUT, &e),
     };
@@ -413,15 +414,16 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         Err(e) => return fail(1, &e),
     };
     if let Some(dir) = &args.debug_dir {
-        let written = structura::debug::write_debug(dir, input, &result.analysis).and_then(|_| {
-            write_debug_files(
-                dir,
-                &result.scaffold,
-                &result.candidates,
-                Some(&result.coverage),
-            )
-            .map(drop)
-        });
+        let written =
+            structura::tools::debug::write_debug(dir, input, &result.analysis).and_then(|_| {
+                write_debug_files(
+                    dir,
+                    &result.scaffold,
+                    &result.candidates,
+                    Some(&result.coverage),
+                )
+                .map(drop)
+            });
         if let Err(e) = written {
             return fail(1, &e);
         }

@@ -234,7 +234,7 @@ impl<N: Number> ExactPlane<N> {
     /// The coefficients rounded to f64, scaled so that the normal has unit length.
     ///
     /// Coefficients beyond f64's range (planes whose offsets corner
-    /// merging chained through many exact points, [`crate::corners`]) are
+    /// merging chained through many exact points, [`crate::planes::corners`]) are
     /// first divided exactly by the largest normal coefficient's magnitude,
     /// so that they neither overflow nor lose their ratios.
     pub fn to_f64(&self) -> ([f64; 3], f64) {

@@ -2,7 +2,7 @@
 //! cut (Boykov & Kolmogorov's construction for submodular pairwise
 //! energies; petgraph's Dinic on integer capacities).
 //!
-//! Candidates from the partition ([`crate::partition`]) are facets between
+//! Candidates from the partition ([`crate::candidates::partition`]) are facets between
 //! two cells: `inner`, on the negative side of the facet's plane, and
 //! `outer`. A labelling puts every cell inside or outside; the model is the
 //! set of facets between an inside and an outside cell, so it is closed by

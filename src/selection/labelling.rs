@@ -43,8 +43,8 @@ use serde::Serialize;
 
 use super::Costs;
 use super::cut::{CutEnergy, OUTSIDE, Term};
-use crate::arrangement::Candidates;
-use crate::scaffold::PlaneId;
+use crate::candidates::arrangement::Candidates;
+use crate::candidates::scaffold::PlaneId;
 
 /// What the labelling did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]

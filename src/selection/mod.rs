@@ -38,8 +38,8 @@ pub mod labelling;
 
 use serde::{Deserialize, Serialize};
 
-use crate::arrangement::{CandidateId, Candidates};
-use crate::coverage::Coverage;
+use crate::candidates::arrangement::{CandidateId, Candidates};
+use crate::candidates::coverage::Coverage;
 
 pub use brute::BruteForce;
 pub use cbc::CbcSolver;
@@ -813,7 +813,8 @@ fn pinch_cuts(
     assignment: &[bool],
 ) -> Vec<Constraint> {
     use std::collections::BTreeMap;
-    let mut round: BTreeMap<crate::scaffold::PointId, Vec<(usize, CandidateId)>> = BTreeMap::new();
+    let mut round: BTreeMap<crate::candidates::scaffold::PointId, Vec<(usize, CandidateId)>> =
+        BTreeMap::new();
     for (v, variable) in program.variables.iter().enumerate() {
         if let Variable::Face(f) = variable {
             let face = &candidates.faces[f.index()];
@@ -852,11 +853,11 @@ fn pinch_cuts(
 /// How many edge-connected fans the faces `chosen` form round vertex `p`.
 fn fans_round(
     candidates: &Candidates,
-    p: crate::scaffold::PointId,
+    p: crate::candidates::scaffold::PointId,
     chosen: &[(usize, CandidateId)],
 ) -> usize {
     let mut sets = petgraph::unionfind::UnionFind::<usize>::new(chosen.len());
-    let mut by_neighbour: std::collections::BTreeMap<crate::scaffold::PointId, usize> =
+    let mut by_neighbour: std::collections::BTreeMap<crate::candidates::scaffold::PointId, usize> =
         Default::default();
     for (i, (_, f)) in chosen.iter().enumerate() {
         let face = &candidates.faces[f.index()];

@@ -18,8 +18,8 @@ use std::collections::HashMap;
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
 use super::ModelError;
-use super::geometry::{add, cross, dot, lerp, norm, scale, sub};
 use super::model::PolygonalModel;
+use crate::geometry::vector::{add, cross, dot, lerp, norm, scale, sub};
 use crate::mesh::{HygieneCounts, MeshReport, Point3, TriangleMesh, VertexId};
 
 /// A dense mesh of a model, with each triangle's and vertex's origin.

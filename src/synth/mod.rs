@@ -27,7 +27,6 @@
 mod cityjson;
 mod densify;
 mod error;
-pub(crate) mod geometry;
 mod model;
 mod perturb;
 mod procedural;

@@ -10,7 +10,7 @@ use std::collections::HashMap;
 use serde::{Deserialize, Serialize};
 
 use super::ModelError;
-use super::geometry::{add, cross, dot, norm, scale, sub};
+use crate::geometry::vector::{add, cross, dot, norm, scale, sub};
 use crate::mesh::{Point3, VertexId};
 
 /// Index of a plane of a [`PolygonalModel`].

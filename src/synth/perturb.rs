@@ -4,9 +4,9 @@
 //! vertices and triangles in index order, so results depend on the seed only.
 
 use super::densify::Dense;
-use super::geometry::{add, cross, norm, scale, sub};
 use super::model::{PolygonalModel, Semantic};
 use super::rng::{Purpose, Stream};
+use crate::geometry::vector::{add, cross, norm, scale, sub};
 use crate::mesh::{FaceId, Point3, Topology, VertexId};
 
 /// Drops the triangles of ground faces.

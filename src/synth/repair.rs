@@ -29,8 +29,8 @@
 
 use std::collections::{HashMap, HashSet};
 
-use super::geometry::{cross, dot, norm, sub};
 use super::model::{Polygon3, ring_area_vector};
+use crate::geometry::vector::{cross, dot, norm, sub};
 use crate::mesh::Point3;
 
 /// What [`repair`] changed, as counts (all zero: nothing was changed).

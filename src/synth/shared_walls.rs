@@ -22,8 +22,8 @@ use i_overlay::core::solver::Solver;
 use i_overlay::float::overlay::{FloatOverlay, OverlayOptions};
 use i_overlay::float::single::SingleFloatOverlay;
 
-use super::geometry::{add, cross, dot, norm, scale};
 use super::model::{Polygon3, Semantic};
+use crate::geometry::vector::{add, cross, dot, norm, scale};
 use crate::mesh::Point3;
 
 /// A face's plane: unit normal (Newell's, oriented by the outer ring) and

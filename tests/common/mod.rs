@@ -10,8 +10,8 @@ pub mod mutate;
 use std::collections::{BTreeSet, HashMap};
 use std::path::Path;
 
+use structura::candidates::scaffold::{PlaneId, ScaffoldInput};
 use structura::exact::{ExactPlane, ExactPoint, Number};
-use structura::scaffold::{PlaneId, ScaffoldInput};
 use structura::synth::{PolygonalModel, Synthetic};
 
 /// How the true planes become exact.
@@ -212,16 +212,16 @@ pub fn exact_input<N: Number>(
 pub fn vertices_mode<N: Number>(
     input: &ScaffoldInput<N>,
 ) -> (
-    structura::scaffold::Scaffold<N>,
-    structura::arrangement::Candidates,
+    structura::candidates::scaffold::Scaffold<N>,
+    structura::candidates::arrangement::Candidates,
 ) {
-    let params = structura::scaffold::ScaffoldParams {
-        extent: structura::scaffold::Extent::Vertices,
+    let params = structura::candidates::scaffold::ScaffoldParams {
+        extent: structura::candidates::scaffold::Extent::Vertices,
         ..Default::default()
     };
-    let scaffold = structura::scaffold::build_scaffold(input, &params).unwrap();
+    let scaffold = structura::candidates::scaffold::build_scaffold(input, &params).unwrap();
     scaffold.sanity_check();
-    let candidates = structura::arrangement::arrange(&scaffold);
+    let candidates = structura::candidates::arrangement::arrange(&scaffold);
     (scaffold, candidates)
 }
 

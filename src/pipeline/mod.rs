@@ -1,0 +1,5 @@
+//! The whole pipeline and its parameters: [`simplify`] runs the stages in
+//! order under one time budget; [`params`] holds every tunable.
+
+pub mod params;
+pub mod simplify;

@@ -1,0 +1,498 @@
+//! Every tunable of the modelling stages, in one serde struct.
+//!
+//! Tolerances live here and only here (`../shared/DESIGN.md`: "Exactness:
+//! where tolerances may live"). Defaults are the thesis' (Bouzas 2019,
+//! §3.2). A file of parameters is TOML (`.toml`) or JSON (`.json`); fields
+//! left out keep their defaults, unknown fields are refused:
+//!
+//! ```
+//! use structura::pipeline::params::{Distance, Params};
+//!
+//! let p: Params = toml::from_str("distance = { absolute = 0.25 }\nimportance = 0.02").unwrap();
+//! assert_eq!(p.distance, Distance::Absolute(0.25));
+//! assert_eq!(p.k_ring, 3);
+//! p.validate().unwrap();
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+pub use crate::geometry::Distance;
+
+/// Parameters of planarity, segmentation and structure (thesis §3.2).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Params {
+    /// Size of the vertex neighbourhood for planarity and seed planes, in
+    /// edges (default 3; thesis §3.2.1). At least 1.
+    pub k_ring: usize,
+    /// Largest distance of a face's vertices from a region's plane for the
+    /// face to join it, in region growing and refinement (default: the mean
+    /// edge length; thesis §3.2.2).
+    pub distance: Distance,
+    /// A region's plane is fitted only to the faces whose normal (the mean
+    /// of their vertices' k-ring plane normals) was within this angle of the
+    /// region's normal when they joined, in degrees, in (0, 90] (default 20;
+    /// 90 fits all faces, as the thesis does). Not in the thesis: faces of a
+    /// neighbouring plane within the distance threshold of an edge would
+    /// otherwise tilt the plane, and on noisy meshes the region then grows
+    /// across shallow edges (see [`crate::analysis::segment`]).
+    pub fit_angle_degrees: f64,
+    /// Least area of an important region, as a share of the surface area
+    /// of its building (a group of nearby mesh components; one under this
+    /// share of the largest counts against the largest; see
+    /// [`crate::analysis::importance::importance_areas`]), in (0, 1) (default
+    /// 0.01 = 1 %; thesis §3.2.3, where the mesh is one building; lower
+    /// levels add detail at a cost in time: docs/results.md, "Plane-count
+    /// scaling"). Not 0:
+    /// every region of noise would be a plane; very small values are
+    /// bounded by the run's time limit instead.
+    pub importance: f64,
+    /// Refinement merges two regions only when their normals differ by less
+    /// than this angle, in degrees, in (0, 90] (default 10; thesis §3.2.2).
+    pub merge_angle_degrees: f64,
+    /// Refinement merges two regions only when at least this share of one
+    /// region's faces lies (all three vertices) within the distance
+    /// threshold of the other's plane, in (0, 1] (default 0.2; thesis §3.2.2).
+    pub merge_fraction: f64,
+    /// Important regions are given one supporting plane when one plane
+    /// lies within this root-mean-square distance of each of their planes
+    /// over their vertices (default: a quarter of the mean edge length; 0
+    /// turns it off). Not in the thesis; see [`crate::analysis::regularise`].
+    pub coplanar: Distance,
+    /// Two classes of coplanar regions facing opposite ways (the two sides
+    /// of a slab too thin to model, such as the wall that two parts of a
+    /// building share) get one plane, oriented each its own way, when it
+    /// lies within this root-mean-square distance of each of their planes
+    /// (default: a fortieth of the mean edge length, a tenth of `coplanar`;
+    /// 0 turns it off). See [`crate::analysis::regularise`].
+    pub opposite_coplanar: Distance,
+    /// Supporting planes whose normal lies within this angle of horizontal
+    /// (walls) or vertical (flat roofs and floors) are snapped to exactly
+    /// vertical or horizontal planes, with exact zero components, through
+    /// their regions' centroid (default 1; 0 turns it off; see
+    /// [`crate::analysis::regularise`] and docs/benchmarks.md, "Snapping walls and
+    /// flat roofs").
+    pub snap_angle_degrees: f64,
+    /// Near-concurrent corners made exactly concurrent: corner points
+    /// within the tolerance are one corner, normals within the angle of
+    /// vertical, horizontal or an adjacent wall are regularised (default:
+    /// a quarter of the mean edge length and 2°; see [`crate::planes::corners`]).
+    pub corners: crate::planes::corners::CornerParams,
+    /// Parallel, orthogonal and symmetric normals made exact, each within
+    /// its angle (default: all off; see [`crate::planes::regularity`]).
+    pub regularity: crate::planes::regularity::RegularityParams,
+    /// Closing planes: regions under the importance threshold that may
+    /// close what important planes start (default: a tenth of the
+    /// threshold beside important regions, a hundredth for caps; see
+    /// [`crate::analysis::structure::ClosingParams`]).
+    pub closing: crate::analysis::structure::ClosingParams,
+    /// The exact scaffold: box margin, line extent, which plane pairs make lines.
+    pub scaffold: crate::candidates::scaffold::ScaffoldParams,
+    /// Face selection: the energies' weights and the solver's time limit.
+    pub selection: crate::selection::SelectionParams,
+    /// The ground plane added to open meshes (default `auto`).
+    pub ground: Ground,
+}
+
+/// Whether a horizontal ground plane is added below the mesh (MVS meshes
+/// usually have no floor; without one they cannot be closed), and where.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Ground {
+    /// The default: when the mesh has boundary edges, at the terrain's
+    /// height if the mesh includes terrain, else at the lowest z (as
+    /// [`Ground::Lowest`]). MVS meshes of a city usually include the
+    /// terrain around a building: the lowest supporting plane within
+    /// `merge_angle_degrees` of horizontal, facing up, that reaches the
+    /// mesh's open boundary is taken as the terrain. It is left out of the
+    /// scaffold and the ground plane is put at its height (at its faces'
+    /// centroid), covered by the vertical projection of every face but the
+    /// terrain's, so the model stands on the terrain instead of enclosing
+    /// a slab of it down to the lowest vertex. A building's own roofs and
+    /// floors do not reach the open boundary of a mesh open at the bottom,
+    /// so they are not taken for terrain. (`terrain`, the name of this
+    /// behaviour when it was not the default, is accepted too.)
+    #[default]
+    #[serde(alias = "terrain")]
+    Auto,
+    /// At the lowest z, when the mesh has boundary edges: issue 7's rule,
+    /// without terrain detection.
+    Lowest,
+    /// Never.
+    None,
+    /// Always, at this height.
+    At(f64),
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            k_ring: 3,
+            distance: Distance::MeanEdgeLength(1.0),
+            fit_angle_degrees: 20.0,
+            importance: 0.01,
+            merge_angle_degrees: 10.0,
+            merge_fraction: 0.2,
+            coplanar: Distance::MeanEdgeLength(0.25),
+            opposite_coplanar: Distance::MeanEdgeLength(0.025),
+            snap_angle_degrees: 1.0,
+            corners: crate::planes::corners::CornerParams::default(),
+            regularity: crate::planes::regularity::RegularityParams::default(),
+            closing: crate::analysis::structure::ClosingParams::default(),
+            scaffold: crate::candidates::scaffold::ScaffoldParams::default(),
+            selection: crate::selection::SelectionParams::default(),
+            ground: Ground::Auto,
+        }
+    }
+}
+
+/// Why parameters could not be loaded or are out of range.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ParamsError {
+    /// A parameter is out of range. Remedy: use a value in the documented
+    /// range (see [`Params`]).
+    #[error("parameter {name} = {value} is out of range: {expected}")]
+    OutOfRange {
+        /// The field.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// The allowed range.
+        expected: &'static str,
+    },
+    /// Two parameters that do not go together. Remedy: change one of them,
+    /// as the message says.
+    #[error("{0}")]
+    Conflict(&'static str),
+    /// The parameter file cannot be read. Remedy: check the path and permissions.
+    #[error("{}: cannot read the parameter file: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The parameter file is not valid TOML or JSON for [`Params`]. Remedy:
+    /// fix the named field (unknown fields are refused, so typos show).
+    #[error("{}: {message}", path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// What the parser said.
+        message: String,
+    },
+    /// The file's extension is neither `.toml` nor `.json`. Remedy: rename it.
+    #[error("{}: parameter files are .toml or .json", path.display())]
+    UnknownFormat {
+        /// The file.
+        path: PathBuf,
+    },
+}
+
+impl Params {
+    /// Checks every parameter's range; stages call it once at entry.
+    ///
+    /// # Errors
+    /// [`ParamsError::OutOfRange`] naming the first bad parameter.
+    pub fn validate(&self) -> Result<(), ParamsError> {
+        let (distance_name, distance) = self
+            .distance
+            .named(["distance.mean_edge_length", "distance.absolute"]);
+        let (coplanar_name, coplanar) = self
+            .coplanar
+            .named(["coplanar.mean_edge_length", "coplanar.absolute"]);
+        let (opposite_name, opposite) = self.opposite_coplanar.named([
+            "opposite_coplanar.mean_edge_length",
+            "opposite_coplanar.absolute",
+        ]);
+        let (corners_name, corners) = self.corners.tolerance.named([
+            "corners.tolerance.mean_edge_length",
+            "corners.tolerance.absolute",
+        ]);
+        let checks = [
+            (
+                corners_name,
+                corners,
+                corners.is_finite() && corners >= 0.0,
+                ">= 0 and finite",
+            ),
+            (
+                "corners.angle_degrees",
+                self.corners.angle_degrees,
+                (0.0..45.0).contains(&self.corners.angle_degrees),
+                "in [0, 45)",
+            ),
+            (
+                "regularity.parallel_degrees",
+                self.regularity.parallel_degrees,
+                (0.0..45.0).contains(&self.regularity.parallel_degrees),
+                "in [0, 45)",
+            ),
+            (
+                "regularity.orthogonal_degrees",
+                self.regularity.orthogonal_degrees,
+                (0.0..45.0).contains(&self.regularity.orthogonal_degrees),
+                "in [0, 45)",
+            ),
+            (
+                "regularity.symmetric_degrees",
+                self.regularity.symmetric_degrees,
+                (0.0..45.0).contains(&self.regularity.symmetric_degrees),
+                "in [0, 45)",
+            ),
+            (
+                "closing.share",
+                self.closing.share,
+                self.closing.share > 0.0 && self.closing.share <= 1.0,
+                "in (0, 1]",
+            ),
+            (
+                "closing.cap_share",
+                self.closing.cap_share,
+                self.closing.cap_share > 0.0 && self.closing.cap_share <= 1.0,
+                "in (0, 1]",
+            ),
+            ("k_ring", self.k_ring as f64, self.k_ring >= 1, ">= 1"),
+            (
+                distance_name,
+                distance,
+                distance.is_finite() && distance > 0.0,
+                "> 0 and finite",
+            ),
+            (
+                "importance",
+                self.importance,
+                self.importance > 0.0 && self.importance < 1.0,
+                "in (0, 1)",
+            ),
+            (
+                "fit_angle_degrees",
+                self.fit_angle_degrees,
+                self.fit_angle_degrees > 0.0 && self.fit_angle_degrees <= 90.0,
+                "in (0, 90]",
+            ),
+            (
+                "merge_angle_degrees",
+                self.merge_angle_degrees,
+                self.merge_angle_degrees > 0.0 && self.merge_angle_degrees <= 90.0,
+                "in (0, 90]",
+            ),
+            (
+                "merge_fraction",
+                self.merge_fraction,
+                self.merge_fraction > 0.0 && self.merge_fraction <= 1.0,
+                "in (0, 1]",
+            ),
+            (
+                coplanar_name,
+                coplanar,
+                coplanar.is_finite() && coplanar >= 0.0,
+                ">= 0 and finite",
+            ),
+            (
+                opposite_name,
+                opposite,
+                opposite.is_finite() && opposite >= 0.0,
+                ">= 0 and finite",
+            ),
+            (
+                "snap_angle_degrees",
+                self.snap_angle_degrees,
+                (0.0..45.0).contains(&self.snap_angle_degrees),
+                "in [0, 45)",
+            ),
+            (
+                "selection.lambda_fitting",
+                self.selection.lambda_fitting,
+                (0.0..=1.0).contains(&self.selection.lambda_fitting),
+                "in [0, 1]",
+            ),
+            (
+                "selection.lambda_coverage",
+                self.selection.lambda_coverage,
+                (0.0..=1.0).contains(&self.selection.lambda_coverage),
+                "in [0, 1]",
+            ),
+            (
+                "selection.lambda_complexity",
+                self.selection.lambda_complexity,
+                (0.0..=1.0).contains(&self.selection.lambda_complexity),
+                "in [0, 1]",
+            ),
+            (
+                "selection.time_limit_seconds",
+                self.selection.time_limit_seconds,
+                self.selection.time_limit_seconds.is_finite()
+                    && self.selection.time_limit_seconds > 0.0,
+                "> 0 and finite",
+            ),
+        ];
+        if let Some((name, value, _, expected)) = checks.into_iter().find(|c| !c.2) {
+            return Err(ParamsError::OutOfRange {
+                name,
+                value,
+                expected,
+            });
+        }
+        if self.selection.method == crate::selection::SelectionMethod::Cut
+            && self.scaffold.extent != crate::candidates::scaffold::Extent::Local
+        {
+            return Err(ParamsError::Conflict(
+                "selection.method = cut needs scaffold.extent = local (--extent local): the box \
+                 and vertices extents have no cells to label",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Reads parameters from a `.toml` or `.json` file and validates them.
+    ///
+    /// # Errors
+    /// [`ParamsError::Io`], [`ParamsError::UnknownFormat`],
+    /// [`ParamsError::Parse`] and [`ParamsError::OutOfRange`].
+    pub fn from_file(path: &Path) -> Result<Self, ParamsError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ParamsError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let parse = |message: String| ParamsError::Parse {
+            path: path.to_path_buf(),
+            message,
+        };
+        let params: Params = match path.extension().and_then(|e| e.to_str()) {
+            Some("toml") => toml::from_str(&text).map_err(|e| parse(e.to_string()))?,
+            Some("json") => serde_json::from_str(&text).map_err(|e| parse(e.to_string()))?,
+            _ => {
+                return Err(ParamsError::UnknownFormat {
+                    path: path.to_path_buf(),
+                });
+            }
+        };
+        params.validate()?;
+        Ok(params)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_the_thesis_values_and_valid() {
+        let p = Params::default();
+        p.validate().unwrap();
+        assert_eq!(p.k_ring, 3);
+        assert_eq!(p.distance.resolve(0.5), 0.5);
+        assert_eq!(
+            (p.importance, p.merge_angle_degrees, p.merge_fraction),
+            (0.01, 10.0, 0.2)
+        );
+        // Not in the thesis: a quarter of the default distance threshold.
+        assert_eq!(p.coplanar, Distance::MeanEdgeLength(0.25));
+    }
+
+    #[test]
+    fn the_cut_selection_without_cells_is_refused() {
+        let mut p = Params::default();
+        p.selection.method = crate::selection::SelectionMethod::Cut;
+        p.validate().unwrap();
+        p.scaffold.extent = crate::candidates::scaffold::Extent::Box;
+        let e = p.validate().unwrap_err();
+        assert!(matches!(e, ParamsError::Conflict(_)) && e.to_string().contains("--extent local"));
+        p.selection.method = crate::selection::SelectionMethod::Auto;
+        p.validate().unwrap();
+    }
+
+    #[test]
+    fn out_of_range_values_are_named() {
+        let bad = [
+            Params {
+                k_ring: 0,
+                ..Params::default()
+            },
+            Params {
+                distance: Distance::Absolute(0.0),
+                ..Params::default()
+            },
+            Params {
+                distance: Distance::MeanEdgeLength(f64::NAN),
+                ..Params::default()
+            },
+            Params {
+                importance: 1.0,
+                ..Params::default()
+            },
+            Params {
+                merge_angle_degrees: 0.0,
+                ..Params::default()
+            },
+            Params {
+                merge_fraction: 1.5,
+                ..Params::default()
+            },
+            Params {
+                coplanar: Distance::Absolute(-0.1),
+                ..Params::default()
+            },
+        ];
+        let names = bad.map(|p| match p.validate() {
+            Err(ParamsError::OutOfRange { name, .. }) => name,
+            other => panic!("{other:?}"),
+        });
+        assert_eq!(
+            names,
+            [
+                "k_ring",
+                "distance.absolute",
+                "distance.mean_edge_length",
+                "importance",
+                "merge_angle_degrees",
+                "merge_fraction",
+                "coplanar.absolute"
+            ]
+        );
+    }
+
+    #[test]
+    fn files_load_as_toml_and_json() {
+        let dir = tempfile::tempdir().unwrap();
+        let toml_path = dir.path().join("p.toml");
+        std::fs::write(
+            &toml_path,
+            "k_ring = 2\ndistance = { mean_edge_length = 1.5 }\n",
+        )
+        .unwrap();
+        let p = Params::from_file(&toml_path).unwrap();
+        assert_eq!((p.k_ring, p.distance), (2, Distance::MeanEdgeLength(1.5)));
+        let json_path = dir.path().join("p.json");
+        std::fs::write(
+            &json_path,
+            r#"{"distance": {"absolute": 0.3}, "merge_fraction": 0.5}"#,
+        )
+        .unwrap();
+        let p = Params::from_file(&json_path).unwrap();
+        assert_eq!(
+            (p.distance, p.merge_fraction),
+            (Distance::Absolute(0.3), 0.5)
+        );
+        std::fs::write(&toml_path, "k_rings = 2\n").unwrap();
+        assert!(matches!(
+            Params::from_file(&toml_path),
+            Err(ParamsError::Parse { .. })
+        ));
+        std::fs::write(&toml_path, "importance = 2.0\n").unwrap();
+        assert!(matches!(
+            Params::from_file(&toml_path),
+            Err(ParamsError::OutOfRange { .. })
+        ));
+        let other = dir.path().join("p.yaml");
+        std::fs::write(&other, "").unwrap();
+        assert!(matches!(
+            Params::from_file(&other),
+            Err(ParamsError::UnknownFormat { .. })
+        ));
+    }
+}

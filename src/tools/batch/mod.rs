@@ -1,0 +1,947 @@
+//! Many buildings per run: `structura batch`.
+//!
+//! A batch is a list of [`Job`]s, one per building, read from
+//! - a directory: every mesh file in it (by name order) is a building
+//!   named by its file stem, and every CityJSON file gives its buildings;
+//! - a CityJSON or CityJSONSeq file: each `Building` is one;
+//! - one mesh file of many buildings, split by connected components
+//!   ([`Split::Components`], the default for a mesh) or by 2D footprints
+//!   ([`Split::Footprints`]: each footprint takes the triangles whose
+//!   centroids fall inside it, see [`footprints`]).
+//!
+//! Each job is loaded and simplified on its own ([`run_one`]: the same
+//! hygiene and pipeline as `structura simplify`), so one building's
+//! failure never stops the others: it becomes a [`Failure`], a typed
+//! reason with the message `simplify` would print. [`run_batch`] runs
+//! the jobs on a pool of threads and appends one JSON line per building
+//! to the report as each finishes ([`ReportLine`]); the line of a
+//! building that succeeded holds its model, so the report is the batch's
+//! manifest: with `resume`, the buildings it lists are taken from it and
+//! not run again, and a batch killed mid-way loses nothing that finished.
+//! The outcomes come back in job order whatever the number of threads,
+//! and the output ([`write_output`]) is written from them, so it does not
+//! depend on the number of threads or on resuming.
+//!
+//! ```no_run
+//! use std::path::Path;
+//! use structura::tools::batch::{BatchOptions, Split, jobs, run_batch, write_output, Output};
+//!
+//! let jobs = jobs(Path::new("tile.city.json"), &Split::Auto)?;
+//! let options = BatchOptions::new("tile.report.jsonl".into());
+//! let outcomes = run_batch(&jobs, &options, &|_line| {})?;
+//! let written = write_output(&Output::File("model.city.json".into()), &jobs, &outcomes, None, None)?;
+//! assert_eq!(written.len(), jobs.len());
+//! # Ok::<(), structura::tools::batch::BatchError>(())
+//! ```
+
+pub mod footprints;
+
+use std::collections::HashMap;
+use std::io::{Read, Seek, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::assembly::cityjson::{BuildingModel, ReferenceSystem};
+use crate::certify::Certificate;
+use crate::io::{CITYJSON_PLANARITY, InputError, InputFormat, building_mesh};
+use crate::mesh::{self, PolygonMesh, ReadError, TriangleMesh, VertexId, WriteError};
+use crate::pipeline::params::Params;
+use crate::pipeline::simplify::{Times, simplify};
+use crate::selection::SelectionError;
+use crate::synth::{self, CityBuilding};
+
+/// How a mesh file is cut into buildings.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub enum Split {
+    /// By connected components for a single mesh file; a mesh file of a
+    /// directory is one building.
+    #[default]
+    Auto,
+    /// Every mesh file is one building.
+    None,
+    /// Every mesh file is cut into its connected components (triangles
+    /// joined through shared vertices), named `STEM-1`, `STEM-2`, … in
+    /// order of their first triangle.
+    Components,
+    /// Every mesh file is cut by the footprints of this GeoJSON or
+    /// CityJSON file ([`footprints::read_footprints`]), a building per
+    /// footprint named by it, each taking the triangles within the margin
+    /// (model units) of it ([`footprints::Footprints::cut`]); the other
+    /// triangles are left out.
+    Footprints(PathBuf, f64),
+}
+
+/// Why a batch cannot run at all (a single building's trouble is a
+/// [`Failure`] instead). Every variant names the file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum BatchError {
+    /// The input cannot be read.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The directory cannot be listed.
+    #[error("{}: cannot list the directory: {source}", path.display())]
+    Directory {
+        /// The directory.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The directory holds no mesh or CityJSON file.
+    #[error("{}: no mesh (.off, .obj, .ply, .stl) or CityJSON (.json, .jsonl) file in the directory", path.display())]
+    EmptyDirectory {
+        /// The directory.
+        path: PathBuf,
+    },
+    /// The footprints cannot be read.
+    #[error("{}: {message}", path.display())]
+    Footprints {
+        /// The footprints file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// Two buildings have the same id.
+    #[error("two buildings are named {id:?} ({first} and {second}): ids must be unique")]
+    DuplicateId {
+        /// The id.
+        id: String,
+        /// Where the first comes from.
+        first: String,
+        /// Where the second comes from.
+        second: String,
+    },
+    /// The report cannot be read, written or resumed from.
+    #[error("{}: {message}", path.display())]
+    Report {
+        /// The report.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The output cannot be written.
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    /// A model given to [`write_models`] cannot be written.
+    #[error("the model of {id:?}: {message}")]
+    InvalidModel {
+        /// The building.
+        id: String,
+        /// What does not fit.
+        message: String,
+    },
+    /// The output's bytes cannot be read back to be certified (a broken
+    /// invariant: report it).
+    #[error("{}: the output cannot be read back: {message}", path.display())]
+    ReadBack {
+        /// The output file.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+}
+
+/// One building to model.
+#[derive(Clone, Debug)]
+pub struct Job {
+    /// The building's id in the output.
+    pub id: String,
+    /// Where it comes from: the file, and the building or piece of it.
+    pub origin: String,
+    source: Source,
+}
+
+#[derive(Clone, Debug)]
+enum Source {
+    /// A whole mesh file, read when the job runs.
+    File(PathBuf),
+    /// A building of a CityJSON file.
+    Building(PathBuf, Box<CityBuilding>),
+    /// Triangles cut out of a mesh file.
+    Piece(PathBuf, TriangleMesh),
+}
+
+impl Job {
+    /// The building's triangles after input hygiene, refusing more than
+    /// `max_faces`.
+    ///
+    /// # Errors
+    /// [`InputError`], naming the file.
+    pub fn load(&self, max_faces: usize) -> Result<TriangleMesh, InputError> {
+        match &self.source {
+            Source::File(path) => Ok(mesh::load_limited(path, max_faces)?.cleaned.mesh),
+            Source::Building(path, building) => Ok(building_mesh(path, building, max_faces)?.mesh),
+            Source::Piece(path, piece) => {
+                if piece.triangles.len() > max_faces {
+                    let kind = mesh::ReadErrorKind::TooManyFaces {
+                        faces: piece.triangles.len(),
+                        limit: max_faces,
+                    };
+                    return Err(ReadError::new(path, None, kind).into());
+                }
+                Ok(piece.clone())
+            }
+        }
+    }
+}
+
+/// The buildings of `path` (a directory, a CityJSON or CityJSONSeq file,
+/// or a mesh file), cut as `split` says, in a fixed order: directory
+/// entries by name, CityJSON buildings as [`synth::read_cityjson`] lists
+/// them, pieces in order of their first triangle or of the footprints.
+///
+/// # Errors
+/// [`BatchError`] when the input or the footprints cannot be read, or two
+/// buildings would have the same id.
+pub fn jobs(path: &Path, split: &Split) -> Result<Vec<Job>, BatchError> {
+    let footprints = match split {
+        Split::Footprints(f, margin) => Some((footprints::read_footprints(f)?, *margin)),
+        _ => None,
+    };
+    let mut jobs = Vec::new();
+    if path.is_dir() {
+        let listing = std::fs::read_dir(path).map_err(|source| BatchError::Directory {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let mut files: Vec<PathBuf> = listing
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_file() && InputFormat::of(p).is_ok())
+            .collect();
+        files.sort();
+        if files.is_empty() {
+            return Err(BatchError::EmptyDirectory {
+                path: path.to_path_buf(),
+            });
+        }
+        let whole = matches!(split, Split::Auto | Split::None);
+        for file in files {
+            file_jobs(&file, whole, footprints.as_ref(), &mut jobs)?;
+        }
+    } else {
+        let whole = matches!(split, Split::None);
+        file_jobs(path, whole, footprints.as_ref(), &mut jobs)?;
+    }
+    let mut seen: HashMap<&str, &str> = HashMap::new();
+    for job in &jobs {
+        if let Some(first) = seen.insert(&job.id, &job.origin) {
+            return Err(BatchError::DuplicateId {
+                id: job.id.clone(),
+                first: first.to_string(),
+                second: job.origin.clone(),
+            });
+        }
+    }
+    Ok(jobs)
+}
+
+fn file_jobs(
+    path: &Path,
+    whole: bool,
+    footprints: Option<&(footprints::Footprints, f64)>,
+    jobs: &mut Vec<Job>,
+) -> Result<(), BatchError> {
+    let format = InputFormat::of(path).map_err(InputError::from)?;
+    let shown = path.display().to_string();
+    if !matches!(format, InputFormat::Mesh(_)) {
+        let buildings = synth::read_cityjson(path, CITYJSON_PLANARITY).map_err(InputError::from)?;
+        jobs.extend(buildings.into_iter().map(|b| Job {
+            id: b.id.clone(),
+            origin: format!("{shown}, building {}", b.id),
+            source: Source::Building(path.to_path_buf(), Box::new(b)),
+        }));
+        return Ok(());
+    }
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    if whole && footprints.is_none() {
+        jobs.push(Job {
+            id: stem,
+            origin: shown,
+            source: Source::File(path.to_path_buf()),
+        });
+        return Ok(());
+    }
+    let mesh = mesh::load(path).map_err(InputError::from)?.cleaned.mesh;
+    match footprints {
+        Some((footprints, margin)) => {
+            for (id, piece) in footprints.cut(&mesh, *margin) {
+                jobs.push(Job {
+                    origin: format!("{shown}, footprint {id}"),
+                    id,
+                    source: Source::Piece(path.to_path_buf(), piece),
+                });
+            }
+        }
+        None => {
+            for (k, piece) in components(&mesh).into_iter().enumerate() {
+                jobs.push(Job {
+                    id: format!("{stem}-{}", k + 1),
+                    origin: format!("{shown}, component {}", k + 1),
+                    source: Source::Piece(path.to_path_buf(), piece),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The mesh's connected components (triangles joined through shared
+/// vertices), in order of their first triangle, each with its own
+/// vertices in order of first use.
+pub fn components(mesh: &TriangleMesh) -> Vec<TriangleMesh> {
+    let mut pieces = petgraph::unionfind::UnionFind::<usize>::new(mesh.positions.len());
+    for t in &mesh.triangles {
+        pieces.union(t[0].index(), t[1].index());
+        pieces.union(t[0].index(), t[2].index());
+    }
+    let mut number: HashMap<usize, usize> = HashMap::new();
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for (f, t) in mesh.triangles.iter().enumerate() {
+        let root = pieces.find_mut(t[0].index());
+        let next = number.len();
+        let c = *number.entry(root).or_insert(next);
+        if c == groups.len() {
+            groups.push(Vec::new());
+        }
+        groups[c].push(f);
+    }
+    groups
+        .iter()
+        .map(|faces| sub_mesh(mesh, faces.iter().copied()))
+        .collect()
+}
+
+/// The triangles `faces` of `mesh` with their vertices, renumbered in
+/// order of first use.
+pub(crate) fn sub_mesh(mesh: &TriangleMesh, faces: impl Iterator<Item = usize>) -> TriangleMesh {
+    let mut out = TriangleMesh::default();
+    let mut index: HashMap<u32, VertexId> = HashMap::new();
+    for f in faces {
+        let t = mesh.triangles[f].map(|v| {
+            *index.entry(v.0).or_insert_with(|| {
+                out.positions.push(mesh.positions[v.index()]);
+                VertexId(out.positions.len() as u32 - 1)
+            })
+        });
+        out.triangles.push(t);
+    }
+    out
+}
+
+/// Why one building gave no model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureKind {
+    /// Its input cannot be read or used (`simplify` exit code 3).
+    BadInput,
+    /// No model was found, or the result failed its certificate (exit 4).
+    NoModel,
+    /// The time limit passed (exit 5).
+    TimeOut,
+    /// Anything else (exit 1).
+    Failed,
+    /// Certified, but rounding to the output file's coordinates breaks
+    /// the certificate (exit 7).
+    NotCertifiedAsWritten,
+}
+
+impl FailureKind {
+    /// The exit code `structura simplify` gives for it.
+    pub fn exit_code(self) -> u8 {
+        match self {
+            FailureKind::BadInput => 3,
+            FailureKind::NoModel => 4,
+            FailureKind::TimeOut => 5,
+            FailureKind::Failed => 1,
+            FailureKind::NotCertifiedAsWritten => 7,
+        }
+    }
+}
+
+/// One building's failure: its kind and the message `simplify` prints.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize, thiserror::Error)]
+#[error("{message}")]
+pub struct Failure {
+    /// What kind.
+    pub kind: FailureKind,
+    /// The message.
+    pub message: String,
+}
+
+impl Failure {
+    fn new(kind: FailureKind, e: &dyn std::fmt::Display) -> Failure {
+        Failure {
+            kind,
+            message: e.to_string(),
+        }
+    }
+
+    /// A pipeline error as `structura simplify` classifies it.
+    pub fn of(e: &crate::Error) -> Failure {
+        let kind = match e {
+            crate::Error::NoModel(m) if matches!(m.cause, SelectionError::TimeOut { .. }) => {
+                FailureKind::TimeOut
+            }
+            crate::Error::TimeLimit(_) => FailureKind::TimeOut,
+            crate::Error::NoModel(_) => FailureKind::NoModel,
+            crate::Error::Params(_) | crate::Error::Structure(_) | crate::Error::Read(_) => {
+                FailureKind::BadInput
+            }
+            _ => FailureKind::Failed,
+        };
+        Failure::new(kind, e)
+    }
+}
+
+/// A building's outcome: its model, or why there is none.
+pub type Outcome = Result<BuildingModel, Failure>;
+
+/// A certified building model and its figures.
+#[derive(Clone, Debug)]
+pub struct Done {
+    /// The model, ready for CityJSON.
+    pub model: BuildingModel,
+    /// Its certificate (valid).
+    pub certificate: Certificate,
+    /// Its figures.
+    pub counts: Counts,
+    /// Per-stage times.
+    pub times: Times,
+}
+
+/// A building's figures in its report line.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Counts {
+    /// Triangles after hygiene.
+    pub input_faces: usize,
+    /// Supporting planes.
+    pub supporting_planes: usize,
+    /// Candidate faces.
+    pub candidates: usize,
+    /// Output polygons.
+    pub output_polygons: usize,
+    /// Output triangles.
+    pub output_triangles: usize,
+    /// Connected components of the model.
+    pub components: usize,
+    /// The model's enclosed volume.
+    pub volume: f64,
+    /// Whether the selection was proven optimal.
+    pub selection_proven_optimal: bool,
+    /// Whose selection the model is: the cell labelling's, the binary
+    /// program's, or both (by part); absent from lines written before it
+    /// was recorded.
+    #[serde(default)]
+    pub selection_answer: Option<crate::selection::Answer>,
+}
+
+/// Models one building's triangles: the input hygiene of files, the
+/// whole pipeline, and the certificate, as `structura simplify` does.
+///
+/// # Errors
+/// A [`Failure`] with the kind and message `simplify` would give.
+pub fn run_one(triangles: &TriangleMesh, params: &Params) -> Result<Done, Failure> {
+    let cleaned = mesh::clean(&PolygonMesh::from_triangles(triangles))
+        .map_err(|kind| Failure::new(FailureKind::BadInput, &kind))?;
+    let input = &cleaned.mesh;
+    let s = simplify(input, params).map_err(|e| Failure::of(&e))?;
+    if !s.certificate.is_valid() {
+        let message = format!("the result is not certified ({})", s.certificate.verdict());
+        return Err(Failure::new(FailureKind::NoModel, &message));
+    }
+    let model = BuildingModel::of(&s.scaffold, &s.assembled);
+    let counts = Counts {
+        input_faces: input.triangles.len(),
+        supporting_planes: s.analysis.structure.planes.len(),
+        candidates: s.candidates.faces.len(),
+        output_polygons: s.assembled.polygons.len(),
+        output_triangles: s.mesh.triangles.len(),
+        components: model.component_count(),
+        volume: s.certificate.report.volume.unwrap_or(f64::NAN),
+        selection_proven_optimal: s.selection.optimal,
+        selection_answer: Some(s.selection.answer),
+    };
+    Ok(Done {
+        model,
+        certificate: s.certificate,
+        counts,
+        times: s.times,
+    })
+}
+
+/// How a batch runs.
+#[derive(Clone, Debug)]
+pub struct BatchOptions {
+    /// The pipeline's parameters, for every building.
+    pub params: Params,
+    /// Threads (1 runs the buildings one after the other; the pipeline's
+    /// own parallel stages then run on one thread too).
+    pub jobs: usize,
+    /// Largest input per building, in triangles.
+    pub max_faces: usize,
+    /// The JSON-lines report, one line per building: the manifest.
+    pub report: PathBuf,
+    /// Take the buildings the report lists from it instead of running them.
+    pub resume: bool,
+}
+
+impl BatchOptions {
+    /// Default parameters on one thread per core, no face limit, a fresh report.
+    pub fn new(report: PathBuf) -> BatchOptions {
+        BatchOptions {
+            params: Params::default(),
+            jobs: std::thread::available_parallelism().map_or(1, usize::from),
+            max_faces: usize::MAX,
+            report,
+            resume: false,
+        }
+    }
+}
+
+/// A building's line in the report.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ReportLine {
+    /// The building's place among the jobs.
+    pub index: usize,
+    /// Its id.
+    pub id: String,
+    /// Where it came from.
+    pub origin: String,
+    /// `ok` or `error`.
+    pub status: Status,
+    /// Why it failed.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub error: Option<Failure>,
+    /// Its whole time, loading included.
+    pub seconds: f64,
+    /// Per-stage times in seconds (success only).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub times_seconds: Option<[f64; 6]>,
+    /// Its figures (success only).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub counts: Option<Counts>,
+    /// The certificate (success only; not read back on resuming).
+    #[serde(skip_serializing_if = "Option::is_none", skip_deserializing)]
+    pub certificate: Option<serde_json::Value>,
+    /// The model (success only), as the output is written from it.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub model: Option<BuildingModel>,
+    /// What the CityJSON reader repaired in the building's surfaces
+    /// ([`synth::repair`]); absent when it repaired nothing.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub repairs: Option<synth::Repairs>,
+}
+
+/// A building's status.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Modelled and certified.
+    Ok,
+    /// Failed (see the line's error).
+    Error,
+}
+
+impl ReportLine {
+    /// The building's outcome: its model, or why there is none.
+    pub fn outcome(&self) -> Outcome {
+        match (&self.model, &self.error) {
+            (Some(model), _) => Ok(model.clone()),
+            (None, Some(failure)) => Err(failure.clone()),
+            (None, None) => Err(Failure::new(
+                FailureKind::Failed,
+                &"the report line has neither a model nor an error",
+            )),
+        }
+    }
+}
+
+fn line_of(index: usize, job: &Job, result: &Result<Done, Failure>, seconds: f64) -> ReportLine {
+    let mut line = ReportLine {
+        index,
+        id: job.id.clone(),
+        origin: job.origin.clone(),
+        status: Status::Error,
+        error: None,
+        seconds,
+        times_seconds: None,
+        counts: None,
+        certificate: None,
+        model: None,
+        repairs: match &job.source {
+            Source::Building(_, b) if !b.repairs.is_empty() => Some(b.repairs),
+            _ => None,
+        },
+    };
+    match result {
+        Ok(done) => {
+            let t = &done.times;
+            line.status = Status::Ok;
+            line.times_seconds = Some(
+                [
+                    t.analysis,
+                    t.scaffold,
+                    t.arrangement,
+                    t.coverage,
+                    t.selection,
+                    t.assembly,
+                ]
+                .map(|d| d.as_secs_f64()),
+            );
+            line.counts = Some(done.counts.clone());
+            line.certificate = serde_json::to_value(&done.certificate).ok();
+            line.model = Some(done.model.clone());
+        }
+        Err(failure) => line.error = Some(failure.clone()),
+    }
+    line
+}
+
+/// Runs every job not yet in the report (with `resume`) on
+/// `options.jobs` threads, appending each building's line to the report
+/// as it finishes and calling `on_line` with it, and returns every
+/// job's outcome in job order.
+///
+/// # Errors
+/// [`BatchError::Report`] when the report cannot be written, or, on
+/// resuming, read or matched with the jobs.
+pub fn run_batch(
+    jobs: &[Job],
+    options: &BatchOptions,
+    on_line: &(dyn Fn(&ReportLine) + Sync),
+) -> Result<Vec<Outcome>, BatchError> {
+    let path = &options.report;
+    let report_error = |message: String| BatchError::Report {
+        path: path.clone(),
+        message,
+    };
+    let mut outcomes: Vec<Option<Outcome>> = vec![None; jobs.len()];
+    let file = if options.resume && path.exists() {
+        let (file, lines) = reopen_report(path)?;
+        let index: HashMap<&str, usize> = jobs
+            .iter()
+            .enumerate()
+            .map(|(i, j)| (j.id.as_str(), i))
+            .collect();
+        for line in lines {
+            let i = *index.get(line.id.as_str()).ok_or_else(|| {
+                report_error(format!(
+                    "lists building {:?}, which is not in this input: resume with the input it was made for",
+                    line.id
+                ))
+            })?;
+            outcomes[i] = Some(line.outcome());
+        }
+        file
+    } else {
+        std::fs::File::create(path).map_err(|e| report_error(format!("cannot write: {e}")))?
+    };
+    let report = Mutex::new(std::io::BufWriter::new(file));
+    let pending: Vec<usize> = (0..jobs.len()).filter(|&i| outcomes[i].is_none()).collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.jobs.max(1))
+        .build()
+        .map_err(|e| report_error(format!("cannot start the threads: {e}")))?;
+    let results: Vec<(usize, Result<Outcome, String>)> = pool.install(|| {
+        pending
+            .par_iter()
+            .map(|&i| {
+                let job = &jobs[i];
+                let start = Instant::now();
+                let result = job
+                    .load(options.max_faces)
+                    .map_err(|e| Failure::new(FailureKind::BadInput, &e))
+                    .and_then(|mesh| run_one(&mesh, &options.params));
+                let line = line_of(i, job, &result, start.elapsed().as_secs_f64());
+                let text = serde_json::to_string(&line).expect("report lines serialise");
+                let written = {
+                    let mut out = report.lock().unwrap_or_else(|e| e.into_inner());
+                    writeln!(out, "{text}").and_then(|()| out.flush())
+                };
+                on_line(&line);
+                let outcome = result.map(|done| done.model);
+                (i, written.map(|()| outcome).map_err(|e| e.to_string()))
+            })
+            .collect()
+    });
+    for (i, result) in results {
+        let outcome = result.map_err(|e| report_error(format!("cannot write: {e}")))?;
+        outcomes[i] = Some(outcome);
+    }
+    Ok(outcomes
+        .into_iter()
+        .map(|o| o.expect("every job ran or was resumed"))
+        .collect())
+}
+
+/// Opens the report for appending after its last whole line (a line cut
+/// by a kill is dropped) and reads the lines before it.
+fn reopen_report(path: &Path) -> Result<(std::fs::File, Vec<ReportLine>), BatchError> {
+    let report_error = |message: String| BatchError::Report {
+        path: path.to_path_buf(),
+        message,
+    };
+    let mut file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(path)
+        .map_err(|e| report_error(format!("cannot open to resume: {e}")))?;
+    let mut text = String::new();
+    file.read_to_string(&mut text)
+        .map_err(|e| report_error(format!("cannot read to resume: {e}")))?;
+    let whole = text.rfind('\n').map_or(0, |i| i + 1);
+    let mut lines = Vec::new();
+    for (n, line) in text[..whole].lines().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let parsed: ReportLine = serde_json::from_str(line).map_err(|e| {
+            report_error(format!(
+                "line {}: not a report line ({e}): is this the report of a batch?",
+                n + 1
+            ))
+        })?;
+        lines.push(parsed);
+    }
+    file.set_len(whole as u64)
+        .and_then(|()| file.seek(std::io::SeekFrom::End(0)).map(drop))
+        .map_err(|e| report_error(format!("cannot append: {e}")))?;
+    Ok((file, lines))
+}
+
+/// Where the models go.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Output {
+    /// One CityJSON file with a `Building` per modelled building.
+    File(PathBuf),
+    /// A directory receiving `ID.city.json` per modelled building.
+    Directory(PathBuf),
+}
+
+/// Writes the modelled buildings (failures are left out) in job order,
+/// each certified as written ([`write_models`]). A building whose
+/// certificate rounding breaks becomes a
+/// [`FailureKind::NotCertifiedAsWritten`] failure, with its line appended
+/// to `report` (a building's last line is the one that counts). Returns
+/// the outcomes as written.
+///
+/// # Errors
+/// As [`write_models`], and [`BatchError::Report`] when the report cannot
+/// be appended to.
+pub fn write_output(
+    output: &Output,
+    jobs: &[Job],
+    outcomes: &[Outcome],
+    crs: Option<&ReferenceSystem>,
+    report: Option<&Path>,
+) -> Result<Vec<Outcome>, BatchError> {
+    let mut outcomes = outcomes.to_vec();
+    let models: Vec<(String, BuildingModel)> = jobs
+        .iter()
+        .zip(&outcomes)
+        .filter_map(|(job, o)| o.as_ref().ok().map(|m| (job.id.clone(), m.clone())))
+        .collect();
+    for (id, failure) in write_models(output, &models, crs)? {
+        let Some(i) = jobs.iter().position(|j| j.id == id) else {
+            continue;
+        };
+        if let Some(report) = report {
+            append_line(report, &line_of(i, &jobs[i], &Err(failure.clone()), 0.0))?;
+        }
+        outcomes[i] = Err(failure);
+    }
+    Ok(outcomes)
+}
+
+/// Writes `models` (id and model, in order) as `output`, each certified
+/// as written: the bytes are read back and every building certified on
+/// what the reader gets ([`crate::certify::written`]). A building whose
+/// certificate rounding breaks is left out and the rest written again
+/// without it (the file's common translate may change). All files are
+/// staged first and put in place together. Returns the buildings left
+/// out, each with its [`FailureKind::NotCertifiedAsWritten`] failure.
+///
+/// # Errors
+/// A [`BatchError::Write`] when a file cannot be written (nothing is
+/// left), [`BatchError::ReadBack`] when the bytes cannot be read back,
+/// [`BatchError::InvalidModel`] for a model whose parts do not fit
+/// ([`BuildingModel::validate`]).
+pub fn write_models(
+    output: &Output,
+    models: &[(String, BuildingModel)],
+    crs: Option<&ReferenceSystem>,
+) -> Result<Vec<(String, Failure)>, BatchError> {
+    for (id, model) in models {
+        model
+            .validate()
+            .map_err(|message| BatchError::InvalidModel {
+                id: id.clone(),
+                message,
+            })?;
+    }
+    let mut kept: Vec<(String, BuildingModel)> = models.to_vec();
+    let mut left_out = Vec::new();
+    let staged = loop {
+        let files: Vec<(PathBuf, Vec<(String, BuildingModel)>)> = match output {
+            Output::File(path) => vec![(path.clone(), kept.clone())],
+            Output::Directory(dir) => kept
+                .iter()
+                .map(|(id, model)| {
+                    let path = dir.join(format!("{}.city.json", file_name(id)));
+                    (path, vec![(id.clone(), model.clone())])
+                })
+                .collect(),
+        };
+        let mut broken: Vec<(String, String)> = Vec::new();
+        let mut staged = Vec::new();
+        for (path, buildings) in &files {
+            let bytes = crate::assembly::cityjson::buildings_bytes(buildings, crs);
+            let certificates =
+                crate::certify::written::certify_buildings(path, &bytes).map_err(|e| {
+                    BatchError::ReadBack {
+                        path: path.clone(),
+                        message: e.to_string(),
+                    }
+                })?;
+            // Every building's file lies where its model does, on the
+            // file's grid (a certificate is topological).
+            let step = crate::certify::written::grid_of(
+                buildings
+                    .iter()
+                    .flat_map(|(_, m)| m.positions.iter().copied()),
+            );
+            for (id, certificate) in certificates {
+                let positions = || {
+                    buildings
+                        .iter()
+                        .filter(|(k, _)| *k == id)
+                        .flat_map(|(_, m)| m.positions.iter().copied())
+                };
+                match certificate {
+                    Ok(c) if c.is_valid() => {
+                        if let Some(why) = crate::certify::written::misplaced(
+                            &c.report.bounding_box,
+                            positions(),
+                            step,
+                        ) {
+                            broken.push((id, why));
+                        }
+                    }
+                    Ok(c) => broken.push((id, c.verdict())),
+                    Err(e) => broken.push((id, e.to_string())),
+                }
+            }
+            staged.push(mesh::stage_bytes(path, &bytes)?);
+        }
+        if broken.is_empty() {
+            break staged;
+        }
+        for (id, why) in broken {
+            kept.retain(|(k, _)| *k != id);
+            let message = format!(
+                "{id}: the model is certified, but not as written: rounding to the file's grid and reading back gives {why}"
+            );
+            left_out.push((
+                id,
+                Failure::new(FailureKind::NotCertifiedAsWritten, &message),
+            ));
+        }
+    };
+    mesh::commit_all(staged)?;
+    Ok(left_out)
+}
+
+fn append_line(path: &Path, line: &ReportLine) -> Result<(), BatchError> {
+    let text = serde_json::to_string(line).expect("report lines serialise");
+    std::fs::OpenOptions::new()
+        .append(true)
+        .open(path)
+        .and_then(|mut f| writeln!(f, "{text}"))
+        .map_err(|e| BatchError::Report {
+            path: path.to_path_buf(),
+            message: format!("cannot append: {e}"),
+        })
+}
+
+/// An id as a file name: characters other than letters, digits, `-`,
+/// `_` and `.` become `_`.
+pub fn file_name(id: &str) -> String {
+    let name: String = id
+        .chars()
+        .map(|c| {
+            if c.is_alphanumeric() || "-_.".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if name.is_empty() || name.chars().all(|c| c == '.') {
+        format!("_{name}")
+    } else {
+        name
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(at: f64) -> Vec<[f64; 3]> {
+        vec![
+            [at, 0.0, 0.0],
+            [at + 1.0, 0.0, 0.0],
+            [at + 1.0, 1.0, 0.0],
+            [at, 1.0, 0.0],
+        ]
+    }
+
+    #[test]
+    fn components_are_cut_in_order_of_their_first_triangle() {
+        let mut mesh = TriangleMesh::default();
+        for at in [5.0, 0.0] {
+            let base = mesh.positions.len() as u32;
+            mesh.positions.extend(square(at));
+            let v = |k: u32| VertexId(base + k);
+            mesh.triangles.push([v(0), v(1), v(2)]);
+        }
+        // A second triangle of the first square, after the other square's.
+        mesh.triangles.push([VertexId(0), VertexId(2), VertexId(3)]);
+        let pieces = components(&mesh);
+        assert_eq!(pieces.len(), 2);
+        assert_eq!(pieces[0].triangles.len(), 2);
+        assert_eq!(pieces[0].positions[0], [5.0, 0.0, 0.0]);
+        assert_eq!(pieces[0].positions.len(), 4);
+        assert_eq!(pieces[1].triangles.len(), 1);
+        assert_eq!(pieces[1].positions[0], [0.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn ids_become_safe_file_names() {
+        assert_eq!(file_name("NL.IMBAG.Pand.0503"), "NL.IMBAG.Pand.0503");
+        assert_eq!(file_name("a/b c"), "a_b_c");
+        assert_eq!(file_name(".."), "_..");
+        assert_eq!(file_name(""), "_");
+    }
+
+    #[test]
+    fn failures_keep_the_exit_code_of_simplify() {
+        let codes: Vec<u8> = [
+            FailureKind::BadInput,
+            FailureKind::NoModel,
+            FailureKind::TimeOut,
+            FailureKind::Failed,
+        ]
+        .map(FailureKind::exit_code)
+        .to_vec();
+        assert_eq!(codes, vec![3, 4, 5, 1]);
+        assert_eq!(FailureKind::NotCertifiedAsWritten.exit_code(), 7);
+    }
+}
