@@ -100,31 +100,31 @@ pub(crate) fn timed<T>(time: &mut std::time::Duration, f: impl FnOnce() -> T) ->
     out
 }
 
-/// The exact kernel: rational planes, points and lines, exact predicates.
+// The exact kernel: rational planes, points and lines, exact predicates.
 pub mod exact;
-/// Meshes: reading, hygiene, topology, validity reports and writing.
+// Meshes: reading, hygiene, topology, validity reports and writing.
 pub mod mesh;
-/// Plain f64 vector helpers shared by the stages.
+// Plain f64 geometry shared by the stages: vectors, boxes, distances.
 pub mod geometry;
-/// Input dispatch: a mesh file or a building of a CityJSON file.
+// Input dispatch: a mesh file or a building of a CityJSON file.
 pub mod io;
-/// Analysis (f64): planarity, segmentation, supporting planes, structure graph.
+// Analysis (f64): planarity, segmentation, supporting planes, structure graph.
 pub mod analysis;
-/// Exact planes: concurrent corners and regular normals.
+// Exact planes: concurrent corners and regular normals.
 pub mod planes;
-/// Candidate faces: scaffold, arrangements or partition, and coverage.
+// Candidate faces: scaffold, arrangements or partition, and coverage.
 pub mod candidates;
-/// Face selection: the cell labelling and the binary program.
+// Face selection: the cell labelling and the binary program.
 pub mod selection;
-/// Assembly: merged, oriented, triangulated polygons; CityJSON output.
+// Assembly: merged, oriented, triangulated polygons; CityJSON output.
 pub mod assembly;
-/// Certificates of the model and of the file written.
+// Certificates of the model and of the file written.
 pub mod certify;
-/// The whole pipeline under one budget, and its parameters.
+// The whole pipeline under one budget, and its parameters.
 pub mod pipeline;
-/// Test data: synthetic buildings with their ground truth.
+// Test data: synthetic buildings with their ground truth.
 pub mod synth;
-/// Tools: batch, benchmarks, baselines, metrics, reference, debug output.
+// Tools: batch, benchmarks, baselines, metrics, reference, debug output.
 pub mod tools;
 
 // The paths of the flat layout before issue 31, kept for one release.

@@ -36,9 +36,9 @@ const LATER: &[(&str, &str, &str)] = &[
 const CYCLES: &[(&str, &str, &str)] = &[
     (
         "candidates",
-        "arrangement, coverage, partition, scaffold",
-        "scaffold/build.rs switches to the partition, scaffold/debug.rs draws \
-         arrangements and coverage, the partition builds the arrangement's candidates",
+        "arrangement, partition, scaffold",
+        "scaffold/build.rs switches to the partition for the local extent, which builds \
+         the arrangement's candidates on the scaffold's types",
     ),
     (
         "exact",

@@ -403,7 +403,7 @@ proptest! {
 
 #[test]
 fn debug_files_show_the_scaffold_and_the_candidates() {
-    use structura::candidates::scaffold::debug::write_debug_files;
+    use structura::tools::debug::scaffold::write_debug_files;
     let (planes, adjacency) = common::gable_house_planes();
     let (s, c) = build(
         &input::<structura::exact::Rational>(&planes, &adjacency, [[0.0; 3], [10.0, 6.0, 5.0]]),

@@ -13,7 +13,6 @@ use super::{EXIT_BAD_INPUT, EXIT_USAGE, fail, say};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 use structura::assembly::cityjson::{ReferenceSystem, write_cityjson_to};
-use structura::candidates::scaffold::debug::write_debug_files;
 use structura::candidates::scaffold::{Extent, LineSet};
 use structura::certify::Certificate;
 use structura::certify::written;
@@ -21,6 +20,7 @@ use structura::mesh;
 use structura::pipeline::params::{Ground, Params};
 use structura::pipeline::simplify::{Counts, Simplified, Times, simplify_with_progress};
 use structura::selection::{SelectionError, SelectionMethod};
+use structura::tools::debug::scaffold::write_debug_files;
 
 use super::segment::ModelArgs;
 

@@ -92,10 +92,11 @@ pub fn label_cells(
         .faces
         .iter()
         .any(|f| two_sided.contains(&f.plane));
-    if reversed_matters && let Some(other) = surface.labelling(true, two_sided) {
-        if other.energy < best.energy {
-            best = other;
-        }
+    if reversed_matters
+        && let Some(other) = surface.labelling(true, two_sided)
+        && other.energy < best.energy
+    {
+        best = other;
     }
     Some(best)
 }

@@ -14,7 +14,6 @@
 //! exact equality. No tolerance is used anywhere.
 
 mod build;
-pub mod debug;
 
 use serde::{Deserialize, Serialize};
 

@@ -8,9 +8,9 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::{PlaneKind, Scaffold};
 use crate::candidates::arrangement::{Candidates, PlaneArrangement};
 use crate::candidates::coverage::Coverage;
+use crate::candidates::scaffold::{PlaneKind, Scaffold};
 use crate::exact::{Frame, Number};
 use crate::mesh::{
     PlyEncoding, PolygonMesh, VertexId, WriteError, WriteErrorKind, atomic_write,

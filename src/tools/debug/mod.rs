@@ -5,7 +5,9 @@
 //! refinement), `important.ply` (a colour per important region, the rest
 //! grey), `graph.obj` (the structure graph as line segments between the
 //! important regions' centroids) and `summary.json`. Every file is written
-//! atomically.
+//! atomically. The later stages' outputs are [`scaffold`]'s.
+
+pub mod scaffold;
 
 use std::path::Path;
 
