@@ -56,9 +56,9 @@ test: deps
 test-long: deps
 	PROPTEST_CASES=256 $(CARGO) test --release --features testing --test simplify_properties -- --nocapture
 
-# The Python bindings (python/): builds the module with maturin (the
-# pytest profile of Cargo.toml), installs it into a venv of the pinned test
-# tools, and runs pytest. STRUCTURA_BIN is the CLI the tests compare with
+# The Python bindings (python/): builds the module with maturin (in the
+# dev profile, with debug assertions, on the dependencies `cargo test`
+# built), installs it into a venv of the pinned test tools, and runs pytest. STRUCTURA_BIN is the CLI the tests compare with
 # (simplify, batch), built from the same tree as `cargo test` builds it (a
 # no-op after the first line of `make test`). The wheel links the system's
 # Cbc (--auditwheel skip): bundling it is for wheels that leave the machine
@@ -66,7 +66,7 @@ test-long: deps
 python-test: deps $(PY_VENV)/.installed
 	$(CARGO) test --all-features --no-run --quiet --test cli
 	rm -rf $(PY_WHEEL)
-	PATH="$(CURDIR)/$(PY_VENV)/bin:$$PATH" maturin build --profile pytest --quiet --auditwheel skip \
+	PATH="$(CURDIR)/$(PY_VENV)/bin:$$PATH" maturin build --quiet --auditwheel skip \
 	  -m python/Cargo.toml -o $(PY_WHEEL)
 	$(PY_VENV)/bin/pip install --quiet --force-reinstall --no-deps $(PY_WHEEL)/*.whl
 	STRUCTURA_BIN="$(CURDIR)/target/debug/structura" timeout 900 $(PY_VENV)/bin/python -m pytest -q python/tests

@@ -1,6 +1,6 @@
 //! NumPy arrays to meshes and back.
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use structura::mesh::{PolygonMesh, TriangleMesh, VertexId};
@@ -34,6 +34,15 @@ fn rows<T: numpy::Element + Copy, U: Copy + Default>(
     array: &PyReadonlyArray2<'_, T>,
     convert: impl Fn(T) -> Result<U, String>,
 ) -> PyResult<Vec<[U; 3]>> {
+    // Reading an unaligned array would be undefined behaviour (ndarray
+    // checks it only in debug builds); the Python wrapper copies such
+    // arrays (`np.require(..., "ALIGNED")`) before they get here.
+    if !array.is_aligned() {
+        let message = format!(
+            "{name} is not aligned for its dtype: copy it first (np.require(a, requirements=\"ALIGNED\"))"
+        );
+        return Err(PyValueError::new_err(message));
+    }
     let view = array.as_array();
     if view.ncols() != 3 {
         let shape = view.shape();

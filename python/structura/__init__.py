@@ -143,7 +143,10 @@ class Building:
 
 
 def _n_by_3(name: str, array: Any, dtype: Any) -> np.ndarray:
-    """``array`` as a C-contiguous (n, 3) array of ``dtype``.
+    """``array`` as an aligned, C-contiguous (n, 3) array of ``dtype``
+    (copied when it is not: an array unpickled from a buffer, as Dask's
+    workers receive them, may start at an address that is not a multiple
+    of its item size).
 
     Raises TypeError for entries of the wrong kind and ValueError for the
     wrong shape."""
@@ -154,7 +157,7 @@ def _n_by_3(name: str, array: Any, dtype: Any) -> np.ndarray:
         raise TypeError(f"{name} must hold numbers, not {a.dtype}")
     if a.ndim != 2 or a.shape[1] != 3:
         raise ValueError(f"{name} must be an (n, 3) array, not of shape {a.shape}")
-    return np.ascontiguousarray(a, dtype=dtype)
+    return np.require(a, dtype=dtype, requirements=["C_CONTIGUOUS", "ALIGNED"])
 
 
 def simplify(vertices: Any, triangles: Any, **params: Any) -> Model:

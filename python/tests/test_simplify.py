@@ -68,6 +68,26 @@ def test_array_likes_give_the_same_model(gable):
     assert again.polygons == model.polygons
 
 
+def unaligned(a):
+    """``a`` copied into a buffer at an address one byte off its item size,
+    as an array unpickled from a larger buffer may be."""
+    raw = bytearray(a.nbytes + 1)
+    b = np.frombuffer(raw, dtype=a.dtype, count=a.size, offset=1).reshape(a.shape)
+    b[...] = a
+    assert not b.flags.aligned
+    return b
+
+
+def test_unaligned_arrays_give_the_same_model(gable):
+    vertices, triangles, model = gable
+    again = structura.simplify(unaligned(vertices), unaligned(triangles.astype(np.int64)))
+    np.testing.assert_array_equal(again.vertices, model.vertices)
+    assert again.polygons == model.polygons
+    # Past the wrapper, the extension refuses them rather than read them.
+    with pytest.raises(ValueError, match="not aligned"):
+        structura._structura.simplify(unaligned(vertices), triangles.astype(np.int64), {})
+
+
 def test_params_reach_the_pipeline(gable):
     vertices, triangles, _ = gable
     model = structura.simplify(
