@@ -16,7 +16,7 @@
 //! | mesh | [`mesh`] | file → indexed triangle mesh, hygiene counts, adjacency ([`mesh::Topology`]), validity report ([`mesh::MeshReport`]) |
 //! | geometry | [`geometry`] | f64 vector helpers shared by the stages |
 //! | input | [`io`] | any input the commands take (a mesh file, a CityJSON building) → triangle mesh |
-//! | analysis | [`analysis`] | mesh → per-vertex planarity ([`analysis::planarity`]), planar regions ([`analysis::segment`]), important regions + structure graph + supporting planes ([`analysis::structure`], [`analysis::regularise`]); [`analysis::structure::analyse`] runs these |
+//! | analysis | [`analysis`] | mesh → per-vertex planarity ([`analysis::planarity`]), planar regions ([`analysis::segment`]), important regions + structure graph + supporting planes ([`analysis::structure`], [`analysis::supporting`]); [`analysis::structure::analyse`] runs these |
 //! | planes | [`planes`] | supporting planes → exact planes with concurrent corners ([`planes::corners`]) and regular normals ([`planes::regularity`]) |
 //! | candidates | [`candidates`] | exact planes → exact scaffold ([`candidates::scaffold`]), candidate faces from per-plane arrangements ([`candidates::arrangement`]) or an adaptive convex partition ([`candidates::partition`]), and their coverage by the input ([`candidates::coverage`]) |
 //! | selection | [`selection`] | candidates + coverage → cell labelling by a minimum cut (closed, 2-manifold) and the binary program solved by CBC where it pays → chosen faces |
@@ -100,12 +100,12 @@ pub(crate) fn timed<T>(time: &mut std::time::Duration, f: impl FnOnce() -> T) ->
     out
 }
 
+// Plain f64 geometry shared by the stages: vectors, boxes, distances, parameter ranges.
+pub mod geometry;
 // The exact kernel: rational planes, points and lines, exact predicates.
 pub mod exact;
 // Meshes: reading, hygiene, topology, validity reports and writing.
 pub mod mesh;
-// Plain f64 geometry shared by the stages: vectors, boxes, distances.
-pub mod geometry;
 // Input dispatch: a mesh file or a building of a CityJSON file.
 pub mod io;
 // Analysis (f64): planarity, segmentation, supporting planes, structure graph.
@@ -129,7 +129,7 @@ pub mod tools;
 
 // The paths of the flat layout before issue 31, kept for one release.
 #[doc(hidden)]
-pub use analysis::{planarity, regularise, segment, structure};
+pub use analysis::{planarity, segment, structure, supporting as regularise};
 #[doc(hidden)]
 pub use candidates::{arrangement, coverage, partition, scaffold};
 #[doc(hidden)]

@@ -6,5 +6,5 @@ pub(crate) mod pca;
 pub mod planarity;
 pub mod importance;
 pub mod segment;
-pub mod regularise;
+pub mod supporting;
 pub mod structure;

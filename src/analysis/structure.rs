@@ -26,7 +26,7 @@
 //! clean meshes (CAD, noise-free) have them (see `closing_regions`).
 //!
 //! Coplanar important regions then share one supporting plane
-//! ([`crate::analysis::regularise`]); most regions keep their own fitted plane.
+//! ([`crate::analysis::supporting`]); most regions keep their own fitted plane.
 //!
 //! For adjacency only, the faces of unimportant regions count as part of
 //! the nearest important region (breadth-first over edge-adjacent faces):
@@ -57,9 +57,10 @@ use serde::{Deserialize, Serialize};
 
 pub use crate::analysis::importance::importance_areas;
 use crate::analysis::planarity::{self, Planarity};
-use crate::analysis::regularise::{Member, Tolerances, supporting_planes};
 use crate::analysis::segment::{self, FittedPlane, RegionId, Segmentation};
+use crate::analysis::supporting::{Member, Tolerances, supporting_planes};
 use crate::geometry::vector::{dot, norm, sub};
+use crate::geometry::{OutOfRange, first_out_of_range};
 use crate::mesh::{EdgeId, FaceId, Topology, TriangleMesh};
 use crate::pipeline::params::{Params, ParamsError};
 use crate::timed;
@@ -76,7 +77,7 @@ pub struct ImportantRegion {
     /// Its faces (of the input [`TriangleMesh`]), in increasing id order.
     pub faces: Vec<FaceId>,
     /// Index of its supporting plane in [`Structure::planes`] (shared by
-    /// coplanar regions; see [`crate::analysis::regularise`]).
+    /// coplanar regions; see [`crate::analysis::supporting`]).
     pub support: usize,
     /// Whether it is a closing plane: a clean region under the importance
     /// threshold that borders important ones (see the module documentation).
@@ -138,6 +139,20 @@ impl Default for ClosingParams {
     }
 }
 
+impl ClosingParams {
+    /// Checks both shares (in (0, 1]).
+    ///
+    /// # Errors
+    /// The first field out of range.
+    pub fn validate(&self) -> Result<(), OutOfRange> {
+        let share = |name, value: f64| (name, value, value > 0.0 && value <= 1.0, "in (0, 1]");
+        first_out_of_range([
+            share("closing.share", self.share),
+            share("closing.cap_share", self.cap_share),
+        ])
+    }
+}
+
 /// Why the structure could not be built.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -179,7 +194,7 @@ pub fn build(
     segmentation: &Segmentation,
     params: &Params,
 ) -> Result<Structure, StructureError> {
-    params.validate()?;
+    own_params(params)?;
     if segmentation.face_region.len() != mesh.face_count() {
         return Err(StructureError::SegmentationMismatch {
             segmentation: segmentation.face_region.len(),
@@ -536,13 +551,21 @@ pub struct Analysis {
     pub times: StageTimes,
 }
 
+/// The analysis' own parameters: the flat fields of [`Params`] and
+/// [`Params::closing`] (the pipeline checks the rest before it starts).
+fn own_params(params: &Params) -> Result<(), ParamsError> {
+    params.validate_analysis()?;
+    params.closing.validate()?;
+    Ok(())
+}
+
 /// Runs planarity, segmentation and structure on `mesh`, timing each.
 ///
 /// # Errors
-/// [`crate::Error::Params`] for invalid parameters, [`crate::Error::Segment`]
+/// [`crate::Error::Params`] for invalid parameters of the analysis, [`crate::Error::Segment`]
 /// or [`crate::Error::Structure`] from the stages.
 pub fn analyse(mesh: &TriangleMesh, params: &Params) -> Result<Analysis, crate::Error> {
-    params.validate()?;
+    own_params(params)?;
     let mut times = StageTimes::default();
     let topology = timed(&mut times.topology, || Topology::new(mesh));
     let planarity = timed(&mut times.planarity, || {

@@ -20,24 +20,13 @@ use rstar::{AABB, RTree};
 use crate::assembly::Assembled;
 use crate::candidates::scaffold::{PlaneId, Scaffold};
 use crate::exact::{ExactPlane, Number, Sign, orient2d};
+use crate::exact::{cross, dot};
 use crate::mesh::TriangleMesh;
 
 type P<N> = [N; 3];
 
 fn sub<N: Number>(a: &P<N>, b: &P<N>) -> P<N> {
     [a[0].sub(&b[0]), a[1].sub(&b[1]), a[2].sub(&b[2])]
-}
-
-fn cross<N: Number>(u: &P<N>, v: &P<N>) -> P<N> {
-    [
-        u[1].mul(&v[2]).sub(&u[2].mul(&v[1])),
-        u[2].mul(&v[0]).sub(&u[0].mul(&v[2])),
-        u[0].mul(&v[1]).sub(&u[1].mul(&v[0])),
-    ]
-}
-
-fn dot<N: Number>(u: &P<N>, v: &P<N>) -> N {
-    u[0].mul(&v[0]).add(&u[1].mul(&v[1])).add(&u[2].mul(&v[2]))
 }
 
 /// The pairs of triangles (indices into the flattened triangle list) that

@@ -21,6 +21,7 @@ use std::path::Path;
 use crate::candidates::scaffold::Scaffold;
 use crate::certify::Certificate;
 use crate::exact::{Number, Rational, Sign};
+use crate::geometry::boxes::bounds;
 use crate::io::{CITYJSON_PLANARITY, InputError, InputFormat, building_mesh};
 use crate::mesh::{self, HygieneCounts, MeshReport, PolygonMesh, TriangleMesh};
 
@@ -58,19 +59,6 @@ pub fn misplaced(
 pub fn grid_of(positions: impl IntoIterator<Item = [f64; 3]>) -> f64 {
     let [min, max] = bounds(positions);
     crate::assembly::cityjson::grid_scale((0..3).map(|i| max[i] - min[i]).fold(0.0, f64::max))
-}
-
-/// The smallest and largest coordinates of `positions` (infinite when
-/// there are none).
-fn bounds(positions: impl IntoIterator<Item = [f64; 3]>) -> [[f64; 3]; 2] {
-    let (mut min, mut max) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-    for p in positions {
-        for i in 0..3 {
-            min[i] = min[i].min(p[i]);
-            max[i] = max[i].max(p[i]);
-        }
-    }
-    [min, max]
 }
 
 /// The certificate of a triangle mesh, its coordinates taken as exact.

@@ -1,7 +1,20 @@
-//! Axis-aligned boxes, `[min, max]`: enlarged by a margin, and grouped into
-//! buildings by overlap in plan.
+//! Axis-aligned boxes, `[min, max]`: the bounds of points, enlarged by a
+//! margin, and grouped into buildings by overlap in plan.
 
 use petgraph::unionfind::UnionFind;
+
+/// The smallest and largest coordinates of `positions` (infinite when
+/// there are none).
+pub(crate) fn bounds(positions: impl IntoIterator<Item = [f64; 3]>) -> [[f64; 3]; 2] {
+    let (mut min, mut max) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in positions {
+        for i in 0..3 {
+            min[i] = min[i].min(p[i]);
+            max[i] = max[i].max(p[i]);
+        }
+    }
+    [min, max]
+}
 
 /// The box enlarged on every side by the largest power of two not above
 /// `margin × diagonal`. The pad depends on the box's size only, so the

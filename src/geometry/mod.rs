@@ -1,5 +1,6 @@
 //! Plain f64 geometry shared by the stages: vector arithmetic on `[f64; 3]`,
-//! boxes, and distances given in units of the mesh.
+//! boxes, distances given in units of the mesh, and the ranges parameters
+//! are checked against.
 
 pub(crate) mod boxes;
 pub(crate) mod vector;
@@ -34,5 +35,34 @@ impl Distance {
             Distance::MeanEdgeLength(multiple) => multiple * mean_edge_length,
             Distance::Absolute(d) => d,
         }
+    }
+}
+
+/// A parameter outside its range: the field (its path in a parameter file,
+/// as `corners.angle_degrees`), the value given and the allowed range. Each
+/// stage's parameter struct checks its own fields with it;
+/// [`crate::pipeline::params::ParamsError::OutOfRange`] carries it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OutOfRange {
+    /// The field.
+    pub name: &'static str,
+    /// The value given.
+    pub value: f64,
+    /// The allowed range.
+    pub expected: &'static str,
+}
+
+/// The first of `checks` (field, value, whether it is in range, the range)
+/// that is out of range.
+pub(crate) fn first_out_of_range<const N: usize>(
+    checks: [(&'static str, f64, bool, &'static str); N],
+) -> Result<(), OutOfRange> {
+    match checks.into_iter().find(|c| !c.2) {
+        Some((name, value, _, expected)) => Err(OutOfRange {
+            name,
+            value,
+            expected,
+        }),
+        None => Ok(()),
     }
 }

@@ -1,6 +1,8 @@
-//! Small vector helpers on [`Point3`], used by the analysis, the planes and the generator.
+//! Small vector helpers on `[f64; 3]`: the one copy the mesh reports, the
+//! analysis, the planes, the partition's zones, the tools and the generator
+//! use.
 
-use crate::mesh::Point3;
+type Point3 = [f64; 3];
 
 pub(crate) fn add(a: Point3, b: Point3) -> Point3 {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]

@@ -15,6 +15,8 @@
 //! - *volume*: signed (positive when the faces point outwards), defined
 //!   when every component is watertight, manifold and consistently oriented.
 
+use crate::geometry::boxes::bounds;
+use crate::geometry::vector::{cross, norm, sub};
 use std::fmt;
 
 use super::{EdgeId, FaceId, HygieneCounts, Point3, Topology, TriangleMesh, VertexId};
@@ -374,14 +376,7 @@ impl BoundingBox {
 }
 
 pub(crate) fn bounding_box(positions: &[Point3]) -> BoundingBox {
-    let mut min = [f64::INFINITY; 3];
-    let mut max = [f64::NEG_INFINITY; 3];
-    for p in positions {
-        for i in 0..3 {
-            min[i] = min[i].min(p[i]);
-            max[i] = max[i].max(p[i]);
-        }
-    }
+    let [mut min, mut max] = bounds(positions.iter().copied());
     if positions.is_empty() {
         (min, max) = ([0.0; 3], [0.0; 3]);
     }
@@ -390,22 +385,6 @@ pub(crate) fn bounding_box(positions: &[Point3]) -> BoundingBox {
         .sum::<f64>()
         .sqrt();
     BoundingBox { min, max, diagonal }
-}
-
-fn sub(a: Point3, b: Point3) -> Point3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(u: Point3, v: Point3) -> Point3 {
-    [
-        u[1] * v[2] - u[2] * v[1],
-        u[2] * v[0] - u[0] * v[2],
-        u[0] * v[1] - u[1] * v[0],
-    ]
-}
-
-fn norm(u: Point3) -> f64 {
-    (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt()
 }
 
 /// Area of a triangle.

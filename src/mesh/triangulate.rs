@@ -9,6 +9,7 @@
 //! drops the degenerate triangles it yields.
 
 use super::{Point3, VertexId};
+use crate::geometry::vector::sub;
 
 /// Reusable buffers for triangulating many polygons.
 #[derive(Default)]
@@ -123,10 +124,6 @@ fn dominant_axis(n: [f64; 3]) -> Option<usize> {
     let abs = n.map(f64::abs);
     let axis = (0..3).max_by(|&i, &j| abs[i].total_cmp(&abs[j]))?;
     (abs[axis] > 0.0 && abs[axis].is_finite()).then_some(axis)
-}
-
-fn sub(a: Point3, b: Point3) -> Point3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
 /// `(b − a) × (c − a) · n`: positive when the triangle turns like `n`.

@@ -18,7 +18,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-pub use crate::geometry::Distance;
+use crate::geometry::first_out_of_range;
+pub use crate::geometry::{Distance, OutOfRange};
 
 /// Parameters of planarity, segmentation and structure (thesis §3.2).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -59,20 +60,20 @@ pub struct Params {
     /// Important regions are given one supporting plane when one plane
     /// lies within this root-mean-square distance of each of their planes
     /// over their vertices (default: a quarter of the mean edge length; 0
-    /// turns it off). Not in the thesis; see [`crate::analysis::regularise`].
+    /// turns it off). Not in the thesis; see [`crate::analysis::supporting`].
     pub coplanar: Distance,
     /// Two classes of coplanar regions facing opposite ways (the two sides
     /// of a slab too thin to model, such as the wall that two parts of a
     /// building share) get one plane, oriented each its own way, when it
     /// lies within this root-mean-square distance of each of their planes
     /// (default: a fortieth of the mean edge length, a tenth of `coplanar`;
-    /// 0 turns it off). See [`crate::analysis::regularise`].
+    /// 0 turns it off). See [`crate::analysis::supporting`].
     pub opposite_coplanar: Distance,
     /// Supporting planes whose normal lies within this angle of horizontal
     /// (walls) or vertical (flat roofs and floors) are snapped to exactly
     /// vertical or horizontal planes, with exact zero components, through
     /// their regions' centroid (default 1; 0 turns it off; see
-    /// [`crate::analysis::regularise`] and docs/benchmarks.md, "Snapping walls and
+    /// [`crate::analysis::supporting`] and docs/benchmarks.md, "Snapping walls and
     /// flat roofs").
     pub snap_angle_degrees: f64,
     /// Near-concurrent corners made exactly concurrent: corner points
@@ -192,12 +193,55 @@ pub enum ParamsError {
     },
 }
 
+impl From<OutOfRange> for ParamsError {
+    fn from(e: OutOfRange) -> Self {
+        ParamsError::OutOfRange {
+            name: e.name,
+            value: e.value,
+            expected: e.expected,
+        }
+    }
+}
+
 impl Params {
-    /// Checks every parameter's range; stages call it once at entry.
+    /// Checks every parameter's range, each stage's own fields by its own
+    /// `validate` ([`CornerParams::validate`](crate::planes::corners::CornerParams::validate),
+    /// [`RegularityParams::validate`](crate::planes::regularity::RegularityParams::validate),
+    /// [`ClosingParams::validate`](crate::analysis::structure::ClosingParams::validate),
+    /// [`Params::validate_analysis`],
+    /// [`SelectionParams::validate`](crate::selection::SelectionParams::validate),
+    /// [`ScaffoldParams::validate`](crate::candidates::scaffold::ScaffoldParams::validate)),
+    /// then the parameters that must go together. The pipeline calls it
+    /// once, before any stage.
     ///
     /// # Errors
-    /// [`ParamsError::OutOfRange`] naming the first bad parameter.
+    /// [`ParamsError::OutOfRange`] naming the first bad parameter, or
+    /// [`ParamsError::Conflict`].
     pub fn validate(&self) -> Result<(), ParamsError> {
+        self.corners.validate()?;
+        self.regularity.validate()?;
+        self.closing.validate()?;
+        self.validate_analysis()?;
+        self.selection.validate()?;
+        self.scaffold.validate()?;
+        if self.selection.method == crate::selection::SelectionMethod::Cut
+            && self.scaffold.extent != crate::candidates::scaffold::Extent::Local
+        {
+            return Err(ParamsError::Conflict(
+                "selection.method = cut needs scaffold.extent = local (--extent local): the box \
+                 and vertices extents have no cells to label",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Checks the analysis' fields, the flat ones of this struct
+    /// (planarity, segmentation, supporting planes): what segmentation
+    /// checks at its entry.
+    ///
+    /// # Errors
+    /// The first field out of range.
+    pub fn validate_analysis(&self) -> Result<(), OutOfRange> {
         let (distance_name, distance) = self
             .distance
             .named(["distance.mean_edge_length", "distance.absolute"]);
@@ -208,53 +252,7 @@ impl Params {
             "opposite_coplanar.mean_edge_length",
             "opposite_coplanar.absolute",
         ]);
-        let (corners_name, corners) = self.corners.tolerance.named([
-            "corners.tolerance.mean_edge_length",
-            "corners.tolerance.absolute",
-        ]);
-        let checks = [
-            (
-                corners_name,
-                corners,
-                corners.is_finite() && corners >= 0.0,
-                ">= 0 and finite",
-            ),
-            (
-                "corners.angle_degrees",
-                self.corners.angle_degrees,
-                (0.0..45.0).contains(&self.corners.angle_degrees),
-                "in [0, 45)",
-            ),
-            (
-                "regularity.parallel_degrees",
-                self.regularity.parallel_degrees,
-                (0.0..45.0).contains(&self.regularity.parallel_degrees),
-                "in [0, 45)",
-            ),
-            (
-                "regularity.orthogonal_degrees",
-                self.regularity.orthogonal_degrees,
-                (0.0..45.0).contains(&self.regularity.orthogonal_degrees),
-                "in [0, 45)",
-            ),
-            (
-                "regularity.symmetric_degrees",
-                self.regularity.symmetric_degrees,
-                (0.0..45.0).contains(&self.regularity.symmetric_degrees),
-                "in [0, 45)",
-            ),
-            (
-                "closing.share",
-                self.closing.share,
-                self.closing.share > 0.0 && self.closing.share <= 1.0,
-                "in (0, 1]",
-            ),
-            (
-                "closing.cap_share",
-                self.closing.cap_share,
-                self.closing.cap_share > 0.0 && self.closing.cap_share <= 1.0,
-                "in (0, 1]",
-            ),
+        first_out_of_range([
             ("k_ring", self.k_ring as f64, self.k_ring >= 1, ">= 1"),
             (
                 distance_name,
@@ -304,48 +302,7 @@ impl Params {
                 (0.0..45.0).contains(&self.snap_angle_degrees),
                 "in [0, 45)",
             ),
-            (
-                "selection.lambda_fitting",
-                self.selection.lambda_fitting,
-                (0.0..=1.0).contains(&self.selection.lambda_fitting),
-                "in [0, 1]",
-            ),
-            (
-                "selection.lambda_coverage",
-                self.selection.lambda_coverage,
-                (0.0..=1.0).contains(&self.selection.lambda_coverage),
-                "in [0, 1]",
-            ),
-            (
-                "selection.lambda_complexity",
-                self.selection.lambda_complexity,
-                (0.0..=1.0).contains(&self.selection.lambda_complexity),
-                "in [0, 1]",
-            ),
-            (
-                "selection.time_limit_seconds",
-                self.selection.time_limit_seconds,
-                self.selection.time_limit_seconds.is_finite()
-                    && self.selection.time_limit_seconds > 0.0,
-                "> 0 and finite",
-            ),
-        ];
-        if let Some((name, value, _, expected)) = checks.into_iter().find(|c| !c.2) {
-            return Err(ParamsError::OutOfRange {
-                name,
-                value,
-                expected,
-            });
-        }
-        if self.selection.method == crate::selection::SelectionMethod::Cut
-            && self.scaffold.extent != crate::candidates::scaffold::Extent::Local
-        {
-            return Err(ParamsError::Conflict(
-                "selection.method = cut needs scaffold.extent = local (--extent local): the box \
-                 and vertices extents have no cells to label",
-            ));
-        }
-        Ok(())
+        ])
     }
 
     /// Reads parameters from a `.toml` or `.json` file and validates them.
@@ -437,6 +394,27 @@ mod tests {
                 coplanar: Distance::Absolute(-0.1),
                 ..Params::default()
             },
+            Params {
+                scaffold: crate::candidates::scaffold::ScaffoldParams {
+                    box_margin: 0.0,
+                    ..Default::default()
+                },
+                ..Params::default()
+            },
+            Params {
+                scaffold: crate::candidates::scaffold::ScaffoldParams {
+                    zone_margin: f64::NAN,
+                    ..Default::default()
+                },
+                ..Params::default()
+            },
+            Params {
+                selection: crate::selection::SelectionParams {
+                    lambda_complexity: 1.5,
+                    ..Default::default()
+                },
+                ..Params::default()
+            },
         ];
         let names = bad.map(|p| match p.validate() {
             Err(ParamsError::OutOfRange { name, .. }) => name,
@@ -451,7 +429,10 @@ mod tests {
                 "importance",
                 "merge_angle_degrees",
                 "merge_fraction",
-                "coplanar.absolute"
+                "coplanar.absolute",
+                "scaffold.box_margin",
+                "scaffold.zone_margin",
+                "selection.lambda_complexity"
             ]
         );
     }

@@ -222,6 +222,8 @@ pub fn simplify_with(
     solver: &dyn Solver,
     progress: &mut dyn FnMut(&'static str),
 ) -> Result<Simplified, crate::Error> {
+    // Every stage's parameters, before any stage runs.
+    params.validate()?;
     let mut times = Times::default();
     let budget = Budget::start(params.selection.time_limit_seconds);
     progress("segmentation");

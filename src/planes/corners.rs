@@ -47,7 +47,7 @@
 //!
 //! A plane that is exactly another's reverse (the two sides of a wall two
 //! building parts share, which regularisation makes one plane: see
-//! [`crate::analysis::regularise`]) takes no part of its own: the first of the two
+//! [`crate::analysis::supporting`]) takes no part of its own: the first of the two
 //! stands in for both, with both one's adjacencies, and the other is set
 //! to its reverse at the end, so the two stay one plane.
 //!
@@ -67,7 +67,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::exact::{self, ExactPlane, ExactPoint, Line, Number, triple_point};
-use crate::geometry::Distance;
+use crate::geometry::vector::{cross, dot, norm};
+use crate::geometry::{Distance, OutOfRange, first_out_of_range};
 use crate::planes::PlaneId;
 use crate::planes::grid::{coincides, grid, through};
 use crate::planes::regularity::{RegularityFigures, RegularityParams, regularise};
@@ -91,6 +92,33 @@ impl Default for CornerParams {
             tolerance: Distance::MeanEdgeLength(0.25),
             angle_degrees: 2.0,
         }
+    }
+}
+
+impl CornerParams {
+    /// Checks the tolerance (>= 0 and finite) and the angle (in [0, 45)).
+    ///
+    /// # Errors
+    /// The first field out of range.
+    pub fn validate(&self) -> Result<(), OutOfRange> {
+        let (name, tolerance) = self.tolerance.named([
+            "corners.tolerance.mean_edge_length",
+            "corners.tolerance.absolute",
+        ]);
+        first_out_of_range([
+            (
+                name,
+                tolerance,
+                tolerance.is_finite() && tolerance >= 0.0,
+                ">= 0 and finite",
+            ),
+            (
+                "corners.angle_degrees",
+                self.angle_degrees,
+                (0.0..45.0).contains(&self.angle_degrees),
+                "in [0, 45)",
+            ),
+        ])
     }
 }
 
@@ -594,10 +622,6 @@ fn least_squares(planes: &[(Approx, f64)]) -> Option<[f64; 3]> {
     x.iter().all(|c| c.is_finite()).then_some(x)
 }
 
-fn norm(u: [f64; 3]) -> f64 {
-    dot(u, u).sqrt()
-}
-
 /// A wall's normal: horizontal, unit, on the grid; None for a horizontal plane.
 fn wall_normal(n: [f64; 3]) -> Option<[f64; 3]> {
     let length = n[0].hypot(n[1]);
@@ -659,18 +683,6 @@ fn corners(planes: &[Approx], adjacent: &[Vec<usize>]) -> Vec<([usize; 3], [f64;
         }
     }
     out
-}
-
-fn cross(u: [f64; 3], v: [f64; 3]) -> [f64; 3] {
-    [
-        u[1] * v[2] - u[2] * v[1],
-        u[2] * v[0] - u[0] * v[2],
-        u[0] * v[1] - u[1] * v[0],
-    ]
-}
-
-fn dot(u: [f64; 3], v: [f64; 3]) -> f64 {
-    u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
 }
 
 fn determinant(p: [f64; 3], q: [f64; 3], r: [f64; 3]) -> f64 {

@@ -41,6 +41,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::exact::{ExactPlane, Number};
+use crate::geometry::{OutOfRange, first_out_of_range};
 use crate::planes::grid::{coincides, grid, through};
 
 /// Which normal relations are made exact, each within its angle in
@@ -55,6 +56,21 @@ pub struct RegularityParams {
     pub orthogonal_degrees: f64,
     /// Sloped planes whose slopes differ by less than this share one slope.
     pub symmetric_degrees: f64,
+}
+
+impl RegularityParams {
+    /// Checks each angle (in [0, 45)).
+    ///
+    /// # Errors
+    /// The first field out of range.
+    pub fn validate(&self) -> Result<(), OutOfRange> {
+        let angle = |name, value: f64| (name, value, (0.0..45.0).contains(&value), "in [0, 45)");
+        first_out_of_range([
+            angle("regularity.parallel_degrees", self.parallel_degrees),
+            angle("regularity.orthogonal_degrees", self.orthogonal_degrees),
+            angle("regularity.symmetric_degrees", self.symmetric_degrees),
+        ])
+    }
 }
 
 impl RegularityParams {

@@ -40,6 +40,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::candidates::arrangement::{CandidateId, Candidates};
 use crate::candidates::coverage::Coverage;
+use crate::geometry::{OutOfRange, first_out_of_range};
 
 pub use brute::BruteForce;
 pub use cbc::CbcSolver;
@@ -83,6 +84,28 @@ impl Default for SelectionParams {
             method: SelectionMethod::Auto,
             program_variables: 500,
         }
+    }
+}
+
+impl SelectionParams {
+    /// Checks the three weights (in [0, 1]) and the time limit (> 0 and
+    /// finite).
+    ///
+    /// # Errors
+    /// The first field out of range.
+    pub fn validate(&self) -> Result<(), OutOfRange> {
+        let weight = |name, value: f64| (name, value, (0.0..=1.0).contains(&value), "in [0, 1]");
+        first_out_of_range([
+            weight("selection.lambda_fitting", self.lambda_fitting),
+            weight("selection.lambda_coverage", self.lambda_coverage),
+            weight("selection.lambda_complexity", self.lambda_complexity),
+            (
+                "selection.time_limit_seconds",
+                self.time_limit_seconds,
+                self.time_limit_seconds.is_finite() && self.time_limit_seconds > 0.0,
+                "> 0 and finite",
+            ),
+        ])
     }
 }
 

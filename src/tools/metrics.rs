@@ -17,6 +17,7 @@ use rayon::prelude::*;
 use rstar::{AABB, PointDistance, RTree, RTreeObject};
 use serde::Serialize;
 
+use crate::geometry::vector::{dot, sub};
 use crate::mesh::{Point3, TriangleMesh};
 use crate::synth::rng::{Purpose, Stream};
 
@@ -177,14 +178,6 @@ fn area([p, q, r]: &[Point3; 3]) -> f64 {
         u[0] * v[1] - u[1] * v[0],
     ];
     0.5 * dot(c, c).sqrt()
-}
-
-fn sub(a: Point3, b: Point3) -> Point3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: Point3, b: Point3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// A triangle in the R-tree.

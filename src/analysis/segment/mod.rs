@@ -165,7 +165,8 @@ pub enum SegmentError {
 /// Segments `mesh` into planar regions: region growing, then refinement.
 ///
 /// # Errors
-/// [`SegmentError::Params`] for invalid parameters, [`SegmentError::EmptyMesh`],
+/// [`SegmentError::Params`] for invalid parameters (the analysis' own,
+/// [`Params::validate_analysis`]), [`SegmentError::EmptyMesh`],
 /// and [`SegmentError::PlanarityMismatch`] when `planarity` belongs to another mesh.
 pub fn segment(
     mesh: &TriangleMesh,
@@ -173,7 +174,7 @@ pub fn segment(
     planarity: &Planarity,
     params: &Params,
 ) -> Result<Segmentation, SegmentError> {
-    params.validate()?;
+    params.validate_analysis().map_err(ParamsError::from)?;
     if mesh.face_count() == 0 {
         return Err(SegmentError::EmptyMesh);
     }

@@ -4,6 +4,7 @@
 //! geometry: it is computed and tested in f64, and any answer leaves a
 //! valid partition. Only the splitting itself is exact.
 
+use crate::geometry::vector::{cross, dot};
 use serde::Serialize;
 
 /// Where a plane cuts the partition.
@@ -171,18 +172,6 @@ fn twice_area(ring: &[[f64; 2]]) -> f64 {
             p[0] * q[1] - p[1] * q[0]
         })
         .sum()
-}
-
-pub(super) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 fn unit(a: [f64; 3]) -> [f64; 3] {

@@ -19,6 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::candidates::partition::Zone;
 use crate::exact::{ExactPlane, ExactPoint, Line, Number};
+use crate::geometry::{OutOfRange, first_out_of_range};
 
 pub(crate) use build::validate;
 pub use build::{build_scaffold, build_scaffold_within};
@@ -106,6 +107,30 @@ impl Default for ScaffoldParams {
             lines: LineSet::All,
             zone_margin: 2.0,
         }
+    }
+}
+
+impl ScaffoldParams {
+    /// Checks the box margin (> 0 and finite) and the zone margin (>= 0 and
+    /// finite).
+    ///
+    /// # Errors
+    /// The first field out of range.
+    pub fn validate(&self) -> Result<(), OutOfRange> {
+        first_out_of_range([
+            (
+                "scaffold.box_margin",
+                self.box_margin,
+                self.box_margin.is_finite() && self.box_margin > 0.0,
+                "> 0 and finite",
+            ),
+            (
+                "scaffold.zone_margin",
+                self.zone_margin,
+                self.zone_margin.is_finite() && self.zone_margin >= 0.0,
+                ">= 0 and finite",
+            ),
+        ])
     }
 }
 

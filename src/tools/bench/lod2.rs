@@ -16,6 +16,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use crate::analysis::pca::Moments;
+use crate::geometry::vector::dot;
 use crate::mesh::{FaceId, Point3};
 use crate::pipeline::params::Params;
 use crate::pipeline::simplify::{Simplified, simplify};
@@ -206,10 +207,6 @@ fn share_at(house: &Synthetic, shares: &[f64], p: Point3) -> f64 {
         })
         .min_by(|a, b| a.0.total_cmp(&b.0));
     nearest.map_or(0.0, |(_, t)| shares[house.triangle_planes[t].index()])
-}
-
-fn dot(a: Point3, b: Point3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// A plane a model's polygons lie on.
