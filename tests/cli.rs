@@ -345,6 +345,33 @@ fn segment_usage_and_input_errors_have_their_exit_codes() {
 }
 
 #[test]
+fn scaffold_margins_are_checked_before_any_stage() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("m.obj");
+    for (text, name) in [
+        ("[scaffold]\nbox_margin = 0.0\n", "scaffold.box_margin"),
+        ("[scaffold]\nzone_margin = -1.0\n", "scaffold.zone_margin"),
+    ] {
+        let params = dir.path().join("p.toml");
+        std::fs::write(&params, text).unwrap();
+        let run = structura(&[
+            "simplify",
+            &fixture("noisy-gable.off"),
+            "-o",
+            out.to_str().unwrap(),
+            "--params",
+            params.to_str().unwrap(),
+        ]);
+        assert_eq!(run.status.code(), Some(2), "{text}");
+        assert!(
+            String::from_utf8_lossy(&run.stderr).contains(name),
+            "{text}"
+        );
+        assert!(!out.exists());
+    }
+}
+
+#[test]
 fn simplify_turns_the_demo_mesh_into_a_certified_model() {
     let dir = tempfile::tempdir().unwrap();
     let (out, report) = (dir.path().join("house.obj"), dir.path().join("report.json"));
