@@ -12,9 +12,9 @@
 //!
 //! | phase | module | input → output |
 //! |---|---|---|
+//! | geometry | [`geometry`] | f64 helpers shared by the stages: vectors, boxes, distances, parameter ranges |
 //! | exact kernel | [`exact`] | f64 planes → exact planes, plane-triple points, lines, exact sign predicates (two backends) |
 //! | mesh | [`mesh`] | file → indexed triangle mesh, hygiene counts, adjacency ([`mesh::Topology`]), validity report ([`mesh::MeshReport`]) |
-//! | geometry | [`geometry`] | f64 vector helpers shared by the stages |
 //! | input | [`io`] | any input the commands take (a mesh file, a CityJSON building) → triangle mesh |
 //! | analysis | [`analysis`] | mesh → per-vertex planarity ([`analysis::planarity`]), planar regions ([`analysis::segment`]), important regions + structure graph + supporting planes ([`analysis::structure`], [`analysis::supporting`]); [`analysis::structure::analyse`] runs these |
 //! | planes | [`planes`] | supporting planes → exact planes with concurrent corners ([`planes::corners`]) and regular normals ([`planes::regularity`]) |

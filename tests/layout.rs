@@ -1,9 +1,9 @@
 //! The layout of src/ keeps the pipeline one-way: lib.rs declares the
-//! phases in pipeline order, each phase folder declares its modules in
-//! order, and a module uses only modules declared before it (its own
-//! phase's earlier modules, earlier phases). Read from the `crate::` and
-//! `super::` paths of the code (comments and unit tests left out), so an
-//! import cycle or an import of a later phase fails here.
+//! phases in pipeline order, a phase uses only the phases declared before
+//! it, and the modules directly inside a phase folder import each other
+//! without a cycle. Read from the `crate::` and `super::` paths of the code
+//! (comments and unit tests left out), so an import of a later phase or a
+//! cycle inside a phase fails here, as do more than 16 entries under src/.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
