@@ -44,9 +44,9 @@ demo: deps
 # and the pure-Rust builds; the last builds the Python module and runs its
 # tests, the Dask one included (python-test, below). Where the time goes:
 # docs/benchmarks.md, "The time of make test".
-# Incremental compilation only slows a cold build (what CI runs, measured
-# in docs/benchmarks.md), and at opt-level 1 it saves little on a rebuild:
-# off unless the environment says otherwise (CARGO_INCREMENTAL=1 make test).
+# Incremental compilation slows a cold build (what CI runs; measured in
+# docs/benchmarks.md): off unless the environment says otherwise
+# (CARGO_INCREMENTAL=1 make test keeps it for reruns after small changes).
 test: export CARGO_INCREMENTAL ?= 0
 test: deps
 	$(CARGO) test --all-targets --all-features
