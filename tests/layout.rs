@@ -47,9 +47,8 @@ const CYCLES: &[(&str, &str, &str)] = &[
     ),
 ];
 
-/// The modules `file` (a `mod.rs` or `name.rs`) declares, in order.
-fn declared(file: &Path) -> Vec<String> {
-    let text = std::fs::read_to_string(file).unwrap();
+/// The modules a file's `text` declares, in order.
+fn declared(text: &str) -> Vec<String> {
     text.lines()
         .filter_map(|line| {
             let line = line.trim();
@@ -151,7 +150,8 @@ fn references(at: &[String], text: &str) -> Vec<Vec<String>> {
 #[test]
 fn phases_import_only_earlier_phases_and_phase_folders_have_no_cycle() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let phases = declared(&src.join("lib.rs"));
+    let lib = std::fs::read_to_string(src.join("lib.rs")).unwrap();
+    let phases = declared(&lib);
     assert!(phases.len() >= 10, "lib.rs declares {phases:?}");
     let entries = std::fs::read_dir(&src).unwrap().count();
     assert!(
@@ -184,9 +184,7 @@ fn phases_import_only_earlier_phases_and_phase_folders_have_no_cycle() {
                 // `crate::timed` and the like: items of lib.rs, not phases.
                 assert!(
                     !top.chars().all(|c| c.is_ascii_lowercase() || c == '_')
-                        || std::fs::read_to_string(src.join("lib.rs"))
-                            .unwrap()
-                            .contains(&format!("fn {top}")),
+                        || lib.contains(&format!("fn {top}")),
                     "{rel} uses crate::{top}, which is not a phase of lib.rs"
                 );
                 continue;

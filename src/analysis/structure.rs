@@ -60,7 +60,7 @@ use crate::analysis::planarity::{self, Planarity};
 use crate::analysis::segment::{self, FittedPlane, RegionId, Segmentation};
 use crate::analysis::supporting::{Member, Tolerances, supporting_planes};
 use crate::geometry::vector::{dot, norm, sub};
-use crate::geometry::{OutOfRange, first_out_of_range};
+use crate::geometry::{OutOfRange, Range, first_out_of_range};
 use crate::mesh::{EdgeId, FaceId, Topology, TriangleMesh};
 use crate::pipeline::params::{Params, ParamsError};
 use crate::timed;
@@ -145,10 +145,9 @@ impl ClosingParams {
     /// # Errors
     /// The first field out of range.
     pub fn validate(&self) -> Result<(), OutOfRange> {
-        let share = |name, value: f64| (name, value, value > 0.0 && value <= 1.0, "in (0, 1]");
         first_out_of_range([
-            share("closing.share", self.share),
-            share("closing.cap_share", self.cap_share),
+            ("closing.share", self.share, Range::Share),
+            ("closing.cap_share", self.cap_share, Range::Share),
         ])
     }
 }

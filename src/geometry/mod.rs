@@ -52,17 +52,112 @@ pub struct OutOfRange {
     pub expected: &'static str,
 }
 
-/// The first of `checks` (field, value, whether it is in range, the range)
-/// that is out of range.
+/// The ranges parameters are checked against, each with the words an
+/// [`OutOfRange`] error gives for it. NaN is in none of them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Range {
+    /// `> 0 and finite`.
+    Positive,
+    /// `>= 0 and finite`.
+    NonNegative,
+    /// `>= 1`.
+    AtLeastOne,
+    /// `in (0, 1)`.
+    OpenUnit,
+    /// `in (0, 1]`: a share.
+    Share,
+    /// `in [0, 1]`: a weight.
+    Weight,
+    /// `in [0, 45)`: a tolerance angle in degrees, 0 turning it off.
+    SmallAngle,
+    /// `in (0, 90]`: an angle between normals in degrees.
+    Angle,
+}
+
+impl Range {
+    fn contains(self, x: f64) -> bool {
+        match self {
+            Range::Positive => x.is_finite() && x > 0.0,
+            Range::NonNegative => x.is_finite() && x >= 0.0,
+            Range::AtLeastOne => x >= 1.0,
+            Range::OpenUnit => x > 0.0 && x < 1.0,
+            Range::Share => x > 0.0 && x <= 1.0,
+            Range::Weight => (0.0..=1.0).contains(&x),
+            Range::SmallAngle => (0.0..45.0).contains(&x),
+            Range::Angle => x > 0.0 && x <= 90.0,
+        }
+    }
+
+    fn expected(self) -> &'static str {
+        match self {
+            Range::Positive => "> 0 and finite",
+            Range::NonNegative => ">= 0 and finite",
+            Range::AtLeastOne => ">= 1",
+            Range::OpenUnit => "in (0, 1)",
+            Range::Share => "in (0, 1]",
+            Range::Weight => "in [0, 1]",
+            Range::SmallAngle => "in [0, 45)",
+            Range::Angle => "in (0, 90]",
+        }
+    }
+}
+
+/// The first of `checks` (field, value, its range) that is out of range.
 pub(crate) fn first_out_of_range<const N: usize>(
-    checks: [(&'static str, f64, bool, &'static str); N],
+    checks: [(&'static str, f64, Range); N],
 ) -> Result<(), OutOfRange> {
-    match checks.into_iter().find(|c| !c.2) {
-        Some((name, value, _, expected)) => Err(OutOfRange {
+    match checks
+        .into_iter()
+        .find(|&(_, value, range)| !range.contains(value))
+    {
+        Some((name, value, range)) => Err(OutOfRange {
             name,
             value,
-            expected,
+            expected: range.expected(),
         }),
         None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_hold_their_bounds_as_their_words_say_and_never_nan() {
+        let cases = [
+            (Range::Positive, [0.0, f64::INFINITY], [1e-300, 5.0]),
+            (Range::NonNegative, [-1e-300, f64::INFINITY], [0.0, 5.0]),
+            (Range::AtLeastOne, [0.0, 0.5], [1.0, 9.0]),
+            (Range::OpenUnit, [0.0, 1.0], [1e-9, 0.5]),
+            (Range::Share, [0.0, 1.0 + 1e-12], [1.0, 0.5]),
+            (Range::Weight, [-1e-12, 1.0 + 1e-12], [0.0, 1.0]),
+            (Range::SmallAngle, [-1e-12, 45.0], [0.0, 44.9]),
+            (Range::Angle, [0.0, 90.0 + 1e-12], [90.0, 1e-9]),
+        ];
+        for (range, outside, inside) in cases {
+            for x in outside.into_iter().chain([f64::NAN]) {
+                let e = first_out_of_range([("f", x, range)]).unwrap_err();
+                assert_eq!(
+                    (e.name, e.expected),
+                    ("f", range.expected()),
+                    "{range:?} {x}"
+                );
+            }
+            for x in inside {
+                assert_eq!(
+                    first_out_of_range([("f", x, range)]),
+                    Ok(()),
+                    "{range:?} {x}"
+                );
+            }
+        }
+        // The first failing check is the one named.
+        let e = first_out_of_range([
+            ("a", 1.0, Range::Share),
+            ("b", 2.0, Range::Share),
+            ("c", 3.0, Range::Share),
+        ]);
+        assert_eq!(e.unwrap_err().name, "b");
     }
 }

@@ -1,4 +1,6 @@
-//! Every tunable of the modelling stages, in one serde struct.
+//! Every tunable of the modelling stages, in one serde struct: the
+//! analysis' fields, and each later stage's own struct, which checks its
+//! own fields ([`Params::validate`] calls them in order).
 //!
 //! Tolerances live here and only here (`../shared/DESIGN.md`: "Exactness:
 //! where tolerances may live"). Defaults are the thesis' (Bouzas 2019,
@@ -18,8 +20,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::first_out_of_range;
 pub use crate::geometry::{Distance, OutOfRange};
+use crate::geometry::{Range, first_out_of_range};
 
 /// Parameters of planarity, segmentation and structure (thesis §3.2).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -253,54 +255,22 @@ impl Params {
             "opposite_coplanar.absolute",
         ]);
         first_out_of_range([
-            ("k_ring", self.k_ring as f64, self.k_ring >= 1, ">= 1"),
-            (
-                distance_name,
-                distance,
-                distance.is_finite() && distance > 0.0,
-                "> 0 and finite",
-            ),
-            (
-                "importance",
-                self.importance,
-                self.importance > 0.0 && self.importance < 1.0,
-                "in (0, 1)",
-            ),
-            (
-                "fit_angle_degrees",
-                self.fit_angle_degrees,
-                self.fit_angle_degrees > 0.0 && self.fit_angle_degrees <= 90.0,
-                "in (0, 90]",
-            ),
+            ("k_ring", self.k_ring as f64, Range::AtLeastOne),
+            (distance_name, distance, Range::Positive),
+            ("importance", self.importance, Range::OpenUnit),
+            ("fit_angle_degrees", self.fit_angle_degrees, Range::Angle),
             (
                 "merge_angle_degrees",
                 self.merge_angle_degrees,
-                self.merge_angle_degrees > 0.0 && self.merge_angle_degrees <= 90.0,
-                "in (0, 90]",
+                Range::Angle,
             ),
-            (
-                "merge_fraction",
-                self.merge_fraction,
-                self.merge_fraction > 0.0 && self.merge_fraction <= 1.0,
-                "in (0, 1]",
-            ),
-            (
-                coplanar_name,
-                coplanar,
-                coplanar.is_finite() && coplanar >= 0.0,
-                ">= 0 and finite",
-            ),
-            (
-                opposite_name,
-                opposite,
-                opposite.is_finite() && opposite >= 0.0,
-                ">= 0 and finite",
-            ),
+            ("merge_fraction", self.merge_fraction, Range::Share),
+            (coplanar_name, coplanar, Range::NonNegative),
+            (opposite_name, opposite, Range::NonNegative),
             (
                 "snap_angle_degrees",
                 self.snap_angle_degrees,
-                (0.0..45.0).contains(&self.snap_angle_degrees),
-                "in [0, 45)",
+                Range::SmallAngle,
             ),
         ])
     }

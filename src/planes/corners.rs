@@ -68,7 +68,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::exact::{self, ExactPlane, ExactPoint, Line, Number, triple_point};
 use crate::geometry::vector::{cross, dot, norm};
-use crate::geometry::{Distance, OutOfRange, first_out_of_range};
+use crate::geometry::{Distance, OutOfRange, Range, first_out_of_range};
 use crate::planes::PlaneId;
 use crate::planes::grid::{coincides, grid, through};
 use crate::planes::regularity::{RegularityFigures, RegularityParams, regularise};
@@ -106,17 +106,11 @@ impl CornerParams {
             "corners.tolerance.absolute",
         ]);
         first_out_of_range([
-            (
-                name,
-                tolerance,
-                tolerance.is_finite() && tolerance >= 0.0,
-                ">= 0 and finite",
-            ),
+            (name, tolerance, Range::NonNegative),
             (
                 "corners.angle_degrees",
                 self.angle_degrees,
-                (0.0..45.0).contains(&self.angle_degrees),
-                "in [0, 45)",
+                Range::SmallAngle,
             ),
         ])
     }

@@ -41,7 +41,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::exact::{ExactPlane, Number};
-use crate::geometry::{OutOfRange, first_out_of_range};
+use crate::geometry::{OutOfRange, Range, first_out_of_range};
 use crate::planes::grid::{coincides, grid, through};
 
 /// Which normal relations are made exact, each within its angle in
@@ -64,11 +64,22 @@ impl RegularityParams {
     /// # Errors
     /// The first field out of range.
     pub fn validate(&self) -> Result<(), OutOfRange> {
-        let angle = |name, value: f64| (name, value, (0.0..45.0).contains(&value), "in [0, 45)");
         first_out_of_range([
-            angle("regularity.parallel_degrees", self.parallel_degrees),
-            angle("regularity.orthogonal_degrees", self.orthogonal_degrees),
-            angle("regularity.symmetric_degrees", self.symmetric_degrees),
+            (
+                "regularity.parallel_degrees",
+                self.parallel_degrees,
+                Range::SmallAngle,
+            ),
+            (
+                "regularity.orthogonal_degrees",
+                self.orthogonal_degrees,
+                Range::SmallAngle,
+            ),
+            (
+                "regularity.symmetric_degrees",
+                self.symmetric_degrees,
+                Range::SmallAngle,
+            ),
         ])
     }
 }

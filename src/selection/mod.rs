@@ -40,7 +40,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::candidates::arrangement::{CandidateId, Candidates};
 use crate::candidates::coverage::Coverage;
-use crate::geometry::{OutOfRange, first_out_of_range};
+use crate::geometry::{OutOfRange, Range, first_out_of_range};
 
 pub use brute::BruteForce;
 pub use cbc::CbcSolver;
@@ -94,16 +94,26 @@ impl SelectionParams {
     /// # Errors
     /// The first field out of range.
     pub fn validate(&self) -> Result<(), OutOfRange> {
-        let weight = |name, value: f64| (name, value, (0.0..=1.0).contains(&value), "in [0, 1]");
         first_out_of_range([
-            weight("selection.lambda_fitting", self.lambda_fitting),
-            weight("selection.lambda_coverage", self.lambda_coverage),
-            weight("selection.lambda_complexity", self.lambda_complexity),
+            (
+                "selection.lambda_fitting",
+                self.lambda_fitting,
+                Range::Weight,
+            ),
+            (
+                "selection.lambda_coverage",
+                self.lambda_coverage,
+                Range::Weight,
+            ),
+            (
+                "selection.lambda_complexity",
+                self.lambda_complexity,
+                Range::Weight,
+            ),
             (
                 "selection.time_limit_seconds",
                 self.time_limit_seconds,
-                self.time_limit_seconds.is_finite() && self.time_limit_seconds > 0.0,
-                "> 0 and finite",
+                Range::Positive,
             ),
         ])
     }

@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::candidates::partition::Zone;
 use crate::exact::{ExactPlane, ExactPoint, Line, Number};
-use crate::geometry::{OutOfRange, first_out_of_range};
+use crate::geometry::{OutOfRange, Range, first_out_of_range};
 
 pub(crate) use build::validate;
 pub use build::{build_scaffold, build_scaffold_within};
@@ -118,18 +118,8 @@ impl ScaffoldParams {
     /// The first field out of range.
     pub fn validate(&self) -> Result<(), OutOfRange> {
         first_out_of_range([
-            (
-                "scaffold.box_margin",
-                self.box_margin,
-                self.box_margin.is_finite() && self.box_margin > 0.0,
-                "> 0 and finite",
-            ),
-            (
-                "scaffold.zone_margin",
-                self.zone_margin,
-                self.zone_margin.is_finite() && self.zone_margin >= 0.0,
-                ">= 0 and finite",
-            ),
+            ("scaffold.box_margin", self.box_margin, Range::Positive),
+            ("scaffold.zone_margin", self.zone_margin, Range::NonNegative),
         ])
     }
 }
