@@ -3,7 +3,7 @@
 use std::cmp::Ordering;
 
 use super::filter::{Bounded, decide, dot3};
-use super::number::{Number, Sign};
+use super::number::{Number, Sign, cross, dot};
 use super::plane::{ApproxPlane, ExactPlane};
 use super::point::ExactPoint;
 
@@ -22,17 +22,6 @@ pub struct Line<N> {
     planes: [ExactPlane<N>; 2],
     direction: [N; 3],
     point: ExactPoint<N>,
-}
-
-/// `u × v`.
-pub(crate) fn cross<N: Number>(u: &[N; 3], v: &[N; 3]) -> [N; 3] {
-    let c = |i: usize, j: usize| u[i].mul(&v[j]).sub(&u[j].mul(&v[i]));
-    [c(1, 2), c(2, 0), c(0, 1)]
-}
-
-/// `u · v`.
-pub(crate) fn dot<N: Number>(u: &[N; 3], v: &[N; 3]) -> N {
-    u[0].mul(&v[0]).add(&u[1].mul(&v[1])).add(&u[2].mul(&v[2]))
 }
 
 impl<N: Number> Line<N> {

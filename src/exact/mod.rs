@@ -33,12 +33,12 @@
 //! assert_eq!(gable.side(&apex), Sign::Zero);
 //! ```
 
-pub mod filter;
-mod frame;
-mod line;
 mod number;
-mod plane;
+pub mod filter;
 mod point;
+mod plane;
+mod line;
+mod frame;
 mod region;
 
 #[cfg(feature = "num-rational")]
@@ -51,11 +51,10 @@ pub use frame::{
     cmp_turn_filtered, inside_polygon, orient2d, segments_meet, sides, twice_area_f64,
 };
 pub use line::Line;
-pub(crate) use line::{cross, dot};
 pub use number::{Number, Sign};
-pub use plane::{ApproxPlane, ExactPlane, Quantisation};
-pub(crate) use point::det3;
-pub use point::{ExactPoint, triple_point};
+pub(crate) use number::{cross, det3, dot};
+pub use plane::{ApproxPlane, ExactPlane, Quantisation, triple_point};
+pub use point::ExactPoint;
 pub use region::{BoxSide, ExactBox};
 
 #[cfg(feature = "num-rational")]

@@ -97,8 +97,47 @@ pub trait Number: Clone + Eq + Ord + Hash + Debug + Display + Send + Sync + 'sta
     /// arithmetic and reduce once per coordinate; the result is the same
     /// exact point.
     fn solve3(rows: [&[Self; 4]; 3]) -> Option<[Self; 3]> {
-        super::point::cramer(rows)
+        cramer(rows)
     }
+}
+
+/// `u × v`.
+pub(crate) fn cross<N: Number>(u: &[N; 3], v: &[N; 3]) -> [N; 3] {
+    let c = |i: usize, j: usize| u[i].mul(&v[j]).sub(&u[j].mul(&v[i]));
+    [c(1, 2), c(2, 0), c(0, 1)]
+}
+
+/// `u · v`.
+pub(crate) fn dot<N: Number>(u: &[N; 3], v: &[N; 3]) -> N {
+    u[0].mul(&v[0]).add(&u[1].mul(&v[1])).add(&u[2].mul(&v[2]))
+}
+
+/// The 3 × 3 determinant of rows `r`.
+pub(crate) fn det3<N: Number>(r: [[&N; 3]; 3]) -> N {
+    let minor = |i: usize, j: usize| r[1][i].mul(r[2][j]).sub(&r[1][j].mul(r[2][i]));
+    r[0][0]
+        .mul(&minor(1, 2))
+        .sub(&r[0][1].mul(&minor(0, 2)))
+        .add(&r[0][2].mul(&minor(0, 1)))
+}
+
+/// Cramer's rule for the 3 × 3 system of `rows` (see [`Number::solve3`]).
+pub(crate) fn cramer<N: Number>(rows: [&[N; 4]; 3]) -> Option<[N; 3]> {
+    let m = |i: usize| [&rows[i][0], &rows[i][1], &rows[i][2]];
+    let det = det3([m(0), m(1), m(2)]);
+    if det.is_zero() {
+        return None;
+    }
+    let minus_d = rows.map(|row| row[3].neg());
+    let coordinate = |column: usize| {
+        let replaced = |i: usize| {
+            let mut row = m(i);
+            row[column] = &minus_d[i];
+            row
+        };
+        det3([replaced(0), replaced(1), replaced(2)]).div(&det)
+    };
+    Some([coordinate(0), coordinate(1), coordinate(2)])
 }
 
 /// Rounds `±p / q` (p, q > 0 integers of `p_bits` and `q_bits` significant

@@ -1,4 +1,5 @@
-//! Exact planes `a·x + b·y + c·z + d = 0`, kept as coprime integers.
+//! Exact planes `a·x + b·y + c·z + d = 0`, kept as coprime integers, and
+//! the point of three planes.
 
 use super::number::{Number, Sign};
 use super::point::ExactPoint;
@@ -222,7 +223,7 @@ impl<N: Number> ExactPlane<N> {
                 })
             },
             || {
-                let zero = super::line::cross(&self.normal(), &other.normal())
+                let zero = super::number::cross(&self.normal(), &other.normal())
                     .iter()
                     .all(Number::is_zero);
                 if zero { Sign::Zero } else { Sign::Positive }
@@ -259,4 +260,19 @@ impl<N: Number> ExactPlane<N> {
         let length = (a * a + b * b + c * c).sqrt();
         ([a / length, b / length, c / length], d / length)
     }
+}
+
+/// The common point of three planes, or None when their normals are
+/// linearly dependent (two parallel planes, or three through one line).
+///
+/// The result does not depend on the order of the planes: it is the unique
+/// solution of the system, computed exactly by Cramer's rule.
+pub fn triple_point<N: Number>(
+    p: &ExactPlane<N>,
+    q: &ExactPlane<N>,
+    r: &ExactPlane<N>,
+) -> Option<ExactPoint<N>> {
+    let coords = N::solve3([p, q, r].map(ExactPlane::coefficients))?;
+    super::filter::note_construction();
+    Some(ExactPoint { coords })
 }

@@ -86,7 +86,7 @@ impl Number for RugRational {
             .flat_map(|r| r.iter())
             .all(|c| *c.0.denom() == 1)
         {
-            return super::point::cramer(rows);
+            return super::number::cramer(rows);
         }
         let a = |i: usize, j: usize| rows[i][j].0.numer();
         // The six 2 × 2 minors of rows 1 and 2 (columns x < y), shared by

@@ -115,8 +115,8 @@ fn frame_keeps_orientation_seen_from_the_normal<N: Number>() {
         } else {
             [N::from_i64(1), N::zero(), N::zero()]
         };
-        let u = super::line::cross(&n, &helper);
-        let v = super::line::cross(&n, &u);
+        let u = super::number::cross(&n, &helper);
+        let v = super::number::cross(&n, &u);
         let o = [N::zero(), N::zero()];
         assert_eq!(
             orient2d(&o, &frame.project(&u), &frame.project(&v)),
