@@ -5,9 +5,9 @@ mod common;
 
 use common::{Planes, scaffold_input, triangles_by_plane};
 use structura::assembly::assemble;
-use structura::candidates::arrangement::arrange;
 use structura::candidates::coverage::coverage;
-use structura::candidates::scaffold::{ScaffoldParams, build_scaffold};
+use structura::candidates::scaffold::ScaffoldParams;
+use structura::candidates::{Built, build_candidates};
 use structura::certify::certificate::self_intersections;
 use structura::exact::Rational;
 use structura::mesh::{HygieneCounts, MeshReport};
@@ -37,8 +37,11 @@ fn run_with(
     })
     .unwrap();
     let input = scaffold_input::<Rational>(&house.model, planes);
-    let scaffold = build_scaffold(&input, &ScaffoldParams::default()).unwrap();
-    let candidates = arrange(&scaffold);
+    let Built {
+        scaffold,
+        candidates,
+        ..
+    } = build_candidates(&input, &ScaffoldParams::default()).unwrap();
     let cover = coverage(&scaffold, &candidates, &triangles_by_plane(&house)).unwrap();
     let (min, max) = house.model.bounds();
     let e = [0, 1, 2].map(|i| max[i] - min[i]);
@@ -147,8 +150,11 @@ fn the_certificate_catches_overlapping_triangles() {
     })
     .unwrap();
     let input = scaffold_input::<Rational>(&house.model, Planes::ThroughCorners);
-    let scaffold = build_scaffold(&input, &ScaffoldParams::default()).unwrap();
-    let candidates = arrange(&scaffold);
+    let Built {
+        scaffold,
+        candidates,
+        ..
+    } = build_candidates(&input, &ScaffoldParams::default()).unwrap();
     let cover = coverage(&scaffold, &candidates, &triangles_by_plane(&house)).unwrap();
     let scale = Normalisation {
         input_faces: house.mesh.triangles.len(),

@@ -561,7 +561,9 @@ fn face_cases<N: Number>() -> Vec<(String, Scaffold<N>)> {
         let input: ScaffoldInput<N> = structura::tools::reference::convert_input(input);
         cases.push((
             name.clone(),
-            build_scaffold(&input, &params.scaffold).unwrap(),
+            structura::candidates::build_candidates(&input, &params.scaffold)
+                .unwrap()
+                .scaffold,
         ));
     }
     cases

@@ -292,9 +292,8 @@ fn rings_next_to_a_fan_centre_are_bounded_and_the_caps_still_segment() {
 #[test]
 fn the_scaffold_and_arrangements_stop_at_a_passed_deadline() {
     use structura::candidates::arrangement::{arrange, arrange_within};
-    use structura::candidates::scaffold::{
-        Extent, ScaffoldError, build_scaffold, build_scaffold_within,
-    };
+    use structura::candidates::scaffold::{Extent, ScaffoldError, build_scaffold_within};
+    use structura::candidates::{Step, build_candidates, build_candidates_within};
     let house = structura::synth::generate(&structura::synth::SynthParams {
         kind: structura::synth::Kind::Hip,
         ..Default::default()
@@ -306,26 +305,48 @@ fn the_scaffold_and_arrangements_stop_at_a_passed_deadline() {
         .unwrap()
         .0;
     let passed = Some(std::time::Instant::now());
-    for extent in [Extent::Box, Extent::Vertices, Extent::Local] {
+    let later = Some(std::time::Instant::now() + std::time::Duration::from_secs(3600));
+    for (extent, first) in [
+        (Extent::Box, Step::Scaffold),
+        (Extent::Vertices, Step::Scaffold),
+        (Extent::Local, Step::Partition),
+    ] {
         let scaffold_params = structura::candidates::scaffold::ScaffoldParams {
             extent,
             ..params.scaffold
         };
         assert!(matches!(
-            build_scaffold_within(&input, &scaffold_params, passed),
-            Err(ScaffoldError::TimeLimit)
+            build_candidates_within(&input, &scaffold_params, passed, &mut |_| {}),
+            Err((step, ScaffoldError::TimeLimit)) if step == first
         ));
-        let scaffold = build_scaffold(&input, &scaffold_params).unwrap();
+        let built = build_candidates(&input, &scaffold_params).unwrap();
+        assert_eq!(
+            build_candidates_within(&input, &scaffold_params, later, &mut |_| {})
+                .unwrap()
+                .candidates
+                .faces
+                .len(),
+            built.candidates.faces.len()
+        );
         if extent != Extent::Local {
             assert!(matches!(
-                arrange_within(&scaffold, passed),
+                build_scaffold_within(&input, &scaffold_params, passed),
                 Err(ScaffoldError::TimeLimit)
             ));
-            let later = Some(std::time::Instant::now() + std::time::Duration::from_secs(3600));
+            assert!(matches!(
+                arrange_within(&built.scaffold, passed),
+                Err(ScaffoldError::TimeLimit)
+            ));
             assert_eq!(
-                arrange_within(&scaffold, later).unwrap().faces.len(),
-                arrange(&scaffold).faces.len()
+                arrange_within(&built.scaffold, later).unwrap().faces.len(),
+                arrange(&built.scaffold).faces.len()
             );
+        } else {
+            // The local extent's scaffold comes only with its candidates.
+            assert!(matches!(
+                build_scaffold_within(&input, &scaffold_params, later),
+                Err(ScaffoldError::NoLines)
+            ));
         }
     }
 }

@@ -33,12 +33,7 @@ const LATER: &[(&str, &str, &str)] = &[
 /// Import cycles among the modules of one phase folder that are still
 /// open: the phase, its modules on the cycle (sorted, comma-separated),
 /// and why. As [`LATER`], the list only shrinks.
-const CYCLES: &[(&str, &str, &str)] = &[(
-    "candidates",
-    "arrangement, partition, scaffold",
-    "scaffold/build.rs switches to the partition for the local extent, which builds \
-         the arrangement's candidates on the scaffold's types",
-)];
+const CYCLES: &[(&str, &str, &str)] = &[];
 
 /// The modules a file's `text` declares, in order.
 fn declared(text: &str) -> Vec<String> {

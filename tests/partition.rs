@@ -224,14 +224,15 @@ fn candidates_grow_far_slower_than_with_the_box_extent() {
     .unwrap();
     let input = true_input(&district.model);
     let (_, local_candidates, _) = partition(&input, &local()).unwrap();
-    let (_, boxed) = structura::pipeline::simplify::scaffold_and_candidates(
+    let boxed = structura::candidates::build_candidates(
         &input,
         &ScaffoldParams {
             extent: Extent::Box,
             ..ScaffoldParams::default()
         },
     )
-    .unwrap();
+    .unwrap()
+    .candidates;
     let (a, b) = (local_candidates.faces.len(), boxed.faces.len());
     assert!(
         3 * a < b,

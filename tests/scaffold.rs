@@ -7,7 +7,8 @@ use std::collections::HashSet;
 
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
-use structura::candidates::arrangement::{Candidates, arrange};
+use structura::candidates::arrangement::Candidates;
+use structura::candidates::build_candidates;
 use structura::candidates::scaffold::{
     Extent, LineSet, PlaneId, Scaffold, ScaffoldInput, ScaffoldParams, build_scaffold,
 };
@@ -31,10 +32,9 @@ fn vertices_mode() -> ScaffoldParams {
 }
 
 fn build<N: Number>(input: &ScaffoldInput<N>, params: ScaffoldParams) -> (Scaffold<N>, Candidates) {
-    let scaffold = build_scaffold(input, &params).unwrap();
-    scaffold.sanity_check();
-    let candidates = arrange(&scaffold);
-    (scaffold, candidates)
+    let built = build_candidates(input, &params).unwrap();
+    built.scaffold.sanity_check();
+    (built.scaffold, built.candidates)
 }
 
 /// The unit cube: planes x = 0, x = 1, y = 0, y = 1, z = 0, z = 1 (outward), each adjacent to the four it meets.
@@ -131,7 +131,10 @@ fn check_box_mode_closes_every_plane<N: Number>() {
     let (planes, adjacency) = cube();
     let (s, c) = build(
         &input::<N>(&planes, &adjacency, [[0.0; 3], [1.0; 3]]),
-        ScaffoldParams::default(),
+        ScaffoldParams {
+            extent: Extent::Box,
+            ..ScaffoldParams::default()
+        },
     );
     assert_eq!(c.faces.len(), 6 * 9);
     assert!(

@@ -12,14 +12,12 @@ use serde::Serialize;
 
 use crate::analysis::structure::{Analysis, analyse};
 use crate::assembly::{Assembled, assemble};
-use crate::candidates::arrangement::{Candidates, arrange, arrange_within};
+use crate::candidates::arrangement::Candidates;
 use crate::candidates::coverage::{Coverage, coverage_with};
-use crate::candidates::partition::{
-    Basis, PartitionFigures, Zone, ZonePolygon, partition, partition_within,
-};
-use crate::candidates::scaffold::{
-    Extent, PlaneId, Scaffold, ScaffoldError, ScaffoldInput, build_scaffold, build_scaffold_within,
-};
+use crate::candidates::partition::PartitionFigures;
+use crate::candidates::scaffold::{PlaneId, Scaffold, ScaffoldError, ScaffoldInput};
+use crate::candidates::zone::{Basis, Zone, ZonePolygon};
+use crate::candidates::{Built, Step, build_candidates_within};
 pub use crate::certify::Certificate;
 use crate::certify::certify;
 use crate::exact::filter::{KernelCounts, counted};
@@ -153,7 +151,7 @@ pub struct Simplified {
     pub terrain: Option<Terrain>,
     /// The exact scaffold.
     pub scaffold: Scaffold<Rational>,
-    /// The partition's figures ([`Extent::Local`] only).
+    /// The partition's figures ([`Extent::Local`](crate::candidates::scaffold::Extent::Local) only).
     pub partition: Option<PartitionFigures>,
     /// What corner merging did ([`Params::corners`]).
     pub corners: CornerFigures,
@@ -237,33 +235,28 @@ pub fn simplify_with(
     })?;
     let ground_added = source.ground.is_some();
     let terrain = source.terrain.clone();
-    let (scaffold, candidates, partition) = match params.scaffold.extent {
-        Extent::Local => {
-            let (scaffold, candidates, figures) = timed(&mut times.scaffold, || {
-                tally(&mut kernel, || {
-                    partition_within(&input, &params.scaffold, Some(budget.deadline))
-                })
-            })
-            .map_err(|e| budget.stopped("partition", e))?;
-            (scaffold, candidates, Some(figures))
-        }
-        Extent::Box | Extent::Vertices => {
-            let scaffold = timed(&mut times.scaffold, || {
-                tally(&mut kernel, || {
-                    build_scaffold_within(&input, &params.scaffold, Some(budget.deadline))
-                })
-            })
-            .map_err(|e| budget.stopped("the scaffold", e))?;
-            progress("arrangements");
-            let candidates = timed(&mut times.arrangement, || {
-                tally(&mut kernel, || {
-                    arrange_within(&scaffold, Some(budget.deadline))
-                })
-            })
-            .map_err(|e| budget.stopped("the arrangements", e))?;
-            (scaffold, candidates, None)
-        }
-    };
+    let started = Instant::now();
+    let built = tally(&mut kernel, || {
+        build_candidates_within(
+            &input,
+            &params.scaffold,
+            Some(budget.deadline),
+            &mut |step| {
+                if step == Step::Arrangements {
+                    progress("arrangements");
+                }
+            },
+        )
+    });
+    let spent = started.elapsed();
+    let Built {
+        scaffold,
+        candidates,
+        partition,
+        arrangements,
+    } = built.map_err(|(step, e)| budget.stopped(step.name(), e))?;
+    times.scaffold += spent.saturating_sub(arrangements);
+    times.arrangement += arrangements;
     budget.check("the scaffold")?;
     progress("coverage");
     let coverage = timed(&mut times.coverage, || {
@@ -382,26 +375,6 @@ fn tally<R>(total: &mut KernelCounts, work: impl FnOnce() -> R) -> R {
     let (result, counts) = counted(work);
     *total += counts;
     result
-}
-
-/// The scaffold and candidates of `input` for any exact backend, by the
-/// extent's method: the adaptive partition ([`Extent::Local`]) or the
-/// scaffold of lines and its per-plane arrangements.
-///
-/// # Errors
-/// The scaffold's or partition's [`ScaffoldError`].
-pub fn scaffold_and_candidates<N: crate::exact::Number>(
-    input: &ScaffoldInput<N>,
-    params: &crate::candidates::scaffold::ScaffoldParams,
-) -> Result<(Scaffold<N>, Candidates), ScaffoldError> {
-    match params.extent {
-        Extent::Local => partition(input, params).map(|(s, c, _)| (s, c)),
-        Extent::Box | Extent::Vertices => {
-            let scaffold = build_scaffold(input, params)?;
-            let candidates = arrange(&scaffold);
-            Ok((scaffold, candidates))
-        }
-    }
 }
 
 /// The run's wall-clock budget ([`crate::selection::SelectionParams::time_limit_seconds`]).

@@ -14,11 +14,12 @@ use std::fmt::Write;
 
 use crate::analysis::structure::analyse;
 use crate::candidates::arrangement::Candidates;
+use crate::candidates::build_candidates;
 use crate::candidates::scaffold::{PlaneKind, PointId, Scaffold, ScaffoldInput};
 use crate::exact::{ExactPlane, Number};
 use crate::mesh::TriangleMesh;
 use crate::pipeline::params::Params;
-use crate::pipeline::simplify::{Simplified, scaffold_and_candidates, scaffold_input, simplify};
+use crate::pipeline::simplify::{Simplified, scaffold_input, simplify};
 
 /// The first line of every document: the format and its version.
 pub const FORMAT: &str = "structura-reference 1";
@@ -61,7 +62,8 @@ pub fn document<N: Number>(
     let (input, support) = scaffold_input(mesh, &analysis, params)?;
     let ground = support.ground.is_some();
     let input: ScaffoldInput<N> = convert_input(&input);
-    let (scaffold, candidates) = scaffold_and_candidates(&input, &params.scaffold)?;
+    let built = build_candidates(&input, &params.scaffold)?;
+    let (scaffold, candidates) = (built.scaffold, built.candidates);
     let mut out = format!("{FORMAT}\nsource {source}\n");
     let _ = writeln!(
         out,

@@ -28,7 +28,6 @@
 
 mod complex;
 pub(crate) mod parts;
-mod zone;
 
 use rustc_hash::FxHashMap as HashMap;
 
@@ -45,8 +44,8 @@ use crate::exact::{ApproxPlane, ExactBox, ExactPlane, ExactPoint, Frame, Line, N
 
 use complex::Complex;
 
+pub use crate::candidates::zone::{Basis, Zone, ZonePolygon};
 use parts::Part;
-pub use zone::{Basis, Zone, ZonePolygon};
 
 /// What the partition made: its size, for the report.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]

@@ -1,7 +1,7 @@
 //! Parts: groups of zones that lie apart from each other, each partitioned
 //! in its own box, so buildings far apart never cut each other's cells.
 
-use super::zone::Zone;
+use crate::candidates::zone::Zone;
 use crate::geometry::boxes::group;
 
 /// One part: its box, its planes in insertion order, and its zone polygons.
@@ -88,7 +88,7 @@ pub(super) fn parts<'z>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::candidates::partition::zone::{Basis, ZonePolygon};
+    use crate::candidates::zone::{Basis, ZonePolygon};
 
     fn square(x: f64, side: f64) -> ZonePolygon {
         let basis = Basis::of([0.0, 0.0, 1.0], -1.0, [0.0; 3]);

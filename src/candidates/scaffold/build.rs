@@ -12,12 +12,14 @@ use crate::exact::filter::{Bounded, bounded3, decide, par_counted};
 use crate::exact::{ApproxPlane, BoxSide, ExactBox, Sign, triple_point};
 use crate::geometry::boxes::enlarged_box;
 
-/// Builds the scaffold of `input` (for [`Extent::Local`], the partition's,
-/// whose candidates come with it from [`crate::candidates::partition::partition`]).
+/// Builds the scaffold of lines of `input`, for [`Extent::Box`] and
+/// [`Extent::Vertices`]. The local extent's scaffold comes with its
+/// candidates from the partition: build either with
+/// [`build_candidates`](crate::candidates::build_candidates).
 ///
 /// # Errors
-/// [`ScaffoldError`] for a degenerate box, a bad margin or an adjacency
-/// pair naming a missing plane.
+/// [`ScaffoldError`] for a degenerate box, a bad margin, an adjacency
+/// pair naming a missing plane or [`Extent::Local`].
 pub fn build_scaffold<N: Number>(
     input: &ScaffoldInput<N>,
     params: &ScaffoldParams,
@@ -41,8 +43,7 @@ pub fn build_scaffold_within<N: Number>(
         _ => Ok(()),
     };
     if params.extent == Extent::Local {
-        return crate::candidates::partition::partition_within(input, params, deadline)
-            .map(|(scaffold, _, _)| scaffold);
+        return Err(ScaffoldError::NoLines);
     }
     validate(input, params)?;
     // 1. The enlarged box and all planes.
@@ -73,7 +74,7 @@ pub fn build_scaffold_within<N: Number>(
     match params.extent {
         Extent::Box => builder.box_extents(),
         Extent::Vertices => builder.vertex_extents(&cliques),
-        Extent::Local => unreachable!("the partition builds its own scaffold"),
+        Extent::Local => unreachable!("refused above: the partition builds its own scaffold"),
     }
     // 4. Cross-splits, one pass over each region plane: the crossings
     // found in parallel, their vertices made in the planes' order.

@@ -17,7 +17,7 @@ mod build;
 
 use serde::{Deserialize, Serialize};
 
-use crate::candidates::partition::Zone;
+use crate::candidates::zone::Zone;
 use crate::exact::{ExactPlane, ExactPoint, Line, Number};
 use crate::geometry::{OutOfRange, Range, first_out_of_range};
 
@@ -228,6 +228,10 @@ pub enum ScaffoldError {
     /// The zones do not match the planes: give one per region plane, or none.
     #[error("{0} zones given for {1} planes: give one per plane, or none")]
     Zones(usize, usize),
+    /// The local extent has no scaffold of lines: its scaffold comes with
+    /// the partition ([`build_candidates`](crate::candidates::build_candidates)).
+    #[error("the local extent has no scaffold of lines: build it with its candidates")]
+    NoLines,
 }
 
 impl<N: Number> Scaffold<N> {
