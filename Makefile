@@ -68,7 +68,7 @@ test-long: deps
 # Cbc (--auditwheel skip): bundling it is for wheels that leave the machine
 # (python/README.md).
 python-test: deps $(PY_VENV)/.installed
-	$(CARGO) test --all-features --no-run --quiet --test cli
+	$(CARGO) test --all-features --no-run --quiet --test suite
 	rm -rf $(PY_WHEEL)
 	PATH="$(CURDIR)/$(PY_VENV)/bin:$$PATH" maturin build --quiet --auditwheel skip \
 	  -m python/Cargo.toml -o $(PY_WHEEL)
@@ -91,11 +91,11 @@ $(PY_VENV)/.installed: python/requirements-test.txt
 
 # Regenerates the fuzz corpus, fuzz/corpus/ (tests/fuzz_corpus.rs).
 fuzz-corpus:
-	STRUCTURA_BLESS=1 $(CARGO) test --test fuzz_corpus bless
+	STRUCTURA_BLESS=1 $(CARGO) test --test suite fuzz_corpus::bless
 
 # Regenerates fixtures/ from the code that builds them (tests/fixtures.rs).
 fixtures:
-	STRUCTURA_BLESS=1 $(CARGO) test --test fixtures
+	STRUCTURA_BLESS=1 $(CARGO) test --test suite fixtures::
 
 # Regenerates fixtures/reference/ (docs/reference.md): the exact scaffold,
 # candidates, selection and output of the reference inputs. Both exact
