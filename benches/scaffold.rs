@@ -88,7 +88,7 @@ fn easy3d(file: &str, importance: f64) -> Case {
         importance,
         ..structura::pipeline::params::Params::default()
     };
-    let analysis = structura::analysis::structure::analyse(mesh, &params).unwrap();
+    let analysis = structura::analysis::structure::analyse(mesh, &params.analysis()).unwrap();
     let (input, source, _) =
         structura::pipeline::simplify::concurrent_input(mesh, &analysis, &params).unwrap();
     let triangles = (0..input.planes.len())

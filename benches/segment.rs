@@ -34,8 +34,9 @@ impl Input {
     fn new(mesh: TriangleMesh) -> Self {
         let params = Params::default();
         let topology = Topology::new(&mesh);
-        let planarity = planarity::compute(&mesh, &topology, &params);
-        let segmentation = segment::segment(&mesh, &topology, &planarity, &params).unwrap();
+        let planarity = planarity::compute(&mesh, &topology, &params.analysis());
+        let segmentation =
+            segment::segment(&mesh, &topology, &planarity, &params.analysis()).unwrap();
         Self {
             mesh,
             topology,
@@ -100,14 +101,20 @@ fn input(name: &str) -> Option<&'static Input> {
 #[divan::bench(args = INPUTS)]
 fn planarity(bencher: Bencher, name: &str) {
     let Some(i) = input(name) else { return };
-    bencher.bench(|| planarity::compute(&i.mesh, &i.topology, &Params::default()));
+    bencher.bench(|| planarity::compute(&i.mesh, &i.topology, &Params::default().analysis()));
 }
 
 #[divan::bench(args = INPUTS)]
 fn segmentation(bencher: Bencher, name: &str) {
     let Some(i) = input(name) else { return };
     bencher.bench(|| {
-        segment::segment(&i.mesh, &i.topology, &i.planarity, &Params::default()).unwrap()
+        segment::segment(
+            &i.mesh,
+            &i.topology,
+            &i.planarity,
+            &Params::default().analysis(),
+        )
+        .unwrap()
     });
 }
 
@@ -115,7 +122,13 @@ fn segmentation(bencher: Bencher, name: &str) {
 fn structure(bencher: Bencher, name: &str) {
     let Some(i) = input(name) else { return };
     bencher.bench(|| {
-        structure::build(&i.mesh, &i.topology, &i.segmentation, &Params::default()).unwrap()
+        structure::build(
+            &i.mesh,
+            &i.topology,
+            &i.segmentation,
+            &Params::default().analysis(),
+        )
+        .unwrap()
     });
 }
 

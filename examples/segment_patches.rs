@@ -54,7 +54,7 @@ fn run(args: &[String]) -> Result<(), String> {
         ..SynthParams::default()
     })
     .map_err(|e| e.to_string())?;
-    let a = analyse(&s.mesh, &Params::default()).map_err(|e| e.to_string())?;
+    let a = analyse(&s.mesh, &Params::default().analysis()).map_err(|e| e.to_string())?;
     let segmentation = &a.segmentation;
     let area = |f: usize| s.mesh.face_area(FaceId(f as u32));
     let total: f64 = (0..s.mesh.face_count()).map(area).sum();

@@ -189,3 +189,11 @@ pub enum Error {
     #[error(transparent)]
     TimeLimit(#[from] pipeline::simplify::TimeLimit),
 }
+
+/// A stage's parameter out of range is an [`Error::Params`], as it is
+/// from [`pipeline::params::Params::validate`].
+impl From<geometry::OutOfRange> for Error {
+    fn from(e: geometry::OutOfRange) -> Self {
+        Error::Params(e.into())
+    }
+}

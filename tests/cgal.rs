@@ -578,7 +578,8 @@ fn pipeline_inputs() -> &'static [(String, ScaffoldInput<structura::exact::Ratio
     INPUTS.get_or_init(|| {
         let params = structura::pipeline::params::Params::default();
         let input = |mesh: &structura::mesh::TriangleMesh| {
-            let analysis = structura::analysis::structure::analyse(mesh, &params).unwrap();
+            let analysis =
+                structura::analysis::structure::analyse(mesh, &params.analysis()).unwrap();
             structura::pipeline::simplify::scaffold_input(mesh, &analysis, &params)
                 .unwrap()
                 .0

@@ -274,7 +274,7 @@ fn rings_next_to_a_fan_centre_are_bounded_and_the_caps_still_segment() {
 
     let analysis = structura::analysis::structure::analyse(
         &mesh,
-        &structura::pipeline::params::Params::default(),
+        &structura::analysis::AnalysisParams::default(),
     )
     .unwrap();
     let horizontal = analysis
@@ -300,7 +300,8 @@ fn the_scaffold_and_arrangements_stop_at_a_passed_deadline() {
     })
     .unwrap();
     let params = structura::pipeline::params::Params::default();
-    let analysis = structura::analysis::structure::analyse(&house.mesh, &params).unwrap();
+    let analysis =
+        structura::analysis::structure::analyse(&house.mesh, &params.analysis()).unwrap();
     let input = structura::pipeline::simplify::scaffold_input(&house.mesh, &analysis, &params)
         .unwrap()
         .0;

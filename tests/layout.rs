@@ -14,11 +14,6 @@ use std::path::{Path, PathBuf};
 /// shrinks.
 const LATER: &[(&str, &str, &str)] = &[
     (
-        "analysis",
-        "pipeline",
-        "planarity, segmentation and structure take the whole Params (item 2)",
-    ),
-    (
         "io",
         "synth",
         "the CityJSON reader is still in synth (item 3)",

@@ -129,7 +129,7 @@ fn node_patches(s: &Synthetic, p: &Patches, a: &Analysis) -> Vec<usize> {
 /// Checks one building (panicking with the reason); returns a one-line summary.
 fn check(kind: Kind, seed: u64, noise: f64) -> String {
     let s = building(kind, seed, noise);
-    let a = analyse(&s.mesh, &Params::default()).unwrap();
+    let a = analyse(&s.mesh, &Params::default().analysis()).unwrap();
     a.segmentation.sanity_check(&s.mesh).unwrap();
     a.structure.sanity_check().unwrap();
     let p = patches(&s, &a.topology);
@@ -348,7 +348,7 @@ fn results_are_identical_for_one_and_two_threads() {
             .num_threads(threads)
             .build()
             .unwrap();
-        pool.install(|| analyse(&s.mesh, &Params::default()).unwrap())
+        pool.install(|| analyse(&s.mesh, &Params::default().analysis()).unwrap())
     };
     let (one, two) = (run(1), run(2));
     assert_eq!(fingerprint(&one), fingerprint(&two));
@@ -365,7 +365,7 @@ fn results_are_identical_for_one_and_two_threads() {
 fn the_input_mesh_is_not_modified() {
     let s = building(Kind::Hip, 2, 0.1);
     let before = s.mesh.clone();
-    analyse(&s.mesh, &Params::default()).unwrap();
+    analyse(&s.mesh, &Params::default().analysis()).unwrap();
     assert_eq!(s.mesh, before);
 }
 
@@ -378,7 +378,7 @@ fn easy3d_building_gives_a_plausible_structure() {
         return;
     }
     let mesh = structura::mesh::load(&path).unwrap().cleaned.mesh;
-    let a = analyse(&mesh, &Params::default()).unwrap();
+    let a = analyse(&mesh, &Params::default().analysis()).unwrap();
     a.segmentation.sanity_check(&mesh).unwrap();
     a.structure.sanity_check().unwrap();
     let important = a.structure.graph.node_count();

@@ -2,7 +2,7 @@
 //!
 //! The planarity of a vertex is `p = 1 − λ0 / λ1`, with `λ0 ≤ λ1` the two
 //! smallest eigenvalues of the covariance of the vertices in its k-ring
-//! ([`Params::k_ring`] edges away): 1 where the neighbourhood is flat, lower
+//! ([`Params::k_ring`](crate::pipeline::params::Params::k_ring) edges away): 1 where the neighbourhood is flat, lower
 //! at edges and corners. A face's planarity is the mean of its three
 //! vertices'. Segmentation seeds regions at the most planar faces.
 //!
@@ -12,21 +12,21 @@
 //!
 //! ```
 //! use structura::mesh::Topology;
-//! use structura::pipeline::params::Params;
+//! use structura::analysis::AnalysisParams;
 //! use structura::synth::{generate, Kind, SynthParams};
 //!
 //! let house = generate(&SynthParams { kind: Kind::Box, ..SynthParams::default() }).unwrap();
 //! let topology = Topology::new(&house.mesh);
-//! let p = structura::analysis::planarity::compute(&house.mesh, &topology, &Params::default());
+//! let p = structura::analysis::planarity::compute(&house.mesh, &topology, &AnalysisParams::default());
 //! assert!(p.face.iter().all(|&q| (0.0..=1.0).contains(&q)));
 //! assert!(p.face.iter().filter(|&&q| q > 1.0 - 1e-9).count() > house.mesh.face_count() / 2);
 //! ```
 
 use rayon::prelude::*;
 
+use crate::analysis::params::AnalysisParams;
 use crate::analysis::pca::Moments;
 use crate::mesh::{FaceId, Point3, RingWalker, Topology, TriangleMesh, VertexId};
-use crate::pipeline::params::Params;
 
 /// Per-vertex and per-face planarity, in [0, 1].
 #[derive(Clone, Debug, PartialEq)]
@@ -54,9 +54,9 @@ const MIN_VERTICES_PER_JOB: usize = 2048;
 
 /// Computes the planarity of every vertex and face of `mesh`.
 ///
-/// `params` should be validated ([`Params::validate`]); a `k_ring` of 0 gives
+/// `params` should be validated ([`Params::validate`](crate::pipeline::params::Params::validate)); a `k_ring` of 0 gives
 /// planarity 0 everywhere.
-pub fn compute(mesh: &TriangleMesh, topology: &Topology, params: &Params) -> Planarity {
+pub fn compute(mesh: &TriangleMesh, topology: &Topology, params: &AnalysisParams) -> Planarity {
     let k = params.k_ring;
     let (vertex, vertex_normal): (Vec<f64>, Vec<Point3>) = (0..mesh.vertex_count())
         .into_par_iter()
@@ -132,7 +132,7 @@ mod tests {
         };
         let s = generate(&params).unwrap();
         let topology = Topology::new(&s.mesh);
-        let p = compute(&s.mesh, &topology, &Params::default());
+        let p = compute(&s.mesh, &topology, &AnalysisParams::default());
         let (lo, _) = s.model.bounds();
         // The vertex nearest a bottom corner of the box sees three planes.
         let corner = (0..s.mesh.vertex_count())

@@ -1,6 +1,6 @@
 //! Stage 4: important regions and the structure graph (thesis §3.2.3).
 //!
-//! A region is important when its area is at least [`Params::importance`]
+//! A region is important when its area is at least [`Params::importance`](crate::pipeline::params::Params::importance)
 //! times the surface area of its building: its mesh component (faces
 //! joined through edges), so that each house of a district or a city tile
 //! gets its own planes ([`importance_areas`]). A component under
@@ -36,13 +36,14 @@
 //!
 //! ```
 //! use structura::mesh::Topology;
-//! use structura::pipeline::params::{Distance, Params};
+//! use structura::analysis::AnalysisParams;
+//! use structura::geometry::Distance;
 //! use structura::synth::{generate, Dimensions, Kind, SynthParams};
 //!
 //! let cube = Dimensions { length: 4.0, width: 4.0, eave: 4.0, ridge: 4.0 };
 //! let s = generate(&SynthParams { kind: Kind::Box, dimensions: Some(cube), ..SynthParams::default() }).unwrap();
 //! // A threshold far below the mesh spacing, so sides take no faces of their neighbours.
-//! let params = Params { distance: Distance::Absolute(0.01), ..Params::default() };
+//! let params = AnalysisParams { distance: Distance::Absolute(0.01), ..AnalysisParams::default() };
 //! let stages = structura::analysis::structure::analyse(&s.mesh, &params).unwrap();
 //! let graph = &stages.structure.graph;
 //! assert_eq!((graph.node_count(), graph.edge_count()), (6, 12));
@@ -53,16 +54,17 @@ use std::collections::BTreeMap;
 use std::time::Duration;
 
 use petgraph::graph::{NodeIndex, UnGraph};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 pub use crate::analysis::importance::importance_areas;
+use crate::analysis::params::AnalysisParams;
+pub use crate::analysis::params::ClosingParams;
 use crate::analysis::planarity::{self, Planarity};
 use crate::analysis::segment::{self, FittedPlane, RegionId, Segmentation};
 use crate::analysis::supporting::{Member, Tolerances, supporting_planes};
+use crate::geometry::OutOfRange;
 use crate::geometry::vector::{dot, norm, sub};
-use crate::geometry::{OutOfRange, Range, first_out_of_range};
 use crate::mesh::{EdgeId, FaceId, Topology, TriangleMesh};
-use crate::pipeline::params::{Params, ParamsError};
 use crate::timed;
 
 /// An important region: a node of the structure graph.
@@ -99,10 +101,10 @@ pub struct Structure {
     /// their first node. The scaffold is built on these.
     pub planes: Vec<FittedPlane>,
     /// How many supporting planes were snapped to exactly vertical or
-    /// horizontal ([`Params::snap_angle_degrees`]).
+    /// horizontal ([`Params::snap_angle_degrees`](crate::pipeline::params::Params::snap_angle_degrees)).
     pub snapped_planes: usize,
     /// How many pairs of supporting planes facing opposite ways share one
-    /// exact plane ([`Params::opposite_coplanar`]).
+    /// exact plane ([`Params::opposite_coplanar`](crate::pipeline::params::Params::opposite_coplanar)).
     pub opposite_pairs: usize,
     /// The mesh's surface area.
     pub surface_area: f64,
@@ -113,52 +115,13 @@ pub struct Structure {
     pub min_closing_area: f64,
 }
 
-/// Closing planes (issue 19's decision 3): regions under the importance
-/// threshold that join the structure graph so that selection can close
-/// what an important plane starts (a dormer's walls beside its important
-/// top, a chimney's top among its walls). Both shares are of the
-/// importance threshold at the default importance or above (a finer
-/// `importance` does not lower them; see the module documentation).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct ClosingParams {
-    /// Least area of a clean region bordering important ones, in (0, 1]
-    /// (default 0.1, the issue's tenth; 1 takes none).
-    pub share: f64,
-    /// Least area of a cap, a clean region whose every neighbour is a
-    /// clean node, in (0, 1] (default 0.01; 1 takes none).
-    pub cap_share: f64,
-}
-
-impl Default for ClosingParams {
-    fn default() -> Self {
-        ClosingParams {
-            share: 0.1,
-            cap_share: 0.01,
-        }
-    }
-}
-
-impl ClosingParams {
-    /// Checks both shares (in (0, 1]).
-    ///
-    /// # Errors
-    /// The first field out of range.
-    pub fn validate(&self) -> Result<(), OutOfRange> {
-        first_out_of_range([
-            ("closing.share", self.share, Range::Share),
-            ("closing.cap_share", self.cap_share, Range::Share),
-        ])
-    }
-}
-
 /// Why the structure could not be built.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum StructureError {
-    /// The parameters are out of range. Remedy: see [`Params`].
+    /// The parameters are out of range. Remedy: see [`Params`](crate::pipeline::params::Params).
     #[error(transparent)]
-    Params(#[from] ParamsError),
+    Params(#[from] OutOfRange),
     /// No region reaches the importance threshold. Remedy: lower
     /// `importance`, or raise `distance` so that noisy planes form larger regions.
     #[error(
@@ -191,9 +154,9 @@ pub fn build(
     mesh: &TriangleMesh,
     topology: &Topology,
     segmentation: &Segmentation,
-    params: &Params,
+    params: &AnalysisParams,
 ) -> Result<Structure, StructureError> {
-    own_params(params)?;
+    params.validate()?;
     if segmentation.face_region.len() != mesh.face_count() {
         return Err(StructureError::SegmentationMismatch {
             segmentation: segmentation.face_region.len(),
@@ -219,7 +182,7 @@ pub fn build(
     // threshold, whatever `importance` asks: at 0.001 a tenth of its own
     // took 81 small planes of easy3d-house (CAD) besides its 71 important
     // ones, and CBC found no optimum in the 60 s budget (0.97 s without).
-    let default_scale = (Params::default().importance / params.importance).max(1.0);
+    let default_scale = (AnalysisParams::default().importance / params.importance).max(1.0);
     let closing_floor: Vec<f64> = threshold.iter().map(|t| t * default_scale).collect();
     let closing = closing_regions(
         mesh,
@@ -550,21 +513,13 @@ pub struct Analysis {
     pub times: StageTimes,
 }
 
-/// The analysis' own parameters: the flat fields of [`Params`] and
-/// [`Params::closing`] (the pipeline checks the rest before it starts).
-fn own_params(params: &Params) -> Result<(), ParamsError> {
-    params.validate_analysis()?;
-    params.closing.validate()?;
-    Ok(())
-}
-
 /// Runs planarity, segmentation and structure on `mesh`, timing each.
 ///
 /// # Errors
 /// [`crate::Error::Params`] for invalid parameters of the analysis, [`crate::Error::Segment`]
 /// or [`crate::Error::Structure`] from the stages.
-pub fn analyse(mesh: &TriangleMesh, params: &Params) -> Result<Analysis, crate::Error> {
-    own_params(params)?;
+pub fn analyse(mesh: &TriangleMesh, params: &AnalysisParams) -> Result<Analysis, crate::Error> {
+    params.validate()?;
     let mut times = StageTimes::default();
     let topology = timed(&mut times.topology, || Topology::new(mesh));
     let planarity = timed(&mut times.planarity, || {
@@ -609,10 +564,10 @@ mod tests {
     /// A threshold far below the mesh spacing (the cube has no noise),
     /// so that no face of a neighbouring side joins a region (with the
     /// default, a first row of the sides grown later joins the earlier ones).
-    fn tight() -> Params {
-        Params {
-            distance: crate::pipeline::params::Distance::Absolute(0.01),
-            ..Params::default()
+    fn tight() -> AnalysisParams {
+        AnalysisParams {
+            distance: crate::geometry::Distance::Absolute(0.01),
+            ..AnalysisParams::default()
         }
     }
 
@@ -638,7 +593,7 @@ mod tests {
     fn importance_keeps_exactly_the_regions_above_the_threshold() {
         let mesh = cube(4.0);
         // Each side is 1/6 ≈ 0.167 of the area.
-        let keep = Params {
+        let keep = AnalysisParams {
             importance: 0.16,
             ..tight()
         };
@@ -646,7 +601,7 @@ mod tests {
             analyse(&mesh, &keep).unwrap().structure.graph.node_count(),
             6
         );
-        let drop = Params {
+        let drop = AnalysisParams {
             importance: 0.17,
             ..tight()
         };
@@ -662,7 +617,7 @@ mod tests {
             ..SynthParams::default()
         })
         .unwrap();
-        let a = analyse(&s.mesh, &Params::default()).unwrap();
+        let a = analyse(&s.mesh, &AnalysisParams::default()).unwrap();
         let min = a.structure.min_area;
         let expected = a
             .segmentation
@@ -685,9 +640,9 @@ mod tests {
         assert!(closing.iter().all(|n| n.area < min && n.area >= 0.01 * min));
         // With caps off the chimney's top is no node; with both off, none closes.
         let tops = |closing: ClosingParams| {
-            let params = Params {
+            let params = AnalysisParams {
                 closing,
-                ..Params::default()
+                ..AnalysisParams::default()
             };
             let a = analyse(&s.mesh, &params).unwrap();
             let nodes: Vec<_> = a
@@ -726,7 +681,7 @@ mod tests {
             ..SynthParams::default()
         })
         .unwrap();
-        let a = analyse(&noisy.mesh, &Params::default()).unwrap();
+        let a = analyse(&noisy.mesh, &AnalysisParams::default()).unwrap();
         assert!(a.structure.graph.node_weights().all(|n| !n.closing));
     }
 }

@@ -154,7 +154,7 @@ pub fn run(args: SegmentArgs) -> ExitCode {
         Err(e) => return fail(EXIT_BAD_INPUT, &e),
     };
     let mesh = &loaded.cleaned.mesh;
-    let analysis = match analyse(mesh, &params) {
+    let analysis = match analyse(mesh, &params.analysis()) {
         Ok(a) => a,
         Err(e) => return fail(EXIT_BAD_INPUT, &format!("{}: {e}", args.file.display())),
     };

@@ -42,7 +42,8 @@ impl Distance {
 /// as `corners.angle_degrees`), the value given and the allowed range. Each
 /// stage's parameter struct checks its own fields with it;
 /// [`crate::pipeline::params::ParamsError::OutOfRange`] carries it.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[error("parameter {name} = {value} is out of range: {expected}")]
 pub struct OutOfRange {
     /// The field.
     pub name: &'static str,

@@ -20,8 +20,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::analysis::params::AnalysisParams;
 pub use crate::geometry::{Distance, OutOfRange};
-use crate::geometry::{Range, first_out_of_range};
 
 /// Parameters of planarity, segmentation and structure (thesis §3.2).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -90,7 +90,7 @@ pub struct Params {
     /// close what important planes start (default: a tenth of the
     /// threshold beside important regions, a hundredth for caps; see
     /// [`crate::analysis::structure::ClosingParams`]).
-    pub closing: crate::analysis::structure::ClosingParams,
+    pub closing: crate::analysis::params::ClosingParams,
     /// The exact scaffold: box margin, line extent, which plane pairs make lines.
     pub scaffold: crate::candidates::scaffold::ScaffoldParams,
     /// Face selection: the energies' weights and the solver's time limit.
@@ -130,20 +130,23 @@ pub enum Ground {
 }
 
 impl Default for Params {
+    /// The analysis' defaults are [`AnalysisParams::default`]'s, each
+    /// later stage's its own struct's.
     fn default() -> Self {
+        let analysis = AnalysisParams::default();
         Self {
-            k_ring: 3,
-            distance: Distance::MeanEdgeLength(1.0),
-            fit_angle_degrees: 20.0,
-            importance: 0.01,
-            merge_angle_degrees: 10.0,
-            merge_fraction: 0.2,
-            coplanar: Distance::MeanEdgeLength(0.25),
-            opposite_coplanar: Distance::MeanEdgeLength(0.025),
-            snap_angle_degrees: 1.0,
+            k_ring: analysis.k_ring,
+            distance: analysis.distance,
+            fit_angle_degrees: analysis.fit_angle_degrees,
+            importance: analysis.importance,
+            merge_angle_degrees: analysis.merge_angle_degrees,
+            merge_fraction: analysis.merge_fraction,
+            coplanar: analysis.coplanar,
+            opposite_coplanar: analysis.opposite_coplanar,
+            snap_angle_degrees: analysis.snap_angle_degrees,
             corners: crate::planes::corners::CornerParams::default(),
             regularity: crate::planes::regularity::RegularityParams::default(),
-            closing: crate::analysis::structure::ClosingParams::default(),
+            closing: analysis.closing,
             scaffold: crate::candidates::scaffold::ScaffoldParams::default(),
             selection: crate::selection::SelectionParams::default(),
             ground: Ground::Auto,
@@ -222,7 +225,6 @@ impl Params {
     pub fn validate(&self) -> Result<(), ParamsError> {
         self.corners.validate()?;
         self.regularity.validate()?;
-        self.closing.validate()?;
         self.validate_analysis()?;
         self.selection.validate()?;
         self.scaffold.validate()?;
@@ -237,42 +239,30 @@ impl Params {
         Ok(())
     }
 
-    /// Checks the analysis' fields, the flat ones of this struct
-    /// (planarity, segmentation, supporting planes): what segmentation
-    /// checks at its entry.
+    /// The analysis' parameters: the flat fields of this struct and
+    /// [`Params::closing`], as the analysis reads them.
+    pub fn analysis(&self) -> AnalysisParams {
+        AnalysisParams {
+            k_ring: self.k_ring,
+            distance: self.distance,
+            fit_angle_degrees: self.fit_angle_degrees,
+            importance: self.importance,
+            merge_angle_degrees: self.merge_angle_degrees,
+            merge_fraction: self.merge_fraction,
+            coplanar: self.coplanar,
+            opposite_coplanar: self.opposite_coplanar,
+            snap_angle_degrees: self.snap_angle_degrees,
+            closing: self.closing,
+        }
+    }
+
+    /// Checks the analysis' fields ([`AnalysisParams::validate`]): what
+    /// segmentation checks at its entry.
     ///
     /// # Errors
     /// The first field out of range.
     pub fn validate_analysis(&self) -> Result<(), OutOfRange> {
-        let (distance_name, distance) = self
-            .distance
-            .named(["distance.mean_edge_length", "distance.absolute"]);
-        let (coplanar_name, coplanar) = self
-            .coplanar
-            .named(["coplanar.mean_edge_length", "coplanar.absolute"]);
-        let (opposite_name, opposite) = self.opposite_coplanar.named([
-            "opposite_coplanar.mean_edge_length",
-            "opposite_coplanar.absolute",
-        ]);
-        first_out_of_range([
-            ("k_ring", self.k_ring as f64, Range::AtLeastOne),
-            (distance_name, distance, Range::Positive),
-            ("importance", self.importance, Range::OpenUnit),
-            ("fit_angle_degrees", self.fit_angle_degrees, Range::Angle),
-            (
-                "merge_angle_degrees",
-                self.merge_angle_degrees,
-                Range::Angle,
-            ),
-            ("merge_fraction", self.merge_fraction, Range::Share),
-            (coplanar_name, coplanar, Range::NonNegative),
-            (opposite_name, opposite, Range::NonNegative),
-            (
-                "snap_angle_degrees",
-                self.snap_angle_degrees,
-                Range::SmallAngle,
-            ),
-        ])
+        self.analysis().validate()
     }
 
     /// Reads parameters from a `.toml` or `.json` file and validates them.

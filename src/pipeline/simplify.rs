@@ -225,7 +225,7 @@ pub fn simplify_with(
     let mut times = Times::default();
     let budget = Budget::start(params.selection.time_limit_seconds);
     progress("segmentation");
-    let analysis = timed(&mut times.analysis, || analyse(mesh, params))?;
+    let analysis = timed(&mut times.analysis, || analyse(mesh, &params.analysis()))?;
     budget.check("segmentation")?;
     progress("exact scaffold");
     // What the exact kernel does, from the exact planes to the candidates.

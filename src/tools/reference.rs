@@ -58,7 +58,7 @@ pub fn document<N: Number>(
     mesh: &TriangleMesh,
     params: &Params,
 ) -> Result<String, crate::Error> {
-    let analysis = analyse(mesh, params)?;
+    let analysis = analyse(mesh, &params.analysis())?;
     let (input, support) = scaffold_input(mesh, &analysis, params)?;
     let ground = support.ground.is_some();
     let input: ScaffoldInput<N> = convert_input(&input);

@@ -7,11 +7,11 @@
 //! mean of its vertices' k-ring normals) must be within the fit angle of
 //! the region's normal at that time.
 
+use crate::analysis::params::AnalysisParams;
 use crate::analysis::pca::Moments;
 use crate::analysis::planarity::{Planarity, ring_moments};
 use crate::geometry::vector::{add, dot, norm};
 use crate::mesh::{FaceId, Point3, RingWalker, VertexId};
-use crate::pipeline::params::Params;
 
 use super::state::{Frame, LocalPlane, Partition, RegionState};
 
@@ -39,7 +39,7 @@ pub(super) fn grow(
     frame: &Frame,
     planarity: &Planarity,
     face_normal: &[Point3],
-    params: &Params,
+    params: &AnalysisParams,
 ) -> Partition {
     let n = frame.mesh.face_count();
     let mut grower = Grower {

@@ -8,8 +8,8 @@
 //!    within the distance threshold of the plane, and the plane is refitted
 //!    (PCA of the region's distinct vertices) after each ring.
 //! 2. **Refinement** (`refine.rs`): two regions are merged when their normals
-//!    differ by less than [`Params::merge_angle_degrees`] and at least
-//!    [`Params::merge_fraction`] of one region's faces lie within the
+//!    differ by less than [`Params::merge_angle_degrees`](crate::pipeline::params::Params::merge_angle_degrees) and at least
+//!    [`Params::merge_fraction`](crate::pipeline::params::Params::merge_fraction) of one region's faces lie within the
 //!    distance threshold of the other's plane; smallest regions first, the
 //!    plane refitted after each merge.
 //! 3. **Settling** (`settle.rs`, not in the thesis): faces along region
@@ -44,7 +44,7 @@
 //! opposite slope and its normal was 12° off. So a face joins by the
 //! thesis' distance test alone, but counts in the fit only when its normal
 //! (the mean of its vertices' k-ring normals from planarity) is within
-//! [`Params::fit_angle_degrees`] of the region's (20° by default; 90°
+//! [`Params::fit_angle_degrees`](crate::pipeline::params::Params::fit_angle_degrees) of the region's (20° by default; 90°
 //! restores the thesis' fit). An angle test on joining instead leaves
 //! strips of unassigned faces along every edge, hiding adjacency.
 //!
@@ -76,9 +76,10 @@ mod state;
 
 use serde::Serialize;
 
+use crate::analysis::params::AnalysisParams;
 use crate::analysis::planarity::Planarity;
+use crate::geometry::OutOfRange;
 use crate::mesh::{FaceId, Point3, Topology, TriangleMesh};
-use crate::pipeline::params::{Params, ParamsError};
 
 pub(crate) use split::is_clean;
 pub use state::mean_edge_length;
@@ -145,9 +146,9 @@ pub struct Segmentation {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum SegmentError {
-    /// The parameters are out of range. Remedy: see [`Params`].
+    /// The parameters are out of range. Remedy: see [`Params`](crate::pipeline::params::Params).
     #[error(transparent)]
-    Params(#[from] ParamsError),
+    Params(#[from] OutOfRange),
     /// The mesh has no triangle. Remedy: check the input file (and what
     /// input hygiene removed).
     #[error("the mesh has no triangles")]
@@ -166,15 +167,15 @@ pub enum SegmentError {
 ///
 /// # Errors
 /// [`SegmentError::Params`] for invalid parameters (the analysis' own,
-/// [`Params::validate_analysis`]), [`SegmentError::EmptyMesh`],
+/// [`Params::validate_analysis`](crate::pipeline::params::Params::validate_analysis)), [`SegmentError::EmptyMesh`],
 /// and [`SegmentError::PlanarityMismatch`] when `planarity` belongs to another mesh.
 pub fn segment(
     mesh: &TriangleMesh,
     topology: &Topology,
     planarity: &Planarity,
-    params: &Params,
+    params: &AnalysisParams,
 ) -> Result<Segmentation, SegmentError> {
-    params.validate_analysis().map_err(ParamsError::from)?;
+    params.validate()?;
     if mesh.face_count() == 0 {
         return Err(SegmentError::EmptyMesh);
     }

@@ -16,9 +16,9 @@
 use std::cmp::Reverse;
 use std::collections::{BTreeSet, BinaryHeap};
 
+use crate::analysis::params::AnalysisParams;
 use crate::geometry::vector::{add, dot};
 use crate::mesh::FaceId;
-use crate::pipeline::params::Params;
 
 use super::state::{Frame, Partition, RegionState};
 
@@ -30,7 +30,7 @@ pub(super) struct MergeTest {
 }
 
 impl MergeTest {
-    pub fn new(params: &Params) -> Self {
+    pub fn new(params: &AnalysisParams) -> Self {
         Self {
             min_alignment: params.merge_angle_degrees.to_radians().cos(),
             fraction: params.merge_fraction,
@@ -83,7 +83,7 @@ struct Refiner<'f, 'a> {
 }
 
 /// Merges regions until no two touching ones pass the merge test.
-pub(super) fn refine(frame: &Frame, partition: Partition, params: &Params) -> Partition {
+pub(super) fn refine(frame: &Frame, partition: Partition, params: &AnalysisParams) -> Partition {
     let n = partition.regions.len();
     let mut refiner = Refiner {
         frame,

@@ -7,9 +7,10 @@ use super::settle;
 use super::split::split;
 use super::state::{Frame, Partition, RegionState};
 use super::*;
+use crate::analysis::params::AnalysisParams;
 use crate::analysis::planarity;
+use crate::geometry::Distance;
 use crate::mesh::{Topology, TriangleMesh, VertexId};
-use crate::pipeline::params::{Distance, Params};
 use crate::synth::{Kind, SynthParams, generate};
 
 /// An n × n grid of unit squares in the plane z = 0, each cut in two, then
@@ -40,15 +41,15 @@ fn sheet(n: u32, fold: bool) -> TriangleMesh {
     }
 }
 
-fn params() -> Params {
-    Params {
+fn params() -> AnalysisParams {
+    AnalysisParams {
         distance: Distance::Absolute(0.1),
-        ..Params::default()
+        ..AnalysisParams::default()
     }
 }
 
 /// The regions of `mesh` grown with `params`, with its frame.
-fn grown(mesh: &TriangleMesh, topology: &Topology, params: &Params) -> Partition {
+fn grown(mesh: &TriangleMesh, topology: &Topology, params: &AnalysisParams) -> Partition {
     let frame = Frame::new(mesh, topology, params.distance.resolve(1.0));
     let planarity = planarity::compute(mesh, topology, params);
     grow(
@@ -69,14 +70,14 @@ fn building(kind: Kind, seed: u64, noise: f64) -> (TriangleMesh, Topology, plana
     };
     let mesh = generate(&params).unwrap().mesh;
     let topology = Topology::new(&mesh);
-    let p = planarity::compute(&mesh, &topology, &Params::default());
+    let p = planarity::compute(&mesh, &topology, &AnalysisParams::default());
     (mesh, topology, p)
 }
 
 #[test]
 fn every_face_is_in_exactly_one_region_and_seeds_stay_in_theirs() {
     let (mesh, topology, p) = building(Kind::Hip, 3, 0.1);
-    let g = grown(&mesh, &topology, &Params::default());
+    let g = grown(&mesh, &topology, &AnalysisParams::default());
     let mut last = f64::INFINITY;
     for (r, region) in g.regions.iter().flatten().enumerate() {
         let seed = region.faces[0];
@@ -94,7 +95,7 @@ fn every_face_is_in_exactly_one_region_and_seeds_stay_in_theirs() {
     }
     let total: usize = g.regions.iter().flatten().map(|r| r.faces.len()).sum();
     assert_eq!(total, mesh.face_count());
-    let seg = segment(&mesh, &topology, &p, &Params::default()).unwrap();
+    let seg = segment(&mesh, &topology, &p, &AnalysisParams::default()).unwrap();
     seg.sanity_check(&mesh).unwrap();
 }
 
@@ -185,7 +186,7 @@ fn refinement_keeps_perpendicular_planes_apart() {
 #[test]
 fn after_refinement_no_touching_pair_passes_the_merge_test() {
     let (mesh, topology, p) = building(Kind::TGable, 2, 0.25);
-    let params = Params::default();
+    let params = AnalysisParams::default();
     let seg = segment(&mesh, &topology, &p, &params).unwrap();
     let frame = Frame::new(&mesh, &topology, seg.distance);
     let grown = grow(&frame, &p, &face_normals(&frame, &p), &params);
@@ -232,8 +233,8 @@ fn normals_point_out_of_a_closed_outward_mesh() {
     })
     .unwrap();
     let topology = Topology::new(&s.mesh);
-    let p = planarity::compute(&s.mesh, &topology, &Params::default());
-    let seg = segment(&s.mesh, &topology, &p, &Params::default()).unwrap();
+    let p = planarity::compute(&s.mesh, &topology, &AnalysisParams::default());
+    let seg = segment(&s.mesh, &topology, &p, &AnalysisParams::default()).unwrap();
     let (lo, hi) = s.model.bounds();
     let centre = [0, 1, 2].map(|i| 0.5 * (lo[i] + hi[i]));
     for r in &seg.regions {
@@ -250,7 +251,7 @@ fn bad_inputs_are_refused() {
     let mesh = sheet(2, false);
     let topology = Topology::new(&mesh);
     let p = planarity::compute(&mesh, &topology, &params());
-    let bad = Params {
+    let bad = AnalysisParams {
         merge_fraction: 0.0,
         ..params()
     };
@@ -315,7 +316,7 @@ fn settling_gives_a_band_taken_across_an_edge_back() {
 fn regions_are_edge_connected_after_settling() {
     for (kind, seed) in [(Kind::Hip, 1), (Kind::ChimneyDormer, 2), (Kind::Twin, 0)] {
         let (mesh, topology, p) = building(kind, seed, 0.25);
-        let seg = segment(&mesh, &topology, &p, &Params::default()).unwrap();
+        let seg = segment(&mesh, &topology, &p, &AnalysisParams::default()).unwrap();
         for (r, region) in seg.regions.iter().enumerate() {
             let mut reached = std::collections::BTreeSet::from([region.faces[0]]);
             let mut stack = vec![region.faces[0]];
