@@ -106,7 +106,7 @@ pub mod geometry;
 pub mod exact;
 // Meshes: reading, hygiene, topology, validity reports and writing.
 pub mod mesh;
-// Input dispatch: a mesh file or a building of a CityJSON file.
+// Input: a mesh file, or a CityJSON building read into a polygonal model.
 pub mod io;
 // Analysis (f64): planarity, segmentation, supporting planes, structure graph.
 pub mod analysis;

@@ -12,18 +12,7 @@ use std::path::{Path, PathBuf};
 /// that imports, the later phase it imports, and why it is still there. An
 /// entry that no longer occurs fails the test too, so the list only
 /// shrinks.
-const LATER: &[(&str, &str, &str)] = &[
-    (
-        "io",
-        "synth",
-        "the CityJSON reader is still in synth (item 3)",
-    ),
-    (
-        "certify",
-        "synth",
-        "the written CityJSON is read back by synth's reader (item 3)",
-    ),
-];
+const LATER: &[(&str, &str, &str)] = &[];
 
 /// Import cycles among the modules of one phase folder that are still
 /// open: the phase, its modules on the cycle (sorted, comma-separated),

@@ -119,7 +119,8 @@ pub fn certify_buildings(
 ) -> Result<Vec<(String, Result<Certificate, InputError>)>, InputError> {
     // Read without repair: what a reader would have to repair is a defect
     // of the file as written.
-    let buildings = crate::synth::read_cityjson_bytes_strict(path, bytes, CITYJSON_PLANARITY)?;
+    let buildings =
+        crate::io::cityjson::read_cityjson_bytes_strict(path, bytes, CITYJSON_PLANARITY)?;
     use rayon::prelude::*;
     Ok(buildings
         .par_iter()
@@ -481,7 +482,7 @@ mod tests {
           "CityObjects":{"a":{"type":"Building","geometry":[{"type":"MultiSurface","lod":"2.2",
             "boundaries":[[[0,3,2,1]],[[0,1,5,4]],[[1,2,6,5]],[[2,3,7,6]],[[3,0,4,7]]]}]}}}"#;
         let path = Path::new("open.city.json");
-        let read = crate::synth::read_cityjson_bytes(path, text.as_bytes(), 0.01).unwrap();
+        let read = crate::io::cityjson::read_cityjson_bytes(path, text.as_bytes(), 0.01).unwrap();
         assert!(read[0].model.is_ok());
         assert_eq!(read[0].repairs.gaps_closed, 1);
         let c = certify_bytes(path, text.as_bytes()).unwrap();

@@ -7,7 +7,7 @@ use super::say;
 use clap::Args;
 use structura::mesh::{self, PolygonMesh, TriangleMesh, write_mesh};
 use structura::synth::{
-    self, CityBuilding, Dimensions, Kind, Source, SynthError, SynthParams, Synthetic,
+    self, CityBuilding, CityJsonError, Dimensions, Kind, Source, SynthError, SynthParams, Synthetic,
 };
 
 const EXIT_USAGE: u8 = 2;
@@ -175,7 +175,10 @@ fn fail(code: u8, e: &SynthError) -> ExitCode {
 }
 
 fn read(file: &Path, params: &SynthParams) -> Result<Vec<CityBuilding>, (ExitCode, SynthError)> {
-    synth::read_cityjson(file, params.planarity_tolerance).map_err(|e| (exit_code(&e), e))
+    synth::read_cityjson(file, params.planarity_tolerance).map_err(|e| {
+        let e = SynthError::from(e);
+        (exit_code(&e), e)
+    })
 }
 
 fn from_city(
@@ -183,10 +186,12 @@ fn from_city(
     building: CityBuilding,
     params: &SynthParams,
 ) -> Result<Synthetic, SynthError> {
-    let unusable = |reason: synth::Unusable| SynthError::Unusable {
-        path: file.to_path_buf(),
-        id: building.id.clone(),
-        reason,
+    let unusable = |reason: synth::Unusable| {
+        SynthError::from(CityJsonError::Unusable {
+            path: file.to_path_buf(),
+            id: building.id.clone(),
+            reason,
+        })
     };
     let model = building.model.clone().map_err(unusable)?;
     if !building.repairs.is_empty() {
@@ -219,11 +224,11 @@ fn one_building(
     match id {
         Some(id) => {
             let b = buildings.into_iter().find(|b| b.id == id).ok_or_else(|| {
-                bad(SynthError::UnknownBuilding {
+                bad(SynthError::from(CityJsonError::UnknownBuilding {
                     path: file.to_path_buf(),
                     id: id.to_string(),
                     count,
-                })
+                }))
             })?;
             from_city(file, b, params).map_err(bad)
         }
@@ -235,9 +240,11 @@ fn one_building(
                     Err(e) => last = Some(e),
                 }
             }
-            Err(bad(last.unwrap_or(SynthError::CityJson {
-                path: file.to_path_buf(),
-                message: "the file has no building".into(),
+            Err(bad(last.unwrap_or_else(|| {
+                SynthError::from(CityJsonError::Invalid {
+                    path: file.to_path_buf(),
+                    message: "the file has no building".into(),
+                })
             })))
         }
     }

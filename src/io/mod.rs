@@ -2,10 +2,11 @@
 //! building of a CityJSON file (`.json`, `.city.json`) or CityJSONSeq file
 //! (`.jsonl`).
 //!
-//! A CityJSON building is read as `structura synth --cityjson` reads it
-//! ([`crate::synth::read_cityjson`]: its highest LoD of 2 or more, rings
-//! repaired, faces within the planarity tolerance of 1 cm) and its surfaces
-//! triangulated on their own corners ([`crate::synth::triangulate`]). A
+//! A CityJSON building is read by [`cityjson::read_cityjson`] (as
+//! `structura synth --cityjson` reads it too: its highest LoD of 2 or
+//! more, rings repaired ([`repair`]), faces within the planarity tolerance
+//! of 1 cm) into a [`model::PolygonalModel`], whose faces are triangulated
+//! on their own corners ([`model::PolygonalModel::triangulate`]). A
 //! building whose surfaces make no closed planar model (open, parts that
 //! touch along an edge, faces not planar) is read as its surfaces are, each
 //! triangulated in its own plane, holes included. The triangles then go
@@ -21,13 +22,21 @@
 //! # Ok::<(), structura::io::InputError>(())
 //! ```
 
+pub mod model;
+pub(crate) mod densify;
+pub mod repair;
+pub(crate) mod shared_walls;
+pub mod cityjson;
+
 use std::fmt;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use crate::io::cityjson::{CityBuilding, CityJsonError, Unusable, read_cityjson};
+use crate::io::model::Polygon3;
+use crate::io::repair::Repairs;
 use crate::mesh::{self, Cleaned, Format, PolygonMesh, ReadError, ReadErrorKind};
-use crate::synth::{self, SynthError};
 
 /// The planarity tolerance CityJSON faces are read with (1 cm, as
 /// `structura synth --planarity-tolerance` defaults to).
@@ -91,8 +100,8 @@ pub struct Input {
     /// The CityJSON building's id (`None` for a mesh file).
     pub building: Option<String>,
     /// What the CityJSON reader repaired in the building's surfaces
-    /// ([`synth::repair`]; nothing for a mesh file).
-    pub repairs: synth::Repairs,
+    /// ([`repair::repair`]; nothing for a mesh file).
+    pub repairs: Repairs,
     /// The cleaned triangle mesh and what cleaning changed.
     pub cleaned: Cleaned,
 }
@@ -105,9 +114,9 @@ pub enum InputError {
     #[error(transparent)]
     Mesh(#[from] ReadError),
     /// The CityJSON file cannot be read, has no such building, or the
-    /// building cannot be used (see [`SynthError`]).
+    /// building cannot be used (see [`CityJsonError`]).
     #[error(transparent)]
-    CityJson(#[from] SynthError),
+    CityJson(#[from] CityJsonError),
     /// The CityJSON file has several buildings and none was named: pick
     /// one with `--id` (the message lists the first ids).
     #[error("{}: {count} buildings ({}{}): pick one with --id", path.display(), first.join(", "), if *count > first.len() { ", …" } else { "" })]
@@ -178,7 +187,7 @@ pub fn load_input_picking(
     Ok(Input {
         format,
         building: None,
-        repairs: synth::Repairs::default(),
+        repairs: Repairs::default(),
         cleaned: loaded.cleaned,
     })
 }
@@ -189,7 +198,7 @@ fn load_building(
     pick: Pick<'_>,
     max_faces: usize,
 ) -> Result<Input, InputError> {
-    let buildings = synth::read_cityjson(path, CITYJSON_PLANARITY)?;
+    let buildings = read_cityjson(path, CITYJSON_PLANARITY)?;
     let count = buildings.len();
     let id = match pick {
         Pick::Id(id) => Some(id),
@@ -198,7 +207,7 @@ fn load_building(
     };
     let chosen = match id {
         Some(id) => buildings.into_iter().find(|b| b.id == id).ok_or_else(|| {
-            SynthError::UnknownBuilding {
+            CityJsonError::UnknownBuilding {
                 path: path.to_path_buf(),
                 id: id.to_string(),
                 count,
@@ -206,7 +215,7 @@ fn load_building(
         })?,
         None if count == 1 => buildings.into_iter().next().expect("one building"),
         None if count == 0 => {
-            return Err(SynthError::CityJson {
+            return Err(CityJsonError::Invalid {
                 path: path.to_path_buf(),
                 message: "the file has no building".into(),
             }
@@ -238,23 +247,20 @@ fn load_building(
 /// hygiene; both name the file (and the building).
 pub fn building_mesh(
     path: &Path,
-    building: &synth::CityBuilding,
+    building: &CityBuilding,
     max_faces: usize,
 ) -> Result<Cleaned, InputError> {
-    let unusable = |reason: synth::Unusable| SynthError::Unusable {
+    let unusable = |reason: Unusable| CityJsonError::Unusable {
         path: path.to_path_buf(),
         id: building.id.clone(),
         reason,
     };
     let triangles = match &building.model {
-        Ok(model) => synth::triangulate(model).map_err(|e| match e {
-            SynthError::Model(m) => unusable(m.into()),
-            other => other,
-        })?,
+        Ok(model) => model.triangulate().map_err(|m| unusable(m.into()))?,
         // Surfaces that make no closed planar model (open, non-manifold
         // where parts touch along an edge, or not planar) are read as
         // they are: a mesh may be all of that.
-        Err(synth::Unusable::Model(_)) if !building.surfaces.is_empty() => {
+        Err(Unusable::Model(_)) if !building.surfaces.is_empty() => {
             surface_triangles(&building.surfaces)
         }
         Err(reason) => return Err(unusable(reason.clone()).into()),
@@ -282,7 +288,7 @@ pub fn building_mesh(
 
 /// The surfaces' triangles, corners with equal coordinates made one
 /// vertex, each surface (holes included) triangulated in its own plane.
-fn surface_triangles(surfaces: &[synth::Polygon3]) -> crate::mesh::TriangleMesh {
+fn surface_triangles(surfaces: &[Polygon3]) -> crate::mesh::TriangleMesh {
     use crate::mesh::VertexId;
     let mut mesh = crate::mesh::TriangleMesh::default();
     let mut index: std::collections::HashMap<[u64; 3], VertexId> = Default::default();

@@ -24,29 +24,27 @@
 //! assert!((report.surface_area - house.model.area()).abs() < 1e-9 * house.model.area());
 //! ```
 
-mod cityjson;
-mod densify;
 mod error;
-mod model;
 mod perturb;
 mod procedural;
-mod repair;
 pub(crate) mod rng;
-mod shared_walls;
 #[cfg(feature = "testing")]
 pub mod testing;
 mod truth;
 
 use serde::{Deserialize, Serialize};
 
-pub use cityjson::{
-    CityBuilding, Unusable, read_cityjson, read_cityjson_bytes, read_cityjson_bytes_strict,
-};
 pub use error::{ModelError, SynthError};
-pub use model::{ModelFace, Plane, PlaneId, Polygon3, PolygonalModel, Semantic};
 pub use procedural::{DISTRICT_PLOT, Dimensions, DistrictHouse, Kind, build, district};
-pub use repair::{Repairs, repair, repair_with};
 pub use truth::{Truth, stage_truth, write_truth};
+// The polygonal model, its CityJSON reader and its repair are io's (the
+// pipeline reads them); named here too, where the generator's users find them.
+pub use crate::io::cityjson::{
+    CityBuilding, CityJsonError, Unusable, read_cityjson, read_cityjson_bytes,
+    read_cityjson_bytes_strict,
+};
+pub use crate::io::model::{ModelFace, Plane, PlaneId, Polygon3, PolygonalModel, Semantic};
+pub use crate::io::repair::{Repairs, repair, repair_with};
 
 use crate::mesh::{Point3, TriangleMesh};
 use rng::{Purpose, Stream};
@@ -294,7 +292,7 @@ pub fn synthesize(
     let centre = bottom_centre(model);
     let map = perturb::similarity(centre, rotation_degrees, params.scale, params.translate);
     let model = model.transformed(map)?;
-    let estimate = densify::triangle_estimate(&model, params.edge_length);
+    let estimate = crate::io::densify::triangle_estimate(&model, params.edge_length);
     if estimate > params.max_faces as f64 {
         return Err(SynthError::TooLarge {
             estimate,
@@ -302,7 +300,7 @@ pub fn synthesize(
             size: model.size(),
         });
     }
-    let mut dense = densify::densify(&model, params.edge_length)?;
+    let mut dense = crate::io::densify::densify(&model, params.edge_length)?;
     if params.open_bottom {
         perturb::open_bottom(&mut dense, &model);
     }
@@ -339,9 +337,7 @@ pub fn synthesize(
 /// # Errors
 /// As [`synthesize`]: a face whose rings cross in its plane.
 pub fn triangulate(model: &PolygonalModel) -> Result<TriangleMesh, SynthError> {
-    // A spacing beyond the model's size samples no edge and fills no lattice.
-    let coarse = 2.0 * model.size() + 1.0;
-    Ok(densify::densify(model, coarse)?.mesh)
+    Ok(model.triangulate()?)
 }
 
 /// Centre of the bounding box's bottom face: the fixed point of rotation and scale.

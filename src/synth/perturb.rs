@@ -3,10 +3,10 @@
 //! Each draws from its own random stream ([`Purpose`]), and visits
 //! vertices and triangles in index order, so results depend on the seed only.
 
-use super::densify::Dense;
-use super::model::{PolygonalModel, Semantic};
 use super::rng::{Purpose, Stream};
 use crate::geometry::vector::{add, cross, norm, scale, sub};
+use crate::io::densify::Dense;
+use crate::io::model::{PolygonalModel, Semantic};
 use crate::mesh::{FaceId, Point3, Topology, VertexId};
 
 /// Drops the triangles of ground faces.

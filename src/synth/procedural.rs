@@ -13,9 +13,9 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use super::model::{Polygon3, PolygonalModel};
 use super::rng::{Purpose, Stream};
 use super::{ModelError, SynthError};
+use crate::io::model::{Polygon3, PolygonalModel};
 use crate::mesh::Point3;
 
 /// A procedural building kind.

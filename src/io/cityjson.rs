@@ -1,4 +1,6 @@
-//! Buildings of CityJSON 1.x / 2.0 files (and CityJSONSeq `.jsonl`) as true models.
+//! Buildings of CityJSON 1.x / 2.0 files (and CityJSONSeq `.jsonl`) as
+//! polygonal models (what `structura simplify` and `info` read, and the
+//! true models of `structura synth --cityjson`).
 //!
 //! - Vertices are decoded with the file's `transform` (`v · scale + translate`).
 //! - A building's geometry is its own when it has one of LoD ≥ 2, otherwise
@@ -13,7 +15,7 @@
 //!   parts) cancel, and, except in the strict reading, coplanar faces
 //!   facing opposite ways cancel where they overlap (a lower annex against
 //!   a taller block: the block's wall keeps the strips the annex does not
-//!   cover; [`super::shared_walls`]), so touching parts become one closed
+//!   cover; [`crate::io::shared_walls`]), so touching parts become one closed
 //!   surface.
 //! - What LoD2 producers commonly emit is repaired ([`repair`]): corners
 //!   within the tolerance welded, repeated corners and spikes dropped,
@@ -35,10 +37,48 @@ use std::path::Path;
 
 use serde_json::Value;
 
-use super::model::{Polygon3, PolygonalModel, Semantic};
-use super::repair::{Repairs, repair, repair_with};
-use super::{ModelError, SynthError};
+use std::path::PathBuf;
+
+use crate::io::model::{ModelError, Polygon3, PolygonalModel, Semantic};
+use crate::io::repair::{Repairs, repair, repair_with};
 use crate::mesh::Point3;
+
+/// Why a CityJSON file, or a building of it, cannot be read. Every
+/// variant names the file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CityJsonError {
+    /// The file cannot be read or is not valid CityJSON: the message
+    /// says what is wrong; fix the file or export it again.
+    #[error("{}: {message}", path.display())]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// No city object with this id exists in the file: check the id (the
+    /// error lists how many buildings there are).
+    #[error("{}: no building with id '{id}' ({count} buildings in the file)", path.display())]
+    UnknownBuilding {
+        /// The file.
+        path: PathBuf,
+        /// The id asked for.
+        id: String,
+        /// Buildings in the file.
+        count: usize,
+    },
+    /// A building cannot be used (as a model to simplify, or as ground truth).
+    #[error("{}: building '{id}' cannot be used: {reason}", path.display())]
+    Unusable {
+        /// The file.
+        path: PathBuf,
+        /// The building's id.
+        id: String,
+        /// Why.
+        reason: Unusable,
+    },
+}
 
 /// Why a building of a city model cannot be used.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -81,14 +121,14 @@ pub struct CityBuilding {
 /// (CityJSONSeq: in file order, then id order within a feature).
 ///
 /// # Errors
-/// [`SynthError::CityJson`] naming the file when it cannot be read, is not
+/// [`CityJsonError::Invalid`] naming the file when it cannot be read, is not
 /// JSON (with line and column), or is not CityJSON. Problems of single
 /// buildings are not errors: they are in [`CityBuilding::model`].
 pub fn read_cityjson(
     path: &Path,
     planarity_tolerance: f64,
-) -> Result<Vec<CityBuilding>, SynthError> {
-    let bytes = std::fs::read(path).map_err(|e| SynthError::CityJson {
+) -> Result<Vec<CityBuilding>, CityJsonError> {
+    let bytes = std::fs::read(path).map_err(|e| CityJsonError::Invalid {
         path: path.to_path_buf(),
         message: format!("cannot read the file: {e}"),
     })?;
@@ -104,7 +144,7 @@ pub fn read_cityjson_bytes(
     path: &Path,
     bytes: &[u8],
     planarity_tolerance: f64,
-) -> Result<Vec<CityBuilding>, SynthError> {
+) -> Result<Vec<CityBuilding>, CityJsonError> {
     read(path, bytes, planarity_tolerance, true)
 }
 
@@ -118,7 +158,7 @@ pub fn read_cityjson_bytes_strict(
     path: &Path,
     bytes: &[u8],
     planarity_tolerance: f64,
-) -> Result<Vec<CityBuilding>, SynthError> {
+) -> Result<Vec<CityBuilding>, CityJsonError> {
     read(path, bytes, planarity_tolerance, false)
 }
 
@@ -127,8 +167,8 @@ fn read(
     bytes: &[u8],
     planarity_tolerance: f64,
     repairing: bool,
-) -> Result<Vec<CityBuilding>, SynthError> {
-    let fail = |message: String| SynthError::CityJson {
+) -> Result<Vec<CityBuilding>, CityJsonError> {
+    let fail = |message: String| CityJsonError::Invalid {
         path: path.to_path_buf(),
         message,
     };
@@ -317,15 +357,13 @@ fn building(
             // the neighbour's wall was left out), the two cancel where they
             // overlap, as parts' shared walls do; otherwise, or if that
             // does not close it, the gaps stay open.
-            let overlapping = |m: &PolygonalModel| {
-                matches!(
-                    super::triangulate(m),
-                    Err(super::SynthError::Model(super::ModelError::MeshCheck(_)))
-                )
-            };
+            let overlapping =
+                |m: &PolygonalModel| matches!(m.triangulate(), Err(ModelError::MeshCheck(_)));
             if done.faces_added > 0 && made.as_ref().is_ok_and(overlapping) {
-                let (cut, faces_cut) =
-                    super::shared_walls::cancel_overlaps(std::mem::take(&mut repaired), tolerance);
+                let (cut, faces_cut) = crate::io::shared_walls::cancel_overlaps(
+                    std::mem::take(&mut repaired),
+                    tolerance,
+                );
                 let closed = (faces_cut > 0)
                     .then(|| PolygonalModel::from_polygons(&cut, tolerance))
                     .and_then(Result::ok)
@@ -362,7 +400,7 @@ fn building(
 /// The surfaces of every source geometry, what two parts share left out:
 /// faces with the same corners, and, when `overlaps` gives a tolerance
 /// (the lenient reading), the overlap of coplanar faces facing opposite
-/// ways within it ([`super::shared_walls`]). The strict reading, which
+/// ways within it ([`crate::io::shared_walls`]). The strict reading, which
 /// certifies written files, reads them as they are.
 fn collect_surfaces(
     sources: &[(&Value, String)],
@@ -375,7 +413,7 @@ fn collect_surfaces(
     }
     let polygons = cancel_shared_faces(polygons);
     Ok(match overlaps {
-        Some(tolerance) => super::shared_walls::cancel_overlaps(polygons, tolerance).0,
+        Some(tolerance) => crate::io::shared_walls::cancel_overlaps(polygons, tolerance).0,
         None => polygons,
     })
 }

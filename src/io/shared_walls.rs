@@ -22,8 +22,8 @@ use i_overlay::core::solver::Solver;
 use i_overlay::float::overlay::{FloatOverlay, OverlayOptions};
 use i_overlay::float::single::SingleFloatOverlay;
 
-use super::model::{Polygon3, Semantic};
 use crate::geometry::vector::{add, cross, dot, norm, scale};
+use crate::io::model::{Polygon3, Semantic};
 use crate::mesh::Point3;
 
 /// A face's plane: unit normal (Newell's, oriented by the outer ring) and
@@ -124,7 +124,7 @@ pub(super) fn cancel_overlaps(polygons: Vec<Polygon3>, tolerance: f64) -> (Vec<P
     for members in groups.values() {
         out.extend(remains(&polygons, &planes, members));
     }
-    (super::repair::join_t_junctions(out, tolerance), cut)
+    (crate::io::repair::join_t_junctions(out, tolerance), cut)
 }
 
 /// A face's rings in the frame (u, v), outer first.

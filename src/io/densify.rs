@@ -17,9 +17,8 @@ use std::collections::HashMap;
 
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
-use super::ModelError;
-use super::model::PolygonalModel;
 use crate::geometry::vector::{add, cross, dot, lerp, norm, scale, sub};
+use crate::io::model::{ModelError, PolygonalModel};
 use crate::mesh::{HygieneCounts, MeshReport, Point3, TriangleMesh, VertexId};
 
 /// A dense mesh of a model, with each triangle's and vertex's origin.
@@ -56,6 +55,21 @@ pub(crate) fn densify(model: &PolygonalModel, h: f64) -> Result<Dense, ModelErro
     }
     check(&dense.mesh)?;
     Ok(dense)
+}
+
+impl PolygonalModel {
+    /// The model as a coarse triangle mesh: its faces triangulated on
+    /// their own corners, holes respected (what `structura synth --model`
+    /// writes, and how a CityJSON building is read to be simplified).
+    ///
+    /// # Errors
+    /// As [`densify`]: a face whose rings cross in its plane, or a mesh
+    /// that is not the closed surface the model promises.
+    pub fn triangulate(&self) -> Result<TriangleMesh, ModelError> {
+        // A spacing beyond the model's size samples no edge and fills no lattice.
+        let coarse = 2.0 * self.size() + 1.0;
+        Ok(densify(self, coarse)?.mesh)
+    }
 }
 
 /// About how many triangles [`densify`] makes of `model` at edge length
@@ -358,7 +372,7 @@ fn check(mesh: &TriangleMesh) -> Result<(), ModelError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::synth::procedural::{Dimensions, Kind, build};
+    use crate::synth::{Dimensions, Kind, build};
 
     #[test]
     fn a_gable_house_becomes_a_closed_mesh_with_vertices_on_their_planes() {

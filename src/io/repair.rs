@@ -1,5 +1,5 @@
 //! Repair of the surfaces LoD2 producers commonly emit, before they are
-//! made a closed model ([`PolygonalModel::from_polygons`](super::PolygonalModel::from_polygons)
+//! made a closed model ([`PolygonalModel::from_polygons`](crate::io::model::PolygonalModel::from_polygons)
 //! stays strict).
 //!
 //! In order, each step on what the previous left:
@@ -29,8 +29,8 @@
 
 use std::collections::{HashMap, HashSet};
 
-use super::model::{Polygon3, ring_area_vector};
 use crate::geometry::vector::{cross, dot, norm, sub};
+use crate::io::model::{Polygon3, ring_area_vector};
 use crate::mesh::Point3;
 
 /// What [`repair`] changed, as counts (all zero: nothing was changed).
@@ -184,7 +184,7 @@ fn polygons_of(faces: Faces, points: &[Point3]) -> Vec<Polygon3> {
 
 /// `polygons` with every edge that a corner of another face lies on
 /// (within `tolerance`) split there, and nothing else changed: how the
-/// faces of parts whose shared walls were cut ([`super::shared_walls`])
+/// faces of parts whose shared walls were cut ([`crate::io::shared_walls`])
 /// are joined, which is not a repair of the file.
 pub(super) fn join_t_junctions(polygons: Vec<Polygon3>, tolerance: f64) -> Vec<Polygon3> {
     let mut welder = Welder::new(0.0);
@@ -303,7 +303,7 @@ fn is_spike(a: Point3, b: Point3, c: Point3, tolerance: f64) -> bool {
     norm(cross(u, v)) <= tolerance * longer
 }
 
-type Faces = Vec<(Vec<Vec<usize>>, Option<super::Semantic>)>;
+type Faces = Vec<(Vec<Vec<usize>>, Option<crate::io::model::Semantic>)>;
 
 /// Undirected edges and how many rings use each.
 fn edge_counts(faces: &Faces) -> HashMap<(usize, usize), usize> {
@@ -606,7 +606,7 @@ mod tests {
     }
 
     fn closed(polygons: &[Polygon3]) -> bool {
-        super::super::PolygonalModel::from_polygons(polygons, 1e-9).is_ok()
+        crate::io::model::PolygonalModel::from_polygons(polygons, 1e-9).is_ok()
     }
 
     #[test]
@@ -698,7 +698,7 @@ mod tests {
             (1, 2),
             "{repairs}"
         );
-        let model = super::super::PolygonalModel::from_polygons(&out, 1e-9).unwrap();
+        let model = crate::io::model::PolygonalModel::from_polygons(&out, 1e-9).unwrap();
         assert!((model.volume() - 3.0).abs() < 1e-12);
     }
 
