@@ -15,7 +15,7 @@
 //!   parts) cancel, and, except in the strict reading, coplanar faces
 //!   facing opposite ways cancel where they overlap (a lower annex against
 //!   a taller block: the block's wall keeps the strips the annex does not
-//!   cover; [`crate::io::shared_walls`]), so touching parts become one closed
+//!   cover; `io/shared_walls.rs`), so touching parts become one closed
 //!   surface.
 //! - What LoD2 producers commonly emit is repaired ([`repair`]): corners
 //!   within the tolerance welded, repeated corners and spikes dropped,
@@ -400,7 +400,7 @@ fn building(
 /// The surfaces of every source geometry, what two parts share left out:
 /// faces with the same corners, and, when `overlaps` gives a tolerance
 /// (the lenient reading), the overlap of coplanar faces facing opposite
-/// ways within it ([`crate::io::shared_walls`]). The strict reading, which
+/// ways within it (`io/shared_walls.rs`). The strict reading, which
 /// certifies written files, reads them as they are.
 fn collect_surfaces(
     sources: &[(&Value, String)],

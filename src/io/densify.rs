@@ -63,7 +63,7 @@ impl PolygonalModel {
     /// writes, and how a CityJSON building is read to be simplified).
     ///
     /// # Errors
-    /// As [`densify`]: a face whose rings cross in its plane, or a mesh
+    /// As the dense meshing: a face whose rings cross in its plane, or a mesh
     /// that is not the closed surface the model promises.
     pub fn triangulate(&self) -> Result<TriangleMesh, ModelError> {
         // A spacing beyond the model's size samples no edge and fills no lattice.

@@ -184,7 +184,7 @@ fn polygons_of(faces: Faces, points: &[Point3]) -> Vec<Polygon3> {
 
 /// `polygons` with every edge that a corner of another face lies on
 /// (within `tolerance`) split there, and nothing else changed: how the
-/// faces of parts whose shared walls were cut ([`crate::io::shared_walls`])
+/// faces of parts whose shared walls were cut (`io/shared_walls.rs`)
 /// are joined, which is not a repair of the file.
 pub(super) fn join_t_junctions(polygons: Vec<Polygon3>, tolerance: f64) -> Vec<Polygon3> {
     let mut welder = Welder::new(0.0);

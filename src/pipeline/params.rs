@@ -22,6 +22,7 @@ use serde::{Deserialize, Serialize};
 
 pub use crate::analysis::params::AnalysisParams;
 pub use crate::geometry::{Distance, OutOfRange};
+pub use crate::planes::input::{Ground, InputParams};
 
 /// Parameters of planarity, segmentation and structure (thesis §3.2).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -97,36 +98,6 @@ pub struct Params {
     pub selection: crate::selection::SelectionParams,
     /// The ground plane added to open meshes (default `auto`).
     pub ground: Ground,
-}
-
-/// Whether a horizontal ground plane is added below the mesh (MVS meshes
-/// usually have no floor; without one they cannot be closed), and where.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Ground {
-    /// The default: when the mesh has boundary edges, at the terrain's
-    /// height if the mesh includes terrain, else at the lowest z (as
-    /// [`Ground::Lowest`]). MVS meshes of a city usually include the
-    /// terrain around a building: the lowest supporting plane within
-    /// `merge_angle_degrees` of horizontal, facing up, that reaches the
-    /// mesh's open boundary is taken as the terrain. It is left out of the
-    /// scaffold and the ground plane is put at its height (at its faces'
-    /// centroid), covered by the vertical projection of every face but the
-    /// terrain's, so the model stands on the terrain instead of enclosing
-    /// a slab of it down to the lowest vertex. A building's own roofs and
-    /// floors do not reach the open boundary of a mesh open at the bottom,
-    /// so they are not taken for terrain. (`terrain`, the name of this
-    /// behaviour when it was not the default, is accepted too.)
-    #[default]
-    #[serde(alias = "terrain")]
-    Auto,
-    /// At the lowest z, when the mesh has boundary edges: issue 7's rule,
-    /// without terrain detection.
-    Lowest,
-    /// Never.
-    None,
-    /// Always, at this height.
-    At(f64),
 }
 
 impl Default for Params {
@@ -253,6 +224,17 @@ impl Params {
             opposite_coplanar: self.opposite_coplanar,
             snap_angle_degrees: self.snap_angle_degrees,
             closing: self.closing,
+        }
+    }
+
+    /// What the candidates' exact input is made with: `ground`,
+    /// `merge_angle_degrees`, `importance` and `scaffold.zone_margin`.
+    pub fn input(&self) -> InputParams {
+        InputParams {
+            ground: self.ground,
+            merge_angle_degrees: self.merge_angle_degrees,
+            importance: self.importance,
+            zone_margin: self.scaffold.zone_margin,
         }
     }
 

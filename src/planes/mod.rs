@@ -1,10 +1,14 @@
-//! The supporting planes made exact and regular: near-concurrent corners
-//! made exactly concurrent, and parallel, orthogonal and symmetric normals
-//! made exact, before the scaffold is built on them.
+//! The supporting planes made exact and regular, and the rest of what the
+//! candidates are cut from ([`input`]): the ground plane and the terrain,
+//! each plane's zone ([`zone`]), near-concurrent corners made exactly
+//! concurrent ([`corners`]), and parallel, orthogonal and symmetric
+//! normals made exact ([`regularity`]).
 
 mod grid;
+pub mod zone;
 pub mod regularity;
 pub mod corners;
+pub mod input;
 
 use serde::Serialize;
 

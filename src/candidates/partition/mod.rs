@@ -44,7 +44,7 @@ use crate::exact::{ApproxPlane, ExactBox, ExactPlane, ExactPoint, Frame, Line, N
 
 use complex::Complex;
 
-pub use crate::candidates::zone::{Basis, Zone, ZonePolygon};
+pub use crate::planes::zone::{Basis, Zone, ZonePolygon};
 use parts::Part;
 
 /// What the partition made: its size, for the report.

@@ -1,8 +1,8 @@
 //! Parts: groups of zones that lie apart from each other, each partitioned
 //! in its own box, so buildings far apart never cut each other's cells.
 
-use crate::candidates::zone::Zone;
 use crate::geometry::boxes::group;
+use crate::planes::zone::Zone;
 
 /// One part: its box, its planes in insertion order, and its zone polygons.
 #[derive(Clone, Debug, PartialEq)]
@@ -88,7 +88,7 @@ pub(super) fn parts<'z>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::candidates::zone::{Basis, ZonePolygon};
+    use crate::planes::zone::{Basis, ZonePolygon};
 
     fn square(x: f64, side: f64) -> ZonePolygon {
         let basis = Basis::of([0.0, 0.0, 1.0], -1.0, [0.0; 3]);

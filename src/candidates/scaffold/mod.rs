@@ -17,7 +17,6 @@ mod build;
 
 use serde::{Deserialize, Serialize};
 
-use crate::candidates::zone::Zone;
 use crate::exact::{ExactPlane, ExactPoint, Line, Number};
 use crate::geometry::{OutOfRange, Range, first_out_of_range};
 
@@ -27,6 +26,7 @@ pub use build::{build_scaffold, build_scaffold_within};
 /// Index of a plane of the scaffold: region planes first, then the six box
 /// planes (owned by [`crate::planes`]).
 pub use crate::planes::PlaneId;
+pub use crate::planes::input::ScaffoldInput;
 
 /// Index of a scaffold vertex.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
@@ -124,22 +124,6 @@ impl ScaffoldParams {
     }
 }
 
-/// What the scaffold is built from: exact supporting planes, their
-/// adjacency (the structure graph's edges) and the mesh's bounding box.
-#[derive(Clone, Debug)]
-pub struct ScaffoldInput<N> {
-    /// The region planes; `PlaneId(i)` is `planes[i]`.
-    pub planes: Vec<ExactPlane<N>>,
-    /// Pairs of adjacent region planes.
-    pub adjacency: Vec<[PlaneId; 2]>,
-    /// The mesh's bounding box, `[min, max]`.
-    pub bounding_box: [[f64; 3]; 2],
-    /// Where each region plane cuts the partition of the local extent
-    /// ([`Extent::Local`]): one zone per region plane, or none at all (then
-    /// every plane cuts every cell it crosses). The other extents ignore it.
-    pub zones: Vec<Zone>,
-}
-
 /// What a scaffold plane is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum PlaneKind {
@@ -232,6 +216,12 @@ pub enum ScaffoldError {
     /// the partition ([`build_candidates`](crate::candidates::build_candidates)).
     #[error("the local extent has no scaffold of lines: build it with its candidates")]
     NoLines,
+}
+
+impl From<crate::planes::input::BadPlane> for ScaffoldError {
+    fn from(e: crate::planes::input::BadPlane) -> Self {
+        ScaffoldError::BadPlane(e.0)
+    }
 }
 
 impl<N: Number> Scaffold<N> {
