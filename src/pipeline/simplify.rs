@@ -22,6 +22,8 @@ use crate::certify::certify;
 use crate::exact::Rational;
 use crate::exact::filter::{KernelCounts, counted};
 use crate::mesh::TriangleMesh;
+use crate::pipeline::budget::Budget;
+pub use crate::pipeline::budget::TimeLimit;
 use crate::pipeline::params::Params;
 use crate::planes::PlaneId;
 use crate::planes::corners::CornerFigures;
@@ -378,76 +380,6 @@ fn tally<R>(total: &mut KernelCounts, work: impl FnOnce() -> R) -> R {
     let (result, counts) = counted(work);
     *total += counts;
     result
-}
-
-/// The run's wall-clock budget ([`crate::selection::SelectionParams::time_limit_seconds`]).
-struct Budget {
-    seconds: f64,
-    started: Instant,
-    deadline: Instant,
-}
-
-/// The share of the budget kept for assembly and the certificate after
-/// selection, and for the certificate of the written file that follows
-/// (they take a small, bounded part of a run: under a fifth of the
-/// selection's time on every input of docs/results.md). Selection itself
-/// ends at its deadline: [`CbcSolver`] stops waiting for CBC there.
-const ASSEMBLY_SHARE: f64 = 0.1;
-
-impl Budget {
-    fn start(seconds: f64) -> Budget {
-        let started = Instant::now();
-        let span = Duration::try_from_secs_f64(seconds).unwrap_or(Duration::MAX / 4);
-        Budget {
-            seconds,
-            started,
-            deadline: started + span,
-        }
-    }
-
-    /// An error when the budget is spent after `stage`.
-    fn check(&self, stage: &'static str) -> Result<(), TimeLimit> {
-        match Instant::now() >= self.deadline {
-            true => Err(self.spent(stage)),
-            false => Ok(()),
-        }
-    }
-
-    fn spent(&self, stage: &'static str) -> TimeLimit {
-        TimeLimit {
-            stage,
-            seconds: self.seconds,
-            elapsed: self.started.elapsed().as_secs_f64(),
-        }
-    }
-
-    /// A stage's error, or the budget's when the stage stopped for it.
-    fn stopped(&self, stage: &'static str, e: ScaffoldError) -> crate::Error {
-        match e {
-            ScaffoldError::TimeLimit => self.spent(stage).into(),
-            other => other.into(),
-        }
-    }
-
-    /// When selection must be done: the deadline, less the share kept for assembly.
-    fn for_selection(&self) -> Instant {
-        let keep = Duration::try_from_secs_f64(self.seconds * ASSEMBLY_SHARE).unwrap_or_default();
-        self.deadline.checked_sub(keep).unwrap_or(self.deadline)
-    }
-}
-
-/// The run's time limit passed before a model was found (`--time-limit`).
-#[derive(Debug, thiserror::Error, PartialEq)]
-#[error(
-    "the time limit of {seconds} s passed in {stage} ({elapsed:.1} s elapsed): raise --time-limit, or raise the importance to model fewer planes"
-)]
-pub struct TimeLimit {
-    /// The stage running when it passed.
-    pub stage: &'static str,
-    /// The limit.
-    pub seconds: f64,
-    /// Seconds elapsed when it was noticed.
-    pub elapsed: f64,
 }
 
 /// No model could be selected: what the pipeline had found, for diagnosis.
