@@ -24,7 +24,9 @@ pub use crate::analysis::params::AnalysisParams;
 pub use crate::geometry::{Distance, OutOfRange};
 pub use crate::planes::input::{Ground, InputParams};
 
-/// Parameters of planarity, segmentation and structure (thesis §3.2).
+/// Every parameter of the pipeline: the analysis' at the top level (the
+/// stages read them as [`AnalysisParams`], [`Params::analysis`]), then each
+/// later stage's own struct (thesis §3.2 for the analysis' defaults).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Params {
@@ -291,6 +293,46 @@ mod tests {
         );
         // Not in the thesis: a quarter of the default distance threshold.
         assert_eq!(p.coplanar, Distance::MeanEdgeLength(0.25));
+    }
+
+    /// Each stage's view takes each field from the field of its name: a
+    /// file that sets every one to a value of its own gets them all back.
+    #[test]
+    fn the_stage_views_take_every_field_from_its_own() {
+        let text = "k_ring = 5\ndistance = { absolute = 0.7 }\nfit_angle_degrees = 31.0\n\
+                    importance = 0.003\nmerge_angle_degrees = 7.0\nmerge_fraction = 0.4\n\
+                    coplanar = { absolute = 0.05 }\nopposite_coplanar = { absolute = 0.02 }\n\
+                    snap_angle_degrees = 0.5\nground = \"lowest\"\n\
+                    [closing]\nshare = 0.3\ncap_share = 0.02\n[scaffold]\nzone_margin = 1.25\n";
+        let p: Params = toml::from_str(text).unwrap();
+        assert_eq!(
+            p.analysis(),
+            AnalysisParams {
+                k_ring: 5,
+                distance: Distance::Absolute(0.7),
+                fit_angle_degrees: 31.0,
+                importance: 0.003,
+                merge_angle_degrees: 7.0,
+                merge_fraction: 0.4,
+                coplanar: Distance::Absolute(0.05),
+                opposite_coplanar: Distance::Absolute(0.02),
+                snap_angle_degrees: 0.5,
+                closing: crate::analysis::ClosingParams {
+                    share: 0.3,
+                    cap_share: 0.02,
+                },
+            }
+        );
+        assert_eq!(
+            p.input(),
+            InputParams {
+                ground: Ground::Lowest,
+                merge_angle_degrees: 7.0,
+                importance: 0.003,
+                zone_margin: 1.25,
+            }
+        );
+        assert_eq!(Params::default().analysis(), AnalysisParams::default());
     }
 
     #[test]
