@@ -1,7 +1,7 @@
 //! From true planes to a certified model: selection, merging, orientation
 //! and exact triangulation on generator buildings.
 
-mod common;
+use crate::common;
 
 use common::{Planes, scaffold_input, triangles_by_plane};
 use structura::assembly::assemble;

@@ -3,7 +3,7 @@
 //! same output whatever the threads and after a resumed kill; one
 //! building's failure isolated; footprints.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

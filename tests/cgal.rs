@@ -11,7 +11,7 @@
 //! inputs (random planes, degenerate sets, the fitted planes of generator
 //! buildings and the real meshes).
 
-mod common;
+use crate::common;
 
 use common::Rng;
 use std::io::Write;

@@ -1,6 +1,6 @@
 //! The `structura` binary: output, JSON, errors and exit codes.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::{Command, Output};

@@ -1,6 +1,6 @@
 //! Coverage of candidate faces by their regions' triangles.
 
-mod common;
+use crate::common;
 
 use structura::candidates::arrangement::Candidates;
 use structura::candidates::coverage::{CoverageError, coverage};

@@ -7,7 +7,7 @@
 //!
 //! `STRUCTURA_BLESS=1` rewrites the generated corpus (`make fuzz-corpus`).
 
-mod common;
+use crate::common;
 #[path = "../fuzz/src/lib.rs"]
 mod fuzz_body;
 

@@ -10,7 +10,7 @@
 //! a failure prints the mutation, and `STRUCTURA_HOSTILE_KEEP=DIR` keeps
 //! the inputs there.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

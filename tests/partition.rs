@@ -3,7 +3,7 @@
 //! it; districts fall into one part per house; the candidates grow with
 //! the planes far slower than the box extent's.
 
-mod common;
+use crate::common;
 
 use common::{Planes, scaffold_input};
 use structura::candidates::arrangement::Candidates;

@@ -1,7 +1,7 @@
 //! The exact scaffold and the per-plane arrangements on buildings whose
 //! answer is known, and their invariants on random plane sets.
 
-mod common;
+use crate::common;
 
 use std::collections::HashSet;
 

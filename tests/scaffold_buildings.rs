@@ -1,7 +1,7 @@
 //! The scaffold of true building models (from the generator, without
 //! noise): exact planes through the model's corners reproduce the model.
 
-mod common;
+use crate::common;
 
 use std::collections::HashSet;
 

@@ -5,7 +5,7 @@
 //! fit's angle)), and every pair of truly adjacent patches is an edge of
 //! the structure graph.
 
-mod common;
+use crate::common;
 
 use std::collections::{BTreeMap, BTreeSet};
 

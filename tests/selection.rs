@@ -2,7 +2,7 @@
 //! constraints, and the true faces of generator buildings recovered from
 //! their exact planes and dense meshes.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeSet;
 

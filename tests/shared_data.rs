@@ -1,7 +1,7 @@
 //! The public meshes of ../shared/data: known figures, defective files, and
 //! truncated and garbled variants of every file, none of which may panic.
 
-mod common;
+use crate::common;
 
 use common::Rng;
 use std::panic::{AssertUnwindSafe, catch_unwind};

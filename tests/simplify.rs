@@ -5,7 +5,7 @@
 //! of at least 1 % of the area (2 % at the higher noise), normals within
 //! max(3°, 1.5 × the best possible fit's angle) (issue 19's decisions).
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeSet;
 

@@ -1,10 +1,12 @@
 //! The integration tests in one binary: each file of tests/ is a module
-//! here (its own `mod common;` included), so they are compiled and linked
-//! once and run side by side on every test thread. Apart stay the tests
-//! the pure-Rust step of `make test` runs (`reference`, `exact_kernel`:
-//! `reference` also switches the kernel's filters, a global) and the
-//! property tests that need `--features testing`. docs/benchmarks.md,
-//! "The time of make test", says what this saves.
+//! here, so they are compiled and linked once and run side by side on
+//! every test thread, sharing one `common` (`use crate::common;`). Apart
+//! stay the tests the pure-Rust step of `make test` runs (`reference`,
+//! `exact_kernel`: `reference` also switches the kernel's filters, a
+//! global) and the property tests that need `--features testing`.
+//! docs/benchmarks.md, "The time of make test", says what this saves.
+
+mod common;
 
 #[path = "assembly.rs"]
 mod assembly;
