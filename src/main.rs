@@ -11,6 +11,18 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+/// `eprintln!` that cannot panic. The standard one panics when stderr
+/// cannot be written (closed, or `2>/dev/full`), which turned every failing
+/// command into exit 101 (issue 34). A line stderr does not take is
+/// dropped, and the exit code stays the documented one. Defined before the
+/// modules, it is the `eprintln!` of the whole binary.
+macro_rules! eprintln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 mod cli;
 use cli::say;
 use structura::io::{InputFormat, Pick, load_input, load_input_picking};

@@ -614,3 +614,31 @@ fn weights_are_checked_help_is_right_and_coarse_models_are_sampled_densely() {
     let gap = (3.0f64 * 0.25).sqrt();
     assert!((d["hausdorff"].as_f64().unwrap() - gap).abs() < 0.05, "{d}");
 }
+
+/// Issue 34, item 6: a failing command whose stderr cannot be written
+/// (`2>/dev/full`) panicked in `eprintln!` and exited 101; it now exits
+/// with the code it gives when its message can be written.
+#[test]
+fn an_unwritable_stderr_keeps_the_documented_exit_code() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.obj").display().to_string();
+    let city = dir.path().join("x.city.json").display().to_string();
+    let missing = dir.path().join("missing.off").display().to_string();
+    let commands: [Vec<&str>; 4] = [
+        vec!["info", &missing],
+        vec!["simplify", &missing, "-o", &out],
+        vec!["compare", &missing, &missing],
+        vec!["batch", &missing, "-o", &city],
+    ];
+    for args in &commands {
+        let written = structura(args);
+        let full = Command::new(env!("CARGO_BIN_EXE_structura"))
+            .args(args)
+            .stderr(std::fs::File::create("/dev/full").unwrap())
+            .status()
+            .unwrap();
+        assert_ne!(written.status.code(), Some(0), "{args:?}");
+        assert_eq!(full.code(), written.status.code(), "{args:?}");
+    }
+    assert!(files_in(dir.path()).is_empty());
+}
