@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::analysis::structure::Analysis;
 use crate::exact::{ExactPlane, Rational};
+use crate::geometry::vector::{cross, norm, sub};
 use crate::mesh::{FaceId, Point3, TriangleMesh};
 use crate::planes::PlaneId;
 use crate::planes::corners::{CornerFigures, CornerParams, make_concurrent};
@@ -255,14 +256,7 @@ fn centroid(mesh: &TriangleMesh, faces: &[FaceId]) -> Option<([f64; 3], f64)> {
     let (mut sum, mut area) = ([0.0; 3], 0.0);
     for &f in faces {
         let [p, q, r] = mesh.corners(f);
-        let u = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
-        let v = [r[0] - p[0], r[1] - p[1], r[2] - p[2]];
-        let n = [
-            u[1] * v[2] - u[2] * v[1],
-            u[2] * v[0] - u[0] * v[2],
-            u[0] * v[1] - u[1] * v[0],
-        ];
-        let a = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        let a = norm(cross(sub(q, p), sub(r, p)));
         (0..3).for_each(|k| sum[k] += a * (p[k] + q[k] + r[k]) / 3.0);
         area += a;
     }
