@@ -155,6 +155,21 @@ fn main() -> ExitCode {
 }
 
 fn qem(input: &std::path::Path, faces: usize, output: &std::path::Path) -> ExitCode {
+    let writable = output
+        .extension()
+        .and_then(|e| mesh::Format::from_extension(&e.to_string_lossy()))
+        .is_some_and(|f| f != mesh::Format::Stl);
+    if !writable {
+        eprintln!(
+            "error: {}: the output's format comes from its extension: .off, .obj or .ply",
+            output.display()
+        );
+        return ExitCode::from(cli::EXIT_USAGE);
+    }
+    if let Err(e) = mesh::check_destinations(&[input], &[("output (-o)", output)]) {
+        eprintln!("error: {e}");
+        return ExitCode::from(cli::EXIT_USAGE);
+    }
     let loaded = match mesh::load(input) {
         Ok(l) => l,
         Err(e) => {

@@ -607,3 +607,83 @@ fn usage_errors_are_found_before_any_work() {
     let run = structura(&["batch", s(&dir.path().join("nothing.off")), "-o", "x.json"]);
     assert_eq!(run.status.code(), Some(3));
 }
+
+/// A CityJSON tile of one cube (10 m, LoD 2.2 solid) per id, 20 m apart.
+fn cube_tile(ids: &[&str]) -> serde_json::Value {
+    let mut vertices = Vec::new();
+    let mut objects = serde_json::Map::new();
+    for (k, id) in ids.iter().enumerate() {
+        let base = vertices.len();
+        for i in 0..8 {
+            let corner = [i & 1, i >> 1 & 1, i >> 2 & 1].map(|c| c * 10_000);
+            vertices.push(vec![corner[0] + 20_000 * k, corner[1], corner[2]]);
+        }
+        let shell: Vec<_> = mesh::CUBE_QUADS
+            .iter()
+            .map(|q| vec![q.map(|c| c + base).to_vec()])
+            .collect();
+        objects.insert(
+            (*id).to_string(),
+            serde_json::json!({
+                "type": "Building",
+                "geometry": [{"type": "Solid", "lod": "2.2", "boundaries": [shell]}],
+            }),
+        );
+    }
+    serde_json::json!({
+        "type": "CityJSON",
+        "version": "2.0",
+        "transform": {"scale": [0.001, 0.001, 0.001], "translate": [0.0, 0.0, 0.0]},
+        "CityObjects": objects,
+        "vertices": vertices,
+    })
+}
+
+/// Issue 34, item 10: `-o DIR` named each file after its building's id
+/// with `/` made `_`, so `a/b` and `a_b` both wrote `DIR/a_b.city.json`:
+/// one model was lost, with exit 0 and both listed. Names are now
+/// reversible (`a%2Fb.city.json`), and an id that climbs out (`../x`)
+/// stays inside the folder.
+#[test]
+fn ids_that_looked_alike_get_a_file_each_inside_the_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let ids = ["a/b", "a_b", "../x", ".hidden"];
+    let tile = dir.path().join("tile.city.json");
+    std::fs::write(&tile, cube_tile(&ids).to_string()).unwrap();
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    ok(&[
+        "batch",
+        "-q",
+        s(&tile),
+        "-o",
+        s(&out),
+        "--report",
+        s(&dir.path().join("r.jsonl")),
+    ]);
+    let mut files: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    assert_eq!(
+        files,
+        [
+            "%2E.%2Fx.city.json",
+            "%2Ehidden.city.json",
+            "a%2Fb.city.json",
+            "a_b.city.json"
+        ]
+    );
+    for file in &files {
+        let stem = file.strip_suffix(".city.json").unwrap();
+        let id = mesh::id_of_file_name(stem).unwrap();
+        assert_eq!(buildings(&out.join(file)), [(id, 6)], "{file}");
+    }
+    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["out", "r.jsonl", "tile.city.json"]);
+}

@@ -642,3 +642,282 @@ fn an_unwritable_stderr_keeps_the_documented_exit_code() {
     }
     assert!(files_in(dir.path()).is_empty());
 }
+
+/// Whether `path` is a FIFO, a character device, a symbolic link or a
+/// regular file (`fifo`, `char`, `link`, `file`), without following it.
+fn node_kind(path: &Path) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    let kind = std::fs::symlink_metadata(path).unwrap().file_type();
+    if kind.is_fifo() {
+        "fifo"
+    } else if kind.is_char_device() {
+        "char"
+    } else if kind.is_symlink() {
+        "link"
+    } else {
+        "file"
+    }
+}
+
+/// Issue 34, items 1 to 3 and the first of 9: outputs were renamed over
+/// whatever their names held. `--report` naming a device or a FIFO exited
+/// 0 with the node made a plain file; `--report in.off` or `-o in.off`
+/// replaced the input; a second spelling (`sub/../sub/s.obj`) or a link
+/// to the model made the report overwrite it; `synth -o a.off --truth
+/// a.off` and `--model a.off` kept one of two files; `-o x.json/` ran the
+/// whole pipeline, then exited 1; `synth -o a.stl`, a missing folder or a
+/// folder exited 1. Each is now exit 2 before any work, naming the path,
+/// and every node is left as it was. (The device is a copy of
+/// /dev/null's node, made when the tests run as root.)
+#[test]
+fn outputs_never_replace_the_input_a_special_file_or_each_other() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let input = d.join("in.off");
+    std::fs::copy(fixture("noisy-gable.off"), &input).unwrap();
+    let original = std::fs::read(&input).unwrap();
+    std::fs::create_dir(d.join("sub")).unwrap();
+    std::fs::create_dir(d.join("folder")).unwrap();
+    std::os::unix::fs::symlink("sub/s.obj", d.join("link.json")).unwrap();
+    let made = |tool: &str, args: &[&str]| {
+        Command::new(tool)
+            .args(args)
+            .status()
+            .is_ok_and(|s| s.success())
+    };
+    assert!(made("mkfifo", &[d.join("fifo").to_str().unwrap()]));
+    let device = made("mknod", &[d.join("null").to_str().unwrap(), "c", "1", "3"]);
+    let p = |name: &str| d.join(name).display().to_string();
+    let i = p("in.off");
+    let mut cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec![
+                "simplify".into(),
+                i.clone(),
+                "-o".into(),
+                p("x.obj"),
+                "--report".into(),
+                i.clone(),
+            ],
+            "is the input",
+        ),
+        (
+            vec!["simplify".into(), i.clone(), "-o".into(), i.clone()],
+            "is the input",
+        ),
+        (
+            vec![
+                "simplify".into(),
+                i.clone(),
+                "-o".into(),
+                p("folder/../in.off"),
+            ],
+            "is the input",
+        ),
+        (
+            vec![
+                "simplify".into(),
+                i.clone(),
+                "-o".into(),
+                p("sub/s.obj"),
+                "--report".into(),
+                p("sub/../sub/s.obj"),
+            ],
+            "named both",
+        ),
+        (
+            vec![
+                "simplify".into(),
+                i.clone(),
+                "-o".into(),
+                p("sub/s.obj"),
+                "--report".into(),
+                p("link.json"),
+            ],
+            "named both",
+        ),
+        (
+            vec![
+                "simplify".into(),
+                i.clone(),
+                "-o".into(),
+                p("x.obj"),
+                "--report".into(),
+                p("fifo"),
+            ],
+            "is a FIFO",
+        ),
+        (
+            vec![
+                "simplify".into(),
+                i.clone(),
+                "-o".into(),
+                format!("{}/", p("x.json")),
+            ],
+            "ends in '/'",
+        ),
+        (
+            vec![
+                "synth".into(),
+                "-o".into(),
+                p("same.off"),
+                "--truth".into(),
+                p("same.off"),
+            ],
+            "named both",
+        ),
+        (
+            vec![
+                "synth".into(),
+                "-o".into(),
+                p("a.off"),
+                "--model".into(),
+                p("a.off"),
+            ],
+            "named both",
+        ),
+        (vec!["synth".into(), "-o".into(), p("a.stl")], "extension"),
+        (
+            vec!["synth".into(), "-o".into(), p("nodir/a.off")],
+            "folder does not exist",
+        ),
+        (vec!["synth".into(), "-o".into(), p("folder")], "extension"),
+        (
+            vec![
+                "synth".into(),
+                "-o".into(),
+                p("a.off"),
+                "--truth".into(),
+                p("fifo"),
+            ],
+            "is a FIFO",
+        ),
+        (
+            vec![
+                "batch".into(),
+                i.clone(),
+                "-o".into(),
+                p("x.json"),
+                "--report".into(),
+                p("fifo"),
+            ],
+            "is a FIFO",
+        ),
+        (
+            vec![
+                "batch".into(),
+                i.clone(),
+                "-o".into(),
+                p("x.json"),
+                "--report".into(),
+                i.clone(),
+            ],
+            "is the input",
+        ),
+        (
+            vec![
+                "batch".into(),
+                i.clone(),
+                "-o".into(),
+                format!("{}/", p("x.json")),
+            ],
+            "ends in '/'",
+        ),
+        (
+            vec!["batch".into(), p(""), "-o".into(), p("")],
+            "is the input folder",
+        ),
+        (
+            vec![
+                "baseline".into(),
+                "qem".into(),
+                i.clone(),
+                "--faces".into(),
+                "10".into(),
+                "-o".into(),
+                i.clone(),
+            ],
+            "is the input",
+        ),
+    ];
+    if device {
+        cases.push((
+            vec![
+                "simplify".into(),
+                i.clone(),
+                "-o".into(),
+                p("x.obj"),
+                "--report".into(),
+                p("null"),
+            ],
+            "is a character device",
+        ));
+        cases.push((
+            vec![
+                "synth".into(),
+                "-o".into(),
+                p("a.off"),
+                "--model".into(),
+                p("null"),
+            ],
+            "extension",
+        ));
+        cases.push((
+            vec![
+                "batch".into(),
+                i.clone(),
+                "-o".into(),
+                p("x.json"),
+                "--report".into(),
+                p("null"),
+            ],
+            "is a character device",
+        ));
+    }
+    let before = files_in(d);
+    for (args, says) in &cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let run = structura(&args);
+        let message = stderr(&run);
+        assert_eq!(run.status.code(), Some(2), "{args:?}: {message}");
+        assert!(message.contains(says), "{args:?}: {message}");
+        assert_eq!(files_in(d), before, "{args:?}");
+        assert!(files_in(&d.join("sub")).is_empty(), "{args:?}");
+    }
+    assert_eq!(std::fs::read(&input).unwrap(), original);
+    assert_eq!(node_kind(&d.join("fifo")), "fifo");
+    assert_eq!(node_kind(&d.join("link.json")), "link");
+    if device {
+        assert_eq!(node_kind(&d.join("null")), "char");
+    }
+}
+
+/// Writing to a symbolic link writes the file it points to, as a shell's
+/// `>` does, and leaves the link a link (the staged rename used to
+/// replace the link with the file).
+#[test]
+fn an_output_through_a_symbolic_link_writes_its_target() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::create_dir(d.join("real")).unwrap();
+    std::os::unix::fs::symlink("real/box.off", d.join("box.off")).unwrap();
+    std::os::unix::fs::symlink("real/truth.json", d.join("truth.json")).unwrap();
+    let run = structura(&[
+        "synth",
+        "--kind",
+        "box",
+        "-o",
+        d.join("box.off").to_str().unwrap(),
+        "--truth",
+        d.join("truth.json").to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert_eq!(node_kind(&d.join("box.off")), "link");
+    assert_eq!(node_kind(&d.join("truth.json")), "link");
+    assert_eq!(files_in(&d.join("real")), ["box.off", "truth.json"]);
+    assert!(
+        std::fs::read_to_string(d.join("real/box.off"))
+            .unwrap()
+            .starts_with("OFF")
+    );
+}

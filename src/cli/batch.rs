@@ -104,21 +104,21 @@ fn outputs(args: &BatchArgs) -> Result<(Output, PathBuf), String> {
         name.push(".report.jsonl");
         PathBuf::from(name)
     });
-    for path in std::iter::once(&args.output).chain(std::iter::once(&report)) {
-        let folder = path.parent().filter(|p| !p.as_os_str().is_empty());
-        if folder.is_some_and(|f| !f.is_dir()) {
-            return Err(format!("{}: its folder does not exist", path.display()));
-        }
-    }
-    if report.is_dir() {
-        return Err(format!("{}: is a folder, not a file", report.display()));
-    }
-    if report == args.output {
+    let mut destinations = vec![("report (--report)", report.as_path())];
+    if let Output::File(file) = &output {
+        destinations.insert(0, ("output (-o)", file.as_path()));
+    } else if let (Ok(a), Ok(b)) = (args.output.canonicalize(), args.input.canonicalize())
+        && a == b
+    {
         return Err(format!(
-            "{} is named both as the output (-o) and the report (--report)",
-            report.display()
+            "{}: the output folder is the input folder; its models would replace the inputs",
+            args.output.display()
         ));
     }
+    let inputs: Vec<&std::path::Path> = std::iter::once(args.input.as_path())
+        .chain(args.footprints.as_deref())
+        .collect();
+    structura::mesh::check_destinations(&inputs, &destinations).map_err(|e| e.to_string())?;
     if !(args.footprint_margin >= 0.0 && args.footprint_margin.is_finite()) {
         return Err(format!(
             "--footprint-margin must be finite and at least 0, not {}",

@@ -319,8 +319,10 @@ fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
 const OUTPUT_EXTENSIONS: [&str; 4] = ["off", "obj", "ply", "json"];
 
 /// Checks the output paths before any work, so that a run never fails
-/// after the whole pipeline for a path it could not write: a known model
-/// extension, existing folders, and no file named twice.
+/// after the whole pipeline for a path it could not write, and never
+/// replaces what it must not: a known model extension, and destinations
+/// that [`mesh::check_destinations`] accepts (existing folders, no special
+/// file, not the input, no file named twice under any spelling).
 fn check_outputs(args: &SimplifyArgs) -> Result<(), String> {
     let extension = args
         .output
@@ -335,23 +337,13 @@ fn check_outputs(args: &SimplifyArgs) -> Result<(), String> {
             args.output.display()
         ));
     }
-    let outputs = std::iter::once(&args.output).chain(&args.report);
-    for path in outputs {
-        let folder = path.parent().filter(|p| !p.as_os_str().is_empty());
-        if folder.is_some_and(|f| !f.is_dir()) {
-            return Err(format!("{}: its folder does not exist", path.display()));
-        }
-        if path.is_dir() {
-            return Err(format!("{}: is a folder, not a file", path.display()));
-        }
-    }
-    if args.report.as_ref() == Some(&args.output) {
-        return Err(format!(
-            "{} is named both as the model (-o) and the report (--report)",
-            args.output.display()
-        ));
-    }
-    Ok(())
+    let mut outputs = vec![("model (-o)", args.output.as_path())];
+    outputs.extend(
+        args.report
+            .iter()
+            .map(|r| ("report (--report)", r.as_path())),
+    );
+    mesh::check_destinations(&[&args.input], &outputs).map_err(|e| e.to_string())
 }
 
 /// Runs `structura simplify`.

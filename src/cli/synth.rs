@@ -141,11 +141,72 @@ impl SynthArgs {
     }
 }
 
+/// The mesh formats synth writes, by extension.
+const MESH_EXTENSIONS: [&str; 3] = ["off", "obj", "ply"];
+
+/// Checks the outputs before any work (exit 2 when they are wrong): mesh
+/// extensions for the mesh and the true model, a format for `--all`, and
+/// destinations [`mesh::check_destinations`] accepts. With `--all`, `-o`
+/// is a folder, made when missing, whose parent must exist.
+fn check_outputs(args: &SynthArgs) -> Result<(), String> {
+    let inputs: Vec<&Path> = args.cityjson.iter().map(PathBuf::as_path).collect();
+    if args.all {
+        if !MESH_EXTENSIONS.contains(&args.format.to_ascii_lowercase().as_str()) {
+            return Err(format!(
+                "--format takes off, obj or ply, not '{}'",
+                args.format
+            ));
+        }
+        if args.output.exists() && !args.output.is_dir() {
+            return Err(format!(
+                "{}: with --all, -o is a folder, and this is a file",
+                args.output.display()
+            ));
+        }
+        let parent = args.output.parent().filter(|p| !p.as_os_str().is_empty());
+        if parent.is_some_and(|p| !p.is_dir()) {
+            return Err(format!(
+                "{}: its folder does not exist",
+                args.output.display()
+            ));
+        }
+        return Ok(());
+    }
+    let meshes = std::iter::once(("mesh (-o)", &args.output))
+        .chain(args.model.iter().map(|p| ("true model (--model)", p)));
+    for (role, path) in meshes {
+        let extension = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        if !extension
+            .as_deref()
+            .is_some_and(|e| MESH_EXTENSIONS.contains(&e))
+        {
+            return Err(format!(
+                "{}: the format of the {role} comes from its extension: .off, .obj or .ply",
+                path.display()
+            ));
+        }
+    }
+    let mut outputs = vec![("mesh (-o)", args.output.as_path())];
+    outputs.extend(args.truth.iter().map(|p| ("truth (--truth)", p.as_path())));
+    outputs.extend(
+        args.model
+            .iter()
+            .map(|p| ("true model (--model)", p.as_path())),
+    );
+    mesh::check_destinations(&inputs, &outputs).map_err(|e| e.to_string())
+}
+
 /// Runs `structura synth`.
 pub fn run(args: SynthArgs) -> ExitCode {
     let params = args.params();
     if let Err(e) = params.validate() {
         return fail(EXIT_USAGE, &e);
+    }
+    if let Err(message) = check_outputs(&args) {
+        eprintln!("error: {message}");
+        return ExitCode::from(EXIT_USAGE);
     }
     let result = match &args.cityjson {
         None => synth::generate(&params).map_err(|e| (exit_code(&e), e)),
@@ -250,19 +311,6 @@ fn one_building(
     }
 }
 
-/// File-name-safe form of a building id.
-fn file_stem(id: &str) -> String {
-    id.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || "-_.".contains(c) {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
-}
-
 fn all_buildings(file: &Path, params: &SynthParams, dir: &Path, ext: &str) -> ExitCode {
     let buildings = match read(file, params) {
         Ok(b) => b,
@@ -277,7 +325,7 @@ fn all_buildings(file: &Path, params: &SynthParams, dir: &Path, ext: &str) -> Ex
     }
     let (mut converted, total) = (0, buildings.len());
     for b in buildings {
-        let stem = file_stem(&b.id);
+        let stem = mesh::file_name_of_id(&b.id);
         let written = from_city(file, b, params).and_then(|s| {
             write_mesh_file(&dir.join(format!("{stem}.{ext}")), &s.mesh)?;
             synth::write_truth(&dir.join(format!("{stem}.truth.json")), &s)?;

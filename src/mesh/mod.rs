@@ -25,6 +25,7 @@ pub const CUBE_QUADS: [[usize; 4]; 6] = [
     [1, 3, 7, 5],
 ];
 
+mod destination;
 pub mod error;
 mod format;
 mod hygiene;
@@ -41,6 +42,9 @@ mod write;
 
 use std::path::Path;
 
+pub use destination::{
+    DestinationError, check_destinations, file_name_of_id, id_of_file_name, resolve_destination,
+};
 pub use error::{Location, ReadError, ReadErrorKind, WriteError, WriteErrorKind};
 pub use format::{Format, PlyEncoding};
 pub use hygiene::{Cleaned, HygieneCounts, clean};

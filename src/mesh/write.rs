@@ -210,7 +210,12 @@ pub fn stage_bytes(path: &Path, bytes: &[u8]) -> Result<StagedFile, WriteError> 
 #[derive(Debug)]
 pub struct StagedFile {
     file: tempfile::NamedTempFile,
+    /// The destination as named.
     path: PathBuf,
+    /// The file the rename replaces: `path` resolved
+    /// ([`resolve_destination`](super::resolve_destination)), so that a symbolic link
+    /// stays a link and the file it points to is written.
+    target: PathBuf,
 }
 
 impl StagedFile {
@@ -220,12 +225,13 @@ impl StagedFile {
         &self.path
     }
 
-    /// Renames the temporary file to the destination (replacing a file
-    /// there).
+    /// Renames the temporary file to the destination (replacing a regular
+    /// file there; through a symbolic link, the file it points to).
     ///
     /// # Errors
-    /// [`WriteErrorKind::Io`] when the rename fails; the temporary file is
-    /// then removed.
+    /// [`WriteErrorKind::Io`] when the destination is a device, FIFO,
+    /// socket or other special file (it is never replaced) or the rename
+    /// fails; the temporary file is then removed.
     pub fn commit(self) -> Result<(), WriteError> {
         let path = self.path.clone();
         self.persist().map_err(|e| WriteError {
@@ -235,7 +241,11 @@ impl StagedFile {
     }
 
     fn persist(self) -> std::io::Result<()> {
-        self.file.persist(&self.path).map(drop).map_err(|e| e.error)
+        super::destination::replaceable(&self.target)?;
+        self.file
+            .persist(&self.target)
+            .map(drop)
+            .map_err(|e| e.error)
     }
 }
 
@@ -250,7 +260,7 @@ impl StagedFile {
 pub fn commit_all(files: Vec<StagedFile>) -> Result<(), WriteError> {
     let mut done: Vec<PathBuf> = Vec::with_capacity(files.len());
     for file in files {
-        let path = file.path.clone();
+        let path = file.target.clone();
         if let Err(e) = file.commit() {
             for p in &done {
                 let _ = std::fs::remove_file(p);
@@ -276,7 +286,11 @@ fn stage(
     path: &Path,
     body: impl FnOnce(&mut BufWriter<&mut std::fs::File>) -> std::io::Result<()>,
 ) -> std::io::Result<StagedFile> {
-    let dir = match path.parent() {
+    // A path that does not resolve (its folder is missing) fails below,
+    // when the temporary file cannot be made.
+    let target =
+        super::destination::resolve_destination(path).unwrap_or_else(|_| path.to_path_buf());
+    let dir = match target.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
@@ -300,6 +314,7 @@ fn stage(
     Ok(StagedFile {
         file,
         path: path.to_path_buf(),
+        target,
     })
 }
 
@@ -392,6 +407,30 @@ mod tests {
             WriteErrorKind::Io(_)
         ));
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+
+    /// A destination that became a special file after the command checked
+    /// it (or a batch's file named after a building) is not replaced.
+    #[cfg(unix)]
+    #[test]
+    fn a_commit_never_renames_over_a_special_file() {
+        use std::os::unix::fs::FileTypeExt;
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("m.obj");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        let refused = write_mesh(&fifo, &square()).unwrap_err();
+        assert!(refused.to_string().contains("FIFO"), "{refused}");
+        assert!(
+            std::fs::symlink_metadata(&fifo)
+                .unwrap()
+                .file_type()
+                .is_fifo()
+        );
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 
     #[test]

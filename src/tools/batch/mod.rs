@@ -870,25 +870,9 @@ fn append_line(path: &Path, line: &ReportLine) -> Result<(), BatchError> {
         })
 }
 
-/// An id as a file name: characters other than letters, digits, `-`,
-/// `_` and `.` become `_`.
-pub fn file_name(id: &str) -> String {
-    let name: String = id
-        .chars()
-        .map(|c| {
-            if c.is_alphanumeric() || "-_.".contains(c) {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    if name.is_empty() || name.chars().all(|c| c == '.') {
-        format!("_{name}")
-    } else {
-        name
-    }
-}
+/// An id as a file name ([`mesh::file_name_of_id`]: reversible, so
+/// distinct ids, which [`jobs`] ensures, never share a file).
+pub use crate::mesh::file_name_of_id as file_name;
 
 #[cfg(test)]
 mod tests {
@@ -926,9 +910,10 @@ mod tests {
     #[test]
     fn ids_become_safe_file_names() {
         assert_eq!(file_name("NL.IMBAG.Pand.0503"), "NL.IMBAG.Pand.0503");
-        assert_eq!(file_name("a/b c"), "a_b_c");
-        assert_eq!(file_name(".."), "_..");
-        assert_eq!(file_name(""), "_");
+        assert_eq!(file_name("a/b c"), "a%2Fb%20c");
+        assert_ne!(file_name("a/b"), file_name("a_b"));
+        assert_eq!(file_name(".."), "%2E.");
+        assert_eq!(file_name(""), "%");
     }
 
     #[test]
