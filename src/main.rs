@@ -78,10 +78,11 @@ enum Command {
         /// (a file of one building is that building).
         #[arg(long, value_name = "ID")]
         id: Option<String>,
-        /// Samples per direction (default: the larger vertex count, or one per
-        /// (diagonal / 100)² of the larger surface area, whichever is more).
-        #[arg(long)]
-        samples: Option<usize>,
+        /// Samples per direction, at most 20,000,000 (default: the larger
+        /// vertex count, or one per (diagonal / 100)² of the larger surface
+        /// area, whichever is more).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(0..=structura::tools::metrics::MAX_SAMPLES as u64))]
+        samples: Option<u64>,
         /// Seed of the face samples.
         #[arg(long, default_value_t = 1)]
         seed: u64,
@@ -124,7 +125,16 @@ struct Info<'a> {
 const EXIT_BAD_INPUT: u8 = 3;
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return parse_failure(&e),
+    };
+    if matches!(
+        cli.command,
+        Command::Synth(_) | Command::Simplify(_) | Command::Batch(_) | Command::Baseline(_)
+    ) {
+        cli::summary_only();
+    }
     // Every predicate decided exactly, for checking that results do not
     // depend on the filters (docs/formats.md, the report's `kernel`).
     if std::env::var_os("STRUCTURA_FILTERS").is_some_and(|v| v == "off") {
@@ -150,7 +160,35 @@ fn main() -> ExitCode {
             samples,
             seed,
             json,
-        } => compare(&a, &b, id.as_deref(), samples, seed, json),
+        } => compare(
+            &a,
+            &b,
+            id.as_deref(),
+            samples.and_then(|n| usize::try_from(n).ok()),
+            seed,
+            json,
+        ),
+    }
+}
+
+/// What clap's error or request (`--help`, `--version`) ends in: its
+/// text printed, and exit 2 for a usage error; 0 for help or a version,
+/// unless standard output cannot take them (`--help > /dev/full` used to
+/// exit 0 with nothing shown), which is exit 1.
+fn parse_failure(e: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    let printed = e.print();
+    match e.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => match printed {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(why) if why.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+            Err(why) => {
+                eprintln!("error: cannot write to standard output: {why}");
+                ExitCode::FAILURE
+            }
+        },
+        // `structura` alone prints the help on stderr: a usage error.
+        _ => ExitCode::from(cli::EXIT_USAGE),
     }
 }
 

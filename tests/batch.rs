@@ -604,8 +604,18 @@ fn usage_errors_are_found_before_any_work() {
         let stderr = String::from_utf8_lossy(&run.stderr);
         assert!(stderr.contains(needle), "{args:?}: {stderr}");
     }
-    let run = structura(&["batch", s(&dir.path().join("nothing.off")), "-o", "x.json"]);
-    assert_eq!(run.status.code(), Some(3));
+    // A missing input: exit 3 naming it, as "no such file" (issue 34,
+    // item 11: it said "unknown mesh format ''" for a path without one).
+    for missing in ["nothing.off", "nothing"] {
+        let path = dir.path().join(missing);
+        let run = structura(&["batch", s(&path), "-o", "x.json"]);
+        let said = String::from_utf8_lossy(&run.stderr).into_owned();
+        assert_eq!(run.status.code(), Some(3), "{said}");
+        assert!(
+            said.contains(s(&path)) && said.contains("No such file"),
+            "{said}"
+        );
+    }
 }
 
 /// A CityJSON tile of one cube (10 m, LoD 2.2 solid) per id, 20 m apart.

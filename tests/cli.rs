@@ -583,6 +583,28 @@ fn simplify_failures_write_nothing_and_say_why() {
         String::from_utf8_lossy(&run.stderr)
     );
     assert!(!out.exists());
+    // The message names the input (issue 34, item 11: exit 4 and 5 named
+    // no file).
+    let said = String::from_utf8_lossy(&run.stderr).into_owned();
+    assert!(
+        said.starts_with(&format!("error: {}: ", sheet.display())),
+        "{said}"
+    );
+    let run = structura(&[
+        "simplify",
+        &fixture("noisy-gable.off"),
+        "-o",
+        out.to_str().unwrap(),
+        "--time-limit",
+        "0.000001",
+    ]);
+    let said = String::from_utf8_lossy(&run.stderr).into_owned();
+    assert_eq!(run.status.code(), Some(5), "{said}");
+    assert!(
+        said.contains(&format!("error: {}: ", fixture("noisy-gable.off"))),
+        "{said}"
+    );
+    assert!(!out.exists());
     let run = structura(&[
         "simplify",
         &fixture("noisy-gable.off"),

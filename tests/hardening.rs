@@ -921,3 +921,80 @@ fn an_output_through_a_symbolic_link_writes_its_target() {
             .starts_with("OFF")
     );
 }
+
+/// Runs structura with standard output `/dev/full` (every write fails
+/// with "no space left").
+fn with_full_stdout(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_structura"))
+        .args(args)
+        .stdout(std::fs::File::create("/dev/full").unwrap())
+        .output()
+        .unwrap()
+}
+
+/// Issue 34, items 7 and 9: `--help > /dev/full` exited 0 with nothing
+/// shown (the help is the product: now exit 1); `simplify … > /dev/full`
+/// exited 1 after writing a certified model (the summary only describes
+/// the files: now exit 0 with a warning, as for `synth`); `compare
+/// --samples 1000000000` aborted (exit 134) allocating 24 GB (now exit 2,
+/// at most 20,000,000).
+#[test]
+fn a_full_standard_output_and_huge_sample_counts_keep_the_documented_codes() {
+    for args in [
+        vec!["--help"],
+        vec!["simplify", "--help"],
+        vec!["--version"],
+    ] {
+        let run = with_full_stdout(&args);
+        assert_eq!(run.status.code(), Some(1), "{args:?}");
+        assert!(stderr(&run).contains("standard output"), "{args:?}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = dir.path().join("box.off").display().to_string();
+    let model = dir.path().join("m.obj").display().to_string();
+    let run = with_full_stdout(&["synth", "--kind", "box", "-o", &mesh]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    assert!(stderr(&run).contains("warning: cannot write the summary"));
+    let run = with_full_stdout(&["simplify", &mesh, "-o", &model]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    assert!(stderr(&run).contains("warning: cannot write the summary"));
+    assert_eq!(files_in(dir.path()), ["box.off", "m.obj"]);
+    // info and compare print their product: a full output is a failure.
+    assert_eq!(with_full_stdout(&["info", &mesh]).status.code(), Some(1));
+    assert_eq!(
+        with_full_stdout(&["compare", &mesh, &model]).status.code(),
+        Some(1)
+    );
+    let run = structura(&["compare", &mesh, &model, "--samples", "1000000000"]);
+    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
+    assert!(stderr(&run).contains("20000000"), "{}", stderr(&run));
+    assert!(
+        structura(&["compare", &mesh, &model, "--samples", "0"])
+            .status
+            .success()
+    );
+}
+
+/// Issue 34, item 11: a scale or translation that leaves the building
+/// below f64's resolution said only "face 0 has no area" (exit 3); it is
+/// a parameter error (exit 2) that names the parameters and the size.
+#[test]
+fn synth_says_which_scale_or_translation_f64_cannot_represent() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.off").display().to_string();
+    for (flag, value) in [
+        ("--scale", "1e-300"),
+        ("--scale", "1e200"),
+        ("--translate", "1e100,0,0"),
+    ] {
+        let run = structura(&["synth", "-o", &out, flag, value]);
+        let said = stderr(&run);
+        assert_eq!(run.status.code(), Some(2), "{flag} {value}: {said}");
+        assert!(
+            said.contains("f64 cannot represent") && said.contains("across"),
+            "{said}"
+        );
+        assert!(said.contains(value.split(',').next().unwrap()), "{said}");
+    }
+    assert!(files_in(dir.path()).is_empty());
+}

@@ -6,6 +6,8 @@ pub mod segment;
 pub mod simplify;
 pub mod synth;
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 /// Prints a line to standard output, as `println!` does, except that a
 /// closed output (`structura info --json F | head -1`) ends the process
 /// quietly with exit 0, as ripgrep and other tools users know do, instead of
@@ -18,14 +20,42 @@ macro_rules! say {
 }
 pub(crate) use say;
 
+/// Whether the command's product is its files, standard output carrying
+/// only a summary of them (`simplify`, `synth`, `batch`, `baseline`), set
+/// by [`summary_only`]. Otherwise (`info`, `compare`, `--help`) what is
+/// printed is the product.
+static SUMMARY_ONLY: AtomicBool = AtomicBool::new(false);
+/// Set once a summary line could not be written: the rest is dropped.
+static SUMMARY_LOST: AtomicBool = AtomicBool::new(false);
+
+/// Says that standard output only summarises files already written: a
+/// summary it cannot take (`> /dev/full`) is then a warning, and the exit
+/// code stays that of the files (it was exit 1 after a certified model
+/// had been written: issue 34).
+pub(crate) fn summary_only() {
+    SUMMARY_ONLY.store(true, Ordering::Relaxed);
+}
+
 /// The body of [`say!`].
 pub(crate) fn print_line(line: std::fmt::Arguments<'_>) {
     use std::io::Write;
+    if SUMMARY_LOST.load(Ordering::Relaxed) {
+        return;
+    }
     let mut out = std::io::stdout().lock();
-    let written = out.write_fmt(line).and_then(|()| out.write_all(b"\n"));
+    let written = out
+        .write_fmt(line)
+        .and_then(|()| out.write_all(b"\n"))
+        .and_then(|()| out.flush());
     match written {
         Ok(()) => {}
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) if SUMMARY_ONLY.load(Ordering::Relaxed) => {
+            SUMMARY_LOST.store(true, Ordering::Relaxed);
+            eprintln!(
+                "warning: cannot write the summary to standard output ({e}); the files are written"
+            );
+        }
         Err(e) => {
             eprintln!("error: cannot write to standard output: {e}");
             std::process::exit(1);

@@ -393,17 +393,20 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
     let bar = progress_bar(args.quiet);
     let outcome = simplify_with_progress(input, &params, &mut |stage| bar.set_message(stage));
     bar.finish_and_clear();
+    // The pipeline sees a mesh, not a file: its errors are named here.
+    let failed =
+        |code: u8, e: &dyn std::fmt::Display| fail(code, &format!("{}: {e}", args.input.display()));
     let result = match outcome {
         Ok(r) => r,
         Err(structura::Error::NoModel(e)) if matches!(e.cause, SelectionError::TimeOut { .. }) => {
-            return fail(EXIT_TIME_OUT, &e);
+            return failed(EXIT_TIME_OUT, &e);
         }
-        Err(e @ structura::Error::TimeLimit(_)) => return fail(EXIT_TIME_OUT, &e),
-        Err(e @ structura::Error::NoModel(_)) => return fail(EXIT_NO_MODEL, &e),
+        Err(e @ structura::Error::TimeLimit(_)) => return failed(EXIT_TIME_OUT, &e),
+        Err(e @ structura::Error::NoModel(_)) => return failed(EXIT_NO_MODEL, &e),
         Err(e @ (structura::Error::Params(_) | structura::Error::Structure(_))) => {
-            return fail(EXIT_BAD_INPUT, &e);
+            return failed(EXIT_BAD_INPUT, &e);
         }
-        Err(e) => return fail(1, &e),
+        Err(e) => return failed(1, &e),
     };
     if let Some(dir) = &args.debug_dir {
         let written =
@@ -422,7 +425,8 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
     }
     if !result.certificate.is_valid() {
         let message = format!(
-            "the result is not certified ({}); nothing written",
+            "{}: the result is not certified ({}); nothing written",
+            args.input.display(),
             result.certificate.verdict()
         );
         return fail(EXIT_NO_MODEL, &message);

@@ -291,7 +291,18 @@ pub fn synthesize(
     };
     let centre = bottom_centre(model);
     let map = perturb::similarity(centre, rotation_degrees, params.scale, params.translate);
-    let model = model.transformed(map)?;
+    // The model was valid before the move: a face the move collapses is
+    // the parameters' doing (a scale of 1e-300, a translation of 1e100
+    // that leaves the building below the coordinates' resolution).
+    let model = model.transformed(map).map_err(|e| {
+        SynthError::InvalidParams(format!(
+            "scale {:?} and translation {:?} leave the building {:.3e} across at {:.3e} from the origin, which f64 cannot represent ({e}): pick a scale nearer 1 or a smaller translation",
+            params.scale,
+            params.translate,
+            model.size() * params.scale,
+            crate::geometry::vector::norm(params.translate),
+        ))
+    })?;
     let estimate = crate::io::densify::triangle_estimate(&model, params.edge_length);
     if estimate > params.max_faces as f64 {
         return Err(SynthError::TooLarge {

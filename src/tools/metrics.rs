@@ -54,10 +54,16 @@ pub struct Distances {
     pub diagonal: f64,
 }
 
+/// The most samples per direction a caller may ask for: 20,000,000
+/// (ten times the most [`default_samples`] gives; about 0.5 GB of points
+/// and minutes of queries). `structura compare --samples` refuses more
+/// (exit 2); it used to abort trying to allocate 24 GB for 1e9 (issue 34).
+pub const MAX_SAMPLES: usize = 20_000_000;
+
 /// The sampled distances between two meshes (see the module documentation).
-/// `samples` sets the per-direction sample count (at least the larger
-/// vertex count, as every vertex is a sample; default [`default_samples`]);
-/// the seed fixes the face samples.
+/// `samples` sets the per-direction sample count (at most [`MAX_SAMPLES`],
+/// and at least the larger vertex count, as every vertex is a sample;
+/// default [`default_samples`]); the seed fixes the face samples.
 pub fn distances(
     a: &TriangleMesh,
     b: &TriangleMesh,
@@ -65,7 +71,10 @@ pub fn distances(
     seed: u64,
 ) -> Distances {
     let count = match samples {
-        Some(n) => n.max(a.positions.len()).max(b.positions.len()),
+        Some(n) => n
+            .min(MAX_SAMPLES)
+            .max(a.positions.len())
+            .max(b.positions.len()),
         None => default_samples(a, b),
     };
     let a_to_b = one_sided(&sample(a, count, seed), b);

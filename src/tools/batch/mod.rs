@@ -202,6 +202,10 @@ pub fn jobs(path: &Path, split: &Split) -> Result<Vec<Job>, BatchError> {
         Split::Footprints(f, margin) => Some((footprints::read_footprints(f)?, *margin)),
         _ => None,
     };
+    // A missing input is "no such file", not an unknown format ('').
+    if let Err(source) = std::fs::metadata(path) {
+        return Err(InputError::from(ReadError::io(path, source)).into());
+    }
     let mut jobs = Vec::new();
     if path.is_dir() {
         let listing = std::fs::read_dir(path).map_err(|source| BatchError::Directory {
