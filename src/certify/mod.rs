@@ -15,8 +15,8 @@ use serde::Serialize;
 
 use crate::assembly::Assembled;
 use crate::candidates::scaffold::Scaffold;
-use crate::exact::Rational;
-use crate::mesh::{HygieneCounts, MeshReport, TriangleMesh};
+use crate::exact::{Number, Rational, Sign, det3};
+use crate::mesh::{HygieneCounts, MeshReport, Topology, TriangleMesh, VertexId};
 use certificate::self_intersections;
 
 /// What the result is certified to be.
@@ -58,17 +58,71 @@ impl Certificate {
     }
 }
 
-/// The triangulated result and its certificate.
+/// Whether every component of a mesh (faces joined through shared edges,
+/// as its [`MeshReport`] counts them) is closed and oriented and encloses
+/// a positive volume, the volume's sign decided exactly: six times the
+/// signed volume about the origin, the sum of `p · (q × r)` over its
+/// triangles `(p, q, r)`, in rationals. The report's f64 volume can have
+/// the wrong sign, or none (a cube of 1e-110 underflows to 0).
+/// `triangles` index `positions`, in the order of the mesh `report` and
+/// `topology` describe; a position that is not a number fails.
+pub fn outward_exactly<N: Number>(
+    positions: &[[N; 3]],
+    triangles: &[[VertexId; 3]],
+    topology: &Topology,
+    report: &MeshReport,
+) -> bool {
+    if report.per_component.iter().any(|c| c.volume.is_none()) {
+        return false;
+    }
+    let components = crate::mesh::face_components(topology);
+    let mut six_volumes = vec![N::zero(); report.per_component.len()];
+    for (t, &c) in triangles.iter().zip(&components) {
+        let [p, q, r] = t.map(|v| &positions[v.index()]);
+        let term = det3([
+            [&p[0], &p[1], &p[2]],
+            [&q[0], &q[1], &q[2]],
+            [&r[0], &r[1], &r[2]],
+        ]);
+        six_volumes[c as usize] = six_volumes[c as usize].add(&term);
+    }
+    six_volumes.iter().all(|v| v.sign() == Sign::Positive)
+}
+
+/// [`outward_exactly`] of a mesh whose f64 positions are taken as the
+/// exact values they are.
+fn mesh_outward_exactly(mesh: &TriangleMesh, topology: &Topology, report: &MeshReport) -> bool {
+    let exact: Option<Vec<[Rational; 3]>> = mesh
+        .positions
+        .iter()
+        .map(|p| {
+            let [x, y, z] = p.map(Rational::from_f64);
+            Some([x?, y?, z?])
+        })
+        .collect();
+    exact.is_some_and(|e| outward_exactly(&e, &mesh.triangles, topology, report))
+}
+
+/// The triangulated result and its certificate. Outward is decided on the
+/// scaffold's exact corners ([`outward_exactly`]), not on their rounding.
 pub fn certify(
     scaffold: &Scaffold<Rational>,
     assembled: &Assembled,
 ) -> (TriangleMesh, Certificate) {
     let mesh = assembled.triangle_mesh(scaffold);
-    let report = MeshReport::new(&mesh, &HygieneCounts::default());
-    let outward = report
-        .per_component
+    let topology = Topology::new(&mesh);
+    let report = MeshReport::with_topology(&mesh, &topology, &HygieneCounts::default());
+    let corners: Vec<[Rational; 3]> = assembled
+        .triangles
         .iter()
-        .all(|c| c.volume.is_some_and(|v| v > 0.0));
+        .flatten()
+        .flatten()
+        .map(|v| scaffold.vertices[v.index()].point.coords.clone())
+        .collect();
+    let triangles: Vec<[VertexId; 3]> = (0..corners.len() as u32 / 3)
+        .map(|t| [3 * t, 3 * t + 1, 3 * t + 2].map(VertexId))
+        .collect();
+    let outward = outward_exactly(&corners, &triangles, &topology, &report);
     let self_intersections = self_intersections(scaffold, assembled).len();
     (
         mesh,

@@ -63,11 +63,9 @@ pub fn grid_of(positions: impl IntoIterator<Item = [f64; 3]>) -> f64 {
 
 /// The certificate of a triangle mesh, its coordinates taken as exact.
 pub fn certify_mesh(mesh: &TriangleMesh) -> Certificate {
-    let report = MeshReport::new(mesh, &HygieneCounts::default());
-    let outward = report
-        .per_component
-        .iter()
-        .all(|c| c.volume.is_some_and(|v| v > 0.0));
+    let topology = mesh::Topology::new(mesh);
+    let report = MeshReport::with_topology(mesh, &topology, &HygieneCounts::default());
+    let outward = super::mesh_outward_exactly(mesh, &topology, &report);
     let self_intersections = super::certificate::mesh_self_intersections::<Rational>(mesh).len();
     Certificate {
         report,
@@ -390,6 +388,41 @@ mod tests {
         let c = certify_mesh(&two);
         assert!(c.report.watertight && c.outward);
         assert!(c.self_intersections > 0);
+    }
+
+    /// Issue 34, item 13: outward was the sign of MeshReport's f64 volume.
+    /// A tetrahedron of 1e-110 has an f64 volume of 0 (the products
+    /// underflow), so it was "not outward"; the exact sum says it is, and
+    /// says its mirror image is not.
+    #[test]
+    fn outward_is_decided_exactly_where_the_f64_volume_underflows() {
+        let mut tiny = tetrahedron([0.0, 0.0, 1.0]);
+        tiny.positions
+            .iter_mut()
+            .for_each(|p| *p = p.map(|c| c * 1e-110));
+        let report = MeshReport::new(&tiny, &HygieneCounts::default());
+        assert_eq!(
+            report.volume,
+            Some(0.0),
+            "the f64 volume this test relies on"
+        );
+        let c = certify_mesh(&tiny);
+        assert!(c.outward && c.is_valid(), "{}", c.verdict());
+        tiny.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+        assert!(!certify_mesh(&tiny).outward);
+        // Each component on its own: one outward, one inward is not outward.
+        let mut two = tetrahedron([0.0, 0.0, 1.0]);
+        let base = two.positions.len() as u32;
+        two.positions
+            .extend(tiny.positions.iter().map(|p| [p[0] + 5.0, p[1], p[2]]));
+        two.triangles.extend(
+            tiny.triangles
+                .iter()
+                .map(|t| t.map(|v| VertexId(v.0 + base))),
+        );
+        let c = certify_mesh(&two);
+        assert_eq!(c.report.components, 2);
+        assert!(!c.outward);
     }
 
     #[test]

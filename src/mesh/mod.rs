@@ -48,8 +48,8 @@ pub use destination::{
 pub use error::{Location, ReadError, ReadErrorKind, WriteError, WriteErrorKind};
 pub use format::{Format, PlyEncoding};
 pub use hygiene::{Cleaned, HygieneCounts, clean};
-pub(crate) use report::bounding_box;
 pub use report::{BoundingBox, ComponentReport, MeshReport};
+pub(crate) use report::{bounding_box, components as face_components};
 pub use topology::{RingWalker, Topology};
 pub(crate) use write::atomic_write;
 pub use write::{

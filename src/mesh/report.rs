@@ -234,7 +234,7 @@ fn non_manifold_vertices(mesh: &TriangleMesh, topology: &Topology, fans: &mut Ds
 
 /// Component id of every face (faces joined through shared edges, as
 /// MeshLab counts them), numbered in order of first face.
-fn components(topology: &Topology) -> Vec<u32> {
+pub(crate) fn components(topology: &Topology) -> Vec<u32> {
     let mut dsu = Dsu::new(topology.face_count());
     for e in 0..topology.edge_count() {
         let faces = topology.edge_faces(EdgeId(e as u32));
