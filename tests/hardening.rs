@@ -998,3 +998,80 @@ fn synth_says_which_scale_or_translation_f64_cannot_represent() {
     }
     assert!(files_in(dir.path()).is_empty());
 }
+
+/// A CityJSON cube (1 m) whose bottom ring is `ring` (indices into the
+/// cube's corners) instead of its square.
+fn cube_with_bottom_ring(ring: &[usize]) -> String {
+    let vertices: Vec<[u32; 3]> = (0..8)
+        .map(|i| [i & 1, i >> 1 & 1, i >> 2 & 1].map(|c| c * 1000))
+        .collect();
+    let mut shell: Vec<Vec<Vec<usize>>> = structura::mesh::CUBE_QUADS
+        .iter()
+        .map(|q| vec![q.to_vec()])
+        .collect();
+    shell[0] = vec![ring.to_vec()];
+    serde_json::json!({
+        "type": "CityJSON",
+        "version": "2.0",
+        "transform": {"scale": [0.001, 0.001, 0.001], "translate": [0.0, 0.0, 0.0]},
+        "CityObjects": {"b": {"type": "Building", "geometry": [
+            {"type": "Solid", "lod": "2.2", "boundaries": [shell]}]}},
+        "vertices": vertices,
+    })
+    .to_string()
+}
+
+/// Issue 34, item 4: a ring of many corners made the reader quadratic (a
+/// scan of the whole ring per spike removed; earcut on a ring that goes
+/// round the same square again and again): 100,000 corners took 5.2 s at
+/// `--time-limit 2`, 2,000,000 ran past 30 s. The reader's clean-up is now
+/// one pass and a ring is cut at the corners it passes twice. Here rings
+/// of 400,000 corners (the square over and over, a spike back and forth,
+/// one corner repeated) must end as certified cubes; the bound, ten times
+/// the budget, is far below what the quadratic passes took (minutes) and
+/// far above what a loaded machine adds to a linear one.
+#[test]
+fn rings_of_many_corners_are_read_in_linear_time() {
+    let square = structura::mesh::CUBE_QUADS[0];
+    let n = 400_000;
+    let rings: [(&str, Vec<usize>); 3] = [
+        (
+            "the square over and over",
+            (0..n).map(|i| square[i % 4]).collect(),
+        ),
+        (
+            "a spike back and forth",
+            (0..n)
+                .map(|i| square[i % 2])
+                .chain([square[2], square[3]])
+                .collect(),
+        ),
+        (
+            "one corner repeated",
+            std::iter::repeat_n(square[0], n).chain(square).collect(),
+        ),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    for (what, ring) in rings {
+        let input = dir.path().join("ring.city.json");
+        std::fs::write(&input, cube_with_bottom_ring(&ring)).unwrap();
+        let model = dir.path().join("m.obj");
+        let started = std::time::Instant::now();
+        let run = structura(&[
+            "simplify",
+            "-q",
+            input.to_str().unwrap(),
+            "-o",
+            model.to_str().unwrap(),
+            "--time-limit",
+            "2",
+        ]);
+        let took = started.elapsed();
+        assert_eq!(run.status.code(), Some(0), "{what}: {}", stderr(&run));
+        assert!(took.as_secs_f64() < 20.0, "{what}: {took:?}");
+        let info = structura(&["info", "--json", model.to_str().unwrap()]);
+        let report: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+        assert_eq!(report["faces"], 12, "{what}");
+        std::fs::remove_file(&model).unwrap();
+    }
+}

@@ -260,34 +260,59 @@ fn distinct(ring: &[usize]) -> usize {
     ring.iter().collect::<HashSet<_>>().len()
 }
 
-/// `ring` without repeated corners and spikes.
+/// `ring` without repeated corners and spikes, in linear time: corners go
+/// onto a double-ended queue, a corner equal to the last is dropped, and
+/// a corner the new one makes a spike of is taken off again (which may
+/// make a spike of the one before, and so on); then the same around the
+/// closing corner. It used to remove one spike per scan of the whole ring,
+/// quadratic in the ring's length (a hostile ring of 2,000,000 corners
+/// ran for minutes: issue 34).
 fn clean_ring(
     mut ring: Vec<usize>,
     points: &[Point3],
     tolerance: f64,
     repairs: &mut Repairs,
 ) -> Vec<usize> {
-    loop {
-        let before = ring.len();
-        ring.dedup();
-        while ring.len() > 1 && ring.first() == ring.last() {
-            ring.pop();
+    // The ring's closing repeats first (`a b a` is a repeat, not a spike).
+    while ring.len() > 1 && ring.first() == ring.last() {
+        ring.pop();
+        repairs.repeated_corners += 1;
+    }
+    let spike = |a: usize, b: usize, c: usize| is_spike(points[a], points[b], points[c], tolerance);
+    let mut out: std::collections::VecDeque<usize> =
+        std::collections::VecDeque::with_capacity(ring.len());
+    for v in ring {
+        if out.back() == Some(&v) {
+            repairs.repeated_corners += 1;
+            continue;
         }
-        repairs.repeated_corners += before - ring.len();
-        let n = ring.len();
-        if n < 3 {
-            return ring;
-        }
-        let spike = (0..n).find(|&k| {
-            let [a, b, c] = [ring[(k + n - 1) % n], ring[k], ring[(k + 1) % n]];
-            is_spike(points[a], points[b], points[c], tolerance)
-        });
-        match spike {
-            Some(k) => {
-                ring.remove(k);
-                repairs.spikes += 1;
+        out.push_back(v);
+        while out.len() >= 3 {
+            let n = out.len();
+            if !spike(out[n - 3], out[n - 2], out[n - 1]) {
+                break;
             }
-            None => return ring,
+            out.remove(n - 2);
+            repairs.spikes += 1;
+            if out[n - 3] == out[n - 2] {
+                out.pop_back();
+                repairs.repeated_corners += 1;
+            }
+        }
+    }
+    loop {
+        let n = out.len();
+        if n > 1 && out.front() == out.back() {
+            out.pop_back();
+            repairs.repeated_corners += 1;
+        } else if n >= 3 && spike(out[n - 2], out[n - 1], out[0]) {
+            out.pop_back();
+            repairs.spikes += 1;
+        } else if n >= 3 && spike(out[n - 1], out[0], out[1]) {
+            out.pop_front();
+            repairs.spikes += 1;
+        } else {
+            return out.into();
         }
     }
 }
@@ -640,6 +665,28 @@ mod tests {
         // The spike's foot stays on the top face's edge: a T-junction now.
         assert_eq!(repairs.edges_split, 1, "{repairs}");
         assert!(closed(&out), "{repairs}");
+    }
+
+    /// A top face whose ring goes back and forth along one edge 100,000
+    /// times before closing: every spike goes, in one pass (the scan per
+    /// spike was quadratic), and the model closes.
+    #[test]
+    fn a_ring_of_many_spikes_is_cleaned_in_one_pass() {
+        let mut faces = cube();
+        let top = faces[1].outer.clone();
+        let mut ring = Vec::new();
+        for _ in 0..50_000 {
+            ring.extend([top[0], top[1]]);
+        }
+        ring.extend([top[2], top[3]]);
+        faces[1].outer = ring;
+        let (out, repairs) = repair(faces, 0.01);
+        assert_eq!(out, cube(), "{repairs}");
+        assert_eq!(
+            repairs.spikes + repairs.repeated_corners,
+            99_998,
+            "{repairs}"
+        );
     }
 
     #[test]

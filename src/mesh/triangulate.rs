@@ -38,7 +38,45 @@ impl Triangulator {
     /// holes `holes`, as earcut cuts it in the projection that drops the
     /// outer ring's largest normal component, turned as a whole to the
     /// outer ring's orientation. A degenerate outer ring gives a fan of it.
+    ///
+    /// A ring that passes a position twice (a pinch, or the same loop over
+    /// and over: hostile files had rings of 8,000 corners cycling over a
+    /// square's four, which took earcut 40 s) is first cut there into the
+    /// loops it is made of, in linear time ([`loops`]); a loop that repeats
+    /// an earlier one is left out. The outer ring's loops are triangulated
+    /// one by one, the holes' loops going with the largest.
     pub fn triangulate_with_holes(
+        &mut self,
+        positions: &[Point3],
+        outer: &[VertexId],
+        holes: &[&[VertexId]],
+        triangles: &mut Vec<[VertexId; 3]>,
+    ) {
+        let pinched = |ring: &[VertexId]| has_pinch(positions, ring);
+        if !pinched(outer) && !holes.iter().any(|h| pinched(h)) {
+            return self.triangulate_simple(positions, outer, holes, triangles);
+        }
+        let mut seen = std::collections::HashSet::new();
+        let outers = loops(positions, outer, &mut seen);
+        let hole_loops: Vec<Vec<VertexId>> = holes
+            .iter()
+            .flat_map(|h| loops(positions, h, &mut seen))
+            .collect();
+        let hole_refs: Vec<&[VertexId]> = hole_loops.iter().map(Vec::as_slice).collect();
+        let size = |ring: &[VertexId]| {
+            let n = newell_normal(positions, ring);
+            n[0] * n[0] + n[1] * n[1] + n[2] * n[2]
+        };
+        let largest =
+            (0..outers.len()).max_by(|&i, &j| size(&outers[i]).total_cmp(&size(&outers[j])));
+        for (i, ring) in outers.iter().enumerate() {
+            let holes: &[&[VertexId]] = if Some(i) == largest { &hole_refs } else { &[] };
+            self.triangulate_simple(positions, ring, holes, triangles);
+        }
+    }
+
+    /// [`Triangulator::triangulate_with_holes`] of rings without pinches.
+    fn triangulate_simple(
         &mut self,
         positions: &[Point3],
         outer: &[VertexId],
@@ -95,6 +133,87 @@ impl Triangulator {
             triangles.push(if turn < 0.0 { [a, c, b] } else { [a, b, c] });
         }
     }
+}
+
+/// A position as a hashable key (`-0` as `0`).
+fn key(positions: &[Point3], v: VertexId) -> [u64; 3] {
+    positions[v.index()].map(|c| (c + 0.0).to_bits())
+}
+
+/// Whether `ring` passes a position twice other than as neighbours (runs
+/// of one position are one corner, and the last corner and the first are
+/// neighbours).
+fn has_pinch(positions: &[Point3], ring: &[VertexId]) -> bool {
+    if ring.len() <= 3 {
+        return false;
+    }
+    let mut runs: Vec<[u64; 3]> = Vec::with_capacity(ring.len());
+    for &v in ring {
+        let k = key(positions, v);
+        if runs.last() != Some(&k) {
+            runs.push(k);
+        }
+    }
+    if runs.len() > 1 && runs.first() == runs.last() {
+        runs.pop();
+    }
+    if runs.len() <= 16 {
+        // The common case (quads, small polygons): no hashing.
+        return (0..runs.len()).any(|i| runs[i + 1..].contains(&runs[i]));
+    }
+    let mut seen = std::collections::HashSet::with_capacity(runs.len());
+    !runs.iter().all(|k| seen.insert(*k))
+}
+
+/// The loops `ring` is made of when cut wherever it returns to a position
+/// it passed (a stack of the open path: a corner met again closes the loop
+/// from its first visit): each corner is pushed and popped once, so this
+/// is linear. Loops of fewer than three corners (repeated corners, spikes)
+/// are dropped, and so is a loop whose cyclic sequence of positions is in
+/// `seen` already (which collects them).
+fn loops(
+    positions: &[Point3],
+    ring: &[VertexId],
+    seen: &mut std::collections::HashSet<Vec<[u64; 3]>>,
+) -> Vec<Vec<VertexId>> {
+    let mut out = Vec::new();
+    let mut keep = |lp: Vec<VertexId>, out: &mut Vec<Vec<VertexId>>| {
+        if lp.len() < 3 {
+            return;
+        }
+        let keys: Vec<[u64; 3]> = lp.iter().map(|&v| key(positions, v)).collect();
+        let start = (0..keys.len()).min_by_key(|&i| keys[i]).unwrap_or(0);
+        let canonical: Vec<[u64; 3]> = keys[start..]
+            .iter()
+            .chain(&keys[..start])
+            .copied()
+            .collect();
+        if seen.insert(canonical) {
+            out.push(lp);
+        }
+    };
+    let mut path: Vec<VertexId> = Vec::with_capacity(ring.len());
+    let mut at: std::collections::HashMap<[u64; 3], usize> = std::collections::HashMap::new();
+    for &v in ring {
+        match at.get(&key(positions, v)) {
+            Some(&i) => {
+                let closed: Vec<VertexId> = path.drain(i + 1..).collect();
+                for &u in &closed {
+                    at.remove(&key(positions, u));
+                }
+                let mut lp = Vec::with_capacity(closed.len() + 1);
+                lp.push(path[i]);
+                lp.extend(closed);
+                keep(lp, &mut out);
+            }
+            None => {
+                at.insert(key(positions, v), path.len());
+                path.push(v);
+            }
+        }
+    }
+    keep(path, &mut out);
+    out
 }
 
 fn fan(face: &[VertexId], triangles: &mut Vec<[VertexId; 3]>) {
@@ -232,5 +351,48 @@ mod tests {
                 .iter()
                 .all(|&t| cross_dot(&positions, t, [0.0, 0.0, 1.0]) > 0.0)
         );
+    }
+
+    /// A square's ring gone round 2,000 times (8,000 corners over four:
+    /// earcut took seconds on it, quadratic in the corners) is cut into its
+    /// loops, and the copies are left out: the square's two triangles.
+    /// A figure eight (two squares pinched at a corner) is its two squares.
+    #[test]
+    fn rings_that_pass_a_corner_twice_are_cut_into_their_loops() {
+        let positions = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [2.0, 1.0, 0.0],
+            [2.0, 2.0, 0.0],
+            [1.0, 2.0, 0.0],
+        ];
+        let cycle: Vec<u32> = (0..8000).map(|i| i % 4).collect();
+        let mut triangles = Vec::new();
+        Triangulator::default().triangulate(&positions, &ids(&cycle), &mut triangles);
+        assert_eq!(triangles.len(), 2);
+        let area = |ts: &[[VertexId; 3]]| -> f64 {
+            ts.iter()
+                .map(|&t| 0.5 * cross_dot(&positions, t, [0.0, 0.0, 1.0]))
+                .sum()
+        };
+        assert_eq!(area(&triangles), 1.0);
+        let mut eight = Vec::new();
+        Triangulator::default().triangulate(
+            &positions,
+            &ids(&[0, 1, 2, 4, 5, 6, 2, 3]),
+            &mut eight,
+        );
+        assert_eq!(eight.len(), 4);
+        assert_eq!(area(&eight), 2.0);
+        assert!(
+            eight
+                .iter()
+                .all(|&t| cross_dot(&positions, t, [0.0, 0.0, 1.0]) > 0.0)
+        );
+        assert!(!has_pinch(&positions, &ids(&[0, 1, 2, 3, 0])));
+        assert!(!has_pinch(&positions, &ids(&[0, 0, 1, 1, 2, 3])));
+        assert!(has_pinch(&positions, &ids(&[0, 1, 2, 4, 5, 6, 2, 3])));
     }
 }
