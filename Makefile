@@ -56,9 +56,11 @@ test: deps
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps --no-default-features --features num-rational
 	$(MAKE) --no-print-directory python-test
 
-# The property tests of simplify with many random cases (docs/robustness.md).
+# The property tests of simplify with many random cases, and the hostile
+# sweep with 1,500 inputs (docs/robustness.md).
 test-long: deps
 	PROPTEST_CASES=256 $(CARGO) test --release --features testing --test simplify_properties -- --nocapture
+	STRUCTURA_HOSTILE_INPUTS=1500 $(CARGO) test --release --test suite -- hostile --nocapture
 
 # The Python bindings (python/): builds the module with maturin (in the
 # dev profile, with debug assertions, on the dependencies `cargo test`

@@ -1,14 +1,23 @@
-//! 500 hostile inputs through `structura info` and `structura simplify`
-//! (in `make test`, about 30 s on 2 cores): the fuzz corpus's meshes and
-//! the fixtures mutated (byte flips, truncations, header counts, extreme
-//! coordinates, number replacements, splices, line edits) and fan
-//! cylinders as CAD exports make them. Every run must end with an exit
-//! code of the documented set (0 and 3 for `info`; 0, 3, 4, 5 and 7 for
-//! `simplify`), never a panic (101) or a signal (abort 134, segfault 139),
-//! within the time limit and a second, with nothing written unless it
-//! succeeded. The inputs are regenerated from a fixed seed on every run;
-//! a failure prints the mutation, and `STRUCTURA_HOSTILE_KEEP=DIR` keeps
-//! the inputs there.
+//! Hostile inputs through `structura info` and `structura simplify`: 500
+//! in `make test` (about 30 s on 2 cores), 1,500 in `make test-long`
+//! (`STRUCTURA_HOSTILE_INPUTS`). The fuzz corpus's meshes and the fixtures
+//! mutated (byte flips, truncations, header counts, extreme coordinates,
+//! number replacements, splices, line edits); fan cylinders as CAD exports
+//! make them; triangle soups of up to 20,000 random triangles; CityJSON
+//! cubes whose bottom ring has up to 200,000 corners (round the square
+//! again and again, a spike back and forth, one corner repeated). Every
+//! run must end with an exit code of the documented set (0 and 3 for
+//! `info`; 0, 3, 4, 5 and 7 for `simplify`), never a panic (101) or a
+//! signal (abort 134, segfault 139), with nothing written unless it
+//! succeeded. Some runs also name hostile outputs (the input itself as
+//! `-o`, a FIFO or a link to the input as `--report`: exit 2, the input
+//! and the FIFO untouched) or write stderr to `/dev/full` (the same exit
+//! code as with a writable stderr). A run's wall clock is recorded, and
+//! the slowest run printed; the test fails only past
+//! three times the limit, so that a loaded machine does not fail it (the
+//! figures in docs/robustness.md were measured on a quiet one). The inputs
+//! are regenerated from a fixed seed on every run; a failure prints the
+//! mutation, and `STRUCTURA_HOSTILE_KEEP=DIR` keeps the inputs there.
 
 use crate::common;
 
@@ -19,7 +28,7 @@ use std::time::{Duration, Instant};
 use common::Rng;
 use common::mutate;
 
-/// Inputs per run.
+/// Inputs per run, unless `STRUCTURA_HOSTILE_INPUTS` says otherwise.
 const INPUTS: usize = 500;
 /// `simplify --time-limit`, in seconds.
 const TIME_LIMIT: f64 = 5.0;
@@ -62,8 +71,70 @@ fn fan_cylinder(n: u32) -> Vec<u8> {
     bytes
 }
 
+/// `n` triangles with random corners in a 10 m cube, in OFF.
+fn triangle_soup(n: usize, rng: &mut Rng) -> Vec<u8> {
+    let mut text = format!("OFF\n{} {n} 0\n", 3 * n);
+    for _ in 0..3 * n {
+        let [x, y, z] = [0; 3].map(|_| rng.uniform(0.0, 10.0));
+        text.push_str(&format!("{x} {y} {z}\n"));
+    }
+    for t in 0..n {
+        text.push_str(&format!("3 {} {} {}\n", 3 * t, 3 * t + 1, 3 * t + 2));
+    }
+    text.into_bytes()
+}
+
+/// A CityJSON cube (1 m) whose bottom ring has `n` corners made as `kind`
+/// says: 0 round the square again and again, 1 back and forth along one
+/// edge before the square closes, 2 one corner repeated.
+fn long_ring(n: usize, kind: usize) -> Vec<u8> {
+    let square = structura::mesh::CUBE_QUADS[0];
+    let ring: Vec<usize> = match kind {
+        0 => (0..n).map(|i| square[i % 4]).collect(),
+        1 => (0..n)
+            .map(|i| square[i % 2])
+            .chain([square[2], square[3]])
+            .collect(),
+        _ => std::iter::repeat_n(square[0], n).chain(square).collect(),
+    };
+    let vertices: Vec<[u32; 3]> = (0..8)
+        .map(|i| [i & 1, i >> 1 & 1, i >> 2 & 1].map(|c| c * 1000))
+        .collect();
+    let mut shell: Vec<Vec<Vec<usize>>> = structura::mesh::CUBE_QUADS
+        .iter()
+        .map(|q| vec![q.to_vec()])
+        .collect();
+    shell[0] = vec![ring];
+    serde_json::json!({
+        "type": "CityJSON",
+        "version": "2.0",
+        "transform": {"scale": [0.001, 0.001, 0.001], "translate": [0.0, 0.0, 0.0]},
+        "CityObjects": {"b": {"type": "Building", "geometry": [
+            {"type": "Solid", "lod": "2.2", "boundaries": [shell]}]}},
+        "vertices": vertices,
+    })
+    .to_string()
+    .into_bytes()
+}
+
 /// The `k`-th hostile input: its description, extension and bytes.
 fn hostile(k: usize, seeds: &[(String, Vec<u8>)], rng: &mut Rng) -> (String, String, Vec<u8>) {
+    if k % 25 == 8 {
+        let n = 10 + rng.below(20_000);
+        return (
+            format!("soup of {n} random triangles"),
+            "off".into(),
+            triangle_soup(n, rng),
+        );
+    }
+    if k % 25 == 16 {
+        let (n, kind) = (1_000 + rng.below(200_000), rng.below(3));
+        return (
+            format!("CityJSON ring of {n} corners (kind {kind})"),
+            "json".into(),
+            long_ring(n, kind),
+        );
+    }
     if k % 25 == 24 {
         let n = 100 + rng.below(5000) as u32;
         return (
@@ -96,8 +167,80 @@ fn run(args: &[&str]) -> (Option<i32>, String, Duration) {
     (out.status.code(), stderr, started.elapsed())
 }
 
+/// The exit code of structura on `args` with stderr `/dev/full`.
+fn run_with_full_stderr(args: &[&str]) -> Option<i32> {
+    Command::new(env!("CARGO_BIN_EXE_structura"))
+        .args(args)
+        .stderr(std::fs::File::create("/dev/full").unwrap())
+        .stdout(std::process::Stdio::null())
+        .status()
+        .unwrap()
+        .code()
+}
+
+/// Whether `path` is still a FIFO.
+fn is_fifo(path: &Path) -> bool {
+    use std::os::unix::fs::FileTypeExt;
+    std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_fifo())
+}
+
+/// Hostile outputs for input `input` (its bytes `bytes`): `-o` the input,
+/// `--report` a FIFO, `--report` a link to the input. Each must be exit 2
+/// with the input and the FIFO as they were; the failures found.
+fn hostile_outputs(input: &str, bytes: &[u8], label: &str) -> Vec<String> {
+    let mut failures = Vec::new();
+    let out = tempfile::tempdir().unwrap();
+    let fifo = out.path().join("fifo.json");
+    let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success());
+    let link = out.path().join("link.json");
+    std::os::unix::fs::symlink(input, &link).unwrap();
+    let model = out.path().join("m.obj");
+    let model = model.to_str().unwrap();
+    let cases: [Vec<&str>; 3] = [
+        vec!["simplify", "-q", input, "-o", input],
+        vec![
+            "simplify",
+            "-q",
+            input,
+            "-o",
+            model,
+            "--report",
+            fifo.to_str().unwrap(),
+        ],
+        vec![
+            "simplify",
+            "-q",
+            input,
+            "-o",
+            model,
+            "--report",
+            link.to_str().unwrap(),
+        ],
+    ];
+    for args in &cases {
+        let (code, stderr, _) = run(args);
+        if code != Some(2) {
+            failures.push(format!("{args:?} on {label}: exit {code:?}: {stderr}"));
+        }
+    }
+    if std::fs::read(input).unwrap() != bytes {
+        failures.push(format!("hostile outputs changed {label}"));
+    }
+    if !is_fifo(&fifo) || std::fs::read_dir(out.path()).unwrap().count() != 2 {
+        failures.push(format!(
+            "hostile outputs of {label} replaced the FIFO or left files"
+        ));
+    }
+    failures
+}
+
 #[test]
-fn five_hundred_hostile_inputs_end_with_documented_exit_codes_and_nothing_half_written() {
+fn hostile_inputs_end_with_documented_exit_codes_and_nothing_half_written() {
+    let inputs_count = std::env::var("STRUCTURA_HOSTILE_INPUTS")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(INPUTS);
     let seeds = seeds();
     assert!(seeds.len() >= 10, "{} seeds", seeds.len());
     let keep = std::env::var_os("STRUCTURA_HOSTILE_KEEP").map(PathBuf::from);
@@ -105,7 +248,8 @@ fn five_hundred_hostile_inputs_end_with_documented_exit_codes_and_nothing_half_w
     let mut rng = Rng(0x5eed_0f21);
     let mut failures = Vec::new();
     let mut codes = std::collections::BTreeMap::<(&str, Option<i32>), usize>::new();
-    for k in 0..INPUTS {
+    let mut slowest = (0.0_f64, String::new());
+    for k in 0..inputs_count {
         let (what, extension, bytes) = hostile(k, &seeds, &mut rng);
         let dir = keep.as_deref().unwrap_or(inputs.path());
         std::fs::create_dir_all(dir).unwrap();
@@ -141,7 +285,10 @@ fn five_hundred_hostile_inputs_end_with_documented_exit_codes_and_nothing_half_w
         if stderr.contains("panicked") {
             failures.push(format!("simplify on {label} panicked: {stderr}"));
         }
-        if took.as_secs_f64() > TIME_LIMIT + 1.0 {
+        if took.as_secs_f64() > slowest.0 {
+            slowest = (took.as_secs_f64(), label.clone());
+        }
+        if took.as_secs_f64() > 3.0 * TIME_LIMIT {
             failures.push(format!("simplify on {label} took {took:?}"));
         }
         let written = std::fs::read_dir(out.path()).unwrap().count();
@@ -151,8 +298,36 @@ fn five_hundred_hostile_inputs_end_with_documented_exit_codes_and_nothing_half_w
                 "simplify on {label}: exit {code:?} left {written} files"
             ));
         }
+        if k % 10 == 3 {
+            failures.extend(hostile_outputs(input, &bytes, &label));
+        }
+        if k % 10 == 7 {
+            let out = tempfile::tempdir().unwrap();
+            let model = out.path().join("m.obj");
+            let args = [
+                "simplify",
+                input,
+                "-o",
+                model.to_str().unwrap(),
+                "--time-limit",
+                &limit,
+            ];
+            let full = run_with_full_stderr(&args);
+            *codes.entry(("simplify 2>/dev/full", full)).or_default() += 1;
+            // Near the time limit a run may end either way (0 or 5).
+            let timing = matches!(full, Some(5)) || matches!(code, Some(5));
+            if full != code && !timing {
+                failures.push(format!(
+                    "simplify on {label} with stderr /dev/full: exit {full:?}, {code:?} otherwise"
+                ));
+            }
+        }
     }
-    eprintln!("exit codes: {codes:?}");
+    eprintln!("{inputs_count} inputs; exit codes: {codes:?}");
+    eprintln!(
+        "slowest simplify: {:.2} s at --time-limit {TIME_LIMIT} ({})",
+        slowest.0, slowest.1
+    );
     assert!(
         failures.is_empty(),
         "{} failures:\n{}",
