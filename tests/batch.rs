@@ -32,15 +32,7 @@ fn ok(args: &[&str]) -> Output {
 }
 
 fn lod2(name: &str) -> Option<PathBuf> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/data/lod2")
-        .join(name);
-    if path.is_file() {
-        Some(path)
-    } else {
-        eprintln!("notice: {} is absent; skipping", path.display());
-        None
-    }
+    common::shared_data(&format!("lod2/{name}"))
 }
 
 fn s(p: &Path) -> &str {

@@ -597,18 +597,14 @@ fn pipeline_inputs() -> &'static [(String, ScaffoldInput<structura::exact::Ratio
                 inputs.push((format!("{kind} seed {seed}"), input(&house.mesh)));
             }
         }
-        let real = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/real");
         for file in [
             "easy3d-building.off",
             "easy3d-domik.obj",
             "easy3d-house.obj",
         ] {
-            let path = real.join(file);
-            if path.is_file() {
+            if let Some(path) = crate::common::shared_data(&format!("real/{file}")) {
                 let mesh = structura::mesh::load(&path).unwrap().cleaned.mesh;
                 inputs.push((file.to_string(), input(&mesh)));
-            } else {
-                eprintln!("notice: {} is absent; skipping it", path.display());
             }
         }
         inputs

@@ -16,13 +16,7 @@ fn structura(args: &[&str]) -> Output {
 
 /// `../shared/data/real/easy3d-building.off`, or `None` (with a notice) when absent.
 fn easy3d_building() -> Option<std::path::PathBuf> {
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/real/easy3d-building.off");
-    if !path.exists() {
-        eprintln!("notice: {} is absent; skipping", path.display());
-        return None;
-    }
-    Some(path)
+    crate::common::shared_data("real/easy3d-building.off")
 }
 
 /// Runs structura, failing with its stderr unless it exits successfully.
@@ -203,12 +197,9 @@ fn synth_errors_exit_with_usage_or_bad_input() {
 
 #[test]
 fn synth_all_writes_one_mesh_and_truth_per_building_and_warns_of_repairs() {
-    let file = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/data/lod2/val3dity-3dbag_b2.city.jsonl");
-    if !file.exists() {
-        eprintln!("notice: {} is absent; skipping", file.display());
+    let Some(file) = crate::common::shared_data("lod2/val3dity-3dbag_b2.city.jsonl") else {
         return;
-    }
+    };
     let dir = tempfile::tempdir().unwrap();
     let out = structura(&[
         "synth",
@@ -1113,11 +1104,23 @@ fn a_district_gives_one_solid_per_house_and_reports_its_parts() {
     assert_eq!(json["partition"]["parts"], 3);
     let parts = json["selection_parts"].as_array().unwrap();
     assert_eq!(parts.len(), 3);
-    assert!(
-        parts
-            .iter()
-            .all(|p| p["optimal"] == true && p["gap"] == 0.0)
-    );
+    // Each part solved, proven optimal, not stopped, and keeping the
+    // better of the two answers; the parts' faces are the model's (the
+    // gap, 0 whenever a part is optimal, proved nothing: issue 34).
+    for p in parts {
+        assert_eq!(
+            (&p["optimal"], &p["solved"], &p["stopped"]),
+            (&true.into(), &true.into(), &false.into()),
+            "{p}"
+        );
+        if let (Some(cut), Some(program)) = (p["cut_energy"].as_f64(), p["program_energy"].as_f64())
+        {
+            let kept = if p["answer"] == "cut" { cut } else { program };
+            assert!(kept <= cut.min(program) + 1e-9 * cut.abs().max(1.0), "{p}");
+        }
+    }
+    let faces: u64 = parts.iter().map(|p| p["faces"].as_u64().unwrap()).sum();
+    assert_eq!(faces, json["counts"]["selected_faces"].as_u64().unwrap());
     assert_eq!(json["counts"]["selection_parts_unsolved"], 0);
 }
 
@@ -1140,14 +1143,7 @@ fn importance_zero_is_a_usage_error() {
 
 /// `../shared/data/lod2/NAME`, or `None` (with a notice) when absent.
 fn lod2(name: &str) -> Option<std::path::PathBuf> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/data/lod2")
-        .join(name);
-    if !path.exists() {
-        eprintln!("notice: {} is absent; skipping", path.display());
-        return None;
-    }
-    Some(path)
+    crate::common::shared_data(&format!("lod2/{name}"))
 }
 
 #[test]

@@ -223,9 +223,7 @@ fn simplify_writes_the_same_files_with_the_filters_off() {
         );
         inputs.push((name.clone(), work.path().join(name)));
     }
-    let real =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/real/easy3d-building.off");
-    if real.exists() {
+    if let Some(real) = crate::common::shared_data("real/easy3d-building.off") {
         inputs.push(("easy3d-building".into(), real));
     }
     for (name, input) in &inputs {

@@ -80,7 +80,31 @@ proptest! {
 
     #[test]
     fn cleaning_keeps_every_non_degenerate_triangle_once(mesh in polygon_mesh()) {
-        if let Ok(cleaned) = mesh::clean(&mesh) {
+        // The generator's meshes are ones a reader could return (finite,
+        // indices in range, faces of three or more): the only refusal is
+        // that no triangle is left, and then no stored triangle had three
+        // corners at distinct positions (it used to assert nothing then).
+        let cleaned = mesh::clean(&mesh);
+        if let Err(e) = &cleaned {
+            prop_assert!(matches!(e, structura::mesh::ReadErrorKind::NoValidFaces { .. }), "{e}");
+            let distinct = |f: &[VertexId]| {
+                let p = |i: usize| mesh.positions[f[i].index()];
+                f.len() == 3 && p(0) != p(1) && p(1) != p(2) && p(0) != p(2)
+            };
+            let collinear_or_repeated = mesh.faces().filter(|f| distinct(f)).all(|f| {
+                use structura::exact::{Number, Rational};
+                let exact = |i: usize| mesh.positions[f[i].index()].map(|c| Rational::from_f64(c).unwrap());
+                let [a, b, c] = [exact(0), exact(1), exact(2)];
+                let u: Vec<Rational> = (0..3).map(|i| b[i].sub(&a[i])).collect();
+                let v: Vec<Rational> = (0..3).map(|i| c[i].sub(&a[i])).collect();
+                (0..3).all(|i| {
+                    let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+                    u[j].mul(&v[k]).sub(&u[k].mul(&v[j])).sign() == structura::exact::Sign::Zero
+                })
+            });
+            prop_assert!(collinear_or_repeated, "a triangle with three distinct, non-collinear corners was dropped");
+        }
+        if let Ok(cleaned) = cleaned {
             let c = cleaned.counts;
             let produced = mesh.faces().filter(|f| f.len() == 3).count() + c.triangles_from_polygons;
             prop_assert_eq!(cleaned.mesh.triangles.len() + c.degenerate_triangles_dropped + c.repeated_triangles_dropped, produced);

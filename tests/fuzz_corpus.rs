@@ -41,9 +41,11 @@ fn files_in(dir: &Path) -> Vec<PathBuf> {
 fn seeds(target: &str, extensions: &[&str]) -> Vec<PathBuf> {
     let mut files = files_in(&fuzz_dir().join("corpus").join(target));
     files.extend(files_in(&fuzz_dir().join("regressions").join(target)));
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
     for sub in ["real", "bad", "lod2"] {
-        files.extend(files_in(&data.join(sub)).into_iter().filter(|p| {
+        let Some(data) = crate::common::shared_data(sub) else {
+            continue;
+        };
+        files.extend(files_in(&data).into_iter().filter(|p| {
             let name = p.to_string_lossy();
             extensions.iter().any(|e| name.ends_with(&format!(".{e}")))
         }));

@@ -54,6 +54,13 @@ fn real(file: &str) -> Option<(String, TriangleMesh)> {
         .join("../shared/data/real")
         .join(file);
     if !path.is_file() {
+        // Under CI=true the data must be there (issue 34): a checkout
+        // without it must not pass as green.
+        assert!(
+            std::env::var("CI").map_or(true, |v| v != "true"),
+            "{} is absent, and CI=true needs it (../shared/data/README.md)",
+            path.display()
+        );
         eprintln!(
             "notice: {} is absent; skipping its reference",
             path.display()

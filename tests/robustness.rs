@@ -15,15 +15,7 @@ fn structura(args: &[&str]) -> Output {
 }
 
 fn shared(file: &str) -> Option<PathBuf> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/data")
-        .join(file);
-    if path.is_file() {
-        Some(path)
-    } else {
-        eprintln!("notice: {} is absent; skipping", path.display());
-        None
-    }
+    crate::common::shared_data(file)
 }
 
 /// Runs `simplify` on `input` with `flags`; asserts exit `code`, an error
@@ -91,13 +83,47 @@ fn a_time_out_exits_with_5_and_writes_nothing() {
     );
 }
 
+/// The files that give a certified model, with what was measured on
+/// 2026-12-25 (default parameters): the model's triangles and the mean
+/// distance between input and model (`structura compare`, symmetric, as a
+/// share of the bounding-box diagonal). A model may have 25 % more or fewer
+/// triangles and a mean distance up to 25 % larger (plus 0.01 % of the
+/// diagonal) before this fails: any closed box used to pass ("at least 4
+/// faces", issue 34). Every other file must fail cleanly.
+const CERTIFIED: [(&str, usize, f64); 10] = [
+    ("easy3d-building.off", 22, 1.3507 / 97.1549),
+    ("easy3d-domik.obj", 82, 620.4393 / 13444.6915),
+    ("easy3d-house.obj", 48, 0.4175 / 23.7765),
+    ("easy3d-non_manifold-2_umbrellas.off", 16, 0.2350 / 2.0820),
+    ("easy3d-non_manifold-two_tetrahedra.off", 6, 0.0212 / 3.0),
+    ("easy3d-self_intersection-pig.off", 90, 0.0306 / 1.2487),
+    ("val3dity-obj-duplicatevertices.obj", 4, 0.0298 / 2.4495),
+    ("val3dity-obj-twocubes.obj", 12, 0.0),
+    ("val3dity-poly-cube5.off", 28, 0.0),
+    ("val3dity-poly-cube5.ply", 28, 0.0),
+];
+
+/// The model's triangles and the symmetric mean distance to `input` as a
+/// share of the diagonal.
+fn triangles_and_mean_distance(input: &Path, model: &Path) -> (usize, f64) {
+    let info = structura(&["info", "--json", model.to_str().unwrap()]);
+    let info: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    let compare = structura(&[
+        "compare",
+        "--json",
+        input.to_str().unwrap(),
+        model.to_str().unwrap(),
+    ]);
+    let d: serde_json::Value = serde_json::from_slice(&compare.stdout).unwrap();
+    let share = d["mean"].as_f64().unwrap() / d["diagonal"].as_f64().unwrap();
+    (info["faces"].as_u64().unwrap() as usize, share)
+}
+
 #[test]
 fn every_shared_mesh_gives_a_certified_model_or_a_clear_error() {
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
-    if !data.is_dir() {
-        eprintln!("notice: {} is absent; skipping", data.display());
+    let Some(data) = crate::common::shared_data("") else {
         return;
-    }
+    };
     let dir = tempfile::tempdir().unwrap();
     let mut files: Vec<_> = ["real", "bad"]
         .iter()
@@ -122,12 +148,20 @@ fn every_shared_mesh_gives_a_certified_model_or_a_clear_error() {
         match run.status.code() {
             Some(0) => {
                 certified += 1;
-                let (_, model) = structura::mesh::read_mesh(&out).unwrap();
+                let name = file.file_name().unwrap().to_string_lossy();
+                let Some(&(_, triangles, mean)) = CERTIFIED.iter().find(|(n, _, _)| *n == name)
+                else {
+                    panic!("{name} is certified now: add its figures to CERTIFIED");
+                };
+                let (got, distance) = triangles_and_mean_distance(file, &out);
+                let (low, high) = (triangles * 3 / 4, triangles * 5 / 4);
                 assert!(
-                    model.face_count() >= 4,
-                    "{}: {} faces",
-                    file.display(),
-                    model.face_count()
+                    (low..=high).contains(&got),
+                    "{name}: {got} triangles, measured {triangles}"
+                );
+                assert!(
+                    distance <= 1.25 * mean + 1e-4,
+                    "{name}: mean distance {distance:.5} of the diagonal, measured {mean:.5}"
                 );
             }
             Some(3 | 4) => {
@@ -145,6 +179,6 @@ fn every_shared_mesh_gives_a_certified_model_or_a_clear_error() {
             code => panic!("{}: exit {code:?}: {stderr}", file.display()),
         }
     }
-    // The two MVS and CAD building meshes and the self-intersecting pig at least.
-    assert!(certified >= 3, "{certified} certified");
+    // Every file measured certified still is.
+    assert_eq!(certified, CERTIFIED.len(), "{certified} certified");
 }

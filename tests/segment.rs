@@ -218,17 +218,29 @@ fn check(kind: Kind, seed: u64, noise: f64) -> String {
 }
 
 /// Runs `check` on every case, printing a line each; returns the failures'
-/// messages by case ("kind seed S noise N").
+/// messages by case ("kind seed S noise N"). A failure is one of `check`'s
+/// assertions, whose messages name the case; any other panic (a crash in
+/// the library, an unwrap) fails the test at once, open case or not: it
+/// used to count as "still failing" and could hide there (issue 34).
 fn failures(kinds: &[Kind], seeds: &[u64], noises: &[f64]) -> BTreeMap<String, String> {
     let mut failures = BTreeMap::new();
     for &kind in kinds {
         for &seed in seeds {
             for &noise in noises {
+                let case = format!("{kind} seed {seed} noise {noise}");
                 match std::panic::catch_unwind(|| check(kind, seed, noise)) {
                     Ok(line) => println!("{line}"),
                     Err(e) => {
-                        let message = e.downcast_ref::<String>().cloned().unwrap_or_default();
-                        failures.insert(format!("{kind} seed {seed} noise {noise}"), message);
+                        let message = e
+                            .downcast_ref::<String>()
+                            .cloned()
+                            .or_else(|| e.downcast_ref::<&str>().map(|m| m.to_string()))
+                            .unwrap_or_default();
+                        assert!(
+                            message.contains(&format!("{case}:")),
+                            "{case} crashed, which no acceptance case may: {message}"
+                        );
+                        failures.insert(case, message);
                     }
                 }
             }
@@ -371,12 +383,9 @@ fn the_input_mesh_is_not_modified() {
 
 #[test]
 fn easy3d_building_gives_a_plausible_structure() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/data/real/easy3d-building.off");
-    if !path.exists() {
-        eprintln!("skipped: {} is absent", path.display());
+    let Some(path) = crate::common::shared_data("real/easy3d-building.off") else {
         return;
-    }
+    };
     let mesh = structura::mesh::load(&path).unwrap().cleaned.mesh;
     let a = analyse(&mesh, &Params::default().analysis()).unwrap();
     a.segmentation.sanity_check(&mesh).unwrap();

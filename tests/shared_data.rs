@@ -10,16 +10,7 @@ use std::path::{Path, PathBuf};
 use structura::mesh::{self, Format, MeshReport, ReadErrorKind, clean, load, read_mesh_bytes};
 
 fn data_dir() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!(
-            "notice: {} is absent; skipping the shared-data tests",
-            dir.display()
-        );
-        None
-    }
+    crate::common::shared_data("")
 }
 
 fn files_in(dir: &Path) -> Vec<PathBuf> {
@@ -226,7 +217,7 @@ fn a_mesh_round_trips_through_every_writer() {
 }
 
 #[test]
-fn easy3d_building_simplifies_to_a_certified_model_of_under_300_triangles() {
+fn easy3d_building_simplifies_to_a_certified_model_as_measured() {
     let Some(data) = data_dir() else { return };
     let loaded = load(&data.join("real/easy3d-building.off")).unwrap();
     let result = structura::pipeline::simplify::simplify(
@@ -239,10 +230,19 @@ fn easy3d_building_simplifies_to_a_certified_model_of_under_300_triangles() {
         result.ground_added,
         "the MVS mesh is open: a ground plane closes it"
     );
+    // Measured 2026-12-25 (default parameters): 22 triangles, 9 polygons,
+    // a mean distance of 1.3507 (1.39 % of the diagonal). 25 % either way
+    // on the count, 25 % more on the distance (it used to be "under 300
+    // triangles and at least 6 polygons", which any box passes: issue 34).
+    let triangles = result.mesh.triangles.len();
+    assert!((17..=27).contains(&triangles), "{triangles} triangles");
+    let polygons = result.assembled.polygons.len();
+    assert!((7..=11).contains(&polygons), "{polygons} polygons");
+    let d = structura::tools::metrics::distances(&loaded.cleaned.mesh, &result.mesh, None, 1);
+    let share = d.mean / d.diagonal;
     assert!(
-        result.mesh.triangles.len() < 300,
-        "{} triangles",
-        result.mesh.triangles.len()
+        share <= 1.25 * 1.3507 / 97.1549,
+        "mean distance {:.4} ({share:.5} of the diagonal)",
+        d.mean
     );
-    assert!(result.assembled.polygons.len() >= 6);
 }

@@ -8,13 +8,7 @@ use structura::mesh::{HygieneCounts, MeshReport};
 use structura::synth::{Repairs, Source, SynthParams, read_cityjson, synthesize};
 
 fn lod2_dir() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/lod2");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("notice: {} is absent; skipping", dir.display());
-        None
-    }
+    crate::common::shared_data("lod2")
 }
 
 /// (building id, "ok" or the reason, what the reader repaired) for every

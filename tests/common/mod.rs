@@ -8,11 +8,35 @@
 pub mod mutate;
 
 use std::collections::{BTreeSet, HashMap};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use structura::candidates::scaffold::{PlaneId, ScaffoldInput};
 use structura::exact::{ExactPlane, ExactPoint, Number};
 use structura::synth::{PolygonalModel, Synthetic};
+
+/// `../shared/data/REL` (a file or folder), or `None` with a notice when
+/// it is absent, for a test to skip. Under `CI=true` an absent path fails
+/// the test instead, so that a checkout without the data cannot pass as
+/// green (issue 34); ../shared/data/README.md says where the data comes
+/// from.
+pub fn shared_data(rel: &str) -> Option<PathBuf> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data")
+        .join(rel);
+    if path.exists() {
+        return Some(path);
+    }
+    assert!(
+        std::env::var("CI").map_or(true, |v| v != "true"),
+        "{} is absent, and CI=true needs it: put the shared data beside the checkout (../shared/data/README.md)",
+        path.display()
+    );
+    eprintln!(
+        "notice: {} is absent; skipping (under CI=true this fails)",
+        path.display()
+    );
+    None
+}
 
 /// How the true planes become exact.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

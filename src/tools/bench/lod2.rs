@@ -425,6 +425,60 @@ mod tests {
         }
     }
 
+    /// A box house of `eave` metres, noiseless.
+    fn box_house(eave: f64) -> Synthetic {
+        let params = crate::synth::SynthParams {
+            kind: crate::synth::Kind::Box,
+            dimensions: Some(crate::synth::Dimensions {
+                length: 10.0,
+                width: 6.0,
+                eave,
+                ridge: eave,
+            }),
+            ..crate::synth::SynthParams::default()
+        };
+        crate::synth::generate(&params).unwrap()
+    }
+
+    /// The functions behind the LoD2 table (issue 34: never tested), on a
+    /// box whose areas are known: walls of 10 × 4 and 6 × 4, roof and
+    /// floor of 10 × 6.
+    #[test]
+    fn shares_recovered_planes_and_the_bound_on_hand_made_cases() {
+        let house = box_house(4.0);
+        let shares = plane_shares(&house);
+        let mut sorted = shares.clone();
+        sorted.sort_by(f64::total_cmp);
+        let total = 2.0 * (40.0 + 24.0 + 60.0);
+        let expected = [24.0, 24.0, 40.0, 40.0, 60.0, 60.0].map(|a| a / total);
+        assert_eq!(sorted.len(), 6);
+        for (got, want) in sorted.iter().zip(expected) {
+            assert!((got - want).abs() < 1e-9, "{sorted:?}");
+        }
+        let result = crate::pipeline::simplify::simplify(&house.mesh, &Params::default()).unwrap();
+        assert_eq!(
+            recovered_planes(&house, &shares, &result, 0.05),
+            (6, 6, 0.0)
+        );
+        // The same model against a box 1 m taller: its roof is 1 m off,
+        // the walls and the floor lie on the model's planes.
+        let taller = box_house(5.0);
+        let taller_shares = plane_shares(&taller);
+        let (counted, recovered, missed) = recovered_planes(&taller, &taller_shares, &result, 0.05);
+        assert_eq!((counted, recovered), (6, 5));
+        assert!((missed - 60.0 / 280.0).abs() < 1e-9, "{missed}");
+        // The bound: 5σ + 1 % of the diagonal, inclusive.
+        let Ok(mut m) = row("b", 0.05, 10, 0.0).outcome else {
+            unreachable!()
+        };
+        m.hausdorff = 5.0 * 0.05 + 0.01 * m.diagonal;
+        assert!(m.within_bound(0.05));
+        m.hausdorff += 1e-9;
+        assert!(!m.within_bound(0.05));
+        assert!(m.within_bound(0.06));
+        assert!(m.all_recovered());
+    }
+
     #[test]
     fn the_section_counts_the_noisy_buildings_against_the_targets() {
         let rows = [
