@@ -9,7 +9,9 @@
 //! bounded faces of that arrangement, each as its ring of exact vertices
 //! with its holes; they must be our candidate faces, on over a hundred
 //! inputs (random planes, degenerate sets, the fitted planes of generator
-//! buildings and the real meshes).
+//! buildings and the real meshes). `tests/cgal/certificate_check.cpp`
+//! decides the certificate of a written mesh file with CGAL's own readers
+//! and Polygon_mesh_processing; it must agree with structura's.
 
 use crate::common;
 
@@ -652,4 +654,169 @@ fn rug_arrangement_faces_are_cgals() {
 #[test]
 fn num_rational_arrangement_faces_are_cgals() {
     face_cross_check::<structura::exact::BigRational>();
+}
+
+/// CGAL's verdict on mesh files: (a polygon mesh at all, closed, outward,
+/// self-intersecting) per file.
+fn cgal_certificates(files: &[PathBuf]) -> Vec<[bool; 4]> {
+    let script: String = files.iter().map(|f| format!("{}\n", f.display())).collect();
+    run("certificate_check", &script)
+        .iter()
+        .map(|line| {
+            let bits: Vec<bool> = line.split(' ').map(|b| b == "1").collect();
+            [bits[0], bits[1], bits[2], bits[3]]
+        })
+        .collect()
+}
+
+/// structura's certificate of a file as read back, in CGAL's terms.
+fn our_certificate(path: &Path) -> [bool; 4] {
+    let bytes = std::fs::read(path).unwrap();
+    match structura::certify::written::certify_bytes(path, &bytes) {
+        Ok(c) => {
+            let r = &c.report;
+            let mesh = r.manifold && r.consistently_oriented;
+            [
+                mesh,
+                mesh && r.watertight,
+                mesh && r.watertight && c.outward,
+                c.self_intersections > 0,
+            ]
+        }
+        Err(_) => [false; 4],
+    }
+}
+
+/// Issue 34: the certificate of the file as written, checked by a second
+/// implementation. Every model of generator buildings (each kind, noisy),
+/// the fixtures and the shared real meshes, written as OFF, OBJ and PLY
+/// polygons and as OFF triangles, is certified by structura (read back by
+/// its own readers) and by CGAL (its own readers; is_closed,
+/// is_outward_oriented, does_self_intersect with exact constructions), and
+/// the two agree on every file; so do they on files made wrong on purpose:
+/// a model with its faces turned inward, and two cubes through each other.
+/// (CityJSON output has no CGAL reader; it is certified by the same
+/// triangles as the mesh formats.)
+#[test]
+fn cgal_agrees_with_the_certificate_of_every_file_as_written() {
+    use structura::pipeline::params::Params;
+    use structura::pipeline::simplify::simplify;
+    use structura::synth::{Kind, SynthParams, generate};
+    let dir = tempfile::tempdir().unwrap();
+    let mut inputs: Vec<(String, structura::mesh::TriangleMesh)> = Kind::ALL
+        .iter()
+        .map(|&kind| {
+            let params = SynthParams {
+                kind,
+                seed: 3,
+                noise: 0.02,
+                ..SynthParams::default()
+            };
+            (kind.name().to_string(), generate(&params).unwrap().mesh)
+        })
+        .collect();
+    for fixture in ["noisy-gable.off", "unit-cube.off"] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("fixtures")
+            .join(fixture);
+        inputs.push((
+            fixture.into(),
+            structura::mesh::load(&path).unwrap().cleaned.mesh,
+        ));
+    }
+    for file in [
+        "easy3d-building.off",
+        "easy3d-domik.obj",
+        "easy3d-house.obj",
+    ] {
+        if let Some(path) = common::shared_data(&format!("real/{file}")) {
+            inputs.push((
+                file.into(),
+                structura::mesh::load(&path).unwrap().cleaned.mesh,
+            ));
+        }
+    }
+    let mut files = Vec::new();
+    for (name, mesh) in &inputs {
+        let result = simplify(mesh, &Params::default()).unwrap();
+        for (extension, triangulate) in [
+            ("off", false),
+            ("obj", false),
+            ("ply", false),
+            ("off", true),
+        ] {
+            let path = dir.path().join(format!("{name}-{triangulate}.{extension}"));
+            let file = structura::certify::written::mesh_file(
+                &path,
+                &result.assembled,
+                &result.scaffold,
+                triangulate,
+                |p| p,
+            )
+            .unwrap();
+            std::fs::write(&path, &file.bytes).unwrap();
+            files.push(path);
+        }
+    }
+    // Wrong on purpose: the first model turned inside out, and two unit
+    // cubes, the second moved by half its side.
+    let flipped = dir.path().join("inward.off");
+    let text = std::fs::read_to_string(&files[0]).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let [vertices, faces] = {
+        let counts: Vec<usize> = lines[1].split(' ').map(|n| n.parse().unwrap()).collect();
+        [counts[0], counts[1]]
+    };
+    for line in &mut lines[2 + vertices..2 + vertices + faces] {
+        let mut corners: Vec<&str> = line.split(' ').collect();
+        corners[1..].reverse();
+        *line = corners.join(" ");
+    }
+    std::fs::write(&flipped, lines.join("\n") + "\n").unwrap();
+    let crossing = dir.path().join("crossing.off");
+    let mut text = String::from("OFF\n16 12 0\n");
+    for shift in [0.0, 0.5] {
+        for i in 0..8 {
+            let c = [i & 1, i >> 1 & 1, i >> 2 & 1].map(|b| f64::from(b) + shift);
+            text.push_str(&format!("{} {} {}\n", c[0], c[1], c[2]));
+        }
+    }
+    for base in [0, 8] {
+        for q in structura::mesh::CUBE_QUADS {
+            let q = q.map(|v| v + base);
+            text.push_str(&format!("4 {} {} {} {}\n", q[0], q[1], q[2], q[3]));
+        }
+    }
+    std::fs::write(&crossing, text).unwrap();
+    files.push(flipped.clone());
+    files.push(crossing.clone());
+
+    let theirs = cgal_certificates(&files);
+    assert_eq!(theirs.len(), files.len());
+    for (file, cgal) in files.iter().zip(&theirs) {
+        assert_eq!(
+            our_certificate(file),
+            *cgal,
+            "{}: structura vs CGAL (mesh, closed, outward, self-intersecting)",
+            file.display()
+        );
+    }
+    let models = files.len() - 2;
+    assert!(
+        theirs[..models]
+            .iter()
+            .all(|c| *c == [true, true, true, false]),
+        "every model is certified"
+    );
+    assert_eq!(
+        theirs[models],
+        [true, true, false, false],
+        "the inward model"
+    );
+    assert_eq!(
+        theirs[models + 1],
+        [true, true, true, true],
+        "the crossing cubes"
+    );
+    eprintln!("{} files, structura and CGAL agree on each", files.len());
 }
