@@ -1075,3 +1075,49 @@ fn rings_of_many_corners_are_read_in_linear_time() {
         std::fs::remove_file(&model).unwrap();
     }
 }
+
+/// Issue 34, item 8: `simplify` of a 1 cm cube to CityJSON said
+/// "certified as written and read back", then `info` and `compare` on the
+/// file exited 3: the certificate read it without repair, `info` with the
+/// reader's repair, whose 1 cm tolerance took the cube's opposite faces
+/// for a wall two parts share. The certificate now reads as `info` does
+/// (and refuses a file that reader would repair), and the tolerance is at
+/// most a hundredth of the building's size: cubes of 1 cm down to 10 µm
+/// are written, certified and read back by `info` and `compare` alike.
+#[test]
+fn a_file_certified_as_written_is_read_back_by_info_and_compare() {
+    let dir = tempfile::tempdir().unwrap();
+    for side in ["0.01", "0.001", "0.00001"] {
+        let s: f64 = side.parse().unwrap();
+        let mesh = dir.path().join(format!("cube{side}.off"));
+        let model = dir.path().join(format!("cube{side}.json"));
+        let (mesh, model) = (mesh.to_str().unwrap(), model.to_str().unwrap());
+        let dimensions = format!("{side},{side},{side},{side}");
+        let edge = (s / 10.0).to_string();
+        let run = structura(&[
+            "synth",
+            "--kind",
+            "box",
+            "--dimensions",
+            &dimensions,
+            "--edge-length",
+            &edge,
+            "-o",
+            mesh,
+        ]);
+        assert!(run.status.success(), "{side}: {}", stderr(&run));
+        let run = structura(&["simplify", "-q", mesh, "-o", model]);
+        assert!(run.status.success(), "{side}: {}", stderr(&run));
+        let info = structura(&["info", "--json", model]);
+        assert!(info.status.success(), "{side}: {}", stderr(&info));
+        let report: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+        assert_eq!(report["faces"], 12, "{side}");
+        let volume = report["volume"].as_f64().unwrap();
+        assert!(
+            (volume / s.powi(3) - 1.0).abs() < 1e-6,
+            "{side}: volume {volume}"
+        );
+        let compare = structura(&["compare", mesh, model]);
+        assert!(compare.status.success(), "{side}: {}", stderr(&compare));
+    }
+}

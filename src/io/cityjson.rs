@@ -24,7 +24,9 @@
 //!   planar faces, unless the faces closing them overlap the file's own
 //!   (the model then does not triangulate closed on its own corners);
 //!   [`CityBuilding::repairs`] says what was done.
-//!   [`read_cityjson_bytes_strict`] reads without repair.
+//!   [`read_cityjson_bytes_strict`] reads without repair. The tolerance
+//!   (1 cm by default) is taken at most a hundredth of the building's
+//!   size, so that a small model is not welded or cancelled into nothing.
 //! - Each face's true plane is fitted (Newell normal, mean offset); a face
 //!   whose corners lie farther than the modelling tolerance
 //!   (`SynthParams::planarity_tolerance`, 1 cm by default) from it makes the
@@ -96,6 +98,12 @@ pub enum Unusable {
     /// The surfaces do not make a closed planar model (see [`ModelError`]).
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// The reader had to repair the surfaces: what certifying a written
+    /// file refuses, since a file structura writes must read as written
+    /// (a model too small for the reader's tolerance has its corners
+    /// welded together, for one).
+    #[error("the reader repairs it ({0}), so it would not read back as written")]
+    NeedsRepair(Box<Repairs>),
 }
 
 /// One building of a CityJSON file.
@@ -344,8 +352,19 @@ fn building(
             lods: all_lods(&all),
         })
     } else {
-        collect_surfaces(&sources, vertices, repairing.then_some(tolerance))
+        collect_surfaces(&sources, vertices)
     };
+    // The tolerance is the file's (1 cm by default) up to a hundredth of
+    // the building's size: at 1 cm, a cube of 1 cm had its opposite faces
+    // taken for a wall two parts share and cancelled, and was read as
+    // nothing (issue 34, item 8). Buildings of a metre or more keep it.
+    let tolerance = match &polygons {
+        Ok(p) => tolerance.min(0.01 * size_of(p)),
+        Err(_) => tolerance,
+    };
+    if repairing {
+        polygons = polygons.map(|p| crate::io::shared_walls::cancel_overlaps(p, tolerance).0);
+    }
     let model = match &polygons {
         Ok(p) if repairing => {
             let (mut repaired, mut done) = repair(p.clone(), tolerance);
@@ -397,28 +416,21 @@ fn building(
     }
 }
 
-/// The surfaces of every source geometry, what two parts share left out:
-/// faces with the same corners, and, when `overlaps` gives a tolerance
-/// (the lenient reading), the overlap of coplanar faces facing opposite
-/// ways within it (`io/shared_walls.rs`). The strict reading, which
-/// certifies written files, reads them as they are.
+/// The surfaces of every source geometry, the faces two parts share (same
+/// corners) left out. The lenient reading then cancels the overlap of
+/// coplanar faces facing opposite ways (`io/shared_walls.rs`); the strict
+/// reading reads them as they are.
 fn collect_surfaces(
     sources: &[(&Value, String)],
     vertices: &[Point3],
-    overlaps: Option<f64>,
 ) -> Result<Vec<Polygon3>, Unusable> {
     let mut polygons = Vec::new();
     for (geometry, _) in sources {
         polygons.extend(surfaces(geometry, vertices)?);
     }
-    let polygons = cancel_shared_faces(polygons);
-    Ok(match overlaps {
-        Some(tolerance) => crate::io::shared_walls::cancel_overlaps(polygons, tolerance).0,
-        None => polygons,
-    })
+    Ok(cancel_shared_faces(polygons))
 }
 
-/// The surfaces of one geometry with their semantics.
 fn surfaces(geometry: &Value, vertices: &[Point3]) -> Result<Vec<Polygon3>, Unusable> {
     let kind = geometry.get("type").and_then(Value::as_str).unwrap_or("");
     let boundaries = geometry.get("boundaries").unwrap_or(&Value::Null);
@@ -519,6 +531,16 @@ fn ring_points(ring: &Value, vertices: &[Point3]) -> Result<Vec<Point3>, Unusabl
             })
         })
         .collect()
+}
+
+/// The diagonal of the bounding box of the polygons' corners (0 for none).
+fn size_of(polygons: &[Polygon3]) -> f64 {
+    let corners = polygons
+        .iter()
+        .flat_map(|p| p.outer.iter().chain(p.holes.iter().flatten()));
+    let [lo, hi] = crate::geometry::boxes::bounds(corners.copied());
+    let d: f64 = (0..3).map(|i| (hi[i] - lo[i]).powi(2)).sum::<f64>().sqrt();
+    if d.is_finite() { d } else { 0.0 }
 }
 
 /// Removes pairs of hole-free faces with the same corner set (a wall two
