@@ -999,28 +999,6 @@ fn synth_says_which_scale_or_translation_f64_cannot_represent() {
     assert!(files_in(dir.path()).is_empty());
 }
 
-/// A CityJSON cube (1 m) whose bottom ring is `ring` (indices into the
-/// cube's corners) instead of its square.
-fn cube_with_bottom_ring(ring: &[usize]) -> String {
-    let vertices: Vec<[u32; 3]> = (0..8)
-        .map(|i| [i & 1, i >> 1 & 1, i >> 2 & 1].map(|c| c * 1000))
-        .collect();
-    let mut shell: Vec<Vec<Vec<usize>>> = structura::mesh::CUBE_QUADS
-        .iter()
-        .map(|q| vec![q.to_vec()])
-        .collect();
-    shell[0] = vec![ring.to_vec()];
-    serde_json::json!({
-        "type": "CityJSON",
-        "version": "2.0",
-        "transform": {"scale": [0.001, 0.001, 0.001], "translate": [0.0, 0.0, 0.0]},
-        "CityObjects": {"b": {"type": "Building", "geometry": [
-            {"type": "Solid", "lod": "2.2", "boundaries": [shell]}]}},
-        "vertices": vertices,
-    })
-    .to_string()
-}
-
 /// Issue 34, item 4: a ring of many corners made the reader quadratic (a
 /// scan of the whole ring per spike removed; earcut on a ring that goes
 /// round the same square again and again): 100,000 corners took 5.2 s at
@@ -1054,7 +1032,7 @@ fn rings_of_many_corners_are_read_in_linear_time() {
     let dir = tempfile::tempdir().unwrap();
     for (what, ring) in rings {
         let input = dir.path().join("ring.city.json");
-        std::fs::write(&input, cube_with_bottom_ring(&ring)).unwrap();
+        std::fs::write(&input, crate::common::cube_with_bottom_ring(&ring)).unwrap();
         let model = dir.path().join("m.obj");
         let started = std::time::Instant::now();
         let run = structura(&[

@@ -97,24 +97,7 @@ fn long_ring(n: usize, kind: usize) -> Vec<u8> {
             .collect(),
         _ => std::iter::repeat_n(square[0], n).chain(square).collect(),
     };
-    let vertices: Vec<[u32; 3]> = (0..8)
-        .map(|i| [i & 1, i >> 1 & 1, i >> 2 & 1].map(|c| c * 1000))
-        .collect();
-    let mut shell: Vec<Vec<Vec<usize>>> = structura::mesh::CUBE_QUADS
-        .iter()
-        .map(|q| vec![q.to_vec()])
-        .collect();
-    shell[0] = vec![ring];
-    serde_json::json!({
-        "type": "CityJSON",
-        "version": "2.0",
-        "transform": {"scale": [0.001, 0.001, 0.001], "translate": [0.0, 0.0, 0.0]},
-        "CityObjects": {"b": {"type": "Building", "geometry": [
-            {"type": "Solid", "lod": "2.2", "boundaries": [shell]}]}},
-        "vertices": vertices,
-    })
-    .to_string()
-    .into_bytes()
+    crate::common::cube_with_bottom_ring(&ring).into_bytes()
 }
 
 /// The `k`-th hostile input: its description, extension and bytes.

@@ -286,3 +286,25 @@ pub fn oracle_angle(points: impl IntoIterator<Item = [f64; 3]>, normal: [f64; 3]
         .min(1.0)
         .acos()
 }
+
+/// A CityJSON cube (1 m) whose bottom ring is `ring` (indices into the
+/// cube's corners) instead of its square.
+pub fn cube_with_bottom_ring(ring: &[usize]) -> String {
+    let vertices: Vec<[u32; 3]> = (0..8)
+        .map(|i| [i & 1, i >> 1 & 1, i >> 2 & 1].map(|c| c * 1000))
+        .collect();
+    let mut shell: Vec<Vec<Vec<usize>>> = structura::mesh::CUBE_QUADS
+        .iter()
+        .map(|q| vec![q.to_vec()])
+        .collect();
+    shell[0] = vec![ring.to_vec()];
+    serde_json::json!({
+        "type": "CityJSON",
+        "version": "2.0",
+        "transform": {"scale": [0.001, 0.001, 0.001], "translate": [0.0, 0.0, 0.0]},
+        "CityObjects": {"b": {"type": "Building", "geometry": [
+            {"type": "Solid", "lod": "2.2", "boundaries": [shell]}]}},
+        "vertices": vertices,
+    })
+    .to_string()
+}
