@@ -1058,8 +1058,8 @@ fn rings_of_many_corners_are_read_in_linear_time() {
 /// "certified as written and read back", then `info` and `compare` on the
 /// file exited 3: the certificate read it without repair, `info` with the
 /// reader's repair, whose 1 cm tolerance took the cube's opposite faces
-/// for a wall two parts share. The certificate now reads as `info` does
-/// (and refuses a file that reader would repair), and the tolerance is at
+/// for a wall two parts share. The certificate now also reads as `info`
+/// does, and that reading must certify too; and the tolerance is at
 /// most a hundredth of the building's size: cubes of 1 cm down to 10 µm
 /// are written, certified and read back by `info` and `compare` alike.
 #[test]

@@ -26,6 +26,8 @@ mod coverage;
 mod filter;
 #[path = "fixtures.rs"]
 mod fixtures;
+#[path = "flags.rs"]
+mod flags;
 #[path = "formats.rs"]
 mod formats;
 #[path = "fuzz_corpus.rs"]

@@ -115,27 +115,28 @@ pub fn certify_buildings(
     path: &Path,
     bytes: &[u8],
 ) -> Result<Vec<(String, Result<Certificate, InputError>)>, InputError> {
-    // Read as `info`, `compare` and `simplify` read it (one code path, so
-    // that a file certified as written always reads back as it was
-    // written), and refused where that reader repairs anything: a repair
-    // is a defect of the file as written (a model of 1 cm had its corners
-    // welded into one by the reader's 1 cm tolerance, and was certified
-    // by a reader that did not repair: issue 34).
-    let buildings = crate::io::cityjson::read_cityjson_bytes(path, bytes, CITYJSON_PLANARITY)?;
+    // Twice: as written, without repair (what any reader gets: a repair
+    // a reader would need is a defect of the file), and as `info`,
+    // `compare` and `simplify` read it, with the reader's repairs, which
+    // must read the building and certify it too. A 1 cm cube was certified
+    // without repair and then unreadable by `info`, whose 1 cm tolerance
+    // took its opposite faces for a wall two parts share (issue 34).
+    let buildings =
+        crate::io::cityjson::read_cityjson_bytes_strict(path, bytes, CITYJSON_PLANARITY)?;
+    let lenient = crate::io::cityjson::read_cityjson_bytes(path, bytes, CITYJSON_PLANARITY)?;
     use rayon::prelude::*;
     Ok(buildings
         .par_iter()
         .map(|b| {
-            let certificate = if b.repairs.is_empty() {
-                building_mesh(path, b, usize::MAX).map(|c| certify_mesh(&c.mesh))
-            } else {
-                Err(InputError::CityJson(
-                    crate::io::cityjson::CityJsonError::Unusable {
-                        path: path.to_path_buf(),
-                        id: b.id.clone(),
-                        reason: crate::io::cityjson::Unusable::NeedsRepair(Box::new(b.repairs)),
-                    },
-                ))
+            let read_back = lenient
+                .iter()
+                .find(|l| l.id == b.id)
+                .map(|l| building_mesh(path, l, usize::MAX).map(|c| certify_mesh(&c.mesh)));
+            let certificate = building_mesh(path, b, usize::MAX).map(|c| certify_mesh(&c.mesh));
+            let certificate = match (certificate, read_back) {
+                (Ok(c), Some(Ok(r))) if c.is_valid() && !r.is_valid() => Ok(r),
+                (Ok(_), Some(Err(e))) => Err(e),
+                (c, _) => c,
             };
             (b.id.clone(), certificate)
         })
@@ -531,13 +532,9 @@ mod tests {
         let read = crate::io::cityjson::read_cityjson_bytes(path, text.as_bytes(), 0.01).unwrap();
         assert!(read[0].model.is_ok());
         assert_eq!(read[0].repairs.gaps_closed, 1);
-        // Read as `info` reads it, which repairs it: refused, saying so.
-        let refused = certify_bytes(path, text.as_bytes())
-            .unwrap_err()
-            .to_string();
-        assert!(
-            refused.contains("repairs it") && refused.contains("1 gaps closed"),
-            "{refused}"
-        );
+        // The file as written is open: not certified, though `info`'s
+        // reading (which closes the gap) would be.
+        let c = certify_bytes(path, text.as_bytes()).unwrap();
+        assert!(!c.report.watertight && !c.is_valid());
     }
 }

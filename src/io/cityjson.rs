@@ -98,12 +98,6 @@ pub enum Unusable {
     /// The surfaces do not make a closed planar model (see [`ModelError`]).
     #[error(transparent)]
     Model(#[from] ModelError),
-    /// The reader had to repair the surfaces: what certifying a written
-    /// file refuses, since a file structura writes must read as written
-    /// (a model too small for the reader's tolerance has its corners
-    /// welded together, for one).
-    #[error("the reader repairs it ({0}), so it would not read back as written")]
-    NeedsRepair(Box<Repairs>),
 }
 
 /// One building of a CityJSON file.
