@@ -10,8 +10,8 @@
 //! `info`; 0, 3, 4, 5 and 7 for `simplify`), never a panic (101) or a
 //! signal (abort 134, segfault 139), with nothing written unless it
 //! succeeded. Some runs also name hostile outputs (the input itself as
-//! `-o`, a FIFO or a link to the input as `--report`: exit 2, the input
-//! and the FIFO untouched) or write stderr to `/dev/full` (the same exit
+//! `-o`, a FIFO, a copy of `/dev/null`'s node (as root) or a link to the
+//! input as `--report`: exit 2, the input and the nodes untouched) or write stderr to `/dev/full` (the same exit
 //! code as with a writable stderr). A run's wall clock is recorded, and
 //! the slowest run printed; the test fails only past
 //! three times the limit, so that a loaded machine does not fail it (the
@@ -178,9 +178,17 @@ fn hostile_outputs(input: &str, bytes: &[u8], label: &str) -> Vec<String> {
     assert!(made.success());
     let link = out.path().join("link.json");
     std::os::unix::fs::symlink(input, &link).unwrap();
+    // A copy of /dev/null's node, where the tests run as root (as CI does).
+    let device = out.path().join("null.json");
+    let made_device = Command::new("mknod")
+        .arg(&device)
+        .args(["c", "1", "3"])
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
     let model = out.path().join("m.obj");
     let model = model.to_str().unwrap();
-    let cases: [Vec<&str>; 3] = [
+    let mut cases: Vec<Vec<&str>> = vec![
         vec!["simplify", "-q", input, "-o", input],
         vec![
             "simplify",
@@ -201,6 +209,17 @@ fn hostile_outputs(input: &str, bytes: &[u8], label: &str) -> Vec<String> {
             link.to_str().unwrap(),
         ],
     ];
+    if made_device {
+        cases.push(vec![
+            "simplify",
+            "-q",
+            input,
+            "-o",
+            model,
+            "--report",
+            device.to_str().unwrap(),
+        ]);
+    }
     for args in &cases {
         let (code, stderr, _) = run(args);
         if code != Some(2) {
@@ -210,7 +229,17 @@ fn hostile_outputs(input: &str, bytes: &[u8], label: &str) -> Vec<String> {
     if std::fs::read(input).unwrap() != bytes {
         failures.push(format!("hostile outputs changed {label}"));
     }
-    if !is_fifo(&fifo) || std::fs::read_dir(out.path()).unwrap().count() != 2 {
+    let is_device = |p: &Path| {
+        use std::os::unix::fs::FileTypeExt;
+        std::fs::symlink_metadata(p).is_ok_and(|m| m.file_type().is_char_device())
+    };
+    if made_device && !is_device(&device) {
+        failures.push(format!(
+            "hostile outputs of {label} replaced the device node"
+        ));
+    }
+    let nodes = 2 + usize::from(made_device);
+    if !is_fifo(&fifo) || std::fs::read_dir(out.path()).unwrap().count() != nodes {
         failures.push(format!(
             "hostile outputs of {label} replaced the FIFO or left files"
         ));
