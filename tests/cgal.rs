@@ -774,19 +774,7 @@ fn cgal_agrees_with_the_certificate_of_every_file_as_written() {
     }
     std::fs::write(&flipped, lines.join("\n") + "\n").unwrap();
     let crossing = dir.path().join("crossing.off");
-    let mut text = String::from("OFF\n16 12 0\n");
-    for shift in [0.0, 0.5] {
-        for i in 0..8 {
-            let c = [i & 1, i >> 1 & 1, i >> 2 & 1].map(|b| f64::from(b) + shift);
-            text.push_str(&format!("{} {} {}\n", c[0], c[1], c[2]));
-        }
-    }
-    for base in [0, 8] {
-        for q in structura::mesh::CUBE_QUADS {
-            let q = q.map(|v| v + base);
-            text.push_str(&format!("4 {} {} {} {}\n", q[0], q[1], q[2], q[3]));
-        }
-    }
+    let text = common::unit_cubes_off(&[[0.0; 3], [0.5; 3]]);
     std::fs::write(&crossing, text).unwrap();
     files.push(flipped.clone());
     files.push(crossing.clone());

@@ -26,13 +26,7 @@ fn succeed(args: &[&str]) -> Output {
     run
 }
 
-fn fixture(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures")
-        .join(name)
-        .display()
-        .to_string()
-}
+use crate::common::fixture;
 
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
@@ -167,25 +161,17 @@ fn triangulate_writes_triangles() {
 fn the_batch_flags_change_the_batch() {
     let dir = tempfile::tempdir().unwrap();
     // Two unit cubes 3 m apart in one file.
-    let mut text = String::from("OFF\n16 12 0\n");
-    for shift in [0.0, 3.0] {
-        for i in 0..8 {
-            let c = [i & 1, i >> 1 & 1, i >> 2 & 1].map(f64::from);
-            text.push_str(&format!("{} {} {}\n", c[0] + shift, c[1], c[2]));
-        }
-    }
-    for base in [0, 8] {
-        for q in structura::mesh::CUBE_QUADS {
-            let q = q.map(|v| v + base);
-            text.push_str(&format!("4 {} {} {} {}\n", q[0], q[1], q[2], q[3]));
-        }
-    }
     let two = dir.path().join("two.off");
-    std::fs::write(&two, text).unwrap();
+    std::fs::write(
+        &two,
+        crate::common::unit_cubes_off(&[[0.0; 3], [3.0, 0.0, 0.0]]),
+    )
+    .unwrap();
     let two = two.to_str().unwrap();
-    let lines = |out: &str, extra: &[&str]| -> Vec<serde_json::Value> {
+    // The report's lines of `batch INPUT -o OUT EXTRA…`.
+    let lines = |input: &str, out: &str, extra: &[&str]| -> Vec<serde_json::Value> {
         let out = dir.path().join(out);
-        let mut args = vec!["batch", "-q", two, "-o", out.to_str().unwrap()];
+        let mut args = vec!["batch", "-q", input, "-o", out.to_str().unwrap()];
         args.extend(extra);
         succeed(&args);
         let report = format!("{}.report.jsonl", out.display());
@@ -195,49 +181,29 @@ fn the_batch_flags_change_the_batch() {
             .map(|l| serde_json::from_str(l).unwrap())
             .collect()
     };
-    assert_eq!(lines("auto.json", &[]).len(), 2);
-    assert_eq!(lines("none.json", &["--split", "none"]).len(), 1);
+    assert_eq!(lines(two, "auto.json", &[]).len(), 2);
+    assert_eq!(lines(two, "none.json", &["--split", "none"]).len(), 1);
     assert_eq!(
-        lines("components.json", &["--split", "components"]).len(),
+        lines(two, "components.json", &["--split", "components"]).len(),
         2
     );
     let gable = fixture("noisy-gable.off");
-    let run = structura(&[
-        "batch",
-        &gable,
-        "-o",
-        "x.json",
-        "--footprints",
-        two,
-        "--footprint-margin=-1",
-    ]);
+    let x = dir.path().join("x.json");
+    let margin = ["--footprints", two, "--footprint-margin=-1"];
+    let run = structura(&[&["batch", &gable, "-o", x.to_str().unwrap()], &margin[..]].concat());
     assert_eq!(run.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&run.stderr).contains("--footprint-margin"));
     // An l-hip: lines between the graph's planes only give fewer
     // candidates in the box.
     let lhip = dir.path().join("l-hip.off").display().to_string();
     succeed(&["synth", "--kind", "l-hip", "-o", &lhip]);
-    let one = |input: &str, out: &str, extra: &[&str]| -> serde_json::Value {
-        let out = dir.path().join(out);
-        let mut args = vec!["batch", "-q", input, "-o", out.to_str().unwrap()];
-        args.extend(extra);
-        succeed(&args);
-        let report = format!("{}.report.jsonl", out.display());
-        serde_json::from_str(
-            std::fs::read_to_string(report)
-                .unwrap()
-                .lines()
-                .next()
-                .unwrap(),
-        )
-        .unwrap()
-    };
-    let all = one(&lhip, "all.json", &["--extent", "box", "--lines", "all"]);
-    let graph = one(
+    let all = lines(&lhip, "all.json", &["--extent", "box", "--lines", "all"]).remove(0);
+    let graph = lines(
         &lhip,
         "graph.json",
         &["--extent", "box", "--lines", "graph"],
-    );
+    )
+    .remove(0);
     let candidates = |l: &serde_json::Value| l["counts"]["candidates"].as_u64().unwrap();
     assert!(
         candidates(&graph) < candidates(&all),

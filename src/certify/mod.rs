@@ -16,7 +16,7 @@ use serde::Serialize;
 use crate::assembly::Assembled;
 use crate::candidates::scaffold::Scaffold;
 use crate::exact::{Number, Rational, Sign, det3};
-use crate::mesh::{HygieneCounts, MeshReport, Topology, TriangleMesh, VertexId};
+use crate::mesh::{HygieneCounts, MeshReport, Topology, TriangleMesh};
 use certificate::self_intersections;
 
 /// What the result is certified to be.
@@ -64,11 +64,10 @@ impl Certificate {
 /// signed volume about the origin, the sum of `p · (q × r)` over its
 /// triangles `(p, q, r)`, in rationals. The report's f64 volume can have
 /// the wrong sign, or none (a cube of 1e-110 underflows to 0).
-/// `triangles` index `positions`, in the order of the mesh `report` and
-/// `topology` describe; a position that is not a number fails.
-pub fn outward_exactly<N: Number>(
-    positions: &[[N; 3]],
-    triangles: &[[VertexId; 3]],
+/// `triangles` gives each triangle's exact corners, in the order of the
+/// mesh `report` and `topology` describe.
+pub fn outward_exactly<'a, N: Number + 'a>(
+    triangles: impl IntoIterator<Item = [&'a [N; 3]; 3]>,
     topology: &Topology,
     report: &MeshReport,
 ) -> bool {
@@ -77,8 +76,7 @@ pub fn outward_exactly<N: Number>(
     }
     let components = crate::mesh::face_components(topology);
     let mut six_volumes = vec![N::zero(); report.per_component.len()];
-    for (t, &c) in triangles.iter().zip(&components) {
-        let [p, q, r] = t.map(|v| &positions[v.index()]);
+    for ([p, q, r], &c) in triangles.into_iter().zip(&components) {
         let term = det3([
             [&p[0], &p[1], &p[2]],
             [&q[0], &q[1], &q[2]],
@@ -90,7 +88,7 @@ pub fn outward_exactly<N: Number>(
 }
 
 /// [`outward_exactly`] of a mesh whose f64 positions are taken as the
-/// exact values they are.
+/// exact values they are (false when one is not a number).
 fn mesh_outward_exactly(mesh: &TriangleMesh, topology: &Topology, report: &MeshReport) -> bool {
     let exact: Option<Vec<[Rational; 3]>> = mesh
         .positions
@@ -100,7 +98,10 @@ fn mesh_outward_exactly(mesh: &TriangleMesh, topology: &Topology, report: &MeshR
             Some([x?, y?, z?])
         })
         .collect();
-    exact.is_some_and(|e| outward_exactly(&e, &mesh.triangles, topology, report))
+    exact.is_some_and(|e| {
+        let corners = mesh.triangles.iter().map(|t| t.map(|v| &e[v.index()]));
+        outward_exactly(corners, topology, report)
+    })
 }
 
 /// The triangulated result and its certificate. Outward is decided on the
@@ -112,17 +113,13 @@ pub fn certify(
     let mesh = assembled.triangle_mesh(scaffold);
     let topology = Topology::new(&mesh);
     let report = MeshReport::with_topology(&mesh, &topology, &HygieneCounts::default());
-    let corners: Vec<[Rational; 3]> = assembled
+    // The mesh's triangles are the assembled ones, in the same order.
+    let corners = assembled
         .triangles
         .iter()
         .flatten()
-        .flatten()
-        .map(|v| scaffold.vertices[v.index()].point.coords.clone())
-        .collect();
-    let triangles: Vec<[VertexId; 3]> = (0..corners.len() as u32 / 3)
-        .map(|t| [3 * t, 3 * t + 1, 3 * t + 2].map(VertexId))
-        .collect();
-    let outward = outward_exactly(&corners, &triangles, &topology, &report);
+        .map(|t| t.map(|v| &scaffold.vertices[v.index()].point.coords));
+    let outward = outward_exactly(corners, &topology, &report);
     let self_intersections = self_intersections(scaffold, assembled).len();
     (
         mesh,

@@ -14,6 +14,34 @@ use structura::candidates::scaffold::{PlaneId, ScaffoldInput};
 use structura::exact::{ExactPlane, ExactPoint, Number};
 use structura::synth::{PolygonalModel, Synthetic};
 
+/// An OFF of unit cubes (outward quads), one moved by each shift.
+pub fn unit_cubes_off(shifts: &[[f64; 3]]) -> String {
+    let mut text = format!("OFF\n{} {} 0\n", 8 * shifts.len(), 6 * shifts.len());
+    for shift in shifts {
+        for i in 0..8 {
+            let c = [i & 1, i >> 1 & 1, i >> 2 & 1].map(f64::from);
+            let [x, y, z] = [0, 1, 2].map(|k| c[k] + shift[k]);
+            text.push_str(&format!("{x} {y} {z}\n"));
+        }
+    }
+    for base in (0..shifts.len()).map(|k| 8 * k) {
+        for q in structura::mesh::CUBE_QUADS {
+            let q = q.map(|v| v + base);
+            text.push_str(&format!("4 {} {} {} {}\n", q[0], q[1], q[2], q[3]));
+        }
+    }
+    text
+}
+
+/// The path of `fixtures/NAME`, as a string for command lines.
+pub fn fixture(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fixtures")
+        .join(name)
+        .display()
+        .to_string()
+}
+
 /// `../shared/data/REL` (a file or folder), or `None` with a notice when
 /// it is absent, for a test to skip. Under `CI=true` an absent path fails
 /// the test instead, so that a checkout without the data cannot pass as
