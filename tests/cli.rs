@@ -961,6 +961,10 @@ fn bench_measures_every_mesh_and_writes_the_results() {
         "1,3",
         "--lod2",
         "/nonexistent",
+        "--importances",
+        "0.004",
+        "--throughput",
+        "0",
     ];
     let out = structura(
         &[
@@ -982,11 +986,21 @@ fn bench_measures_every_mesh_and_writes_the_results() {
         "## Targets",
         "certified",
         "## Selection: the cut, the program and auto",
-        "| noisy-gable | 0.002 |",
         "| district-3 | 0.002 |",
         "Real meshes at importance 0.002 and 0.001, auto: certified",
     ] {
         assert!(text.contains(expected), "no '{expected}' in\n{text}");
+    }
+    // `--importances 0.004` replaced the default levels (a row in the
+    // plane-count table, its accuracy table and the selection table), and
+    // `--throughput 0` left the throughput section out.
+    assert_eq!(text.matches("| noisy-gable | 0.004 |").count(), 3, "{text}");
+    for absent in [
+        "| noisy-gable | 0.01 |",
+        "| noisy-gable | 0.002 |",
+        structura::bench::throughput::TITLE,
+    ] {
+        assert!(!text.contains(absent), "'{absent}' in\n{text}");
     }
     // A missing data directory is bad input, and nothing is written.
     let missing = dir.path().join("missing.md");
@@ -999,6 +1013,93 @@ fn bench_measures_every_mesh_and_writes_the_results() {
     ]);
     assert_eq!(out.status.code(), Some(3));
     assert!(!missing.exists());
+}
+
+/// `bench --only-throughput` and `--only-selection` replace their own
+/// section and keep the rest of the file; `--throughput N` sets the
+/// buildings, and `--python` runs the Dask example with that interpreter
+/// (here a stand-in that writes the timing file the example writes: the
+/// section must report its seconds, not the time the stand-in took).
+#[test]
+fn bench_replaces_only_the_section_it_is_told_to() {
+    use std::os::unix::fs::PermissionsExt;
+    use structura::bench::{selection, throughput};
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let data = path("data");
+    std::fs::create_dir(&data).unwrap();
+    std::fs::copy(
+        fixture("noisy-gable.off"),
+        dir.path().join("data/noisy-gable.off"),
+    )
+    .unwrap();
+    let python = path("python");
+    let script = "#!/bin/sh\n\
+        while [ $# -gt 0 ]; do\n\
+          case \"$1\" in --timing) echo '{\"seconds\": 123.5}' > \"$2\"; shift;; esac; shift\n\
+        done\n";
+    std::fs::write(&python, script).unwrap();
+    std::fs::set_permissions(&python, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let results = path("results.md");
+    let before = format!(
+        "# Results\n\nkept above\n\n{}\n\nold throughput\n\n{}\n\nold selection\n\n## Targets\n\nkept below\n",
+        throughput::TITLE,
+        selection::TITLE
+    );
+    std::fs::write(&results, &before).unwrap();
+    let bench = |only: &str| {
+        let out = structura(&[
+            "bench",
+            only,
+            "--data",
+            &data,
+            "--throughput",
+            "3",
+            "--python",
+            &python,
+            "--importances",
+            "0.02",
+            "--districts",
+            "none",
+            "--lod2",
+            "/nonexistent",
+            "--runs",
+            "1",
+            "-o",
+            &results,
+            "--work",
+            &path("work"),
+        ]);
+        assert!(
+            out.status.success(),
+            "{only}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        std::fs::read_to_string(&results).unwrap()
+    };
+    let text = bench("--only-throughput");
+    for expected in [
+        "kept above",
+        "old selection",
+        "kept below",
+        "3 buildings",
+        "| `structura batch DIR -o OUT --jobs 2` | 2 |",
+        "| `python python/examples/dask_tile.py DIR -o OUT --workers 1` | 1 | 123.50 |",
+    ] {
+        assert!(text.contains(expected), "no '{expected}' in\n{text}");
+    }
+    assert!(!text.contains("old throughput"), "{text}");
+    let text = bench("--only-selection");
+    for expected in [
+        "kept above",
+        "3 buildings",
+        "kept below",
+        "| noisy-gable | 0.02 |",
+    ] {
+        assert!(text.contains(expected), "no '{expected}' in\n{text}");
+    }
+    assert!(!text.contains("old selection"), "{text}");
+    assert!(!text.contains("| noisy-gable | 0.002 |"), "{text}");
 }
 
 /// `bench --only-lod2 --lod2-params FILE` runs the LoD2 round trip with

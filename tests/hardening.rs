@@ -1048,6 +1048,34 @@ fn rings_of_many_corners_are_read_in_linear_time() {
     }
 }
 
+/// Issue 34, item 4: the budget covers reading the input. A CityJSON
+/// cube whose bottom ring has 400,000 corners takes tens of milliseconds
+/// to read and repair; at `--time-limit 0.001` the run must stop in the
+/// reading (exit 5, naming it and the file), not read the whole file
+/// first and stop in segmentation on a budget it never had.
+#[test]
+fn the_time_limit_covers_reading_the_input() {
+    let square = structura::mesh::CUBE_QUADS[0];
+    let ring: Vec<usize> = (0..400_000).map(|i| square[i % 4]).collect();
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("ring.city.json");
+    std::fs::write(&input, crate::common::cube_with_bottom_ring(&ring)).unwrap();
+    let model = dir.path().join("m.obj");
+    let run = structura(&[
+        "simplify",
+        input.to_str().unwrap(),
+        "-o",
+        model.to_str().unwrap(),
+        "--time-limit",
+        "0.001",
+    ]);
+    let message = stderr(&run);
+    assert_eq!(run.status.code(), Some(5), "{message}");
+    assert!(message.contains("while the file was read"), "{message}");
+    assert!(message.contains(input.to_str().unwrap()), "{message}");
+    assert!(!model.exists());
+}
+
 /// Issue 34, item 8: `simplify` of a 1 cm cube to CityJSON said
 /// "certified as written and read back", then `info` and `compare` on the
 /// file exited 3: the certificate read it without repair, `info` with the

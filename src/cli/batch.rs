@@ -11,7 +11,8 @@ use std::process::ExitCode;
 use clap::{Args, ValueEnum};
 use structura::assembly::cityjson::ReferenceSystem;
 use structura::tools::batch::{
-    BatchOptions, Output, ReportLine, Split, Status, jobs, run_batch, write_output,
+    BatchOptions, Output, ReportLine, Split, Status, check_file_names, jobs, run_batch,
+    write_output,
 };
 
 use super::simplify::PipelineArgs;
@@ -151,6 +152,10 @@ pub fn run(args: BatchArgs) -> ExitCode {
         Ok(j) => j,
         Err(e) => return fail(EXIT_BAD_INPUT, &e),
     };
+    let ids: Vec<&str> = jobs.iter().map(|j| j.id.as_str()).collect();
+    if let Err(e) = check_file_names(&output, &ids) {
+        return fail(EXIT_USAGE, &e);
+    }
     let mut options = BatchOptions::new(report.clone());
     options.params = params;
     options.jobs = args.jobs.unwrap_or(options.jobs);

@@ -8,6 +8,7 @@
 
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::{Duration, Instant};
 
 use super::{EXIT_BAD_INPUT, EXIT_USAGE, fail, say};
 use clap::{Args, ValueEnum};
@@ -16,9 +17,11 @@ use structura::assembly::cityjson::{ReferenceSystem, write_cityjson_to};
 use structura::candidates::scaffold::{Extent, LineSet};
 use structura::certify::Certificate;
 use structura::certify::written;
+use structura::io::cityjson::CityJsonError;
+use structura::io::{InputError, Pick, load_input_within};
 use structura::mesh;
 use structura::pipeline::params::{Ground, Params};
-use structura::pipeline::simplify::{Counts, Simplified, Times, simplify_with_progress};
+use structura::pipeline::simplify::{Counts, Simplified, Times, simplify_since};
 use structura::selection::{SelectionError, SelectionMethod};
 use structura::tools::debug::scaffold::write_debug_files;
 
@@ -367,8 +370,19 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         return fail(EXIT_USAGE, &message);
     }
     let max_faces = args.max_faces.unwrap_or(usize::MAX);
-    let loaded = match structura::io::load_input(&args.input, args.id.as_deref(), max_faces) {
+    // The budget covers reading the input.
+    let started = Instant::now();
+    let limit = params.selection.time_limit_seconds;
+    let deadline = Duration::try_from_secs_f64(limit)
+        .ok()
+        .and_then(|d| started.checked_add(d));
+    let pick = args.id.as_deref().map_or(Pick::Only, Pick::Id);
+    let loaded = match load_input_within(&args.input, pick, max_faces, deadline) {
         Ok(l) => l,
+        Err(e @ InputError::CityJson(CityJsonError::TimeLimit { .. })) => {
+            let message = format!("{e} (--time-limit {limit} s): raise --time-limit");
+            return fail(EXIT_TIME_OUT, &message);
+        }
         Err(e) => return fail(EXIT_BAD_INPUT, &e),
     };
     if !loaded.repairs.is_empty() && !args.quiet {
@@ -391,7 +405,7 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         &turned
     };
     let bar = progress_bar(args.quiet);
-    let outcome = simplify_with_progress(input, &params, &mut |stage| bar.set_message(stage));
+    let outcome = simplify_since(input, &params, started, &mut |stage| bar.set_message(stage));
     bar.finish_and_clear();
     // The pipeline sees a mesh, not a file: its errors are named here.
     let failed =

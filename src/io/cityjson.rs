@@ -35,11 +35,10 @@
 //!   lie on the fitted plane.
 
 use std::collections::HashMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 use serde_json::Value;
-
-use std::path::PathBuf;
 
 use crate::io::model::{ModelError, Polygon3, PolygonalModel, Semantic};
 use crate::io::repair::{Repairs, repair, repair_with};
@@ -69,6 +68,13 @@ pub enum CityJsonError {
         id: String,
         /// Buildings in the file.
         count: usize,
+    },
+    /// The run's time limit passed while the file was read (see
+    /// [`read_cityjson_within`]): raise the limit.
+    #[error("{}: the time limit passed while the file was read", path.display())]
+    TimeLimit {
+        /// The file.
+        path: PathBuf,
     },
     /// A building cannot be used (as a model to simplify, or as ground truth).
     #[error("{}: building '{id}' cannot be used: {reason}", path.display())]
@@ -147,7 +153,65 @@ pub fn read_cityjson_bytes(
     bytes: &[u8],
     planarity_tolerance: f64,
 ) -> Result<Vec<CityBuilding>, CityJsonError> {
-    read(path, bytes, planarity_tolerance, true)
+    let reading = Reading::lenient(planarity_tolerance);
+    read(path, bytes, &reading).map(|r| r.buildings)
+}
+
+/// As [`read_cityjson`], only the building `only` when given (the others
+/// are counted, not read), stopping with [`CityJsonError::TimeLimit`] once
+/// `deadline` has passed (checked after parsing and before each step of
+/// each building's repair, so a run's budget covers its input).
+///
+/// # Errors
+/// As [`read_cityjson`], and [`CityJsonError::TimeLimit`].
+pub fn read_cityjson_within(
+    path: &Path,
+    planarity_tolerance: f64,
+    only: Option<&str>,
+    deadline: Option<Instant>,
+) -> Result<Read, CityJsonError> {
+    let bytes = std::fs::read(path).map_err(|e| CityJsonError::Invalid {
+        path: path.to_path_buf(),
+        message: format!("cannot read the file: {e}"),
+    })?;
+    let reading = Reading {
+        only,
+        deadline,
+        ..Reading::lenient(planarity_tolerance)
+    };
+    read(path, &bytes, &reading)
+}
+
+/// What [`read_cityjson_within`] read.
+#[derive(Debug)]
+pub struct Read {
+    /// The buildings read, in the order of [`read_cityjson`].
+    pub buildings: Vec<CityBuilding>,
+    /// Buildings in the file, read or not.
+    pub count: usize,
+}
+
+/// How a file is read.
+struct Reading<'a> {
+    tolerance: f64,
+    repairing: bool,
+    only: Option<&'a str>,
+    deadline: Option<Instant>,
+}
+
+impl Reading<'_> {
+    fn lenient(tolerance: f64) -> Self {
+        Reading {
+            tolerance,
+            repairing: true,
+            only: None,
+            deadline: None,
+        }
+    }
+
+    fn passed(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
 }
 
 /// As [`read_cityjson_bytes`], without [`repair`]: the surfaces as they are
@@ -161,15 +225,17 @@ pub fn read_cityjson_bytes_strict(
     bytes: &[u8],
     planarity_tolerance: f64,
 ) -> Result<Vec<CityBuilding>, CityJsonError> {
-    read(path, bytes, planarity_tolerance, false)
+    let reading = Reading {
+        repairing: false,
+        ..Reading::lenient(planarity_tolerance)
+    };
+    read(path, bytes, &reading).map(|r| r.buildings)
 }
 
-fn read(
-    path: &Path,
-    bytes: &[u8],
-    planarity_tolerance: f64,
-    repairing: bool,
-) -> Result<Vec<CityBuilding>, CityJsonError> {
+fn read(path: &Path, bytes: &[u8], reading: &Reading<'_>) -> Result<Read, CityJsonError> {
+    let time_limit = || CityJsonError::TimeLimit {
+        path: path.to_path_buf(),
+    };
     let fail = |message: String| CityJsonError::Invalid {
         path: path.to_path_buf(),
         message,
@@ -188,6 +254,12 @@ fn read(
             break;
         }
         documents.push(parse(line).map_err(|e| fail(format!("line {}: {e}", n + 1)))?);
+        if reading.passed() {
+            return Err(time_limit());
+        }
+    }
+    if reading.passed() {
+        return Err(time_limit());
     }
     let header = documents
         .first()
@@ -199,6 +271,7 @@ fn read(
     }
     let transform = Transform::of(header).map_err(fail)?;
     let mut buildings = Vec::new();
+    let mut count = 0;
     for (k, doc) in documents.iter().enumerate() {
         let where_ = if is_seq {
             format!("line {}: ", k + 1)
@@ -212,19 +285,18 @@ fn read(
             _ => return Err(fail(format!("{where_}no \"CityObjects\" object"))),
         };
         for (id, object) in objects {
-            if object.get("type").and_then(Value::as_str) == Some("Building") {
-                buildings.push(building(
-                    id,
-                    object,
-                    objects,
-                    &vertices,
-                    planarity_tolerance,
-                    repairing,
-                ));
+            if object.get("type").and_then(Value::as_str) != Some("Building") {
+                continue;
             }
+            count += 1;
+            if reading.only.is_some_and(|only| only != id) {
+                continue;
+            }
+            let read = building(id, object, objects, &vertices, reading);
+            buildings.push(read.ok_or_else(time_limit)?);
         }
     }
-    Ok(buildings)
+    Ok(Read { buildings, count })
 }
 
 fn parse(text: &str) -> Result<Value, String> {
@@ -322,9 +394,13 @@ fn building(
     object: &Value,
     objects: &serde_json::Map<String, Value>,
     vertices: &[Point3],
-    tolerance: f64,
-    repairing: bool,
-) -> CityBuilding {
+    reading: &Reading<'_>,
+) -> Option<CityBuilding> {
+    let (tolerance, repairing) = (reading.tolerance, reading.repairing);
+    // Each step below is linear (or n log n) in the building's corners;
+    // the deadline is checked before each.
+    let within = || (!reading.passed()).then_some(());
+    within()?;
     let parts: Vec<&Value> = object
         .get("children")
         .and_then(Value::as_array)
@@ -356,12 +432,15 @@ fn building(
         Ok(p) => tolerance.min(0.01 * size_of(p)),
         Err(_) => tolerance,
     };
+    within()?;
     if repairing {
         polygons = polygons.map(|p| crate::io::shared_walls::cancel_overlaps(p, tolerance).0);
+        within()?;
     }
     let model = match &polygons {
         Ok(p) if repairing => {
             let (mut repaired, mut done) = repair(p.clone(), tolerance);
+            within()?;
             let mut made = PolygonalModel::from_polygons(&repaired, tolerance);
             // Faces closing a gap can overlap the file's own faces in their
             // plane (a loop round a flap of wall): the model then does not
@@ -401,13 +480,13 @@ fn building(
         (Err(_), Ok(p)) => p,
         _ => Vec::new(),
     };
-    CityBuilding {
+    Some(CityBuilding {
         id: id.to_string(),
         lod,
         model,
         surfaces,
         repairs,
-    }
+    })
 }
 
 /// The surfaces of every source geometry, the faces two parts share (same
@@ -604,6 +683,30 @@ mod tests {
         assert_eq!(
             buildings[2].model,
             Err(Unusable::NoLod2 { lods: "1.2".into() })
+        );
+    }
+
+    #[test]
+    fn one_building_is_read_by_id_and_a_passed_deadline_stops_the_reading() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = write(&dir, "cube.city.json", CUBE);
+        let read = read_cityjson_within(&path, 0.01, Some("b"), None).unwrap();
+        let ids: Vec<&str> = read.buildings.iter().map(|b| b.id.as_str()).collect();
+        assert_eq!((ids, read.count), (vec!["b"], 3));
+        let none = read_cityjson_within(&path, 0.01, Some("z"), None).unwrap();
+        assert_eq!((none.buildings.len(), none.count), (0, 3));
+        let later = Instant::now() + std::time::Duration::from_secs(3600);
+        assert_eq!(
+            read_cityjson_within(&path, 0.01, None, Some(later))
+                .unwrap()
+                .count,
+            3
+        );
+        let err = read_cityjson_within(&path, 0.01, None, Some(Instant::now())).unwrap_err();
+        assert!(matches!(err, CityJsonError::TimeLimit { .. }), "{err}");
+        assert!(
+            err.to_string().starts_with(&path.display().to_string()),
+            "{err}"
         );
     }
 

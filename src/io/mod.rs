@@ -33,7 +33,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::io::cityjson::{CityBuilding, CityJsonError, Unusable, read_cityjson};
+use crate::io::cityjson::{CityBuilding, CityJsonError, Read, Unusable, read_cityjson_within};
 use crate::io::model::Polygon3;
 use crate::io::repair::Repairs;
 use crate::mesh::{self, Cleaned, Format, PolygonMesh, ReadError, ReadErrorKind};
@@ -173,9 +173,25 @@ pub fn load_input_picking(
     pick: Pick<'_>,
     max_faces: usize,
 ) -> Result<Input, InputError> {
+    load_input_within(path, pick, max_faces, None)
+}
+
+/// As [`load_input_picking`], stopping with [`CityJsonError::TimeLimit`]
+/// once `deadline` has passed while a CityJSON file is read (a mesh file's
+/// reading is linear in its size and is not stopped), so that a run's
+/// budget covers its input.
+///
+/// # Errors
+/// As [`load_input`], and [`CityJsonError::TimeLimit`].
+pub fn load_input_within(
+    path: &Path,
+    pick: Pick<'_>,
+    max_faces: usize,
+    deadline: Option<std::time::Instant>,
+) -> Result<Input, InputError> {
     let format = InputFormat::of(path)?;
     let InputFormat::Mesh(mesh_format) = format else {
-        return load_building(path, format, pick, max_faces);
+        return load_building(path, format, pick, max_faces, deadline);
     };
     if matches!(pick, Pick::Id(_)) {
         return Err(InputError::IdForMesh {
@@ -197,9 +213,14 @@ fn load_building(
     format: InputFormat,
     pick: Pick<'_>,
     max_faces: usize,
+    deadline: Option<std::time::Instant>,
 ) -> Result<Input, InputError> {
-    let buildings = read_cityjson(path, CITYJSON_PLANARITY)?;
-    let count = buildings.len();
+    // Only the building asked for by id is read (and repaired).
+    let only = match pick {
+        Pick::Id(id) => Some(id),
+        Pick::Only | Pick::IdIfSeveral(_) => None,
+    };
+    let Read { buildings, count } = read_cityjson_within(path, CITYJSON_PLANARITY, only, deadline)?;
     let id = match pick {
         Pick::Id(id) => Some(id),
         Pick::IdIfSeveral(id) if count > 1 => Some(id),

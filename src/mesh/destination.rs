@@ -339,6 +339,48 @@ pub fn id_of_file_name(name: &str) -> Option<String> {
     (file_name_of_id(&id) == name).then_some(id)
 }
 
+/// Whether the file system of the folder `dir` takes names that differ
+/// only in ASCII case for one file (as macOS and Windows do by default),
+/// found by creating a probe file with upper-case letters in its name and
+/// looking for it under the lower-case name. The names
+/// [`file_name_of_id`] makes are ASCII, so on such a folder ids that
+/// differ only in case would share a file: [`case_collision`] finds them.
+///
+/// # Errors
+/// When the probe cannot be created in `dir`.
+pub fn folds_case(dir: &Path) -> std::io::Result<bool> {
+    use std::os::unix::fs::MetadataExt;
+    let probe = tempfile::Builder::new()
+        .prefix(".structura-CASE-probe-")
+        .tempfile_in(dir)?;
+    let name = probe
+        .path()
+        .file_name()
+        .expect("a temporary file has a name");
+    let lower = dir.join(name.to_string_lossy().to_ascii_lowercase());
+    match std::fs::metadata(&lower) {
+        Ok(other) => {
+            let mine = probe.as_file().metadata()?;
+            Ok((other.dev(), other.ino()) == (mine.dev(), mine.ino()))
+        }
+        Err(_) => Ok(false),
+    }
+}
+
+/// The first two of `names` that are one name when ASCII case is ignored,
+/// as indices (for a folder that [`folds_case`]).
+#[must_use]
+pub fn case_collision<S: AsRef<str>>(names: &[S]) -> Option<(usize, usize)> {
+    let mut seen: std::collections::HashMap<String, usize> = Default::default();
+    for (j, name) in names.iter().enumerate() {
+        if let Some(&i) = seen.get(&name.as_ref().to_ascii_lowercase()) {
+            return Some((i, j));
+        }
+        seen.insert(name.as_ref().to_ascii_lowercase(), j);
+    }
+    None
+}
+
 /// Refuses to put a file in place over `target` when `target` is not a
 /// regular file (a device, FIFO, socket; a folder fails the rename
 /// anyway): the last line of defence behind [`check_destinations`], for
@@ -358,6 +400,14 @@ pub(crate) fn replaceable(target: &Path) -> io::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn names_equal_but_for_case_collide() {
+        assert_eq!(case_collision(&["a", "B", "c", "b"]), Some((1, 3)));
+        assert_eq!(case_collision(&["a%2Fb", "a%2FB", "A_b"]), Some((0, 1)));
+        assert_eq!(case_collision(&["a", "a_", "a-"]), None);
+        assert_eq!(case_collision::<&str>(&[]), None);
+    }
 
     #[test]
     fn links_resolve_to_what_they_point_to() {

@@ -43,7 +43,8 @@ mod write;
 use std::path::Path;
 
 pub use destination::{
-    DestinationError, check_destinations, file_name_of_id, id_of_file_name, resolve_destination,
+    DestinationError, case_collision, check_destinations, file_name_of_id, folds_case,
+    id_of_file_name, resolve_destination,
 };
 pub use error::{Location, ReadError, ReadErrorKind, WriteError, WriteErrorKind};
 pub use format::{Format, PlyEncoding};

@@ -25,8 +25,8 @@ pub(crate) struct Budget {
 const ASSEMBLY_SHARE: f64 = 0.1;
 
 impl Budget {
-    pub(crate) fn start(seconds: f64) -> Budget {
-        let started = Instant::now();
+    /// The budget of a run that started at `started`.
+    pub(crate) fn since(started: Instant, seconds: f64) -> Budget {
         let span = Duration::try_from_secs_f64(seconds).unwrap_or(Duration::MAX / 4);
         Budget {
             seconds,

@@ -212,6 +212,24 @@ pub fn simplify_with_progress(
     simplify_with(mesh, params, &solver, progress)
 }
 
+/// As [`simplify_with_progress`], the time limit counted from `started`
+/// rather than from the call (for a caller that spent part of the budget
+/// reading the input, as [`crate::io::load_input_within`] does).
+///
+/// # Errors
+/// As [`simplify`].
+pub fn simplify_since(
+    mesh: &TriangleMesh,
+    params: &Params,
+    started: Instant,
+    progress: &mut dyn FnMut(&'static str),
+) -> Result<Simplified, crate::Error> {
+    let solver = CbcSolver {
+        time_limit_seconds: params.selection.time_limit_seconds,
+    };
+    run(mesh, params, &solver, started, progress)
+}
+
 /// As [`simplify_with_progress`], the binary program solved by `solver`
 /// (CBC in [`simplify`]).
 ///
@@ -223,10 +241,21 @@ pub fn simplify_with(
     solver: &dyn Solver,
     progress: &mut dyn FnMut(&'static str),
 ) -> Result<Simplified, crate::Error> {
+    run(mesh, params, solver, Instant::now(), progress)
+}
+
+fn run(
+    mesh: &TriangleMesh,
+    params: &Params,
+    solver: &dyn Solver,
+    started: Instant,
+    progress: &mut dyn FnMut(&'static str),
+) -> Result<Simplified, crate::Error> {
     // Every stage's parameters, before any stage runs.
     params.validate()?;
     let mut times = Times::default();
-    let budget = Budget::start(params.selection.time_limit_seconds);
+    let budget = Budget::since(started, params.selection.time_limit_seconds);
+    budget.check("reading the input")?;
     progress("segmentation");
     let analysis = timed(&mut times.analysis, || analyse(mesh, &params.analysis()))?;
     budget.check("segmentation")?;

@@ -115,6 +115,20 @@ pub enum BatchError {
         /// Where the second comes from.
         second: String,
     },
+    /// Two ids would name one file in the output folder, whose file system
+    /// ignores case ([`mesh::folds_case`]).
+    #[error(
+        "{}: the buildings {first:?} and {second:?} would write one file in this folder, whose file system ignores case: write one CityJSON file (-o tile.city.json) or into a case-sensitive folder",
+        dir.display()
+    )]
+    FileNameCollision {
+        /// The output folder.
+        dir: PathBuf,
+        /// The first id.
+        first: String,
+        /// The second id.
+        second: String,
+    },
     /// The report cannot be read, written or resumed from.
     #[error("{}: {message}", path.display())]
     Report {
@@ -790,6 +804,8 @@ pub fn write_models(
                 message,
             })?;
     }
+    let ids: Vec<&str> = models.iter().map(|(id, _)| id.as_str()).collect();
+    check_file_names(output, &ids)?;
     let mut kept: Vec<(String, BuildingModel)> = models.to_vec();
     let mut left_out = Vec::new();
     let staged = loop {
@@ -875,12 +891,77 @@ fn append_line(path: &Path, line: &ReportLine) -> Result<(), BatchError> {
 }
 
 /// An id as a file name ([`mesh::file_name_of_id`]: reversible, so
-/// distinct ids, which [`jobs`] ensures, never share a file).
+/// distinct ids, which [`jobs`] ensures, never share a file, but on a
+/// folder whose file system ignores case: see [`check_file_names`]).
 pub use crate::mesh::file_name_of_id as file_name;
+
+/// Refuses ids that would write one file in a folder output: ids that
+/// differ only in case, where the folder's file system ignores it
+/// ([`mesh::folds_case`]). Nothing to check for a file output. `batch`
+/// checks before any work, and [`write_models`] again before it writes.
+///
+/// # Errors
+/// [`BatchError::FileNameCollision`] naming the folder and both ids;
+/// [`BatchError::Write`] when the folder cannot be probed.
+pub fn check_file_names<S: AsRef<str>>(output: &Output, ids: &[S]) -> Result<(), BatchError> {
+    check_names(output, ids, mesh::folds_case)
+}
+
+fn check_names<S: AsRef<str>>(
+    output: &Output,
+    ids: &[S],
+    folds_case: impl FnOnce(&Path) -> std::io::Result<bool>,
+) -> Result<(), BatchError> {
+    let Output::Directory(dir) = output else {
+        return Ok(());
+    };
+    let names: Vec<String> = ids.iter().map(|id| file_name(id.as_ref())).collect();
+    let Some((i, j)) = mesh::case_collision(&names) else {
+        return Ok(());
+    };
+    let folds = folds_case(dir).map_err(|e| WriteError {
+        path: dir.clone(),
+        kind: mesh::WriteErrorKind::Io(e),
+    })?;
+    match folds {
+        true => Err(BatchError::FileNameCollision {
+            dir: dir.clone(),
+            first: ids[i].as_ref().to_string(),
+            second: ids[j].as_ref().to_string(),
+        }),
+        false => Ok(()),
+    }
+}
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Ids that differ only in case are refused for a folder whose file
+    /// system ignores case (both named), allowed where it does not, and
+    /// never looked at for a file output.
+    #[test]
+    fn ids_one_file_apart_only_in_case_are_refused_where_case_is_ignored() {
+        let dir = tempfile::tempdir().unwrap();
+        let folder = Output::Directory(dir.path().to_path_buf());
+        let ids = ["NL.1", "b/c", "B/C"];
+        let err = check_names(&folder, &ids, |_| Ok(true)).unwrap_err();
+        assert!(
+            matches!(&err, BatchError::FileNameCollision { first, second, .. }
+                if first == "b/c" && second == "B/C"),
+            "{err}"
+        );
+        assert!(err.to_string().contains(&dir.path().display().to_string()));
+        assert!(check_names(&folder, &ids, |_| Ok(false)).is_ok());
+        assert!(check_names(&folder, &["a", "b"], |_| panic!("no probe needed")).is_ok());
+        let file = Output::File(dir.path().join("x.city.json"));
+        assert!(check_names(&file, &ids, |_| panic!("no folder")).is_ok());
+        // This machine's temporary folder is case-sensitive (Linux): the
+        // probe says so and leaves nothing behind.
+        assert!(!mesh::folds_case(dir.path()).unwrap());
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+        assert!(check_file_names(&folder, &ids).is_ok());
+    }
 
     fn square(at: f64) -> Vec<[f64; 3]> {
         vec![
