@@ -8,7 +8,7 @@ use crate::common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::cjval_verdict;
+use common::{cjval_seq_verdict, cjval_verdict};
 
 use structura::mesh::{self, PolygonMesh, TriangleMesh, VertexId};
 use structura::pipeline::params::Params;
@@ -688,4 +688,142 @@ fn ids_that_looked_alike_get_a_file_each_inside_the_folder() {
         .collect();
     names.sort();
     assert_eq!(names, ["out", "r.jsonl", "tile.city.json"]);
+}
+
+fn json_lines(path: &Path) -> Vec<serde_json::Value> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+/// Issue 33, items 1 and 2: `batch -o x.city.jsonl` on a 3D BAG stream
+/// writes a CityJSONSeq that carries the input's reference system, a
+/// transform, each building's source id and attributes, and the tool with
+/// its parameters; cjval accepts every line; `-o -` and standard input
+/// give the same bytes, on one thread or two; `--keep-transform` writes
+/// on the input's transform.
+#[test]
+fn a_cityjsonseq_stream_carries_the_crs_ids_and_attributes() {
+    let Some(input) = lod2("val3dity-3dbag_b2.city.jsonl") else {
+        return;
+    };
+    let source = json_lines(&input);
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name);
+    let seq = path("x.city.jsonl");
+    ok(&[
+        "batch",
+        s(&input),
+        "-o",
+        s(&seq),
+        "-q",
+        "--importance",
+        "0.02",
+    ]);
+    cjval_seq_verdict(&seq).unwrap();
+    let lines = json_lines(&seq);
+    let header = &lines[0];
+    assert_eq!(header["type"], "CityJSON");
+    assert_eq!(
+        header["metadata"]["referenceSystem"],
+        "https://www.opengis.net/def/crs/EPSG/0/7415"
+    );
+    assert_eq!(
+        header["transform"]["scale"],
+        serde_json::json!([0.001, 0.001, 0.001])
+    );
+    let lineage = &header["metadata"]["+structura"];
+    assert!(lineage["tool"].as_str().unwrap().starts_with("structura "));
+    assert_eq!(lineage["parameters"]["importance"], 0.02);
+    // A feature per input building, in input order, its Building under
+    // the source id with the source's attributes.
+    let features: Vec<&serde_json::Value> = lines[1..].iter().collect();
+    assert_eq!(features.len(), source.len() - 1);
+    for (feature, input) in features.iter().zip(&source[1..]) {
+        assert_eq!(feature["type"], "CityJSONFeature");
+        let id = input["id"].as_str().unwrap();
+        assert_eq!(feature["id"], id);
+        let building = &feature["CityObjects"][id];
+        assert_eq!(building["type"], "Building");
+        let attributes = &input["CityObjects"][id]["attributes"];
+        assert!(attributes.as_object().is_some_and(|a| a.len() > 10));
+        assert_eq!(&building["attributes"], attributes, "{id}");
+    }
+    let bytes = std::fs::read(&seq).unwrap();
+    let report = path("r.jsonl");
+    let streamed = ok(&[
+        "batch",
+        s(&input),
+        "-o",
+        "-",
+        "--report",
+        s(&report),
+        "--jobs",
+        "2",
+        "--importance",
+        "0.02",
+    ]);
+    assert_eq!(
+        streamed.stdout, bytes,
+        "-o - writes the stream, the summary goes to stderr"
+    );
+    let piped = Command::new(env!("CARGO_BIN_EXE_structura"))
+        .args([
+            "batch",
+            "-",
+            "-o",
+            "-",
+            "--report",
+            s(&report),
+            "--jobs",
+            "1",
+        ])
+        .args(["--importance", "0.02"])
+        .stdin(std::fs::File::open(&input).unwrap())
+        .output()
+        .unwrap();
+    assert!(
+        piped.status.success(),
+        "{}",
+        String::from_utf8_lossy(&piped.stderr)
+    );
+    assert_eq!(piped.stdout, bytes, "from standard input");
+    // --keep-transform: the input's own transform.
+    let kept = path("kept.city.jsonl");
+    ok(&["batch", s(&input), "-o", s(&kept), "-q", "--keep-transform"]);
+    cjval_seq_verdict(&kept).unwrap();
+    assert_eq!(json_lines(&kept)[0]["transform"], source[0]["transform"]);
+    // `-o -` needs a report named, before any work.
+    let run = structura(&["batch", s(&input), "-o", "-"]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(run.stdout.is_empty());
+}
+
+/// Issue 33, item 1: `simplify --id` of a tile's building writes it under
+/// its source id, with its attributes and the tile's reference system.
+#[test]
+fn simplify_keeps_a_buildings_id_attributes_and_reference_system() {
+    let Some(input) = lod2("val3dity-3dbag_b2.city.jsonl") else {
+        return;
+    };
+    let id = "NL.IMBAG.Pand.0503100000031927";
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("one.city.json");
+    ok(&["simplify", s(&input), "--id", id, "-o", s(&out), "-q"]);
+    cjval_verdict(&out).unwrap();
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let source = json_lines(&input);
+    let feature = source.iter().find(|f| f["id"] == id).unwrap();
+    assert_eq!(
+        doc["CityObjects"][id]["attributes"],
+        feature["CityObjects"][id]["attributes"]
+    );
+    assert!(doc["CityObjects"].get("one").is_none());
+    assert_eq!(
+        doc["metadata"]["referenceSystem"],
+        "https://www.opengis.net/def/crs/EPSG/0/7415"
+    );
 }

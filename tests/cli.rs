@@ -1281,7 +1281,8 @@ fn info_simplify_and_compare_read_cityjson_buildings() {
     let out = dir.path().join("house.city.json");
     let (back, d) = simplified_building(seq, id, &out);
     assert_eq!(back["format"], "cityjson");
-    assert_eq!(back["building"], "house");
+    // The building keeps its source id (issue 33), not the output's stem.
+    assert_eq!(back["building"], id);
     assert_eq!(back["watertight"], true);
     // An LoD2 building simplified from its own surfaces stays close to them.
     assert!(
@@ -1327,7 +1328,7 @@ fn a_cityjson_building_of_parts_touching_along_edges_reads_as_its_surfaces() {
         1,
         "{written}"
     );
-    assert_eq!(back["building"], "dh");
+    assert_eq!(back["building"], id);
     assert!(back["faces"].as_u64().unwrap() > 10, "{back}");
     assert_eq!(back["watertight"], true, "{back}");
     assert_eq!(back["manifold"], true, "{back}");

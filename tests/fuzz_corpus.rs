@@ -221,8 +221,14 @@ fn write_cityjson_corpus(dir: &Path) {
     )
     .unwrap();
     let path = dir.join("cityjson").join("hip.city.json");
-    structura::assembly::cityjson::write_cityjson(&path, &r.scaffold, &r.assembled, "hip", None)
-        .unwrap();
+    structura::assembly::cityjson::write_cityjson(
+        &path,
+        &r.scaffold,
+        &r.assembled,
+        "hip",
+        &Default::default(),
+    )
+    .unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     let value: serde_json::Value = serde_json::from_str(&text).unwrap();
     let line = serde_json::to_string(&value).unwrap() + "\n";

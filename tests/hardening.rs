@@ -446,8 +446,14 @@ fn cityjson_of(mesh: &TriangleMesh, dir: &Path) -> serde_json::Value {
     .unwrap();
     assert!(r.certificate.is_valid());
     let path = dir.join("m.city.json");
-    structura::assembly::cityjson::write_cityjson(&path, &r.scaffold, &r.assembled, "m", None)
-        .unwrap();
+    structura::assembly::cityjson::write_cityjson(
+        &path,
+        &r.scaffold,
+        &r.assembled,
+        "m",
+        &Default::default(),
+    )
+    .unwrap();
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 

@@ -230,7 +230,7 @@ fn written_certificates(
         &r.scaffold,
         &r.assembled,
         "m",
-        None,
+        &Default::default(),
     )
     .expect("writable");
     let path = std::path::Path::new("m.city.json");

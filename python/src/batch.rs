@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use structura::assembly::cityjson::{BuildingModel, ReferenceSystem};
+use structura::assembly::cityjson::{BuildingModel, Carried, ReferenceSystem};
 use structura::tools::batch::{Output, Split, jobs, write_models};
 
 use crate::arrays::to_numpy;
@@ -101,7 +101,7 @@ pub fn write_cityjson(
         .collect::<PyResult<Vec<_>>>()?;
     py.detach(|| {
         let left_out =
-            write_models(&Output::File(path), &buildings, crs.as_ref()).map_err(failed)?;
+            write_models(&Output::File(path), &buildings, &Carried::in_crs(crs)).map_err(failed)?;
         Ok(left_out
             .into_iter()
             .map(|(id, failure)| (id, failure.message))

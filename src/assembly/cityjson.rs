@@ -28,11 +28,12 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::str::FromStr;
 
-use serde_json::json;
+use serde_json::{Value, json};
 
 use super::Assembled;
 use crate::candidates::scaffold::{PlaneId, PointId, Scaffold};
 use crate::exact::Number;
+pub use crate::io::cityjson::Transform;
 use crate::mesh::{StagedFile, WriteError, WriteErrorKind, stage_bytes};
 
 /// The `transform` scale of written CityJSON: 1 mm for models in metres
@@ -68,6 +69,20 @@ impl ReferenceSystem {
     /// The URL written as `metadata.referenceSystem`.
     pub fn url(&self) -> &str {
         &self.0
+    }
+
+    /// A file's `referenceSystem`: as [`FromStr`], and also the URN of
+    /// CityJSON 1.0, `urn:ogc:def:crs:EPSG::CODE` (or with a version,
+    /// `…:EPSG:6.6:CODE`), read as `EPSG:CODE`.
+    ///
+    /// # Errors
+    /// As [`FromStr`].
+    pub fn of_file(text: &str) -> Result<ReferenceSystem, ReferenceSystemError> {
+        let urn = text
+            .strip_prefix("urn:ogc:def:crs:EPSG:")
+            .and_then(|rest| rest.rsplit(':').next())
+            .map(|code| format!("EPSG:{code}"));
+        urn.as_deref().unwrap_or(text).parse()
     }
 }
 
@@ -120,9 +135,9 @@ pub fn write_cityjson<N: Number>(
     scaffold: &Scaffold<N>,
     assembled: &Assembled,
     id: &str,
-    reference_system: Option<&ReferenceSystem>,
+    carried: &Carried,
 ) -> Result<(), WriteError> {
-    stage_cityjson(path, scaffold, assembled, id, reference_system)?.commit()
+    stage_cityjson(path, scaffold, assembled, id, carried)?.commit()
 }
 
 /// Writes the model's CityJSON document (as [`write_cityjson`]) into any
@@ -135,11 +150,10 @@ pub fn write_cityjson_to<N: Number>(
     scaffold: &Scaffold<N>,
     assembled: &Assembled,
     id: &str,
-    reference_system: Option<&ReferenceSystem>,
+    carried: &Carried,
 ) -> std::io::Result<()> {
     let model = BuildingModel::of(scaffold, assembled);
-    serde_json::to_writer(out, &document(&[(id, &model)], reference_system))
-        .map_err(std::io::Error::other)
+    serde_json::to_writer(out, &document(&[(id, &model)], carried)).map_err(std::io::Error::other)
 }
 
 /// As [`write_cityjson`], but leaves the file under a temporary name until
@@ -152,10 +166,10 @@ pub fn stage_cityjson<N: Number>(
     scaffold: &Scaffold<N>,
     assembled: &Assembled,
     id: &str,
-    reference_system: Option<&ReferenceSystem>,
+    carried: &Carried,
 ) -> Result<StagedFile, WriteError> {
     let model = BuildingModel::of(scaffold, assembled);
-    stage_document(path, &document(&[(id, &model)], reference_system))
+    stage_document(path, &document(&[(id, &model)], carried))
 }
 
 /// The component of each polygon (polygons sharing a vertex are in one),
@@ -313,9 +327,9 @@ impl BuildingModel {
 pub fn write_buildings(
     path: &Path,
     buildings: &[(String, BuildingModel)],
-    reference_system: Option<&ReferenceSystem>,
+    carried: &Carried,
 ) -> Result<(), WriteError> {
-    stage_buildings(path, buildings, reference_system)?.commit()
+    stage_buildings(path, buildings, carried)?.commit()
 }
 
 /// As [`write_buildings`], leaving the file under a temporary name until
@@ -326,21 +340,18 @@ pub fn write_buildings(
 pub fn stage_buildings(
     path: &Path,
     buildings: &[(String, BuildingModel)],
-    reference_system: Option<&ReferenceSystem>,
+    carried: &Carried,
 ) -> Result<StagedFile, WriteError> {
     let named: Vec<(&str, &BuildingModel)> =
         buildings.iter().map(|(id, m)| (id.as_str(), m)).collect();
-    stage_document(path, &document(&named, reference_system))
+    stage_document(path, &document(&named, carried))
 }
 
 /// The bytes [`write_buildings`] writes.
-pub fn buildings_bytes(
-    buildings: &[(String, BuildingModel)],
-    reference_system: Option<&ReferenceSystem>,
-) -> Vec<u8> {
+pub fn buildings_bytes(buildings: &[(String, BuildingModel)], carried: &Carried) -> Vec<u8> {
     let named: Vec<(&str, &BuildingModel)> =
         buildings.iter().map(|(id, m)| (id.as_str(), m)).collect();
-    serde_json::to_vec(&document(&named, reference_system)).expect("CityJSON documents serialise")
+    serde_json::to_vec(&document(&named, carried)).expect("CityJSON documents serialise")
 }
 
 fn stage_document(path: &Path, document: &serde_json::Value) -> Result<StagedFile, WriteError> {
@@ -351,20 +362,160 @@ fn stage_document(path: &Path, document: &serde_json::Value) -> Result<StagedFil
     stage_bytes(path, text.as_bytes())
 }
 
-fn document(
+/// What a written CityJSON carries besides the models: its reference
+/// system, the transform it is written on, each building's attributes,
+/// and its lineage (what made it). The default carries nothing: the
+/// models' own grid ([`grid_scale`] from their lowest corner), no
+/// `metadata`, no attributes.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Carried {
+    /// Written as `metadata.referenceSystem`.
+    pub reference_system: Option<ReferenceSystem>,
+    /// The transform to write on (an input's, kept): `None` for the
+    /// models' own grid. Vertices are rounded to it, so a coarse scale
+    /// can break a certificate as written.
+    pub transform: Option<Transform>,
+    /// Each building's attributes, by id (carried over from the input).
+    pub attributes: HashMap<String, serde_json::Map<String, Value>>,
+    /// Written as `metadata["+structura"]`: the tool and its parameters.
+    pub lineage: Option<Value>,
+}
+
+impl Carried {
+    /// Only a reference system (or nothing).
+    pub fn in_crs(reference_system: Option<ReferenceSystem>) -> Carried {
+        Carried {
+            reference_system,
+            ..Carried::default()
+        }
+    }
+
+    /// The transform the models are written on: the carried one, or
+    /// their own grid ([`grid_scale`] of their extent, from their lowest
+    /// corner).
+    pub fn transform_for<'a>(
+        &self,
+        models: impl IntoIterator<Item = &'a BuildingModel> + Clone,
+    ) -> Transform {
+        if let Some(t) = self.transform {
+            return t;
+        }
+        let bound = |i: usize, pick: fn(f64, f64) -> f64, start: f64| {
+            let value = models
+                .clone()
+                .into_iter()
+                .flat_map(|m| m.positions.iter().map(move |p| p[i]))
+                .fold(start, pick);
+            if value.is_finite() { value } else { 0.0 }
+        };
+        let lowest = [0, 1, 2].map(|i| bound(i, f64::min, f64::INFINITY));
+        let highest = [0, 1, 2].map(|i| bound(i, f64::max, f64::NEG_INFINITY));
+        let scale = grid_scale((0..3).map(|i| highest[i] - lowest[i]).fold(0.0, f64::max));
+        Transform {
+            scale: [scale; 3],
+            translate: lowest,
+        }
+    }
+
+    /// The transform of a CityJSONSeq stream whose first building is
+    /// `first`: the carried one, or [`CITYJSON_SCALE`] from `first`'s
+    /// lowest corner (the stream's extent is not known when its header is
+    /// written; a model under the grid's resolution then fails its
+    /// certificate as written).
+    pub fn stream_transform(&self, first: Option<&BuildingModel>) -> Transform {
+        if let Some(t) = self.transform {
+            return t;
+        }
+        let translate = first.map_or([0.0; 3], |m| self.transform_for([m]).translate);
+        Transform {
+            scale: [CITYJSON_SCALE; 3],
+            translate,
+        }
+    }
+
+    /// The `metadata` object, `None` when there is nothing to put in it
+    /// (the schema allows no empty placeholder).
+    fn metadata(&self) -> Option<Value> {
+        let mut metadata = serde_json::Map::new();
+        if let Some(crs) = &self.reference_system {
+            metadata.insert("referenceSystem".into(), crs.url().into());
+        }
+        if let Some(lineage) = &self.lineage {
+            metadata.insert("+structura".into(), lineage.clone());
+        }
+        (!metadata.is_empty()).then_some(Value::Object(metadata))
+    }
+}
+
+/// The first line of a CityJSONSeq stream: the document without city
+/// objects, on `transform` (every [`feature`] must use the same).
+pub fn seq_header(transform: &Transform, carried: &Carried) -> Value {
+    let mut header = json!({
+        "type": "CityJSON",
+        "version": "2.0",
+        "transform": { "scale": transform.scale, "translate": transform.translate },
+        "CityObjects": {},
+        "vertices": []
+    });
+    if let Some(metadata) = carried.metadata() {
+        header["metadata"] = metadata;
+    }
+    header
+}
+
+/// One building as a `CityJSONFeature` of a CityJSONSeq stream whose
+/// header ([`seq_header`]) has `transform`.
+pub fn feature(id: &str, model: &BuildingModel, transform: &Transform, carried: &Carried) -> Value {
+    let (objects, vertices) = city_objects(&[(id, model)], transform, carried);
+    json!({
+        "type": "CityJSONFeature",
+        "id": id,
+        "CityObjects": objects,
+        "vertices": vertices
+    })
+}
+
+/// The bytes of a CityJSONSeq stream of `buildings`: the header on
+/// [`Carried::stream_transform`] of the first, then a feature per
+/// building, a line each.
+pub fn seq_bytes(buildings: &[(String, BuildingModel)], carried: &Carried) -> Vec<u8> {
+    let transform = carried.stream_transform(buildings.first().map(|(_, m)| m));
+    let mut bytes = seq_header(&transform, carried).to_string().into_bytes();
+    bytes.push(b'\n');
+    for (id, model) in buildings {
+        bytes.extend(
+            feature(id, model, &transform, carried)
+                .to_string()
+                .into_bytes(),
+        );
+        bytes.push(b'\n');
+    }
+    bytes
+}
+
+fn document(buildings: &[(&str, &BuildingModel)], carried: &Carried) -> Value {
+    let transform = carried.transform_for(buildings.iter().map(|(_, m)| *m));
+    let (objects, vertices) = city_objects(buildings, &transform, carried);
+    let mut document = json!({
+        "type": "CityJSON",
+        "version": "2.0",
+        "transform": { "scale": transform.scale, "translate": transform.translate },
+        "CityObjects": objects,
+        "vertices": vertices
+    });
+    if let Some(metadata) = carried.metadata() {
+        document["metadata"] = metadata;
+    }
+    document
+}
+
+/// The buildings' city objects and the vertices they index, on `transform`.
+fn city_objects(
     buildings: &[(&str, &BuildingModel)],
-    reference_system: Option<&ReferenceSystem>,
-) -> serde_json::Value {
-    let bound = |i: usize, pick: fn(f64, f64) -> f64, start: f64| {
-        let value = buildings
-            .iter()
-            .flat_map(|(_, m)| m.positions.iter().map(move |p| p[i]))
-            .fold(start, pick);
-        if value.is_finite() { value } else { 0.0 }
-    };
-    let lowest = [0, 1, 2].map(|i| bound(i, f64::min, f64::INFINITY));
-    let highest = [0, 1, 2].map(|i| bound(i, f64::max, f64::NEG_INFINITY));
-    let scale = grid_scale((0..3).map(|i| highest[i] - lowest[i]).fold(0.0, f64::max));
+    transform: &Transform,
+    carried: &Carried,
+) -> (serde_json::Map<String, Value>, Vec<[i64; 3]>) {
+    let Transform { scale, translate } = transform;
     // Every building's rings by index into one list of rounded vertices.
     let mut vertices: Vec<[i64; 3]> = Vec::new();
     let mut surfaces: Vec<Rings> = Vec::new();
@@ -374,7 +525,7 @@ fn document(
             model
                 .positions
                 .iter()
-                .map(|p| [0, 1, 2].map(|i| ((p[i] - lowest[i]) / scale).round() as i64)),
+                .map(|p| [0, 1, 2].map(|i| ((p[i] - translate[i]) / scale[i]).round() as i64)),
         );
         surfaces.extend(model.polygons.iter().map(|rings| {
             rings
@@ -384,7 +535,6 @@ fn document(
         }));
     }
     let (surfaces, vertices) = weld(&surfaces, &vertices);
-    let attributes = json!({ "generator": format!("structura {}", env!("CARGO_PKG_VERSION")) });
     let mut objects = serde_json::Map::new();
     let mut first = 0;
     for (id, model) in buildings {
@@ -411,19 +561,19 @@ fn document(
                 "semantics": { "surfaces": kinds_named, "values": [kinds] }
             })
         };
+        let mut building = json!({ "type": "Building" });
+        if let Some(attributes) = carried.attributes.get(*id).filter(|a| !a.is_empty()) {
+            building["attributes"] = Value::Object(attributes.clone());
+        }
         let count = model.component_count();
         if count <= 1 {
             let geometry: Vec<_> = (0..count).map(solid).collect();
-            objects.insert(
-                id.to_string(),
-                json!({ "type": "Building", "attributes": attributes, "geometry": geometry }),
-            );
+            building["geometry"] = json!(geometry);
+            objects.insert(id.to_string(), building);
         } else {
             let parts: Vec<String> = (1..=count).map(|k| format!("{id}-{k}")).collect();
-            objects.insert(
-                id.to_string(),
-                json!({ "type": "Building", "attributes": attributes, "children": parts }),
-            );
+            building["children"] = json!(parts);
+            objects.insert(id.to_string(), building);
             for (c, part) in parts.into_iter().enumerate() {
                 objects.insert(
                     part,
@@ -432,17 +582,7 @@ fn document(
             }
         }
     }
-    let mut document = json!({
-        "type": "CityJSON",
-        "version": "2.0",
-        "transform": { "scale": [scale, scale, scale], "translate": lowest },
-        "CityObjects": objects,
-        "vertices": vertices
-    });
-    if let Some(crs) = reference_system {
-        document["metadata"] = json!({ "referenceSystem": crs.url() });
-    }
-    document
+    (objects, vertices)
 }
 
 /// A polygon's rings (outer first, then holes) as vertex indices.
@@ -653,7 +793,7 @@ mod tests {
         // 1 mm whatever the transform said, so a 5 m house came out 0.5 m).
         for size in [25.0, 5.0, 0.05, 1e-5] {
             let model = box_model(size);
-            let bytes = buildings_bytes(&[("b".to_string(), model.clone())], None);
+            let bytes = buildings_bytes(&[("b".to_string(), model.clone())], &Carried::default());
             let document: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
             let transform = &document["transform"];
             let scale: Vec<f64> = serde_json::from_value(transform["scale"].clone()).unwrap();

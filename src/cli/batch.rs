@@ -11,8 +11,8 @@ use std::process::ExitCode;
 use clap::{Args, ValueEnum};
 use structura::assembly::cityjson::ReferenceSystem;
 use structura::tools::batch::{
-    BatchOptions, Output, ReportLine, Split, Status, check_file_names, jobs, run_batch,
-    write_output,
+    BatchOptions, Failure, Output, ReportLine, STDIN, Split, Status, carried_over,
+    check_file_names, jobs, run_batch, stream_batch, write_output,
 };
 
 use super::simplify::PipelineArgs;
@@ -25,19 +25,26 @@ const EXIT_SOME_FAILED: u8 = 6;
 pub struct BatchArgs {
     /// A directory of meshes (a building per file; CityJSON files give
     /// their buildings), a CityJSON or CityJSONSeq file of many buildings,
-    /// or one mesh of many buildings (split by --split).
+    /// one mesh of many buildings (split by --split), or `-`: CityJSON or
+    /// CityJSONSeq on standard input.
     input: PathBuf,
     /// Output: a CityJSON file (.json, .city.json) with a Building per
-    /// modelled building, or an existing directory receiving ID.city.json
-    /// per building.
-    #[arg(short, long, value_name = "FILE|DIR")]
+    /// modelled building, a CityJSONSeq file (.jsonl, .city.jsonl: a
+    /// header line, then a feature per building, written as they finish,
+    /// in input order), `-` for CityJSONSeq on standard output, or an
+    /// existing directory receiving ID.city.json per building.
+    #[arg(short, long, value_name = "FILE|DIR|-")]
     output: PathBuf,
     /// The JSON-lines report, a line per building as it finishes (its
     /// figures, certificate and model, or its error): the batch's
     /// manifest for --resume. Default: the output's path with
-    /// `.report.jsonl` appended.
+    /// `.report.jsonl` appended (required with `-o -`).
     #[arg(long, value_name = "FILE")]
     report: Option<PathBuf>,
+    /// Write on the input CityJSON's transform (its scale and translate)
+    /// rather than the models' own millimetre grid.
+    #[arg(long)]
+    keep_transform: bool,
     /// How a mesh file is cut into buildings: auto (a single mesh file by
     /// connected components, the files of a directory whole), components,
     /// or none.
@@ -62,7 +69,7 @@ pub struct BatchArgs {
     #[arg(long)]
     resume: bool,
     /// The coordinate reference system written into the CityJSON output
-    /// (EPSG:CODE or an OGC URL).
+    /// (EPSG:CODE or an OGC URL; default: the input CityJSON's).
     #[arg(long, value_name = "CRS")]
     crs: Option<ReferenceSystem>,
     /// Refuse buildings of more triangles (each gets exit-code-3 error in
@@ -85,28 +92,41 @@ enum SplitArg {
 
 /// The output, the report and usage errors found before any work.
 fn outputs(args: &BatchArgs) -> Result<(Output, PathBuf), String> {
-    let output = if args.output.is_dir() {
+    let extension = args
+        .output
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let output = if args.output == std::path::Path::new("-") {
+        Output::Stdout
+    } else if args.output.is_dir() {
         Output::Directory(args.output.clone())
     } else {
-        let json = args
-            .output
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-        if !json {
-            return Err(format!(
-                "{}: batch writes CityJSON (.json, .city.json) or into an existing directory",
-                args.output.display()
-            ));
+        match extension.as_deref() {
+            Some("json") => Output::File(args.output.clone()),
+            Some("jsonl") => Output::Seq(args.output.clone()),
+            _ => {
+                return Err(format!(
+                    "{}: batch writes CityJSON (.json, .city.json), CityJSONSeq (.jsonl, or - for standard output) or into an existing directory",
+                    args.output.display()
+                ));
+            }
         }
-        Output::File(args.output.clone())
     };
-    let report = args.report.clone().unwrap_or_else(|| {
-        let mut name = args.output.as_os_str().to_owned();
-        name.push(".report.jsonl");
-        PathBuf::from(name)
-    });
+    let report = match (&args.report, &output) {
+        (Some(report), _) => report.clone(),
+        (None, Output::Stdout) => {
+            return Err(
+                "-o - writes the models to standard output: name the report with --report".into(),
+            );
+        }
+        (None, _) => {
+            let mut name = args.output.as_os_str().to_owned();
+            name.push(".report.jsonl");
+            PathBuf::from(name)
+        }
+    };
     let mut destinations = vec![("report (--report)", report.as_path())];
-    if let Output::File(file) = &output {
+    if let Output::File(file) | Output::Seq(file) = &output {
         destinations.insert(0, ("output (-o)", file.as_path()));
     } else if let (Ok(a), Ok(b)) = (args.output.canonicalize(), args.input.canonicalize())
         && a == b
@@ -117,6 +137,7 @@ fn outputs(args: &BatchArgs) -> Result<(Output, PathBuf), String> {
         ));
     }
     let inputs: Vec<&std::path::Path> = std::iter::once(args.input.as_path())
+        .filter(|p| *p != std::path::Path::new(STDIN))
         .chain(args.footprints.as_deref())
         .collect();
     structura::mesh::check_destinations(&inputs, &destinations).map_err(|e| e.to_string())?;
@@ -156,6 +177,27 @@ pub fn run(args: BatchArgs) -> ExitCode {
     if let Err(e) = check_file_names(&output, &ids) {
         return fail(EXIT_USAGE, &e);
     }
+    let mut carried = match carried_over(&jobs) {
+        Ok(c) => c,
+        Err(e) => return fail(EXIT_BAD_INPUT, &format!("{}: {e}", args.input.display())),
+    };
+    if args.keep_transform && carried.transform.is_none() {
+        let message = format!(
+            "{}: --keep-transform, but the input has no transform (or its files have different ones)",
+            args.input.display()
+        );
+        return fail(EXIT_USAGE, &message);
+    }
+    if !args.keep_transform {
+        carried.transform = None;
+    }
+    if args.crs.is_some() {
+        carried.reference_system = args.crs.clone();
+    }
+    carried.lineage = Some(params.lineage());
+    if output == Output::Stdout {
+        super::summary_on_stderr();
+    }
     let mut options = BatchOptions::new(report.clone());
     options.params = params;
     options.jobs = args.jobs.unwrap_or(options.jobs);
@@ -176,15 +218,24 @@ pub fn run(args: BatchArgs) -> ExitCode {
             bar.set_message(format!("{} failed", line.id));
         }
     };
-    let outcomes = match run_batch(&jobs, &options, &on_line) {
-        Ok(o) => o,
-        Err(e) => return fail(1, &e),
+    let streamed = matches!(output, Output::Seq(_) | Output::Stdout);
+    let statuses: Vec<Result<(), Failure>> = if streamed {
+        match stream_batch(&jobs, &options, &output, &carried, &on_line) {
+            Ok(s) => s,
+            Err(e) => return fail(1, &e),
+        }
+    } else {
+        let outcomes = match run_batch(&jobs, &options, &on_line) {
+            Ok(o) => o,
+            Err(e) => return fail(1, &e),
+        };
+        match write_output(&output, &jobs, &outcomes, &carried, Some(&report)) {
+            Ok(o) => o.into_iter().map(|o| o.map(drop)).collect(),
+            Err(e) => return fail(1, &e),
+        }
     };
     bar.finish_and_clear();
-    let outcomes = match write_output(&output, &jobs, &outcomes, args.crs.as_ref(), Some(&report)) {
-        Ok(o) => o,
-        Err(e) => return fail(1, &e),
-    };
+    let outcomes = statuses;
     let failed: Vec<&str> = jobs
         .iter()
         .zip(&outcomes)
@@ -192,9 +243,7 @@ pub fn run(args: BatchArgs) -> ExitCode {
         .map(|(j, _)| j.id.as_str())
         .collect();
     if !args.quiet {
-        let shown = match &output {
-            Output::File(p) | Output::Directory(p) => p.display(),
-        };
+        let shown = output.shown();
         say!(
             "{} -> {}: {} of {} buildings modelled (report {})",
             args.input.display(),

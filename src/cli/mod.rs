@@ -25,6 +25,9 @@ pub(crate) use say;
 /// by [`summary_only`]. Otherwise (`info`, `compare`, `--help`) what is
 /// printed is the product.
 static SUMMARY_ONLY: AtomicBool = AtomicBool::new(false);
+/// Set when standard output is the product's (`batch -o -`): the
+/// summary then goes to standard error.
+static SUMMARY_ON_STDERR: AtomicBool = AtomicBool::new(false);
 /// Set once a summary line could not be written: the rest is dropped.
 static SUMMARY_LOST: AtomicBool = AtomicBool::new(false);
 
@@ -36,10 +39,21 @@ pub(crate) fn summary_only() {
     SUMMARY_ONLY.store(true, Ordering::Relaxed);
 }
 
+/// Sends the summary to standard error: standard output carries the
+/// product (a CityJSONSeq stream).
+pub(crate) fn summary_on_stderr() {
+    SUMMARY_ON_STDERR.store(true, Ordering::Relaxed);
+}
+
 /// The body of [`say!`].
 pub(crate) fn print_line(line: std::fmt::Arguments<'_>) {
     use std::io::Write;
     if SUMMARY_LOST.load(Ordering::Relaxed) {
+        return;
+    }
+    if SUMMARY_ON_STDERR.load(Ordering::Relaxed) {
+        let mut err = std::io::stderr().lock();
+        let _ = err.write_fmt(line).and_then(|()| err.write_all(b"\n"));
         return;
     }
     let mut out = std::io::stdout().lock();

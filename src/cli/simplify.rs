@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 use super::{EXIT_BAD_INPUT, EXIT_USAGE, fail, say};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
-use structura::assembly::cityjson::{ReferenceSystem, write_cityjson_to};
+use structura::assembly::cityjson::{Carried, ReferenceSystem, write_cityjson_to};
 use structura::candidates::scaffold::{Extent, LineSet};
 use structura::certify::Certificate;
 use structura::certify::written;
@@ -62,9 +62,14 @@ pub struct SimplifyArgs {
     up: UpArg,
     /// The coordinate reference system written into CityJSON output:
     /// EPSG:CODE (such as EPSG:7415) or an OGC URL
-    /// (https://www.opengis.net/def/crs/…). Without it, the file names none.
+    /// (https://www.opengis.net/def/crs/…). Default: a CityJSON input's;
+    /// without either, the file names none.
     #[arg(long, value_name = "CRS")]
     crs: Option<ReferenceSystem>,
+    /// Write CityJSON output on the input CityJSON's transform (its scale
+    /// and translate) rather than the model's own grid.
+    #[arg(long)]
+    keep_transform: bool,
     /// Refuse inputs of more faces (as stored, or triangles after hygiene)
     /// with exit code 3, before any heavy work (default: no limit).
     #[arg(long, value_name = "N")]
@@ -366,6 +371,13 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         );
         return fail(EXIT_USAGE, &message);
     }
+    if args.keep_transform && !cityjson {
+        let message = format!(
+            "--keep-transform applies to CityJSON output (.json), not {}",
+            args.output.display()
+        );
+        return fail(EXIT_USAGE, &message);
+    }
     if let Err(message) = check_outputs(&args) {
         return fail(EXIT_USAGE, &message);
     }
@@ -450,20 +462,49 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
     // Corners that rounding puts on one point are welded first, and
     // polygons that rounding bent are split when the file needs it.
     let to_file = |p| args.up.z_to_up(p);
-    let file = if cityjson {
+    // A CityJSON building keeps its id and attributes, the file its
+    // reference system (and with --keep-transform its transform); a mesh's
+    // model is named by the output's stem.
+    let id = loaded.building.clone().unwrap_or_else(|| {
         let stem = args
             .output
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let id = stem.trim_end_matches(".city");
+        stem.trim_end_matches(".city").to_string()
+    });
+    let reference_system = match (&args.crs, &loaded.header.reference_system) {
+        (Some(crs), _) => Some(crs.clone()),
+        (None, Some(text)) => match ReferenceSystem::of_file(text) {
+            Ok(crs) => Some(crs),
+            Err(e) => {
+                let message = format!("{}: the input's referenceSystem: {e}", args.input.display());
+                return fail(EXIT_BAD_INPUT, &message);
+            }
+        },
+        (None, None) => None,
+    };
+    if args.keep_transform && loaded.header.transform.is_none() {
+        let message = format!(
+            "{}: --keep-transform, but the input has no transform",
+            args.input.display()
+        );
+        return fail(EXIT_USAGE, &message);
+    }
+    let carried = Carried {
+        reference_system,
+        transform: loaded.header.transform.filter(|_| args.keep_transform),
+        attributes: [(id.clone(), loaded.attributes.clone())].into(),
+        lineage: Some(params.lineage()),
+    };
+    let file = if cityjson {
         let mut bytes = Vec::new();
         write_cityjson_to(
             &mut bytes,
             &result.scaffold,
             &result.assembled,
-            id,
-            args.crs.as_ref(),
+            &id,
+            &carried,
         )
         .map(|()| written::MeshFile {
             certificate: written::certify_bytes(&args.output, &bytes),
@@ -527,7 +568,10 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
     }
     // A certificate is topological: the file must also lie where the model
     // does (mesh files in the input's frame, CityJSON z-up).
-    let step = written::grid_of(result.mesh.positions.iter().copied());
+    let step = match carried.transform {
+        Some(t) => t.scale.into_iter().fold(0.0, f64::max),
+        None => written::grid_of(result.mesh.positions.iter().copied()),
+    };
     if let Some(why) = written::misplaced(
         &written_certificate.report.bounding_box,
         result

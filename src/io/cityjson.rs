@@ -123,6 +123,29 @@ pub struct CityBuilding {
     /// What the reader repaired in the surfaces (see [`repair`]); the
     /// model, or the surfaces, are those repaired.
     pub repairs: Repairs,
+    /// The building's `attributes` as the file has them (empty when it
+    /// has none), for writing them with its model.
+    pub attributes: serde_json::Map<String, Value>,
+}
+
+/// A CityJSON `transform`: a vertex is `v · scale + translate`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transform {
+    /// Per axis.
+    pub scale: Point3,
+    /// Per axis.
+    pub translate: Point3,
+}
+
+/// What a file says of all its buildings: its reference system and
+/// transform (the header's, for CityJSONSeq).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Header {
+    /// `metadata.referenceSystem` as written (CityJSON 1.0 files have a
+    /// URN such as `urn:ogc:def:crs:EPSG::7415`).
+    pub reference_system: Option<String>,
+    /// The `transform`, when the file has one.
+    pub transform: Option<Transform>,
 }
 
 /// Reads every building (`Building` city objects) of a CityJSON file, in id order
@@ -174,12 +197,45 @@ pub fn read_cityjson_within(
         path: path.to_path_buf(),
         message: format!("cannot read the file: {e}"),
     })?;
+    read_cityjson_bytes_within(path, &bytes, planarity_tolerance, only, deadline)
+}
+
+/// As [`read_cityjson_within`], from the file's bytes (standard input,
+/// say); `path` names them in errors. CityJSONSeq is told by a `.jsonl`
+/// extension or by the bytes: a first line that is a whole `CityJSON`
+/// object with more lines after it.
+///
+/// # Errors
+/// As [`read_cityjson_within`].
+pub fn read_cityjson_bytes_within(
+    path: &Path,
+    bytes: &[u8],
+    planarity_tolerance: f64,
+    only: Option<&str>,
+    deadline: Option<Instant>,
+) -> Result<Read, CityJsonError> {
     let reading = Reading {
         only,
         deadline,
         ..Reading::lenient(planarity_tolerance)
     };
-    read(path, &bytes, &reading)
+    read(path, bytes, &reading)
+}
+
+/// Whether `text` is CityJSONSeq: its first line a whole JSON object of
+/// type `CityJSON`, and more lines after it. (A CityJSON document on one
+/// line has none; a pretty-printed one starts with a line that is no
+/// whole object.)
+fn looks_like_seq(text: &str) -> bool {
+    let text = text.trim_start();
+    let Some((first, rest)) = text.split_once('\n') else {
+        return false;
+    };
+    if rest.trim().is_empty() {
+        return false;
+    }
+    serde_json::from_str::<Value>(first)
+        .is_ok_and(|v| v.get("type").and_then(Value::as_str) == Some("CityJSON"))
 }
 
 /// What [`read_cityjson_within`] read.
@@ -189,6 +245,8 @@ pub struct Read {
     pub buildings: Vec<CityBuilding>,
     /// Buildings in the file, read or not.
     pub count: usize,
+    /// The file's reference system and transform.
+    pub header: Header,
 }
 
 /// How a file is read.
@@ -243,7 +301,8 @@ fn read(path: &Path, bytes: &[u8], reading: &Reading<'_>) -> Result<Read, CityJs
     let text = std::str::from_utf8(bytes).map_err(|e| fail(format!("not UTF-8 text: {e}")))?;
     let is_seq = path
         .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("jsonl"));
+        .is_some_and(|e| e.eq_ignore_ascii_case("jsonl"))
+        || looks_like_seq(text);
     let mut documents = Vec::new();
     for (n, line) in text.lines().enumerate() {
         if is_seq && line.trim().is_empty() {
@@ -269,7 +328,15 @@ fn read(path: &Path, bytes: &[u8], reading: &Reading<'_>) -> Result<Read, CityJs
             "not a CityJSON file (no \"type\": \"CityJSON\")".into(),
         ));
     }
-    let transform = Transform::of(header).map_err(fail)?;
+    let given = Transform::of(header).map_err(fail)?;
+    let transform = given.unwrap_or(Transform::IDENTITY);
+    let header = Header {
+        reference_system: header
+            .pointer("/metadata/referenceSystem")
+            .and_then(Value::as_str)
+            .map(str::to_string),
+        transform: given,
+    };
     let mut buildings = Vec::new();
     let mut count = 0;
     for (k, doc) in documents.iter().enumerate() {
@@ -296,25 +363,27 @@ fn read(path: &Path, bytes: &[u8], reading: &Reading<'_>) -> Result<Read, CityJs
             buildings.push(read.ok_or_else(time_limit)?);
         }
     }
-    Ok(Read { buildings, count })
+    Ok(Read {
+        buildings,
+        count,
+        header,
+    })
 }
 
 fn parse(text: &str) -> Result<Value, String> {
     serde_json::from_str(text).map_err(|e| format!("invalid JSON: {e}"))
 }
 
-struct Transform {
-    scale: Point3,
-    translate: Point3,
-}
-
 impl Transform {
-    fn of(doc: &Value) -> Result<Self, String> {
+    /// The identity: what a file without a `transform` means.
+    const IDENTITY: Transform = Transform {
+        scale: [1.0; 3],
+        translate: [0.0; 3],
+    };
+
+    fn of(doc: &Value) -> Result<Option<Self>, String> {
         let Some(t) = doc.get("transform") else {
-            return Ok(Transform {
-                scale: [1.0; 3],
-                translate: [0.0; 3],
-            });
+            return Ok(None);
         };
         let triple = |key: &str| {
             let v = t
@@ -322,10 +391,10 @@ impl Transform {
                 .ok_or_else(|| format!("transform has no \"{key}\""))?;
             triple(v).ok_or_else(|| format!("transform \"{key}\" is not three numbers"))
         };
-        Ok(Transform {
+        Ok(Some(Transform {
             scale: triple("scale")?,
             translate: triple("translate")?,
-        })
+        }))
     }
 }
 
@@ -480,12 +549,17 @@ fn building(
         (Err(_), Ok(p)) => p,
         _ => Vec::new(),
     };
+    let attributes = match object.get("attributes") {
+        Some(Value::Object(map)) => map.clone(),
+        _ => serde_json::Map::new(),
+    };
     Some(CityBuilding {
         id: id.to_string(),
         lod,
         model,
         surfaces,
         repairs,
+        attributes,
     })
 }
 

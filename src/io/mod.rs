@@ -33,7 +33,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::io::cityjson::{CityBuilding, CityJsonError, Read, Unusable, read_cityjson_within};
+use crate::io::cityjson::{
+    CityBuilding, CityJsonError, Header, Read, Unusable, read_cityjson_within,
+};
 use crate::io::model::Polygon3;
 use crate::io::repair::Repairs;
 use crate::mesh::{self, Cleaned, Format, PolygonMesh, ReadError, ReadErrorKind};
@@ -102,6 +104,11 @@ pub struct Input {
     /// What the CityJSON reader repaired in the building's surfaces
     /// ([`repair::repair`]; nothing for a mesh file).
     pub repairs: Repairs,
+    /// The CityJSON file's reference system and transform (none for a
+    /// mesh file).
+    pub header: Header,
+    /// The CityJSON building's attributes (empty for a mesh file).
+    pub attributes: serde_json::Map<String, serde_json::Value>,
     /// The cleaned triangle mesh and what cleaning changed.
     pub cleaned: Cleaned,
 }
@@ -204,6 +211,8 @@ pub fn load_input_within(
         format,
         building: None,
         repairs: Repairs::default(),
+        header: Header::default(),
+        attributes: Default::default(),
         cleaned: loaded.cleaned,
     })
 }
@@ -220,7 +229,11 @@ fn load_building(
         Pick::Id(id) => Some(id),
         Pick::Only | Pick::IdIfSeveral(_) => None,
     };
-    let Read { buildings, count } = read_cityjson_within(path, CITYJSON_PLANARITY, only, deadline)?;
+    let Read {
+        buildings,
+        count,
+        header,
+    } = read_cityjson_within(path, CITYJSON_PLANARITY, only, deadline)?;
     let id = match pick {
         Pick::Id(id) => Some(id),
         Pick::IdIfSeveral(id) if count > 1 => Some(id),
@@ -255,6 +268,8 @@ fn load_building(
         format,
         building: Some(chosen.id),
         repairs: chosen.repairs,
+        header,
+        attributes: chosen.attributes,
         cleaned,
     })
 }

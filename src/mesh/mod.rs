@@ -54,8 +54,8 @@ pub(crate) use report::{bounding_box, components as face_components};
 pub use topology::{RingWalker, Topology};
 pub(crate) use write::atomic_write;
 pub use write::{
-    StagedFile, WriteOptions, commit_all, stage_bytes, stage_mesh_with, write_file_atomically,
-    write_mesh, write_mesh_to, write_mesh_with, write_ply_with_face_colours,
+    StagedFile, WriteOptions, commit_all, stage_bytes, stage_empty, stage_mesh_with,
+    write_file_atomically, write_mesh, write_mesh_to, write_mesh_with, write_ply_with_face_colours,
 };
 
 /// The largest coordinate magnitude the readers accept, 1e100 (in the

@@ -203,6 +203,19 @@ pub fn stage_bytes(path: &Path, bytes: &[u8]) -> Result<StagedFile, WriteError> 
     })
 }
 
+/// An empty file under a temporary name beside `path`, for an output
+/// written piece by piece ([`StagedFile::file_mut`]; a stream of lines) and
+/// put in place by [`StagedFile::commit`].
+///
+/// # Errors
+/// [`WriteErrorKind::Io`] when the temporary file cannot be made.
+pub fn stage_empty(path: &Path) -> Result<StagedFile, WriteError> {
+    stage(path, |_| Ok(())).map_err(|e| WriteError {
+        path: path.to_path_buf(),
+        kind: WriteErrorKind::Io(e),
+    })
+}
+
 /// An output written in full and flushed to disk under a temporary name
 /// beside its destination. [`commit`](Self::commit) renames it into place;
 /// dropping it removes the temporary file, so an output that is never
@@ -225,6 +238,11 @@ impl StagedFile {
         &self.path
     }
 
+    /// The temporary file, to write more into before [`Self::commit`].
+    pub fn file_mut(&mut self) -> &mut std::fs::File {
+        self.file.as_file_mut()
+    }
+
     /// Renames the temporary file to the destination (replacing a regular
     /// file there; through a symbolic link, the file it points to).
     ///
@@ -241,6 +259,8 @@ impl StagedFile {
     }
 
     fn persist(self) -> std::io::Result<()> {
+        // Written through `file_mut` since staging, perhaps.
+        self.file.as_file().sync_all()?;
         super::destination::replaceable(&self.target)?;
         self.file
             .persist(&self.target)

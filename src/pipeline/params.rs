@@ -182,6 +182,16 @@ impl From<OutOfRange> for ParamsError {
 }
 
 impl Params {
+    /// What made a written model, for its file's metadata
+    /// ([`crate::assembly::cityjson::Carried::lineage`]): the tool and its
+    /// version, and every parameter.
+    pub fn lineage(&self) -> serde_json::Value {
+        serde_json::json!({
+            "tool": format!("structura {}", env!("CARGO_PKG_VERSION")),
+            "parameters": self,
+        })
+    }
+
     /// Checks every parameter's range, each stage's own fields by its own
     /// `validate` ([`CornerParams::validate`](crate::planes::corners::CornerParams::validate),
     /// [`RegularityParams::validate`](crate::planes::regularity::RegularityParams::validate),

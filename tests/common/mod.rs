@@ -295,6 +295,36 @@ pub fn cjval_verdict(path: &Path) -> Result<(), String> {
     }
 }
 
+/// cjval's verdict on a CityJSONSeq file: its header line, then each
+/// feature line with it (as `cjval --seq` reads a stream), every check
+/// without errors, or the failed checks with their line.
+pub fn cjval_seq_verdict(path: &Path) -> Result<(), String> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().ok_or("an empty stream")?;
+    let mut validator = cjval::CJValidator::from_str(header);
+    let mut failed = Vec::new();
+    let mut check = |validator: &cjval::CJValidator, line: usize| {
+        for (check, summary) in validator.validate() {
+            if summary.has_errors() {
+                failed.push(format!("line {line}: {check}: {summary}"));
+            }
+        }
+    };
+    check(&validator, 1);
+    for (n, line) in lines.enumerate() {
+        validator
+            .from_str_cjfeature(line)
+            .map_err(|e| format!("line {}: {e}", n + 2))?;
+        check(&validator, n + 2);
+    }
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(failed.join("\n"))
+    }
+}
+
 /// The angle (radians) between `normal` and the least-squares plane (PCA)
 /// of `points`: the best any plane fitted to them can do (issue 19's
 /// oracle).

@@ -45,8 +45,9 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::assembly::cityjson::{BuildingModel, ReferenceSystem};
+use crate::assembly::cityjson::{BuildingModel, Carried, ReferenceSystem};
 use crate::certify::Certificate;
+use crate::io::cityjson::{Header, read_cityjson_bytes_within};
 use crate::io::{CITYJSON_PLANARITY, InputError, InputFormat, building_mesh};
 use crate::mesh::{self, PolygonMesh, ReadError, TriangleMesh, VertexId, WriteError};
 use crate::pipeline::params::Params;
@@ -115,6 +116,12 @@ pub enum BatchError {
         /// Where the second comes from.
         second: String,
     },
+    /// [`stream_batch`] was given an output that is not CityJSONSeq.
+    #[error("{output}: not a CityJSONSeq output (.jsonl or standard output)")]
+    InvalidOutput {
+        /// The output.
+        output: String,
+    },
     /// Two ids would name one file in the output folder, whose file system
     /// ignores case ([`mesh::folds_case`]).
     #[error(
@@ -167,6 +174,9 @@ pub struct Job {
     /// Where it comes from: the file, and the building or piece of it.
     pub origin: String,
     source: Source,
+    /// The reference system and transform of its CityJSON file (none for
+    /// a mesh).
+    header: Header,
 }
 
 #[derive(Clone, Debug)]
@@ -180,6 +190,14 @@ enum Source {
 }
 
 impl Job {
+    /// The building's attributes in its CityJSON file (empty for a mesh).
+    pub fn attributes(&self) -> Option<&serde_json::Map<String, serde_json::Value>> {
+        match &self.source {
+            Source::Building(_, b) => Some(&b.attributes).filter(|a| !a.is_empty()),
+            _ => None,
+        }
+    }
+
     /// The building's triangles after input hygiene, refusing more than
     /// `max_faces`.
     ///
@@ -216,6 +234,15 @@ pub fn jobs(path: &Path, split: &Split) -> Result<Vec<Job>, BatchError> {
         Split::Footprints(f, margin) => Some((footprints::read_footprints(f)?, *margin)),
         _ => None,
     };
+    if path == Path::new(STDIN) {
+        let mut bytes = Vec::new();
+        std::io::stdin()
+            .read_to_end(&mut bytes)
+            .map_err(|e| InputError::from(ReadError::io(Path::new(STDIN_NAME), e)))?;
+        let mut jobs = Vec::new();
+        city_jobs(Path::new(STDIN_NAME), &bytes, &mut jobs)?;
+        return unique(jobs);
+    }
     // A missing input is "no such file", not an unknown format ('').
     if let Err(source) = std::fs::metadata(path) {
         return Err(InputError::from(ReadError::io(path, source)).into());
@@ -244,6 +271,11 @@ pub fn jobs(path: &Path, split: &Split) -> Result<Vec<Job>, BatchError> {
         let whole = matches!(split, Split::None);
         file_jobs(path, whole, footprints.as_ref(), &mut jobs)?;
     }
+    unique(jobs)
+}
+
+/// `jobs`, refusing two with one id.
+fn unique(jobs: Vec<Job>) -> Result<Vec<Job>, BatchError> {
     let mut seen: HashMap<&str, &str> = HashMap::new();
     for job in &jobs {
         if let Some(first) = seen.insert(&job.id, &job.origin) {
@@ -266,13 +298,8 @@ fn file_jobs(
     let format = InputFormat::of(path).map_err(InputError::from)?;
     let shown = path.display().to_string();
     if !matches!(format, InputFormat::Mesh(_)) {
-        let buildings = synth::read_cityjson(path, CITYJSON_PLANARITY).map_err(InputError::from)?;
-        jobs.extend(buildings.into_iter().map(|b| Job {
-            id: b.id.clone(),
-            origin: format!("{shown}, building {}", b.id),
-            source: Source::Building(path.to_path_buf(), Box::new(b)),
-        }));
-        return Ok(());
+        let bytes = std::fs::read(path).map_err(|e| InputError::from(ReadError::io(path, e)))?;
+        return city_jobs(path, &bytes, jobs);
     }
     let stem = path
         .file_stem()
@@ -283,6 +310,7 @@ fn file_jobs(
             id: stem,
             origin: shown,
             source: Source::File(path.to_path_buf()),
+            header: Header::default(),
         });
         return Ok(());
     }
@@ -294,6 +322,7 @@ fn file_jobs(
                     origin: format!("{shown}, footprint {id}"),
                     id,
                     source: Source::Piece(path.to_path_buf(), piece),
+                    header: Header::default(),
                 });
             }
         }
@@ -303,11 +332,72 @@ fn file_jobs(
                     id: format!("{stem}-{}", k + 1),
                     origin: format!("{shown}, component {}", k + 1),
                     source: Source::Piece(path.to_path_buf(), piece),
+                    header: Header::default(),
                 });
             }
         }
     }
     Ok(())
+}
+
+/// The jobs of every building of a CityJSON or CityJSONSeq file's bytes.
+fn city_jobs(path: &Path, bytes: &[u8], jobs: &mut Vec<Job>) -> Result<(), BatchError> {
+    let read = read_cityjson_bytes_within(path, bytes, CITYJSON_PLANARITY, None, None)
+        .map_err(InputError::from)?;
+    let shown = path.display().to_string();
+    jobs.extend(read.buildings.into_iter().map(|b| Job {
+        id: b.id.clone(),
+        origin: format!("{shown}, building {}", b.id),
+        source: Source::Building(path.to_path_buf(), Box::new(b)),
+        header: read.header.clone(),
+    }));
+    Ok(())
+}
+
+/// The input `-`: standard input, CityJSON or CityJSONSeq.
+pub const STDIN: &str = "-";
+
+/// How standard input is named in messages and origins.
+const STDIN_NAME: &str = "<stdin>";
+
+/// What the output carries over from the jobs' input: their reference
+/// system when every CityJSON job has the same one, their transform when
+/// they share one, and each building's attributes.
+///
+/// # Errors
+/// A message when a reference system cannot be read
+/// ([`ReferenceSystem`]'s `FromStr`; a CityJSON 1.0 URN
+/// `urn:ogc:def:crs:EPSG::CODE` is read as `EPSG:CODE`).
+pub fn carried_over(jobs: &[Job]) -> Result<Carried, String> {
+    let headers: Vec<&Header> = jobs
+        .iter()
+        .filter(|j| matches!(j.source, Source::Building(..)))
+        .map(|j| &j.header)
+        .collect();
+    let common = |pick: &dyn Fn(&Header) -> Option<String>| {
+        let first = headers.first().and_then(|h| pick(h));
+        headers
+            .iter()
+            .all(|h| pick(h) == first)
+            .then_some(first)
+            .flatten()
+    };
+    let reference_system = common(&|h| h.reference_system.clone())
+        .map(|crs| ReferenceSystem::of_file(&crs))
+        .transpose()
+        .map_err(|e| format!("the input's referenceSystem: {e}"))?;
+    let transform = common(&|h| h.transform.map(|t| format!("{t:?}")))
+        .and_then(|_| headers.first().and_then(|h| h.transform));
+    let attributes = jobs
+        .iter()
+        .filter_map(|j| Some((j.id.clone(), j.attributes()?.clone())))
+        .collect();
+    Ok(Carried {
+        reference_system,
+        transform,
+        attributes,
+        lineage: None,
+    })
 }
 
 /// The mesh's connected components (triangles joined through shared
@@ -635,6 +725,27 @@ pub fn run_batch(
     options: &BatchOptions,
     on_line: &(dyn Fn(&ReportLine) + Sync),
 ) -> Result<Vec<Outcome>, BatchError> {
+    let (report, mut outcomes) = open_report(jobs, options)?;
+    let pending: Vec<usize> = (0..jobs.len()).filter(|&i| outcomes[i].is_none()).collect();
+    let pool = thread_pool(options)?;
+    for (i, outcome) in run_jobs(&pool, jobs, &pending, options, &report, on_line)? {
+        outcomes[i] = Some(outcome);
+    }
+    Ok(outcomes
+        .into_iter()
+        .map(|o| o.expect("every job ran or was resumed"))
+        .collect())
+}
+
+/// A report line per building, appended as it finishes.
+type Report = Mutex<std::io::BufWriter<std::fs::File>>;
+
+/// The report opened for appending, and the outcomes it lists (with
+/// `resume`; none otherwise, and the report is made empty).
+fn open_report(
+    jobs: &[Job],
+    options: &BatchOptions,
+) -> Result<(Report, Vec<Option<Outcome>>), BatchError> {
     let path = &options.report;
     let report_error = |message: String| BatchError::Report {
         path: path.clone(),
@@ -661,14 +772,38 @@ pub fn run_batch(
     } else {
         std::fs::File::create(path).map_err(|e| report_error(format!("cannot write: {e}")))?
     };
-    let report = Mutex::new(std::io::BufWriter::new(file));
-    let pending: Vec<usize> = (0..jobs.len()).filter(|&i| outcomes[i].is_none()).collect();
-    let pool = rayon::ThreadPoolBuilder::new()
+    Ok((Mutex::new(std::io::BufWriter::new(file)), outcomes))
+}
+
+fn thread_pool(options: &BatchOptions) -> Result<rayon::ThreadPool, BatchError> {
+    rayon::ThreadPoolBuilder::new()
         .num_threads(options.jobs.max(1))
         .build()
-        .map_err(|e| report_error(format!("cannot start the threads: {e}")))?;
-    let results: Vec<(usize, Result<Outcome, String>)> = pool.install(|| {
-        pending
+        .map_err(|e| BatchError::Report {
+            path: options.report.clone(),
+            message: format!("cannot start the threads: {e}"),
+        })
+}
+
+fn write_line(report: &Report, line: &ReportLine) -> std::io::Result<()> {
+    let text = serde_json::to_string(line).expect("report lines serialise");
+    let mut out = report.lock().unwrap_or_else(|e| e.into_inner());
+    writeln!(out, "{text}").and_then(|()| out.flush())
+}
+
+/// Runs the jobs `indices` on `pool`, writing each one's report line as
+/// it finishes and calling `on_line` with it; their outcomes, in the
+/// order of `indices`.
+fn run_jobs(
+    pool: &rayon::ThreadPool,
+    jobs: &[Job],
+    indices: &[usize],
+    options: &BatchOptions,
+    report: &Report,
+    on_line: &(dyn Fn(&ReportLine) + Sync),
+) -> Result<Vec<(usize, Outcome)>, BatchError> {
+    let results: Vec<(usize, std::io::Result<Outcome>)> = pool.install(|| {
+        indices
             .par_iter()
             .map(|&i| {
                 let job = &jobs[i];
@@ -678,25 +813,178 @@ pub fn run_batch(
                     .map_err(|e| Failure::new(FailureKind::BadInput, &e))
                     .and_then(|mesh| run_one(&mesh, &options.params));
                 let line = line_of(i, job, &result, start.elapsed().as_secs_f64());
-                let text = serde_json::to_string(&line).expect("report lines serialise");
-                let written = {
-                    let mut out = report.lock().unwrap_or_else(|e| e.into_inner());
-                    writeln!(out, "{text}").and_then(|()| out.flush())
-                };
+                let written = write_line(report, &line);
                 on_line(&line);
-                let outcome = result.map(|done| done.model);
-                (i, written.map(|()| outcome).map_err(|e| e.to_string()))
+                (i, written.map(|()| result.map(|done| done.model)))
             })
             .collect()
     });
-    for (i, result) in results {
-        let outcome = result.map_err(|e| report_error(format!("cannot write: {e}")))?;
-        outcomes[i] = Some(outcome);
-    }
-    Ok(outcomes
+    results
         .into_iter()
-        .map(|o| o.expect("every job ran or was resumed"))
-        .collect())
+        .map(|(i, r)| {
+            r.map(|o| (i, o)).map_err(|e| BatchError::Report {
+                path: options.report.clone(),
+                message: format!("cannot write: {e}"),
+            })
+        })
+        .collect()
+}
+
+/// Buildings in flight per thread when streaming: the jobs run in
+/// windows of this many per thread, in input order, so that what waits
+/// to be written is bounded whatever the number of buildings.
+const STREAM_WINDOW: usize = 4;
+
+/// [`run_batch`] and [`write_output`] in one pass for a CityJSONSeq
+/// output ([`Output::Seq`] or [`Output::Stdout`]): the jobs run in
+/// windows of [`STREAM_WINDOW`] per thread in input order, and each
+/// window's models are certified as written (each feature read back with
+/// the header) and written in input order as it ends, so the stream does
+/// not depend on the number of threads and only one window's models are
+/// held. The header goes first, on [`Carried::stream_transform`] of the
+/// first model. A model whose certificate rounding breaks is a
+/// [`FailureKind::NotCertifiedAsWritten`] failure (its line appended to
+/// the report) and is left out. A file output is staged and put in place
+/// at the end; standard output is written as the stream goes. Returns
+/// each job's status.
+///
+/// # Errors
+/// As [`run_batch`] and [`write_models`]; [`BatchError::InvalidOutput`]
+/// for an output that is not CityJSONSeq.
+pub fn stream_batch(
+    jobs: &[Job],
+    options: &BatchOptions,
+    output: &Output,
+    carried: &Carried,
+    on_line: &(dyn Fn(&ReportLine) + Sync),
+) -> Result<Vec<Result<(), Failure>>, BatchError> {
+    let mut staged = match output {
+        Output::Seq(path) => Some(mesh::stage_empty(path)?),
+        Output::Stdout => None,
+        other => {
+            return Err(BatchError::InvalidOutput {
+                output: other.shown(),
+            });
+        }
+    };
+    let (report, mut resumed) = open_report(jobs, options)?;
+    let pool = thread_pool(options)?;
+    let stdout = std::io::stdout();
+    let shown = PathBuf::from(output.shown());
+    let sink_error = |e: std::io::Error| {
+        BatchError::Write(WriteError {
+            path: shown.clone(),
+            kind: mesh::WriteErrorKind::Io(e),
+        })
+    };
+    let mut statuses = Vec::with_capacity(jobs.len());
+    {
+        let mut sink: Box<dyn Write> = match &mut staged {
+            Some(file) => Box::new(std::io::BufWriter::new(file.file_mut())),
+            None => Box::new(stdout.lock()),
+        };
+        let mut stream = Stream {
+            carried,
+            shown: shown.clone(),
+            header: None,
+        };
+        let window = STREAM_WINDOW * options.jobs.max(1);
+        for start in (0..jobs.len()).step_by(window) {
+            let span = start..(start + window).min(jobs.len());
+            let pending: Vec<usize> = span.clone().filter(|&i| resumed[i].is_none()).collect();
+            for (i, outcome) in run_jobs(&pool, jobs, &pending, options, &report, on_line)? {
+                resumed[i] = Some(outcome);
+            }
+            for i in span {
+                let outcome = resumed[i].take().expect("every job ran or was resumed");
+                let status = match outcome {
+                    Ok(model) => stream.write(&mut sink, &jobs[i].id, &model)?,
+                    Err(failure) => Err(failure),
+                };
+                if let Err(failure) = &status
+                    && failure.kind == FailureKind::NotCertifiedAsWritten
+                {
+                    let line = line_of(i, &jobs[i], &Err(failure.clone()), 0.0);
+                    write_line(&report, &line).map_err(|e| BatchError::Report {
+                        path: options.report.clone(),
+                        message: format!("cannot append: {e}"),
+                    })?;
+                }
+                statuses.push(status);
+            }
+            sink.flush().map_err(sink_error)?;
+        }
+        stream.finish(&mut sink)?;
+        sink.flush().map_err(sink_error)?;
+    }
+    if let Some(file) = staged {
+        file.commit()?;
+    }
+    Ok(statuses)
+}
+
+/// A CityJSONSeq stream being written: its header once the first model
+/// is known.
+struct Stream<'a> {
+    carried: &'a Carried,
+    /// Where it goes, for errors.
+    shown: PathBuf,
+    /// The header line and its transform, once written.
+    header: Option<(String, crate::assembly::cityjson::Transform)>,
+}
+
+impl Stream<'_> {
+    /// Writes the model's feature (after the header, for the first),
+    /// certified as written with the header; or the failure that leaves
+    /// it out.
+    fn write(
+        &mut self,
+        sink: &mut dyn Write,
+        id: &str,
+        model: &BuildingModel,
+    ) -> Result<Result<(), Failure>, BatchError> {
+        use crate::assembly::cityjson::{feature, seq_header};
+        if let Err(message) = model.validate() {
+            return Err(BatchError::InvalidModel {
+                id: id.to_string(),
+                message,
+            });
+        }
+        if self.header.is_none() {
+            let transform = self.carried.stream_transform(Some(model));
+            let line = seq_header(&transform, self.carried).to_string();
+            writeln!(sink, "{line}").map_err(|e| self.error(e))?;
+            self.header = Some((line, transform));
+        }
+        let (header, transform) = self.header.as_ref().expect("written above");
+        let line = feature(id, model, transform, self.carried).to_string();
+        let bytes = format!("{header}\n{line}\n");
+        let step = transform.scale.into_iter().fold(0.0, f64::max);
+        let building = [(id.to_string(), model.clone())];
+        let path = Path::new("feature.city.jsonl");
+        if let Some((_, why)) = written_defects(path, bytes.as_bytes(), &building, step)?.first() {
+            return Ok(Err(not_as_written(id, why)));
+        }
+        writeln!(sink, "{line}").map_err(|e| self.error(e))?;
+        Ok(Ok(()))
+    }
+
+    fn error(&self, e: std::io::Error) -> BatchError {
+        BatchError::Write(WriteError {
+            path: self.shown.clone(),
+            kind: mesh::WriteErrorKind::Io(e),
+        })
+    }
+
+    /// The header of a stream without a model.
+    fn finish(&mut self, sink: &mut dyn Write) -> Result<(), BatchError> {
+        if self.header.is_none() {
+            let transform = self.carried.stream_transform(None);
+            let line = crate::assembly::cityjson::seq_header(&transform, self.carried);
+            writeln!(sink, "{line}").map_err(|e| self.error(e))?;
+        }
+        Ok(())
+    }
 }
 
 /// Opens the report for appending after its last whole line (a line cut
@@ -741,6 +1029,22 @@ pub enum Output {
     File(PathBuf),
     /// A directory receiving `ID.city.json` per modelled building.
     Directory(PathBuf),
+    /// A CityJSONSeq file (`.jsonl`): a header line, then a
+    /// `CityJSONFeature` line per modelled building
+    /// ([`crate::assembly::cityjson::seq_bytes`]).
+    Seq(PathBuf),
+    /// CityJSONSeq on standard output (`-o -`).
+    Stdout,
+}
+
+impl Output {
+    /// Where it goes, for messages.
+    pub fn shown(&self) -> String {
+        match self {
+            Output::File(p) | Output::Directory(p) | Output::Seq(p) => p.display().to_string(),
+            Output::Stdout => "standard output".into(),
+        }
+    }
 }
 
 /// Writes the modelled buildings (failures are left out) in job order,
@@ -757,7 +1061,7 @@ pub fn write_output(
     output: &Output,
     jobs: &[Job],
     outcomes: &[Outcome],
-    crs: Option<&ReferenceSystem>,
+    carried: &Carried,
     report: Option<&Path>,
 ) -> Result<Vec<Outcome>, BatchError> {
     let mut outcomes = outcomes.to_vec();
@@ -766,7 +1070,7 @@ pub fn write_output(
         .zip(&outcomes)
         .filter_map(|(job, o)| o.as_ref().ok().map(|m| (job.id.clone(), m.clone())))
         .collect();
-    for (id, failure) in write_models(output, &models, crs)? {
+    for (id, failure) in write_models(output, &models, carried)? {
         let Some(i) = jobs.iter().position(|j| j.id == id) else {
             continue;
         };
@@ -783,8 +1087,9 @@ pub fn write_output(
 /// what the reader gets ([`crate::certify::written`]). A building whose
 /// certificate rounding breaks is left out and the rest written again
 /// without it (the file's common translate may change). All files are
-/// staged first and put in place together. Returns the buildings left
-/// out, each with its [`FailureKind::NotCertifiedAsWritten`] failure.
+/// staged first and put in place together (standard output is written
+/// once every building is certified). Returns the buildings left out,
+/// each with its [`FailureKind::NotCertifiedAsWritten`] failure.
 ///
 /// # Errors
 /// A [`BatchError::Write`] when a file cannot be written (nothing is
@@ -794,7 +1099,7 @@ pub fn write_output(
 pub fn write_models(
     output: &Output,
     models: &[(String, BuildingModel)],
-    crs: Option<&ReferenceSystem>,
+    carried: &Carried,
 ) -> Result<Vec<(String, Failure)>, BatchError> {
     for (id, model) in models {
         model
@@ -808,9 +1113,10 @@ pub fn write_models(
     check_file_names(output, &ids)?;
     let mut kept: Vec<(String, BuildingModel)> = models.to_vec();
     let mut left_out = Vec::new();
-    let staged = loop {
+    let written = loop {
         let files: Vec<(PathBuf, Vec<(String, BuildingModel)>)> = match output {
-            Output::File(path) => vec![(path.clone(), kept.clone())],
+            Output::File(path) | Output::Seq(path) => vec![(path.clone(), kept.clone())],
+            Output::Stdout => vec![(PathBuf::from("-.city.jsonl"), kept.clone())],
             Output::Directory(dir) => kept
                 .iter()
                 .map(|(id, model)| {
@@ -820,62 +1126,108 @@ pub fn write_models(
                 .collect(),
         };
         let mut broken: Vec<(String, String)> = Vec::new();
-        let mut staged = Vec::new();
-        for (path, buildings) in &files {
-            let bytes = crate::assembly::cityjson::buildings_bytes(buildings, crs);
-            let certificates =
-                crate::certify::written::certify_buildings(path, &bytes).map_err(|e| {
-                    BatchError::ReadBack {
-                        path: path.clone(),
-                        message: e.to_string(),
-                    }
-                })?;
-            // Every building's file lies where its model does, on the
-            // file's grid (a certificate is topological).
-            let step = crate::certify::written::grid_of(
-                buildings
-                    .iter()
-                    .flat_map(|(_, m)| m.positions.iter().copied()),
-            );
-            for (id, certificate) in certificates {
-                let positions = || {
-                    buildings
-                        .iter()
-                        .filter(|(k, _)| *k == id)
-                        .flat_map(|(_, m)| m.positions.iter().copied())
-                };
-                match certificate {
-                    Ok(c) if c.is_valid() => {
-                        if let Some(why) = crate::certify::written::misplaced(
-                            &c.report.bounding_box,
-                            positions(),
-                            step,
-                        ) {
-                            broken.push((id, why));
-                        }
-                    }
-                    Ok(c) => broken.push((id, c.verdict())),
-                    Err(e) => broken.push((id, e.to_string())),
+        let mut written = Vec::new();
+        for (path, buildings) in files {
+            let seq = matches!(output, Output::Seq(_) | Output::Stdout);
+            let (bytes, step) = match seq {
+                true => {
+                    let first = buildings.first().map(|(_, m)| m);
+                    let step = carried.stream_transform(first).scale;
+                    (
+                        crate::assembly::cityjson::seq_bytes(&buildings, carried),
+                        step,
+                    )
                 }
-            }
-            staged.push(mesh::stage_bytes(path, &bytes)?);
+                false => {
+                    let models = buildings.iter().map(|(_, m)| m);
+                    let step = carried.transform_for(models).scale;
+                    (
+                        crate::assembly::cityjson::buildings_bytes(&buildings, carried),
+                        step,
+                    )
+                }
+            };
+            let step = step.into_iter().fold(0.0, f64::max);
+            broken.extend(written_defects(&path, &bytes, &buildings, step)?);
+            written.push((path, bytes));
         }
         if broken.is_empty() {
-            break staged;
+            break written;
         }
         for (id, why) in broken {
             kept.retain(|(k, _)| *k != id);
-            let message = format!(
-                "{id}: the model is certified, but not as written: rounding to the file's grid and reading back gives {why}"
-            );
-            left_out.push((
-                id,
-                Failure::new(FailureKind::NotCertifiedAsWritten, &message),
-            ));
+            left_out.push((id.clone(), not_as_written(&id, &why)));
         }
     };
+    if *output == Output::Stdout {
+        let mut out = std::io::stdout().lock();
+        for (_, bytes) in &written {
+            out.write_all(bytes)
+                .and_then(|()| out.flush())
+                .map_err(stdout_error)?;
+        }
+        return Ok(left_out);
+    }
+    let staged = written
+        .iter()
+        .map(|(path, bytes)| mesh::stage_bytes(path, bytes))
+        .collect::<Result<Vec<_>, _>>()?;
     mesh::commit_all(staged)?;
     Ok(left_out)
+}
+
+fn stdout_error(e: std::io::Error) -> BatchError {
+    BatchError::Write(WriteError {
+        path: PathBuf::from(Output::Stdout.shown()),
+        kind: mesh::WriteErrorKind::Io(e),
+    })
+}
+
+/// The failure of a building whose model rounding to the file breaks.
+fn not_as_written(id: &str, why: &str) -> Failure {
+    let message = format!(
+        "{id}: the model is certified, but not as written: rounding to the file's grid and reading back gives {why}"
+    );
+    Failure::new(FailureKind::NotCertifiedAsWritten, &message)
+}
+
+/// The buildings of `bytes` (the file `path` would hold) whose
+/// certificate as read back fails, or whose file does not lie where the
+/// model does on the grid `step` (a certificate is topological), each
+/// with why.
+fn written_defects(
+    path: &Path,
+    bytes: &[u8],
+    buildings: &[(String, BuildingModel)],
+    step: f64,
+) -> Result<Vec<(String, String)>, BatchError> {
+    let certificates = crate::certify::written::certify_buildings(path, bytes).map_err(|e| {
+        BatchError::ReadBack {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        }
+    })?;
+    let mut broken = Vec::new();
+    for (id, certificate) in certificates {
+        let positions = || {
+            buildings
+                .iter()
+                .filter(|(k, _)| *k == id)
+                .flat_map(|(_, m)| m.positions.iter().copied())
+        };
+        match certificate {
+            Ok(c) if c.is_valid() => {
+                if let Some(why) =
+                    crate::certify::written::misplaced(&c.report.bounding_box, positions(), step)
+                {
+                    broken.push((id, why));
+                }
+            }
+            Ok(c) => broken.push((id, c.verdict())),
+            Err(e) => broken.push((id, e.to_string())),
+        }
+    }
+    Ok(broken)
 }
 
 fn append_line(path: &Path, line: &ReportLine) -> Result<(), BatchError> {
