@@ -534,6 +534,106 @@ fn footprints_cut_a_mesh_into_named_buildings_as_components_do() {
     assert_eq!(f[0].1, c[0].1);
     assert_eq!(f[1].1, c[1].1);
     cjval_verdict(&by_footprints).unwrap();
+    // The "empty" footprint holds nothing: a warning. Footprints far
+    // from the mesh (another coordinate system) match nothing: a failure
+    // line for the mesh and exit 6, not exit 0 with no building.
+    let run = structura(&[
+        "batch",
+        s(&input),
+        "-o",
+        s(&by_footprints),
+        "--footprints",
+        s(&footprints),
+    ]);
+    assert!(
+        String::from_utf8_lossy(&run.stderr).contains("1 of 3 footprints hold no triangle"),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let far = dir.path().join("far.geojson");
+    let geojson = serde_json::json!({
+        "type": "FeatureCollection",
+        "features": [{"type": "Feature", "id": "far", "geometry": {"type": "Polygon", "coordinates": square(1e6)}}]
+    });
+    std::fs::write(&far, geojson.to_string()).unwrap();
+    let report = dir.path().join("far.jsonl");
+    let run = structura(&[
+        "batch",
+        s(&input),
+        "-o",
+        s(&by_footprints),
+        "--footprints",
+        s(&far),
+        "--report",
+        s(&report),
+    ]);
+    assert_eq!(
+        run.status.code(),
+        Some(6),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let lines = report_lines(&report);
+    assert_eq!(lines.len(), 1);
+    assert_eq!(lines[0].status, Status::Error);
+    assert!(
+        lines[0]
+            .error
+            .as_ref()
+            .unwrap()
+            .message
+            .contains("no footprint holds a triangle")
+    );
+}
+
+/// Issue 33, item 5: a folder's unreadable file is one failure line, not
+/// an abort: two good meshes, a truncated CityJSON file, a dangling link
+/// and a `synth` truth file give the two models, a line each for the
+/// truncated file and the link, a warning for the truth file, exit 6.
+#[test]
+fn a_folders_unreadable_files_fail_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("in");
+    std::fs::create_dir(&folder).unwrap();
+    let at = |name: &str| folder.join(name);
+    ok(&["synth", "--kind", "box", "-o", s(&at("a.off"))]);
+    ok(&[
+        "synth",
+        "--kind",
+        "gable",
+        "-o",
+        s(&at("b.off")),
+        "--truth",
+        s(&at("b.truth.json")),
+    ]);
+    let tile = serde_json::to_string(&cube_tile(&["x"])).unwrap();
+    std::fs::write(at("c.city.json"), &tile[..tile.len() / 2]).unwrap();
+    std::os::unix::fs::symlink("nowhere.off", at("d.off")).unwrap();
+    let out = dir.path().join("out.city.json");
+    let report = dir.path().join("r.jsonl");
+    let run = structura(&["batch", s(&folder), "-o", s(&out), "--report", s(&report)]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(6), "{stderr}");
+    assert!(
+        stderr.contains("b.truth.json: skipped, not a city model"),
+        "{stderr}"
+    );
+    let ids: Vec<String> = buildings(&out).into_iter().map(|(id, _)| id).collect();
+    assert_eq!(ids, ["a", "b"]);
+    let mut failed: Vec<(String, String)> = report_lines(&report)
+        .into_iter()
+        .filter(|l| l.status == Status::Error)
+        .map(|l| (l.id, l.error.unwrap().message))
+        .collect();
+    failed.sort();
+    assert_eq!(failed.len(), 2, "{failed:?}");
+    assert_eq!(failed[0].0, "c");
+    assert!(
+        failed[0].1.contains("c.city.json: invalid JSON"),
+        "{failed:?}"
+    );
+    assert_eq!(failed[1].0, "d");
+    assert!(failed[1].1.contains("dangling symbolic link"), "{failed:?}");
 }
 
 #[test]

@@ -12,7 +12,7 @@ use clap::{Args, ValueEnum};
 use structura::assembly::cityjson::ReferenceSystem;
 use structura::tools::batch::{
     BatchOptions, Failure, Output, ReportLine, STDIN, Split, Status, carried_over,
-    check_file_names, jobs, run_batch, stream_batch, write_output,
+    check_file_names, jobs_and_warnings, run_batch, stream_batch, write_output,
 };
 
 use super::simplify::PipelineArgs;
@@ -169,8 +169,15 @@ pub fn run(args: BatchArgs) -> ExitCode {
         (None, SplitArg::Components) => Split::Components,
         (None, SplitArg::None) => Split::None,
     };
-    let jobs = match jobs(&args.input, &split) {
-        Ok(j) => j,
+    let jobs = match jobs_and_warnings(&args.input, &split) {
+        Ok((jobs, warnings)) => {
+            if !args.quiet {
+                for warning in warnings {
+                    eprintln!("warning: {warning}");
+                }
+            }
+            jobs
+        }
         Err(e) => return fail(EXIT_BAD_INPUT, &e),
     };
     let ids: Vec<&str> = jobs.iter().map(|j| j.id.as_str()).collect();

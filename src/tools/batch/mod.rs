@@ -47,7 +47,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::assembly::cityjson::{BuildingModel, Carried, ReferenceSystem};
 use crate::certify::Certificate;
-use crate::io::cityjson::{Header, read_cityjson_bytes_within};
+use crate::io::cityjson::{CityJsonError, Header, read_cityjson_bytes_within};
 use crate::io::{CITYJSON_PLANARITY, InputError, InputFormat, building_mesh};
 use crate::mesh::{self, PolygonMesh, ReadError, TriangleMesh, VertexId, WriteError};
 use crate::pipeline::params::Params;
@@ -187,6 +187,9 @@ enum Source {
     Building(PathBuf, Box<CityBuilding>),
     /// Triangles cut out of a mesh file.
     Piece(PathBuf, TriangleMesh),
+    /// A file of a directory that cannot be read (or a dangling link):
+    /// a failure of its own, so that the directory's other buildings run.
+    Unreadable(Failure),
 }
 
 impl Job {
@@ -202,21 +205,28 @@ impl Job {
     /// `max_faces`.
     ///
     /// # Errors
+    /// A [`FailureKind::BadInput`] failure whose message is the
     /// [`InputError`], naming the file.
-    pub fn load(&self, max_faces: usize) -> Result<TriangleMesh, InputError> {
+    pub fn load(&self, max_faces: usize) -> Result<TriangleMesh, Failure> {
+        let bad = |e: InputError| Failure::new(FailureKind::BadInput, &e);
         match &self.source {
-            Source::File(path) => Ok(mesh::load_limited(path, max_faces)?.cleaned.mesh),
-            Source::Building(path, building) => Ok(building_mesh(path, building, max_faces)?.mesh),
+            Source::File(path) => mesh::load_limited(path, max_faces)
+                .map(|l| l.cleaned.mesh)
+                .map_err(|e| bad(e.into())),
+            Source::Building(path, building) => building_mesh(path, building, max_faces)
+                .map(|c| c.mesh)
+                .map_err(bad),
             Source::Piece(path, piece) => {
                 if piece.triangles.len() > max_faces {
                     let kind = mesh::ReadErrorKind::TooManyFaces {
                         faces: piece.triangles.len(),
                         limit: max_faces,
                     };
-                    return Err(ReadError::new(path, None, kind).into());
+                    return Err(bad(ReadError::new(path, None, kind).into()));
                 }
                 Ok(piece.clone())
             }
+            Source::Unreadable(failure) => Err(failure.clone()),
         }
     }
 }
@@ -230,6 +240,23 @@ impl Job {
 /// [`BatchError`] when the input or the footprints cannot be read, or two
 /// buildings would have the same id.
 pub fn jobs(path: &Path, split: &Split) -> Result<Vec<Job>, BatchError> {
+    jobs_and_warnings(path, split).map(|(jobs, _)| jobs)
+}
+
+/// As [`jobs`], with what was passed over in a directory: CityJSON files
+/// that are no city model (a `synth` truth file), and footprints that
+/// hold no triangle, each as a warning naming it. A file of a directory
+/// that cannot be read, or a dangling symbolic link, is a job that fails
+/// ([`FailureKind::BadInput`], named by its file stem), so that the
+/// others run; a mesh that no footprint takes a triangle of is one too.
+///
+/// # Errors
+/// As [`jobs`].
+pub fn jobs_and_warnings(
+    path: &Path,
+    split: &Split,
+) -> Result<(Vec<Job>, Vec<String>), BatchError> {
+    let mut warnings = Vec::new();
     let footprints = match split {
         Split::Footprints(f, margin) => Some((footprints::read_footprints(f)?, *margin)),
         _ => None,
@@ -241,7 +268,7 @@ pub fn jobs(path: &Path, split: &Split) -> Result<Vec<Job>, BatchError> {
             .map_err(|e| InputError::from(ReadError::io(Path::new(STDIN_NAME), e)))?;
         let mut jobs = Vec::new();
         city_jobs(Path::new(STDIN_NAME), &bytes, &mut jobs)?;
-        return unique(jobs);
+        return Ok((unique(jobs)?, warnings));
     }
     // A missing input is "no such file", not an unknown format ('').
     if let Err(source) = std::fs::metadata(path) {
@@ -253,9 +280,11 @@ pub fn jobs(path: &Path, split: &Split) -> Result<Vec<Job>, BatchError> {
             path: path.to_path_buf(),
             source,
         })?;
+        // Links are followed; a dangling one is kept, to fail on its own.
+        let dangling = |p: &Path| p.symlink_metadata().is_ok_and(|m| m.is_symlink()) && !p.exists();
         let mut files: Vec<PathBuf> = listing
             .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.is_file() && InputFormat::of(p).is_ok())
+            .filter(|p| (p.is_file() || dangling(p)) && InputFormat::of(p).is_ok())
             .collect();
         files.sort();
         if files.is_empty() {
@@ -265,13 +294,72 @@ pub fn jobs(path: &Path, split: &Split) -> Result<Vec<Job>, BatchError> {
         }
         let whole = matches!(split, Split::Auto | Split::None);
         for file in files {
-            file_jobs(&file, whole, footprints.as_ref(), &mut jobs)?;
+            let before = jobs.len();
+            let read = match dangling(&file) {
+                true => Err(InputError::from(ReadError::io(
+                    &file,
+                    std::io::Error::new(std::io::ErrorKind::NotFound, "a dangling symbolic link"),
+                ))
+                .into()),
+                false => file_jobs(&file, whole, footprints.as_ref(), &mut jobs),
+            };
+            match read {
+                Ok(()) => {}
+                Err(e) if is_no_city_model(&e) => {
+                    let why = "skipped, not a city model (no \"type\": \"CityJSON\")";
+                    warnings.push(format!("{}: {why}", file.display()));
+                }
+                Err(e) => {
+                    jobs.truncate(before);
+                    jobs.push(Job {
+                        id: file_stem(&file),
+                        origin: file.display().to_string(),
+                        source: Source::Unreadable(Failure::new(FailureKind::BadInput, &e)),
+                        header: Header::default(),
+                    });
+                }
+            }
         }
     } else {
         let whole = matches!(split, Split::None);
         file_jobs(path, whole, footprints.as_ref(), &mut jobs)?;
     }
-    unique(jobs)
+    if let Some((footprints, _)) = &footprints {
+        let taken: std::collections::HashSet<&str> = jobs.iter().map(|j| j.id.as_str()).collect();
+        let idle = footprints
+            .ids
+            .iter()
+            .filter(|id| !taken.contains(id.as_str()))
+            .count();
+        if idle > 0 {
+            warnings.push(format!(
+                "{idle} of {} footprints hold no triangle of the input",
+                footprints.ids.len()
+            ));
+        }
+    }
+    Ok((unique(jobs)?, warnings))
+}
+
+/// A file's name without its extension (and without `.city`).
+fn file_stem(path: &Path) -> String {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    stem.strip_suffix(".city")
+        .map(str::to_string)
+        .unwrap_or(stem)
+}
+
+/// Whether a file's error says it is JSON but no CityJSON document (a
+/// `synth` truth file beside its mesh).
+fn is_no_city_model(e: &BatchError) -> bool {
+    matches!(
+        e,
+        BatchError::Input(InputError::CityJson(CityJsonError::Invalid { message, .. }))
+            if message.starts_with("not a CityJSON file")
+    )
 }
 
 /// `jobs`, refusing two with one id.
@@ -317,7 +405,21 @@ fn file_jobs(
     let mesh = mesh::load(path).map_err(InputError::from)?.cleaned.mesh;
     match footprints {
         Some((footprints, margin)) => {
-            for (id, piece) in footprints.cut(&mesh, *margin) {
+            let pieces = footprints.cut(&mesh, *margin);
+            if pieces.is_empty() {
+                let message = format!(
+                    "{shown}: no footprint holds a triangle of this mesh ({} footprints): are they in the mesh's coordinates?",
+                    footprints.ids.len()
+                );
+                jobs.push(Job {
+                    id: stem,
+                    origin: shown,
+                    source: Source::Unreadable(Failure::new(FailureKind::BadInput, &message)),
+                    header: Header::default(),
+                });
+                return Ok(());
+            }
+            for (id, piece) in pieces {
                 jobs.push(Job {
                     origin: format!("{shown}, footprint {id}"),
                     id,
@@ -810,7 +912,6 @@ fn run_jobs(
                 let start = Instant::now();
                 let result = job
                     .load(options.max_faces)
-                    .map_err(|e| Failure::new(FailureKind::BadInput, &e))
                     .and_then(|mesh| run_one(&mesh, &options.params));
                 let line = line_of(i, job, &result, start.elapsed().as_secs_f64());
                 let written = write_line(report, &line);
