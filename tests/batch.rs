@@ -434,6 +434,113 @@ fn a_batch_killed_mid_way_and_resumed_gives_the_same_output() {
     assert!(stderr.contains("not in this input"), "{stderr}");
 }
 
+/// Issue 33, item 4: the report is a manifest `--resume` can trust.
+/// Every line records the parameters' hash and the input's identity;
+/// resuming with other parameters is refused (exit 2, the report left as
+/// it is) unless `--any-params`; a line without a model, or of an input
+/// that changed since, runs again; a doubled line changes nothing; a run
+/// without `--resume` does not replace a report unless `--force`.
+#[test]
+fn the_report_is_a_manifest_resume_can_trust() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = generated(dir.path());
+    let out = dir.path().join("out.city.json");
+    let report = dir.path().join("r.jsonl");
+    let run = |extra: &[&str]| {
+        let args = [
+            "batch",
+            s(&input),
+            "-o",
+            s(&out),
+            "--report",
+            s(&report),
+            "-q",
+        ];
+        structura(&[&args[..], extra].concat())
+    };
+    assert!(run(&[]).status.success());
+    let expected = std::fs::read(&out).unwrap();
+    let same_models = |path: &Path, bytes: &[u8]| {
+        let models = |v: serde_json::Value| (v["CityObjects"].clone(), v["vertices"].clone());
+        let a: serde_json::Value = serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
+        let b: serde_json::Value = serde_json::from_slice(bytes).unwrap();
+        models(a) == models(b)
+    };
+    let text = std::fs::read_to_string(&report).unwrap();
+    let lines = report_lines(&report);
+    let hash = structura::tools::batch::params_sha256(&Params::default());
+    for line in &lines {
+        assert_eq!(
+            line.params_sha256.as_deref(),
+            Some(hash.as_str()),
+            "{}",
+            line.id
+        );
+        let identity = line.input.as_ref().unwrap();
+        let file = Path::new(&identity.file);
+        assert_eq!(file.file_stem().unwrap(), line.id.as_str());
+        assert_eq!(identity.sha256.len(), 64);
+    }
+    // Without --resume or --force, the report stands.
+    let again = run(&[]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+    assert_eq!(std::fs::read_to_string(&report).unwrap(), text);
+    // Other parameters: refused, the report left as it is; kept with --any-params.
+    let other = run(&["--resume", "--importance", "0.05"]);
+    assert_eq!(other.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&other.stderr);
+    assert!(
+        stderr.contains("6 of its models were made with other parameters"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read_to_string(&report).unwrap(), text);
+    assert!(
+        run(&["--resume", "--importance", "0.05", "--any-params"])
+            .status
+            .success()
+    );
+    // The report's models (the file's metadata records the new parameters).
+    assert!(same_models(&out, &expected));
+    assert_eq!(
+        std::fs::read_to_string(&report).unwrap(),
+        text,
+        "nothing ran again"
+    );
+    // A doubled line changes nothing; a line without a model runs again.
+    let all: Vec<&str> = text.lines().collect();
+    let mut failed: serde_json::Value = serde_json::from_str(all[1]).unwrap();
+    let object = failed.as_object_mut().unwrap();
+    object.remove("model");
+    object.insert("status".into(), "error".into());
+    let edited = format!("{}\n{}\n{failed}\n", all[0], all[0]);
+    std::fs::write(&report, &edited).unwrap();
+    assert!(run(&["--resume"]).status.success());
+    assert!(std::fs::read(&out).unwrap() == expected);
+    let resumed = report_lines(&report);
+    assert_eq!(resumed.len(), 3 + 5, "the five without a model ran");
+    assert_eq!(
+        resumed[3..].iter().filter(|l| l.id == lines[1].id).count(),
+        1
+    );
+    // An input changed since its line: run again (an OFF comment changes
+    // the bytes, not the mesh).
+    std::fs::write(&report, &text).unwrap();
+    let changed = Path::new(&lines[2].input.as_ref().unwrap().file).to_path_buf();
+    let mut bytes = std::fs::read(&changed).unwrap();
+    bytes.extend_from_slice(b"# edited\n");
+    std::fs::write(&changed, bytes).unwrap();
+    assert!(run(&["--resume"]).status.success());
+    let rerun = report_lines(&report);
+    assert_eq!(rerun.len(), 7);
+    assert_eq!(rerun[6].id, lines[2].id);
+    assert_ne!(rerun[6].input, lines[2].input);
+    assert!(std::fs::read(&out).unwrap() == expected);
+    // --force replaces the report.
+    assert!(run(&["--force"]).status.success());
+    assert_eq!(report_lines(&report).len(), 6);
+}
+
 #[test]
 fn one_building_failing_leaves_the_others_written() {
     let dir = tempfile::tempdir().unwrap();
@@ -544,6 +651,7 @@ fn footprints_cut_a_mesh_into_named_buildings_as_components_do() {
         s(&by_footprints),
         "--footprints",
         s(&footprints),
+        "--force",
     ]);
     assert!(
         String::from_utf8_lossy(&run.stderr).contains("1 of 3 footprints hold no triangle"),
@@ -880,7 +988,7 @@ fn a_cityjsonseq_stream_carries_the_crs_ids_and_attributes() {
             "--jobs",
             "1",
         ])
-        .args(["--importance", "0.02"])
+        .args(["--importance", "0.02", "--force"])
         .stdin(std::fs::File::open(&input).unwrap())
         .output()
         .unwrap();

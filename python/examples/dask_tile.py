@@ -8,18 +8,22 @@ TILE is what ``structura batch`` takes: a CityJSON or CityJSONSeq file, a
 directory of meshes, or a mesh of many buildings. The buildings are read
 here (:func:`structura.read_buildings`), each one is simplified in a task
 on the cluster (``Client(ADDRESS)`` with ``--scheduler``, else a local
-cluster of N worker processes of one thread each), and the results are
-gathered in input order: the certified models go into one CityJSON file
-(:func:`structura.write_cityjson`), and every building gets a line in the
-JSON-lines report, as ``structura batch --report`` writes it (``index``,
-``id``, ``origin``, ``status``, ``error`` with ``kind`` and ``message``,
-``seconds``, ``times_seconds``, ``counts``, ``certificate``), in input
-order. A building that fails, or whose certificate the file's 1 mm grid
-breaks, is reported and left out; the others go on. The report is
-OUT.city.json.report.jsonl unless named, as for ``structura batch``.
-``--timing`` writes ``{"seconds": ...}``, the time of reading, mapping,
-gathering and writing, the cluster's start-up left out (for ``structura
-bench --python``).
+cluster of N worker processes of one thread each). Every building's line
+goes into the JSON-lines report as its task finishes, the lines
+``structura batch --report`` writes (``index``, ``id``, ``origin``,
+``status``, ``error`` with ``kind`` and ``message``, ``seconds``,
+``times_seconds``, ``counts``, ``certificate``, ``model``, ``repairs``,
+``params_sha256``, ``input``), so ``structura batch --resume`` takes the
+models from it; a line per building on stderr says how far it is. Then
+the certified models go into one CityJSON file in input order
+(:func:`structura.write_cityjson`), with the buildings' attributes, the
+input's reference system and the parameters, as ``structura batch``
+writes it. A building that fails is reported and left out; one whose
+certificate the file's grid breaks gets a second line saying so, as in
+``structura batch``. The report is OUT.city.json.report.jsonl unless
+named. ``--timing`` writes ``{"seconds": ...}``, the time of reading,
+mapping, gathering and writing, the cluster's start-up left out (for
+``structura bench --python``).
 
 The workers need ``structura`` installed, not this file: it is sent to
 them (as a script's functions, or by ``Client.upload_file`` when imported).
@@ -35,7 +39,7 @@ import time
 from typing import Any, Optional
 
 import structura
-from distributed import Client, LocalCluster
+from distributed import Client, LocalCluster, as_completed
 
 # The kinds of ``structura batch``'s report (its exit codes' meanings).
 FAILURE_KINDS = {
@@ -57,22 +61,27 @@ def model_building(index: int, building: structura.Building, params: dict) -> tu
         "origin": building.origin,
         "status": "error",
     }
+    # What batch's lines record of the run: the parameters and the input.
+    manifest = {"params_sha256": structura.params_sha256(**params), "input": building.input}
+    if building.repairs is not None:
+        manifest["repairs"] = building.repairs
     start = time.perf_counter()
     if building.error is not None:
         line["error"] = {"kind": "bad_input", "message": building.error}
         line["seconds"] = 0.0
-        return line, None
+        return {**line, **manifest}, None
     try:
         model = structura.simplify(building.vertices, building.triangles, **params)
     except structura.StructuraError as e:
         kind = next((k for c, k in FAILURE_KINDS.items() if isinstance(e, c)), "failed")
         line["error"] = {"kind": kind, "message": str(e)}
         line["seconds"] = time.perf_counter() - start
-        return line, None
+        return {**line, **manifest}, None
     line["status"] = "ok"
     line["seconds"] = time.perf_counter() - start
     line.update(figures(model))
-    return line, model
+    line["model"] = model.building_model()
+    return {**line, **manifest}, model
 
 
 def figures(model: structura.Model) -> dict:
@@ -122,18 +131,38 @@ def run(
         params=params or {},
         pure=False,
     )
-    results = client.gather(futures)
-    models = [(line["id"], model) for line, model in results if model is not None]
-    left_out = structura.write_cityjson(output, models, crs=crs)
-    lines = [line for line, _ in results]
-    for i, line in enumerate(lines):
-        if line["id"] in left_out:
-            # Certified, but not as written (exit code 7 of structura simplify).
-            error = {"kind": "not_certified_as_written", "message": left_out[line["id"]]}
-            keep = ("index", "id", "origin", "seconds")
-            lines[i] = {**{k: line[k] for k in keep}, "status": "error", "error": error}
+    results: list = [None] * len(buildings)
+    failed = 0
     with open(report, "w", encoding="utf-8") as out:
-        out.writelines(json.dumps(line) + "\n" for line in lines)
+        for done, future in enumerate(as_completed(futures), start=1):
+            line, model = future.result()
+            results[line["index"]] = (line, model)
+            out.write(json.dumps(line) + "\n")
+            out.flush()
+            failed += line["status"] != "ok"
+            failure = f", {line['id']} failed" if line["status"] != "ok" else ""
+            print(f"{done}/{len(buildings)} buildings, {failed} failed{failure}", file=sys.stderr)
+        models = [(line["id"], model) for line, model in results if model is not None]
+        # The input's reference system where the buildings that name one
+        # share it (as structura batch carries it over).
+        systems = {b.reference_system for b in buildings if b.reference_system}
+        crs = crs or (systems.pop() if len(systems) == 1 else None)
+        attributes = {b.id: b.attributes for b in buildings if b.attributes}
+        left_out = structura.write_cityjson(output, models, crs=crs, attributes=attributes, params=params or {})
+        lines = [line for line, _ in results]
+        for i, line in enumerate(lines):
+            if line["id"] in left_out:
+                # Certified, but not as written (exit code 7 of structura
+                # simplify): a second line, as batch appends it.
+                error = {"kind": "not_certified_as_written", "message": left_out[line["id"]]}
+                keep = ("index", "id", "origin", "input", "repairs")
+                lines[i] = {
+                    **{k: line[k] for k in keep if k in line},
+                    "status": "error",
+                    "error": error,
+                    "seconds": 0.0,
+                }
+                out.write(json.dumps(lines[i]) + "\n")
     return lines
 
 

@@ -2,6 +2,7 @@
 //! models written as one CityJSON file, so that any scheduler (Dask) can
 //! map `simplify` over a tile in between.
 
+use std::collections::HashMap;
 use std::path::PathBuf;
 
 use pyo3::prelude::*;
@@ -55,6 +56,10 @@ pub fn read_buildings<'py>(
         let dict = PyDict::new(py);
         dict.set_item("id", &job.id)?;
         dict.set_item("origin", &job.origin)?;
+        dict.set_item("input", pythonize::pythonize(py, &job.input())?)?;
+        dict.set_item("repairs", pythonize::pythonize(py, &job.repairs())?)?;
+        dict.set_item("attributes", pythonize::pythonize(py, &job.attributes())?)?;
+        dict.set_item("reference_system", job.reference_system())?;
         match mesh {
             Ok(mesh) => {
                 let (vertices, triangles) = to_numpy(py, &mesh);
@@ -75,18 +80,40 @@ pub fn read_buildings<'py>(
 /// writes its output ([`structura::tools::batch::write_models`]): a building
 /// whose certificate rounding to the file's grid breaks is left out and
 /// the rest written again. Returns the `(id, message)` of those left out.
+///
+/// `attributes` (`{id: dict}`) are written on the buildings, and with
+/// `params` (a dict of parameters, as `simplify` takes them) the file's
+/// `metadata["+structura"]` records the tool and the parameters, as
+/// `structura batch` carries them over.
 #[pyfunction]
-#[pyo3(signature = (path, models, crs = None))]
+#[pyo3(signature = (path, models, crs = None, attributes = None, params = None))]
 pub fn write_cityjson(
     py: Python<'_>,
     path: PathBuf,
     models: Vec<(String, Bound<'_, PyDict>)>,
     crs: Option<&str>,
+    attributes: Option<&Bound<'_, PyDict>>,
+    params: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Vec<(String, String)>> {
     let crs: Option<ReferenceSystem> = crs
-        .map(str::parse)
+        .map(ReferenceSystem::of_file)
         .transpose()
         .map_err(|e| ParamsError::new_err(format!("{e}")))?;
+    let attributes: HashMap<String, serde_json::Map<String, serde_json::Value>> = match attributes {
+        Some(a) => pythonize::depythonize(a.as_any())
+            .map_err(|e| ParamsError::new_err(format!("attributes: {e}")))?,
+        None => HashMap::new(),
+    };
+    let lineage = params
+        .map(|p| crate::parse_params(Some(p)))
+        .transpose()?
+        .map(|p| p.lineage());
+    let carried = Carried {
+        reference_system: crs,
+        transform: None,
+        attributes,
+        lineage,
+    };
     let buildings = models
         .into_iter()
         .map(|(id, model)| {
@@ -100,8 +127,7 @@ pub fn write_cityjson(
         })
         .collect::<PyResult<Vec<_>>>()?;
     py.detach(|| {
-        let left_out =
-            write_models(&Output::File(path), &buildings, &Carried::in_crs(crs)).map_err(failed)?;
+        let left_out = write_models(&Output::File(path), &buildings, &carried).map_err(failed)?;
         Ok(left_out
             .into_iter()
             .map(|(id, failure)| (id, failure.message))

@@ -59,7 +59,7 @@ fn read<'py>(py: Python<'py>, path: PathBuf, id: Option<&str>) -> PyResult<array
 
 /// [`Params`] from a dict of its fields, as a JSON parameter file is
 /// read (serde's message names an unknown field), then validated.
-fn parse_params(params: Option<&Bound<'_, PyDict>>) -> PyResult<Params> {
+pub(crate) fn parse_params(params: Option<&Bound<'_, PyDict>>) -> PyResult<Params> {
     let params: Params = match params {
         None => Params::default(),
         Some(dict) => {
@@ -74,6 +74,16 @@ fn parse_params(params: Option<&Bound<'_, PyDict>>) -> PyResult<Params> {
     Ok(params)
 }
 
+/// The SHA-256 of `params` (a dict of [`Params`] fields, validated), as
+/// `structura batch`'s report lines record it.
+#[pyfunction]
+#[pyo3(signature = (params = None))]
+fn params_sha256(params: Option<&Bound<'_, PyDict>>) -> PyResult<String> {
+    Ok(structura::tools::batch::params_sha256(&parse_params(
+        params,
+    )?))
+}
+
 /// The module: the functions above; the exceptions are `structura`'s own.
 #[pymodule]
 fn _structura(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -81,5 +91,6 @@ fn _structura(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read, m)?)?;
     m.add_function(wrap_pyfunction!(batch::read_buildings, m)?)?;
     m.add_function(wrap_pyfunction!(batch::write_cityjson, m)?)?;
+    m.add_function(wrap_pyfunction!(params_sha256, m)?)?;
     Ok(())
 }

@@ -39,6 +39,7 @@ __all__ = [
     "ParamsError",
     "StructuraError",
     "TimeLimitError",
+    "params_sha256",
     "read",
     "read_buildings",
     "simplify",
@@ -133,6 +134,14 @@ class Building:
         vertices: (n, 3) float64 array after hygiene, or None.
         triangles: (m, 3) int64 array after hygiene, or None.
         error: the message when it cannot be loaded, else None.
+        input: the file it comes from, as ``structura batch``'s report
+            records it: ``{"file": ..., "sha256": ...}`` (None when the file
+            cannot be read).
+        repairs: what the CityJSON reader repaired in its surfaces (None
+            when nothing, or for a mesh).
+        attributes: its CityJSON attributes (None for a mesh or none).
+        reference_system: its CityJSON file's ``referenceSystem`` (None when
+            it names none, or for a mesh).
     """
 
     id: str
@@ -140,6 +149,10 @@ class Building:
     vertices: Optional[np.ndarray] = None
     triangles: Optional[np.ndarray] = None
     error: Optional[str] = None
+    input: Optional[dict] = None
+    repairs: Optional[dict] = None
+    attributes: Optional[dict] = None
+    reference_system: Optional[str] = None
 
 
 def _n_by_3(name: str, array: Any, dtype: Any) -> np.ndarray:
@@ -244,10 +257,24 @@ def read_buildings(
     return [Building(**b) for b in found]
 
 
+def params_sha256(**params: Any) -> str:
+    """The SHA-256 of the parameters (as :func:`simplify` takes them,
+    validated), as ``structura batch``'s report lines record it: a line
+    whose hash differs was made with other parameters, and ``structura
+    batch --resume`` refuses it.
+
+    Raises:
+        ParamsError: an unknown or out-of-range parameter.
+    """
+    return _structura.params_sha256(params)
+
+
 def write_cityjson(
     path: "str | os.PathLike[str]",
     models: Iterable[Tuple[str, Model]],
     crs: Optional[str] = None,
+    attributes: Optional[dict] = None,
+    params: Optional[dict] = None,
 ) -> dict:
     """Writes models as one CityJSON 2.0 file, as ``structura batch`` does:
     a ``Building`` per ``(id, model)`` pair in the order given (with a
@@ -262,7 +289,13 @@ def write_cityjson(
     Args:
         path: the file (written atomically: nothing is left on failure).
         models: ``(id, model)`` pairs of ids and :func:`simplify` results.
-        crs: the coordinate reference system, ``EPSG:CODE`` or an OGC URL.
+        crs: the coordinate reference system, ``EPSG:CODE`` or an OGC URL
+            (or a CityJSON 1.0 URN).
+        attributes: ``{id: dict}``, each building's attributes (as
+            :class:`Building` carries them from its file).
+        params: the parameters the models were made with (as
+            :func:`simplify` takes them): recorded with the tool in the
+            file's ``metadata["+structura"]``, as ``structura batch`` does.
 
     Returns:
         ``{id: message}`` of the buildings left out; normally empty.
@@ -272,4 +305,4 @@ def write_cityjson(
         StructuraError: the file cannot be written.
     """
     pairs: Sequence[Tuple[str, dict]] = [(str(i), m.building_model()) for i, m in models]
-    return dict(_structura.write_cityjson(os.fspath(path), pairs, crs))
+    return dict(_structura.write_cityjson(os.fspath(path), pairs, crs, attributes, params))

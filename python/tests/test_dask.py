@@ -64,25 +64,27 @@ def buildings(doc: dict) -> dict:
 
 def test_dask_gives_what_structura_batch_gives(client, tile, structura_bin, tmp_path):
     example = load_example()
-    lines = example.run(client, str(tile), str(tmp_path / "dask.city.json"), str(tmp_path / "dask.jsonl"))
+    dask_report = tmp_path / "dask.jsonl"
+    lines = example.run(client, str(tile), str(tmp_path / "dask.city.json"), str(dask_report))
     # Exit code 6: some buildings failed, each with its error in the report.
     some_failed = any(line["status"] != "ok" for line in lines)
     cli_output, cli_report = tmp_path / "cli.city.json", tmp_path / "cli.jsonl"
     run_cli(structura_bin, "batch", tile, "-o", cli_output, "--report", cli_report, code=6 if some_failed else 0)
 
-    # A building's last line counts (batch appends one for a building
-    # that is not certified as written).
-    last = {line["id"]: line for line in read_json_lines(cli_report)}
-    cli = sorted(last.values(), key=lambda line: line["index"])
-    ours = read_json_lines(tmp_path / "dask.jsonl")
+    # A building's last line counts (both append one for a building that
+    # is not certified as written); lines come as buildings finish.
+    def last_lines(path):
+        last = {line["id"]: line for line in read_json_lines(path)}
+        return sorted(last.values(), key=lambda line: line["index"])
+
+    cli, ours = last_lines(cli_report), last_lines(dask_report)
     assert ours == lines and [line["index"] for line in ours] == list(range(len(cli)))
     assert [line["id"] for line in ours] == [line["id"] for line in cli]
     assert any(line["status"] == "ok" for line in ours)
     for mine, theirs in zip(ours, cli):
         assert (mine["id"], mine["status"]) == (theirs["id"], theirs["status"])
-        assert mine.get("error") == theirs.get("error"), mine["id"]
-        assert mine.get("counts") == theirs.get("counts"), mine["id"]
-        assert mine.get("certificate") == theirs.get("certificate"), mine["id"]
+        for key in ("error", "counts", "certificate", "model", "repairs", "params_sha256", "input"):
+            assert mine.get(key) == theirs.get(key), (mine["id"], key)
 
     dask_doc = json.loads((tmp_path / "dask.city.json").read_text())
     cli_doc = json.loads(cli_output.read_text())
@@ -91,6 +93,19 @@ def test_dask_gives_what_structura_batch_gives(client, tile, structura_bin, tmp_
     for ident in theirs:
         assert mine[ident] == theirs[ident], ident
     assert dask_doc == cli_doc
+
+    # batch --resume takes the Dask report's models: only the buildings
+    # without one run again, and the output is batch's own.
+    before = read_json_lines(dask_report)
+    resumed = tmp_path / "resumed.city.json"
+    code = 6 if some_failed else 0
+    run_cli(structura_bin, "batch", tile, "-o", resumed, "--report", dask_report, "--resume", code=code)
+    after = read_json_lines(dask_report)
+    assert after[: len(before)] == before
+    assert sorted(line["id"] for line in after[len(before) :]) == sorted(
+        line["id"] for line in ours if "model" not in line
+    )
+    assert json.loads(resumed.read_text()) == cli_doc
 
 
 def test_the_command_line_reports_as_structura_batch_does(client, tile, tmp_path):

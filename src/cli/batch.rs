@@ -11,7 +11,7 @@ use std::process::ExitCode;
 use clap::{Args, ValueEnum};
 use structura::assembly::cityjson::ReferenceSystem;
 use structura::tools::batch::{
-    BatchOptions, Failure, Output, ReportLine, STDIN, Split, Status, carried_over,
+    BatchError, BatchOptions, Failure, Output, ReportLine, STDIN, Split, Status, carried_over,
     check_file_names, jobs_and_warnings, run_batch, stream_batch, write_output,
 };
 
@@ -64,10 +64,20 @@ pub struct BatchArgs {
     /// not depend on it.
     #[arg(long, value_name = "N")]
     jobs: Option<usize>,
-    /// Skip the buildings the report already lists (a batch that was
-    /// stopped), taking their models from it.
+    /// Take the models the report already holds (a batch that was
+    /// stopped) instead of running their buildings again; buildings
+    /// whose line has no model, or whose input changed, run again. Models
+    /// made with other parameters are refused (exit 2).
     #[arg(long)]
     resume: bool,
+    /// With --resume, keep the report's models even where they were made
+    /// with other parameters.
+    #[arg(long, requires = "resume")]
+    any_params: bool,
+    /// Replace an existing report (without it, a report that exists is
+    /// refused unless --resume).
+    #[arg(long, conflicts_with = "resume")]
+    force: bool,
     /// The coordinate reference system written into the CityJSON output
     /// (EPSG:CODE or an OGC URL; default: the input CityJSON's).
     #[arg(long, value_name = "CRS")]
@@ -125,6 +135,9 @@ fn outputs(args: &BatchArgs) -> Result<(Output, PathBuf), String> {
             PathBuf::from(name)
         }
     };
+    if report.exists() && !args.resume && !args.force {
+        return Err(BatchError::ReportExists { path: report }.to_string());
+    }
     let mut destinations = vec![("report (--report)", report.as_path())];
     if let Output::File(file) | Output::Seq(file) = &output {
         destinations.insert(0, ("output (-o)", file.as_path()));
@@ -151,6 +164,15 @@ fn outputs(args: &BatchArgs) -> Result<(Output, PathBuf), String> {
         return Err("--jobs must be at least 1".into());
     }
     Ok((output, report))
+}
+
+/// The exit code of a batch error: a report that must not be replaced or
+/// resumed from is a usage error, found before any building runs.
+fn code_of(e: &BatchError) -> u8 {
+    match e {
+        BatchError::ReportExists { .. } | BatchError::ChangedParams { .. } => EXIT_USAGE,
+        _ => 1,
+    }
 }
 
 /// Runs `structura batch`.
@@ -210,6 +232,8 @@ pub fn run(args: BatchArgs) -> ExitCode {
     options.jobs = args.jobs.unwrap_or(options.jobs);
     options.max_faces = args.max_faces.unwrap_or(usize::MAX);
     options.resume = args.resume;
+    options.any_params = args.any_params;
+    options.overwrite = args.force;
     let bar = if args.quiet {
         indicatif::ProgressBar::hidden()
     } else {
@@ -229,12 +253,12 @@ pub fn run(args: BatchArgs) -> ExitCode {
     let statuses: Vec<Result<(), Failure>> = if streamed {
         match stream_batch(&jobs, &options, &output, &carried, &on_line) {
             Ok(s) => s,
-            Err(e) => return fail(1, &e),
+            Err(e) => return fail(code_of(&e), &e),
         }
     } else {
         let outcomes = match run_batch(&jobs, &options, &on_line) {
             Ok(o) => o,
-            Err(e) => return fail(1, &e),
+            Err(e) => return fail(code_of(&e), &e),
         };
         match write_output(&output, &jobs, &outcomes, &carried, Some(&report)) {
             Ok(o) => o.into_iter().map(|o| o.map(drop)).collect(),

@@ -122,6 +122,26 @@ pub enum BatchError {
         /// The output.
         output: String,
     },
+    /// A report exists where a batch without `resume` would write one.
+    #[error(
+        "{}: the report exists: resume from it with --resume, or replace it with --force",
+        path.display()
+    )]
+    ReportExists {
+        /// The report.
+        path: PathBuf,
+    },
+    /// On resuming, the report holds models made with other parameters.
+    #[error(
+        "{}: {lines} of its models were made with other parameters: resume with the parameters it was made with, or keep its models anyway with --any-params",
+        path.display()
+    )]
+    ChangedParams {
+        /// The report.
+        path: PathBuf,
+        /// Lines with a model and other parameters.
+        lines: usize,
+    },
     /// Two ids would name one file in the output folder, whose file system
     /// ignores case ([`mesh::folds_case`]).
     #[error(
@@ -177,6 +197,8 @@ pub struct Job {
     /// The reference system and transform of its CityJSON file (none for
     /// a mesh).
     header: Header,
+    /// The file it comes from (`None` when it cannot be read).
+    input: Option<InputIdentity>,
 }
 
 #[derive(Clone, Debug)]
@@ -199,6 +221,26 @@ impl Job {
             Source::Building(_, b) => Some(&b.attributes).filter(|a| !a.is_empty()),
             _ => None,
         }
+    }
+
+    /// The file it comes from, as its report line records it (`None`
+    /// when it cannot be read).
+    pub fn input(&self) -> Option<&InputIdentity> {
+        self.input.as_ref()
+    }
+
+    /// What the CityJSON reader repaired in its surfaces (`None` when
+    /// nothing, or for a mesh).
+    pub fn repairs(&self) -> Option<synth::Repairs> {
+        match &self.source {
+            Source::Building(_, b) if !b.repairs.is_empty() => Some(b.repairs),
+            _ => None,
+        }
+    }
+
+    /// Its CityJSON file's `referenceSystem`, as written there.
+    pub fn reference_system(&self) -> Option<&str> {
+        self.header.reference_system.as_deref()
     }
 
     /// The building's triangles after input hygiene, refusing more than
@@ -316,6 +358,7 @@ pub fn jobs_and_warnings(
                         origin: file.display().to_string(),
                         source: Source::Unreadable(Failure::new(FailureKind::BadInput, &e)),
                         header: Header::default(),
+                        input: None,
                     });
                 }
             }
@@ -399,10 +442,12 @@ fn file_jobs(
             origin: shown,
             source: Source::File(path.to_path_buf()),
             header: Header::default(),
+            input: InputIdentity::of_file(path),
         });
         return Ok(());
     }
     let mesh = mesh::load(path).map_err(InputError::from)?.cleaned.mesh;
+    let input = InputIdentity::of_file(path);
     match footprints {
         Some((footprints, margin)) => {
             let pieces = footprints.cut(&mesh, *margin);
@@ -416,6 +461,7 @@ fn file_jobs(
                     origin: shown,
                     source: Source::Unreadable(Failure::new(FailureKind::BadInput, &message)),
                     header: Header::default(),
+                    input,
                 });
                 return Ok(());
             }
@@ -425,6 +471,7 @@ fn file_jobs(
                     id,
                     source: Source::Piece(path.to_path_buf(), piece),
                     header: Header::default(),
+                    input: input.clone(),
                 });
             }
         }
@@ -435,6 +482,7 @@ fn file_jobs(
                     origin: format!("{shown}, component {}", k + 1),
                     source: Source::Piece(path.to_path_buf(), piece),
                     header: Header::default(),
+                    input: input.clone(),
                 });
             }
         }
@@ -447,11 +495,13 @@ fn city_jobs(path: &Path, bytes: &[u8], jobs: &mut Vec<Job>) -> Result<(), Batch
     let read = read_cityjson_bytes_within(path, bytes, CITYJSON_PLANARITY, None, None)
         .map_err(InputError::from)?;
     let shown = path.display().to_string();
+    let input = InputIdentity::of_bytes(path, bytes);
     jobs.extend(read.buildings.into_iter().map(|b| Job {
         id: b.id.clone(),
         origin: format!("{shown}, building {}", b.id),
         source: Source::Building(path.to_path_buf(), Box::new(b)),
         header: read.header.clone(),
+        input: Some(input.clone()),
     }));
     Ok(())
 }
@@ -462,9 +512,10 @@ pub const STDIN: &str = "-";
 /// How standard input is named in messages and origins.
 const STDIN_NAME: &str = "<stdin>";
 
-/// What the output carries over from the jobs' input: their reference
-/// system when every CityJSON job has the same one, their transform when
-/// they share one, and each building's attributes.
+/// What the output carries over from the jobs' input: the reference
+/// system when every CityJSON job that names one names the same, the
+/// transform when every CityJSON job has the same one, and each
+/// building's attributes.
 ///
 /// # Errors
 /// A message when a reference system cannot be read
@@ -484,8 +535,14 @@ pub fn carried_over(jobs: &[Job]) -> Result<Carried, String> {
             .then_some(first)
             .flatten()
     };
-    let reference_system = common(&|h| h.reference_system.clone())
-        .map(|crs| ReferenceSystem::of_file(&crs))
+    let named: std::collections::BTreeSet<&str> = headers
+        .iter()
+        .filter_map(|h| h.reference_system.as_deref())
+        .collect();
+    let reference_system = (named.len() == 1)
+        .then(|| named.first().copied())
+        .flatten()
+        .map(ReferenceSystem::of_file)
         .transpose()
         .map_err(|e| format!("the input's referenceSystem: {e}"))?;
     let transform = common(&|h| h.transform.map(|t| format!("{t:?}")))
@@ -698,12 +755,19 @@ pub struct BatchOptions {
     pub max_faces: usize,
     /// The JSON-lines report, one line per building: the manifest.
     pub report: PathBuf,
-    /// Take the buildings the report lists from it instead of running them.
+    /// Take the models the report holds instead of running their
+    /// buildings again (see [`run_batch`]).
     pub resume: bool,
+    /// On resuming, take the report's models even where they were made
+    /// with other parameters (refused otherwise).
+    pub any_params: bool,
+    /// Without `resume`, replace a report that exists (refused otherwise).
+    pub overwrite: bool,
 }
 
 impl BatchOptions {
-    /// Default parameters on one thread per core, no face limit, a fresh report.
+    /// Default parameters on one thread per core, no face limit, a new
+    /// report (an existing one is refused).
     pub fn new(report: PathBuf) -> BatchOptions {
         BatchOptions {
             params: Params::default(),
@@ -711,7 +775,50 @@ impl BatchOptions {
             max_faces: usize::MAX,
             report,
             resume: false,
+            any_params: false,
+            overwrite: false,
         }
+    }
+}
+
+/// The hex SHA-256 of `bytes`.
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// The SHA-256 of the parameters as JSON: what a report line records of
+/// the parameters its model was made with.
+pub fn params_sha256(params: &Params) -> String {
+    sha256_hex(&serde_json::to_vec(params).expect("parameters serialise"))
+}
+
+/// Which input a building came from: the file and the SHA-256 of its
+/// bytes (standard input's, for `-`).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct InputIdentity {
+    /// The file as named (`<stdin>` for standard input).
+    pub file: String,
+    /// The SHA-256 of its bytes, hex.
+    pub sha256: String,
+}
+
+impl InputIdentity {
+    fn of_bytes(path: &Path, bytes: &[u8]) -> InputIdentity {
+        InputIdentity {
+            file: path.display().to_string(),
+            sha256: sha256_hex(bytes),
+        }
+    }
+
+    /// The identity of the file `path` (`None` when it cannot be read).
+    fn of_file(path: &Path) -> Option<InputIdentity> {
+        std::fs::read(path)
+            .ok()
+            .map(|bytes| InputIdentity::of_bytes(path, &bytes))
     }
 }
 
@@ -747,6 +854,12 @@ pub struct ReportLine {
     /// ([`synth::repair`]); absent when it repaired nothing.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub repairs: Option<synth::Repairs>,
+    /// The parameters the building was run with ([`params_sha256`]).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub params_sha256: Option<String>,
+    /// The input it was read from.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub input: Option<InputIdentity>,
 }
 
 /// A building's status.
@@ -773,8 +886,16 @@ impl ReportLine {
     }
 }
 
-fn line_of(index: usize, job: &Job, result: &Result<Done, Failure>, seconds: f64) -> ReportLine {
+fn line_of(
+    index: usize,
+    job: &Job,
+    result: &Result<Done, Failure>,
+    seconds: f64,
+    params_sha256: Option<&str>,
+) -> ReportLine {
     let mut line = ReportLine {
+        params_sha256: params_sha256.map(str::to_string),
+        input: job.input.clone(),
         index,
         id: job.id.clone(),
         origin: job.origin.clone(),
@@ -785,10 +906,7 @@ fn line_of(index: usize, job: &Job, result: &Result<Done, Failure>, seconds: f64
         counts: None,
         certificate: None,
         model: None,
-        repairs: match &job.source {
-            Source::Building(_, b) if !b.repairs.is_empty() => Some(b.repairs),
-            _ => None,
-        },
+        repairs: job.repairs(),
     };
     match result {
         Ok(done) => {
@@ -839,10 +957,14 @@ pub fn run_batch(
         .collect())
 }
 
-/// A report line per building, appended as it finishes.
-type Report = Mutex<std::io::BufWriter<std::fs::File>>;
+/// The report: a line per building, appended as it finishes.
+struct Report {
+    out: Mutex<std::io::BufWriter<std::fs::File>>,
+    /// The run's [`params_sha256`], on every line it writes.
+    params_sha256: String,
+}
 
-/// The report opened for appending, and the outcomes it lists (with
+/// The report opened for appending, and the models it holds (with
 /// `resume`; none otherwise, and the report is made empty).
 fn open_report(
     jobs: &[Job],
@@ -853,14 +975,18 @@ fn open_report(
         path: path.clone(),
         message,
     };
+    let params = params_sha256(&options.params);
     let mut outcomes: Vec<Option<Outcome>> = vec![None; jobs.len()];
-    let file = if options.resume && path.exists() {
+    let exists = path.exists();
+    let file = if options.resume && exists {
         let (file, lines) = reopen_report(path)?;
         let index: HashMap<&str, usize> = jobs
             .iter()
             .enumerate()
             .map(|(i, j)| (j.id.as_str(), i))
             .collect();
+        // A building's last line counts (a doubled line changes nothing).
+        let mut last: Vec<Option<ReportLine>> = vec![None; jobs.len()];
         for line in lines {
             let i = *index.get(line.id.as_str()).ok_or_else(|| {
                 report_error(format!(
@@ -868,13 +994,41 @@ fn open_report(
                     line.id
                 ))
             })?;
-            outcomes[i] = Some(line.outcome());
+            last[i] = Some(line);
+        }
+        let changed = last
+            .iter()
+            .flatten()
+            .filter(|l| l.model.is_some() && l.params_sha256.as_deref() != Some(params.as_str()))
+            .count();
+        if changed > 0 && !options.any_params {
+            return Err(BatchError::ChangedParams {
+                path: path.clone(),
+                lines: changed,
+            });
+        }
+        // Models of an input that changed since, and lines without a
+        // model, are run again.
+        for (i, line) in last.into_iter().enumerate() {
+            if let Some(line) = line
+                && line.model.is_some()
+                && line.input == jobs[i].input
+            {
+                outcomes[i] = Some(line.outcome());
+            }
         }
         file
     } else {
+        if exists && !options.overwrite {
+            return Err(BatchError::ReportExists { path: path.clone() });
+        }
         std::fs::File::create(path).map_err(|e| report_error(format!("cannot write: {e}")))?
     };
-    Ok((Mutex::new(std::io::BufWriter::new(file)), outcomes))
+    let report = Report {
+        out: Mutex::new(std::io::BufWriter::new(file)),
+        params_sha256: params,
+    };
+    Ok((report, outcomes))
 }
 
 fn thread_pool(options: &BatchOptions) -> Result<rayon::ThreadPool, BatchError> {
@@ -889,7 +1043,7 @@ fn thread_pool(options: &BatchOptions) -> Result<rayon::ThreadPool, BatchError> 
 
 fn write_line(report: &Report, line: &ReportLine) -> std::io::Result<()> {
     let text = serde_json::to_string(line).expect("report lines serialise");
-    let mut out = report.lock().unwrap_or_else(|e| e.into_inner());
+    let mut out = report.out.lock().unwrap_or_else(|e| e.into_inner());
     writeln!(out, "{text}").and_then(|()| out.flush())
 }
 
@@ -913,7 +1067,8 @@ fn run_jobs(
                 let result = job
                     .load(options.max_faces)
                     .and_then(|mesh| run_one(&mesh, &options.params));
-                let line = line_of(i, job, &result, start.elapsed().as_secs_f64());
+                let seconds = start.elapsed().as_secs_f64();
+                let line = line_of(i, job, &result, seconds, Some(&report.params_sha256));
                 let written = write_line(report, &line);
                 on_line(&line);
                 (i, written.map(|()| result.map(|done| done.model)))
@@ -1005,7 +1160,7 @@ pub fn stream_batch(
                 if let Err(failure) = &status
                     && failure.kind == FailureKind::NotCertifiedAsWritten
                 {
-                    let line = line_of(i, &jobs[i], &Err(failure.clone()), 0.0);
+                    let line = line_of(i, &jobs[i], &Err(failure.clone()), 0.0, None);
                     write_line(&report, &line).map_err(|e| BatchError::Report {
                         path: options.report.clone(),
                         message: format!("cannot append: {e}"),
@@ -1176,7 +1331,10 @@ pub fn write_output(
             continue;
         };
         if let Some(report) = report {
-            append_line(report, &line_of(i, &jobs[i], &Err(failure.clone()), 0.0))?;
+            append_line(
+                report,
+                &line_of(i, &jobs[i], &Err(failure.clone()), 0.0, None),
+            )?;
         }
         outcomes[i] = Err(failure);
     }
