@@ -1089,13 +1089,13 @@ fn run_jobs(
 /// Buildings in flight per thread when streaming: the jobs run in
 /// windows of this many per thread, in input order, so that what waits
 /// to be written is bounded whatever the number of buildings.
-const STREAM_WINDOW: usize = 4;
+const STREAM_WINDOW: usize = 16;
 
 /// [`run_batch`] and [`write_output`] in one pass for a CityJSONSeq
 /// output ([`Output::Seq`] or [`Output::Stdout`]): the jobs run in
 /// windows of [`STREAM_WINDOW`] per thread in input order, and each
 /// window's models are certified as written (each feature read back with
-/// the header) and written in input order as it ends, so the stream does
+/// the header, on the pool) and written in input order as it ends, so the stream does
 /// not depend on the number of threads and only one window's models are
 /// held. The header goes first, on [`Carried::stream_transform`] of the
 /// first model. A model whose certificate rounding breaks is a
@@ -1151,10 +1151,28 @@ pub fn stream_batch(
             for (i, outcome) in run_jobs(&pool, jobs, &pending, options, &report, on_line)? {
                 resumed[i] = Some(outcome);
             }
-            for i in span {
-                let outcome = resumed[i].take().expect("every job ran or was resumed");
-                let status = match outcome {
-                    Ok(model) => stream.write(&mut sink, &jobs[i].id, &model)?,
+            let outcomes: Vec<Outcome> = span
+                .clone()
+                .map(|i| resumed[i].take().expect("every job ran or was resumed"))
+                .collect();
+            if let Some(first) = outcomes.iter().find_map(|o| o.as_ref().ok()) {
+                stream.start(&mut sink, first)?;
+            }
+            // The window's features, each certified with the header, on
+            // the pool; then written in input order.
+            let features: Vec<Result<Result<String, Failure>, BatchError>> = pool.install(|| {
+                span.clone()
+                    .into_par_iter()
+                    .zip(&outcomes)
+                    .map(|(i, outcome)| match outcome {
+                        Ok(model) => stream.feature(&jobs[i].id, model),
+                        Err(failure) => Ok(Err(failure.clone())),
+                    })
+                    .collect()
+            });
+            for (i, feature) in span.zip(features) {
+                let status = match feature? {
+                    Ok(line) => writeln!(sink, "{line}").map_err(sink_error).map(Ok)?,
                     Err(failure) => Err(failure),
                 };
                 if let Err(failure) = &status
@@ -1190,39 +1208,41 @@ struct Stream<'a> {
 }
 
 impl Stream<'_> {
-    /// Writes the model's feature (after the header, for the first),
-    /// certified as written with the header; or the failure that leaves
-    /// it out.
-    fn write(
-        &mut self,
-        sink: &mut dyn Write,
+    /// Writes the header, on the transform for `first` (the stream's
+    /// first model), unless it is written.
+    fn start(&mut self, sink: &mut dyn Write, first: &BuildingModel) -> Result<(), BatchError> {
+        if self.header.is_none() {
+            let transform = self.carried.stream_transform(Some(first));
+            let line = crate::assembly::cityjson::seq_header(&transform, self.carried).to_string();
+            writeln!(sink, "{line}").map_err(|e| self.error(e))?;
+            self.header = Some((line, transform));
+        }
+        Ok(())
+    }
+
+    /// The model's feature line, certified as written with the header
+    /// ([`Self::start`] first); or the failure that leaves it out.
+    fn feature(
+        &self,
         id: &str,
         model: &BuildingModel,
-    ) -> Result<Result<(), Failure>, BatchError> {
-        use crate::assembly::cityjson::{feature, seq_header};
+    ) -> Result<Result<String, Failure>, BatchError> {
         if let Err(message) = model.validate() {
             return Err(BatchError::InvalidModel {
                 id: id.to_string(),
                 message,
             });
         }
-        if self.header.is_none() {
-            let transform = self.carried.stream_transform(Some(model));
-            let line = seq_header(&transform, self.carried).to_string();
-            writeln!(sink, "{line}").map_err(|e| self.error(e))?;
-            self.header = Some((line, transform));
-        }
-        let (header, transform) = self.header.as_ref().expect("written above");
-        let line = feature(id, model, transform, self.carried).to_string();
+        let (header, transform) = self.header.as_ref().expect("the header is written first");
+        let line = crate::assembly::cityjson::feature(id, model, transform, self.carried).to_string();
         let bytes = format!("{header}\n{line}\n");
         let step = transform.scale.into_iter().fold(0.0, f64::max);
         let building = [(id.to_string(), model.clone())];
         let path = Path::new("feature.city.jsonl");
-        if let Some((_, why)) = written_defects(path, bytes.as_bytes(), &building, step)?.first() {
-            return Ok(Err(not_as_written(id, why)));
+        match written_defects(path, bytes.as_bytes(), &building, step)?.first() {
+            Some((_, why)) => Ok(Err(not_as_written(id, why))),
+            None => Ok(Ok(line)),
         }
-        writeln!(sink, "{line}").map_err(|e| self.error(e))?;
-        Ok(Ok(()))
     }
 
     fn error(&self, e: std::io::Error) -> BatchError {
