@@ -495,10 +495,22 @@ fn the_report_is_a_manifest_resume_can_trust() {
         "{stderr}"
     );
     assert_eq!(std::fs::read_to_string(&report).unwrap(), text);
+    let kept = run(&["--resume", "--importance", "0.05", "--any-params"]);
+    assert!(kept.status.success());
+    assert!(kept.stderr.is_empty(), "-q shows no progress");
+    let resumed = structura(&[
+        "batch",
+        s(&input),
+        "-o",
+        s(&out),
+        "--report",
+        s(&report),
+        "--resume",
+    ]);
+    let stderr = String::from_utf8_lossy(&resumed.stderr);
     assert!(
-        run(&["--resume", "--importance", "0.05", "--any-params"])
-            .status
-            .success()
+        stderr.contains("batch: 6 of 6 buildings taken from the report"),
+        "{stderr}"
     );
     // The report's models (the file's metadata records the new parameters).
     assert!(same_models(&out, &expected));
@@ -724,6 +736,14 @@ fn a_folders_unreadable_files_fail_alone() {
     assert_eq!(run.status.code(), Some(6), "{stderr}");
     assert!(
         stderr.contains("b.truth.json: skipped, not a city model"),
+        "{stderr}"
+    );
+    // Progress on stderr, which is no terminal here: plain lines, each
+    // failure as it happens and the count at the end (issue 33, item 3).
+    assert!(stderr.contains("batch: c failed: "), "{stderr}");
+    assert!(stderr.contains("batch: d failed: "), "{stderr}");
+    assert!(
+        stderr.contains("batch: 4/4 buildings, 2 failed, "),
         "{stderr}"
     );
     let ids: Vec<String> = buildings(&out).into_iter().map(|(id, _)| id).collect();

@@ -11,8 +11,8 @@ use std::process::ExitCode;
 use clap::{Args, ValueEnum};
 use structura::assembly::cityjson::ReferenceSystem;
 use structura::tools::batch::{
-    BatchError, BatchOptions, Failure, Output, ReportLine, STDIN, Split, Status, carried_over,
-    check_file_names, jobs_and_warnings, run_batch, stream_batch, write_output,
+    BatchError, BatchOptions, Failure, Output, Progress, ReportLine, STDIN, Split, Status,
+    carried_over, check_file_names, jobs_and_warnings, run_batch, stream_batch, write_output,
 };
 
 use super::simplify::PipelineArgs;
@@ -234,29 +234,16 @@ pub fn run(args: BatchArgs) -> ExitCode {
     options.resume = args.resume;
     options.any_params = args.any_params;
     options.overwrite = args.force;
-    let bar = if args.quiet {
-        indicatif::ProgressBar::hidden()
-    } else {
-        indicatif::ProgressBar::new(jobs.len() as u64)
-    };
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} buildings, {elapsed} {msg}")
-            .expect("a valid template"),
-    );
-    let on_line = |line: &ReportLine| {
-        bar.inc(1);
-        if line.status == Status::Error {
-            bar.set_message(format!("{} failed", line.id));
-        }
-    };
+    let progress = Shown::new(jobs.len(), args.quiet);
+    let on_line = &progress;
     let streamed = matches!(output, Output::Seq(_) | Output::Stdout);
     let statuses: Vec<Result<(), Failure>> = if streamed {
-        match stream_batch(&jobs, &options, &output, &carried, &on_line) {
+        match stream_batch(&jobs, &options, &output, &carried, on_line) {
             Ok(s) => s,
             Err(e) => return fail(code_of(&e), &e),
         }
     } else {
-        let outcomes = match run_batch(&jobs, &options, &on_line) {
+        let outcomes = match run_batch(&jobs, &options, on_line) {
             Ok(o) => o,
             Err(e) => return fail(code_of(&e), &e),
         };
@@ -265,7 +252,7 @@ pub fn run(args: BatchArgs) -> ExitCode {
             Err(e) => return fail(1, &e),
         }
     };
-    bar.finish_and_clear();
+    progress.finish();
     let outcomes = statuses;
     let failed: Vec<&str> = jobs
         .iter()
@@ -293,5 +280,126 @@ pub fn run(args: BatchArgs) -> ExitCode {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(EXIT_SOME_FAILED)
+    }
+}
+
+/// The batch's progress on stderr: a bar on a terminal (done / total,
+/// rate, ETA, failures printed above it as they happen), plain lines
+/// otherwise (each failure as it happens, the count at most every two
+/// seconds and at the end); nothing with `-q`.
+struct Shown {
+    total: usize,
+    bar: Option<indicatif::ProgressBar>,
+    plain: Option<std::sync::Mutex<Plain>>,
+}
+
+/// What the plain lines count.
+struct Plain {
+    started: std::time::Instant,
+    said: std::time::Instant,
+    /// Buildings finished in this run, and taken from the report.
+    done: usize,
+    resumed: usize,
+    failed: usize,
+}
+
+/// Seconds between two plain progress lines.
+const PLAIN_EVERY: f64 = 2.0;
+
+impl Shown {
+    fn new(total: usize, quiet: bool) -> Shown {
+        use std::io::IsTerminal;
+        let (mut bar, mut plain) = (None, None);
+        if quiet {
+        } else if std::io::stderr().is_terminal() {
+            let b = indicatif::ProgressBar::new(total as u64);
+            b.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{bar:30} {pos}/{len} buildings ({per_sec}, ETA {eta}) {msg}",
+                )
+                .expect("a valid template"),
+            );
+            bar = Some(b);
+        } else {
+            let now = std::time::Instant::now();
+            plain = Some(std::sync::Mutex::new(Plain {
+                started: now,
+                said: now,
+                done: 0,
+                resumed: 0,
+                failed: 0,
+            }));
+        }
+        Shown { total, bar, plain }
+    }
+
+    fn line(&self, p: &Plain) -> String {
+        let seconds = p.started.elapsed().as_secs_f64();
+        let rate = p.done as f64 / seconds.max(1e-9);
+        let left = self.total - p.done - p.resumed;
+        let eta = match rate > 0.0 && left > 0 {
+            true => format!(", ETA {:.0} s", left as f64 / rate),
+            false => String::new(),
+        };
+        format!(
+            "batch: {}/{} buildings, {} failed, {rate:.1} buildings/s{eta}",
+            p.done + p.resumed,
+            self.total,
+            p.failed
+        )
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+        if let Some(plain) = &self.plain {
+            let p = plain.lock().unwrap_or_else(|e| e.into_inner());
+            eprintln!("{}", self.line(&p));
+        }
+    }
+}
+
+impl Progress for Shown {
+    fn resumed(&self, count: usize) {
+        if count == 0 {
+            return;
+        }
+        if let Some(bar) = &self.bar {
+            bar.inc(count as u64);
+            bar.println(format!("{count} buildings taken from the report"));
+        }
+        if let Some(plain) = &self.plain {
+            plain.lock().unwrap_or_else(|e| e.into_inner()).resumed = count;
+            eprintln!(
+                "batch: {count} of {} buildings taken from the report",
+                self.total
+            );
+        }
+    }
+
+    fn finished(&self, line: &ReportLine) {
+        let failure = (line.status == Status::Error).then(|| {
+            let why = line.error.as_ref().map_or("", |e| e.message.as_str());
+            format!("{} failed: {why}", line.id)
+        });
+        if let Some(bar) = &self.bar {
+            bar.inc(1);
+            if let Some(failure) = &failure {
+                bar.println(failure);
+            }
+        }
+        if let Some(plain) = &self.plain {
+            let mut p = plain.lock().unwrap_or_else(|e| e.into_inner());
+            p.done += 1;
+            if let Some(failure) = &failure {
+                p.failed += 1;
+                eprintln!("batch: {failure}");
+            }
+            if p.said.elapsed().as_secs_f64() >= PLAIN_EVERY {
+                p.said = std::time::Instant::now();
+                eprintln!("{}", self.line(&p));
+            }
+        }
     }
 }

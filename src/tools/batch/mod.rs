@@ -934,7 +934,8 @@ fn line_of(
 
 /// Runs every job not yet in the report (with `resume`) on
 /// `options.jobs` threads, appending each building's line to the report
-/// as it finishes and calling `on_line` with it, and returns every
+/// as it finishes and telling `progress` (first how many the report
+/// gave, then each line), and returns every
 /// job's outcome in job order.
 ///
 /// # Errors
@@ -943,18 +944,34 @@ fn line_of(
 pub fn run_batch(
     jobs: &[Job],
     options: &BatchOptions,
-    on_line: &(dyn Fn(&ReportLine) + Sync),
+    progress: &dyn Progress,
 ) -> Result<Vec<Outcome>, BatchError> {
     let (report, mut outcomes) = open_report(jobs, options)?;
     let pending: Vec<usize> = (0..jobs.len()).filter(|&i| outcomes[i].is_none()).collect();
+    progress.resumed(jobs.len() - pending.len());
     let pool = thread_pool(options)?;
-    for (i, outcome) in run_jobs(&pool, jobs, &pending, options, &report, on_line)? {
+    for (i, outcome) in run_jobs(&pool, jobs, &pending, options, &report, progress)? {
         outcomes[i] = Some(outcome);
     }
     Ok(outcomes
         .into_iter()
         .map(|o| o.expect("every job ran or was resumed"))
         .collect())
+}
+
+/// What a batch tells as it goes (a progress display): a closure of the
+/// finished buildings' lines is one.
+pub trait Progress: Sync {
+    /// How many buildings the report gave (resuming), before any runs.
+    fn resumed(&self, _count: usize) {}
+    /// A building finished: its report line.
+    fn finished(&self, line: &ReportLine);
+}
+
+impl<F: Fn(&ReportLine) + Sync> Progress for F {
+    fn finished(&self, line: &ReportLine) {
+        self(line);
+    }
 }
 
 /// The report: a line per building, appended as it finishes.
@@ -1048,7 +1065,7 @@ fn write_line(report: &Report, line: &ReportLine) -> std::io::Result<()> {
 }
 
 /// Runs the jobs `indices` on `pool`, writing each one's report line as
-/// it finishes and calling `on_line` with it; their outcomes, in the
+/// it finishes and telling `progress`; their outcomes, in the
 /// order of `indices`.
 fn run_jobs(
     pool: &rayon::ThreadPool,
@@ -1056,7 +1073,7 @@ fn run_jobs(
     indices: &[usize],
     options: &BatchOptions,
     report: &Report,
-    on_line: &(dyn Fn(&ReportLine) + Sync),
+    progress: &dyn Progress,
 ) -> Result<Vec<(usize, Outcome)>, BatchError> {
     let results: Vec<(usize, std::io::Result<Outcome>)> = pool.install(|| {
         indices
@@ -1070,7 +1087,7 @@ fn run_jobs(
                 let seconds = start.elapsed().as_secs_f64();
                 let line = line_of(i, job, &result, seconds, Some(&report.params_sha256));
                 let written = write_line(report, &line);
-                on_line(&line);
+                progress.finished(&line);
                 (i, written.map(|()| result.map(|done| done.model)))
             })
             .collect()
@@ -1112,7 +1129,7 @@ pub fn stream_batch(
     options: &BatchOptions,
     output: &Output,
     carried: &Carried,
-    on_line: &(dyn Fn(&ReportLine) + Sync),
+    progress: &dyn Progress,
 ) -> Result<Vec<Result<(), Failure>>, BatchError> {
     let mut staged = match output {
         Output::Seq(path) => Some(mesh::stage_empty(path)?),
@@ -1124,6 +1141,7 @@ pub fn stream_batch(
         }
     };
     let (report, mut resumed) = open_report(jobs, options)?;
+    progress.resumed(resumed.iter().filter(|o| o.is_some()).count());
     let pool = thread_pool(options)?;
     let stdout = std::io::stdout();
     let shown = PathBuf::from(output.shown());
@@ -1148,7 +1166,7 @@ pub fn stream_batch(
         for start in (0..jobs.len()).step_by(window) {
             let span = start..(start + window).min(jobs.len());
             let pending: Vec<usize> = span.clone().filter(|&i| resumed[i].is_none()).collect();
-            for (i, outcome) in run_jobs(&pool, jobs, &pending, options, &report, on_line)? {
+            for (i, outcome) in run_jobs(&pool, jobs, &pending, options, &report, progress)? {
                 resumed[i] = Some(outcome);
             }
             let outcomes: Vec<Outcome> = span
@@ -1234,7 +1252,8 @@ impl Stream<'_> {
             });
         }
         let (header, transform) = self.header.as_ref().expect("the header is written first");
-        let line = crate::assembly::cityjson::feature(id, model, transform, self.carried).to_string();
+        let line =
+            crate::assembly::cityjson::feature(id, model, transform, self.carried).to_string();
         let bytes = format!("{header}\n{line}\n");
         let step = transform.scale.into_iter().fold(0.0, f64::max);
         let building = [(id.to_string(), model.clone())];
