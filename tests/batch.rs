@@ -1039,8 +1039,52 @@ fn simplify_keeps_a_buildings_id_attributes_and_reference_system() {
     let id = "NL.IMBAG.Pand.0503100000031927";
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("one.city.json");
-    ok(&["simplify", s(&input), "--id", id, "-o", s(&out), "-q"]);
+    let report = dir.path().join("one.json");
+    let run = ok(&[
+        "simplify",
+        s(&input),
+        "--id",
+        id,
+        "-o",
+        s(&out),
+        "--report",
+        s(&report),
+    ]);
     cjval_verdict(&out).unwrap();
+    // An LoD model in: a warning and the distance to it (issue 33, item 8).
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("the input is already a polygonal LoD model"),
+        "{stderr}"
+    );
+    let text = std::fs::read_to_string(&report).unwrap();
+    let lod: serde_json::Value =
+        serde_json::from_str::<serde_json::Value>(&text).unwrap()["lod_input"].clone();
+    let (hausdorff, mean) = (
+        lod["hausdorff"].as_f64().unwrap(),
+        lod["mean"].as_f64().unwrap(),
+    );
+    assert!(
+        0.0 < mean && mean <= hausdorff && hausdorff < lod["diagonal"].as_f64().unwrap(),
+        "{lod}"
+    );
+    let mesh_report = dir.path().join("mesh.json");
+    let mesh_out = dir.path().join("mesh.obj");
+    let unit_cube = crate::common::fixture("unit-cube.off");
+    let run = ok(&[
+        "simplify",
+        &unit_cube,
+        "-o",
+        s(&mesh_out),
+        "--report",
+        s(&mesh_report),
+    ]);
+    assert!(!String::from_utf8_lossy(&run.stderr).contains("LoD model"));
+    assert!(
+        !std::fs::read_to_string(&mesh_report)
+            .unwrap()
+            .contains("lod_input")
+    );
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     let source = json_lines(&input);

@@ -256,6 +256,19 @@ struct Report<'a> {
     certificate: &'a Certificate,
     /// The certificate of the file as written and read back.
     written: Written<'a>,
+    /// For a CityJSON input (already a polygonal LoD model): how far the
+    /// model lies from it, since simplifying it again is lossy.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    lod_input: Option<LodInput>,
+}
+
+/// The sampled distances between a CityJSON input and its model
+/// (`structura compare`'s, seed 1).
+#[derive(Serialize)]
+struct LodInput {
+    hausdorff: f64,
+    mean: f64,
+    diagonal: f64,
 }
 
 /// How the faces were selected.
@@ -589,7 +602,29 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         Err(e) => return fail(1, &e),
     };
     let counts = Counts::of(&result, input);
+    // An LoD model in: what simplifying it again cost (issue 33, item 8).
+    let lod_input = (!matches!(loaded.format, structura::io::InputFormat::Mesh(_))).then(|| {
+        let d = structura::tools::metrics::distances(input, &result.mesh, None, 1);
+        LodInput {
+            hausdorff: d.hausdorff,
+            mean: d.mean,
+            diagonal: d.diagonal,
+        }
+    });
+    if let Some(d) = &lod_input
+        && !args.quiet
+    {
+        eprintln!(
+            "warning: {}: the input is already a polygonal LoD model (building '{}'), and its model simplifies it: Hausdorff distance {:.3} ({:.1} % of the diagonal), mean {:.3}",
+            args.input.display(),
+            loaded.building.as_deref().unwrap_or_default(),
+            d.hausdorff,
+            100.0 * d.hausdorff / d.diagonal.max(f64::MIN_POSITIVE),
+            d.mean
+        );
+    }
     let report = Report {
+        lod_input,
         input: args.input.display().to_string(),
         output: args.output.display().to_string(),
         params: &params,
