@@ -289,6 +289,29 @@ fn compare(
 }
 
 fn info(file: PathBuf, id: Option<&str>, json: bool) -> ExitCode {
+    // A tile without --id: its summary.
+    let format = InputFormat::of(&file);
+    if id.is_none() && matches!(format, Ok(InputFormat::CityJson | InputFormat::CityJsonSeq)) {
+        let planarity = structura::io::CITYJSON_PLANARITY;
+        match structura::io::cityjson::read_cityjson_within(&file, planarity, None, None) {
+            Ok(read) if read.count > 1 => {
+                let summary = cli::tile::TileSummary::of(&file, format.expect("matched"), &read);
+                match json {
+                    true => say!(
+                        "{}",
+                        serde_json::to_string_pretty(&summary).expect("serialises")
+                    ),
+                    false => say!("{summary}"),
+                }
+                return ExitCode::SUCCESS;
+            }
+            Ok(_) => {}
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(EXIT_BAD_INPUT);
+            }
+        }
+    }
     let loaded = match load_input(&file, id, usize::MAX) {
         Ok(loaded) => loaded,
         Err(e) => {

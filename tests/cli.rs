@@ -1247,13 +1247,32 @@ fn info_simplify_and_compare_read_cityjson_buildings() {
         return;
     };
     let seq = seq.to_str().unwrap();
-    // Two buildings: one must be named.
-    let run = structura(&["info", seq]);
-    assert_eq!(run.status.code(), Some(3));
-    let message = String::from_utf8_lossy(&run.stderr);
+    // Two buildings and no --id: the tile's summary (issue 33, item 7).
+    let run = succeed(&["info", seq]);
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert!(text.contains("a tile: pick a building with --id"), "{text}");
+    assert!(text.contains("buildings         2 (2 parts)"), "{text}");
+    assert!(text.contains("2 × LoD 2.2"), "{text}");
+    assert!(text.contains("EPSG/0/7415"), "{text}");
+    let run = succeed(&["info", "--json", seq]);
+    let tile: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(tile["buildings"], 2);
+    assert_eq!(tile["closed"], 2);
+    assert_eq!(tile["lods"]["2.2"], 2);
+    assert_eq!(
+        tile["transform"]["scale"],
+        serde_json::json!([0.001, 0.001, 0.001])
+    );
+    let [lo, hi] = [0, 1].map(|k| tile["extent"][k][2].as_f64().unwrap());
     assert!(
-        message.contains("2 buildings") && message.contains("--id"),
-        "{message}"
+        lo < 0.0 && hi > 13.0,
+        "the heights of the two houses: {lo} .. {hi}"
+    );
+    assert!(
+        tile["first_ids"][0]
+            .as_str()
+            .unwrap()
+            .starts_with("NL.IMBAG.Pand.")
     );
     let id = "NL.IMBAG.Pand.0503100000028341";
     let info = structura(&["info", "--json", seq, "--id", id]);

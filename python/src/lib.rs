@@ -53,8 +53,22 @@ fn simplify<'py>(
 fn read<'py>(py: Python<'py>, path: PathBuf, id: Option<&str>) -> PyResult<arrays::Arrays<'py>> {
     let input = py
         .detach(|| load_input(&path, id, usize::MAX))
-        .map_err(|e| InputError::new_err(e.to_string()))?;
+        .map_err(|e| InputError::new_err(python_words(&e)))?;
     Ok(arrays::to_numpy(py, &input.cleaned.mesh))
+}
+
+/// An input error as Python callers name things: a tile of several
+/// buildings asks for `id=`, not the command line's `--id`.
+fn python_words(e: &structura::io::InputError) -> String {
+    match e {
+        structura::io::InputError::Ambiguous { path, count, first } => format!(
+            "{}: {count} buildings ({}{}): pick one with id=",
+            path.display(),
+            first.join(", "),
+            if *count > first.len() { ", …" } else { "" }
+        ),
+        other => other.to_string(),
+    }
 }
 
 /// [`Params`] from a dict of its fields, as a JSON parameter file is
@@ -92,5 +106,6 @@ fn _structura(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(batch::read_buildings, m)?)?;
     m.add_function(wrap_pyfunction!(batch::write_cityjson, m)?)?;
     m.add_function(wrap_pyfunction!(params_sha256, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -15,7 +15,10 @@ Functions:
 - :func:`simplify` -- arrays in, a certified :class:`Model` out;
 - :func:`read_buildings` -- every building of a tile or directory, as
   ``structura batch`` lists them (:class:`Building`);
-- :func:`write_cityjson` -- many models as one CityJSON 2.0 file.
+- :func:`write_cityjson` -- many models as one CityJSON 2.0 file;
+- :func:`params_sha256` -- the parameters' hash a batch report records.
+
+``structura.__version__`` is the library's version.
 
 Errors are :class:`StructuraError` and its subclasses, with the messages
 the command line prints. The work runs without the GIL, so threads run
@@ -72,6 +75,9 @@ class TimeLimitError(StructuraError):
 
 # After the exceptions: the extension raises them from this module.
 from . import _structura  # noqa: E402
+
+#: The version of the structura library the module is built from.
+__version__: str = _structura.__version__
 
 
 @dataclass(eq=False)

@@ -38,7 +38,8 @@ def test_a_malformed_file_is_an_input_error_naming_it(tmp_path):
 
 
 def test_cityjson_buildings_must_be_picked(rotterdam):
-    with pytest.raises(structura.InputError, match="16 buildings .*pick one with --id"):
+    # In Python's words: id=, not the command line's --id.
+    with pytest.raises(structura.InputError, match="16 buildings .*pick one with id=$"):
         structura.read(rotterdam)
     with pytest.raises(structura.InputError, match="no-such-id"):
         structura.read(rotterdam, id="no-such-id")
@@ -133,3 +134,9 @@ def test_bad_values_in_the_arrays_are_input_errors(gable):
 def test_arrays_of_the_wrong_shape_or_kind(vertices, triangles, error, message):
     with pytest.raises(error, match=message):
         structura.simplify(vertices, triangles)
+
+
+def test_the_module_says_the_version_of_the_library_it_is_built_from(structura_bin):
+    from conftest import run_cli
+
+    assert run_cli(structura_bin, "--version").stdout.split() == ["structura", structura.__version__]

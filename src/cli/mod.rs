@@ -5,6 +5,7 @@ pub mod bench;
 pub mod segment;
 pub mod simplify;
 pub mod synth;
+pub mod tile;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 

@@ -126,6 +126,8 @@ pub struct CityBuilding {
     /// The building's `attributes` as the file has them (empty when it
     /// has none), for writing them with its model.
     pub attributes: serde_json::Map<String, Value>,
+    /// Its `BuildingPart` children.
+    pub parts: usize,
 }
 
 /// A CityJSON `transform`: a vertex is `v · scale + translate`.
@@ -560,6 +562,7 @@ fn building(
         surfaces,
         repairs,
         attributes,
+        parts: parts.len(),
     })
 }
 
