@@ -17,7 +17,7 @@ PYTHON ?= python3
 PY_VENV := target/python-venv
 PY_WHEEL := target/python-wheel
 
-.PHONY: deps demo test test-long python-test fuzz-corpus fixtures reference bench clean
+.PHONY: deps demo test test-long python-test wheel fuzz-corpus fixtures reference bench clean
 
 deps:
 	@command -v $(CARGO) >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs) first" >&2; exit 1; }
@@ -76,6 +76,17 @@ python-test: deps $(PY_VENV)/.installed
 	  -m python/Cargo.toml -o $(PY_WHEEL)
 	$(PY_VENV)/bin/pip install --quiet --force-reinstall --no-deps $(PY_WHEEL)/*.whl
 	STRUCTURA_BIN="$(CURDIR)/target/debug/structura" timeout 900 $(PY_VENV)/bin/python -m pytest -q python/tests
+
+# A wheel for other machines (python/README.md): release build, Cbc and
+# its libraries bundled by maturin's repair (patchelf from the venv),
+# into target/wheels. It builds in a cargo target directory of its own,
+# target/wheel-build: the repair patches the cargo artifact in place
+# (NEEDED and RPATH of lib_structura.so pointing at structura.libs/),
+# and a patched artifact shared with python-test's build made the next
+# wheel of python-test fail to import (issue 33).
+wheel: deps $(PY_VENV)/.installed
+	PATH="$(CURDIR)/$(PY_VENV)/bin:$$PATH" maturin build --release \
+	  -m python/Cargo.toml --target-dir target/wheel-build -o target/wheels
 
 # The venv, remade when the pins change. Debian's python3 makes venvs only
 # with python3-venv, installed when making one fails.

@@ -68,6 +68,12 @@ enum Command {
     /// Baseline simplifiers to compare with.
     #[command(subcommand)]
     Baseline(Baseline),
+    /// Every modelling parameter: its name in a parameter file (--params), default, range and what it does.
+    Params {
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Sampled distances between two meshes (Hausdorff, mean, RMS; MeshLab's convention).
     Compare {
         /// The first mesh or CityJSON file.
@@ -142,6 +148,7 @@ fn main() -> ExitCode {
     }
     match cli.command {
         Command::Info { file, id, json } => info(file, id.as_deref(), json),
+        Command::Params { json } => params(json),
         Command::Synth(args) => cli::synth::run(*args),
         Command::Segment(args) => cli::segment::run(*args),
         Command::Simplify(args) => cli::simplify::run(*args),
@@ -284,6 +291,22 @@ fn compare(
             pct(d.mean),
             d.rms
         );
+    }
+    ExitCode::SUCCESS
+}
+
+/// `structura params`: the parameters as [`structura::params::describe`] lists them.
+fn params(json: bool) -> ExitCode {
+    let described = structura::params::describe();
+    if json {
+        say!(
+            "{}",
+            serde_json::to_string_pretty(&described).expect("serialises")
+        );
+        return ExitCode::SUCCESS;
+    }
+    for p in &described {
+        say!("{} = {}  ({})\n    {}", p.name, p.default, p.range, p.doc);
     }
     ExitCode::SUCCESS
 }

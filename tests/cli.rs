@@ -1615,3 +1615,22 @@ fn regularity_flags_are_reported_and_checked() {
     assert!(message.contains("regularity.parallel_degrees"), "{message}");
     assert!(!Path::new(&path("n.obj")).exists());
 }
+
+/// `structura params` lists every parameter as the library describes it
+/// (issue 33, item 7): as text, and as JSON a parameter file's names with
+/// their defaults.
+#[test]
+fn params_lists_every_parameter_with_its_default_and_range() {
+    let run = succeed(&["params", "--json"]);
+    let listed: Vec<serde_json::Value> = serde_json::from_slice(&run.stdout).unwrap();
+    let described = structura::params::describe();
+    assert_eq!(listed.len(), described.len());
+    let importance = listed.iter().find(|p| p["name"] == "importance").unwrap();
+    assert_eq!(importance["default"], 0.01);
+    assert_eq!(importance["range"], "in (0, 1)");
+    let text = String::from_utf8(succeed(&["params"]).stdout).unwrap();
+    assert!(
+        text.contains("selection.time_limit_seconds = 60.0  (> 0 and finite)"),
+        "{text}"
+    );
+}

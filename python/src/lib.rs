@@ -98,6 +98,13 @@ fn params_sha256(params: Option<&Bound<'_, PyDict>>) -> PyResult<String> {
     )?))
 }
 
+/// Every parameter with its default, range and what it does
+/// ([`structura::params::describe`]), as a list of dicts.
+#[pyfunction]
+fn params(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    Ok(pythonize::pythonize(py, &structura::params::describe())?)
+}
+
 /// The module: the functions above; the exceptions are `structura`'s own.
 #[pymodule]
 fn _structura(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -106,6 +113,7 @@ fn _structura(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(batch::read_buildings, m)?)?;
     m.add_function(wrap_pyfunction!(batch::write_cityjson, m)?)?;
     m.add_function(wrap_pyfunction!(params_sha256, m)?)?;
+    m.add_function(wrap_pyfunction!(params, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

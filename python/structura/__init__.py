@@ -16,6 +16,7 @@ Functions:
 - :func:`read_buildings` -- every building of a tile or directory, as
   ``structura batch`` lists them (:class:`Building`);
 - :func:`write_cityjson` -- many models as one CityJSON 2.0 file;
+- :func:`params` -- every parameter with its default, range and doc;
 - :func:`params_sha256` -- the parameters' hash a batch report records.
 
 ``structura.__version__`` is the library's version.
@@ -42,6 +43,7 @@ __all__ = [
     "ParamsError",
     "StructuraError",
     "TimeLimitError",
+    "params",
     "params_sha256",
     "read",
     "read_buildings",
@@ -261,6 +263,16 @@ def read_buildings(
     fp = None if footprints is None else os.fspath(footprints)
     found = _structura.read_buildings(os.fspath(path), split, fp, footprint_margin)
     return [Building(**b) for b in found]
+
+
+def params() -> list:
+    """Every parameter :func:`simplify` takes, as ``structura params``
+    lists it: a list of dicts with ``name`` (its path: ``corners.angle_degrees``
+    is ``simplify(..., corners={"angle_degrees": ...})``), ``default``,
+    ``range`` (what :func:`simplify` accepts; others raise
+    :class:`ParamsError`) and ``doc``.
+    """
+    return _structura.params()
 
 
 def params_sha256(**params: Any) -> str:

@@ -140,3 +140,14 @@ def test_the_module_says_the_version_of_the_library_it_is_built_from(structura_b
     from conftest import run_cli
 
     assert run_cli(structura_bin, "--version").stdout.split() == ["structura", structura.__version__]
+
+
+def test_every_parameter_is_listed_with_its_default_and_range():
+    listed = {p["name"]: p for p in structura.params()}
+    assert listed["importance"]["default"] == 0.01
+    assert listed["importance"]["range"] == "in (0, 1)"
+    assert listed["selection.method"]["default"] == "auto"
+    assert all(p["doc"] for p in listed.values())
+    # What the listing says is what simplify refuses.
+    with pytest.raises(structura.ParamsError, match="importance"):
+        structura.simplify(np.zeros((3, 3)), np.array([[0, 1, 2]]), importance=1.0)

@@ -8,7 +8,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::{Distance, OutOfRange, Range, first_out_of_range};
+use crate::geometry::{Check, Distance, OutOfRange, Range, first_out_of_range};
 
 /// What planarity, segmentation, structure and the supporting planes read
 /// (each field is documented on [`Params`](crate::pipeline::params::Params)
@@ -62,6 +62,12 @@ impl AnalysisParams {
     /// The first field out of range, named as in a parameter file.
     pub fn validate(&self) -> Result<(), OutOfRange> {
         self.closing.validate()?;
+        first_out_of_range(self.checks())
+    }
+
+    /// Each checked field with its value and range ([`ClosingParams`]'s
+    /// apart).
+    pub(crate) fn checks(&self) -> Vec<Check> {
         let (distance_name, distance) = self
             .distance
             .named(["distance.mean_edge_length", "distance.absolute"]);
@@ -72,7 +78,7 @@ impl AnalysisParams {
             "opposite_coplanar.mean_edge_length",
             "opposite_coplanar.absolute",
         ]);
-        first_out_of_range([
+        vec![
             ("k_ring", self.k_ring as f64, Range::AtLeastOne),
             (distance_name, distance, Range::Positive),
             ("importance", self.importance, Range::OpenUnit),
@@ -90,7 +96,7 @@ impl AnalysisParams {
                 self.snap_angle_degrees,
                 Range::SmallAngle,
             ),
-        ])
+        ]
     }
 }
 
@@ -126,9 +132,14 @@ impl ClosingParams {
     /// # Errors
     /// The first field out of range.
     pub fn validate(&self) -> Result<(), OutOfRange> {
-        first_out_of_range([
+        first_out_of_range(self.checks())
+    }
+
+    /// Each checked field with its value and range.
+    pub(crate) fn checks(&self) -> Vec<Check> {
+        vec![
             ("closing.share", self.share, Range::Share),
             ("closing.cap_share", self.cap_share, Range::Share),
-        ])
+        ]
     }
 }

@@ -89,7 +89,7 @@ impl Range {
         }
     }
 
-    fn expected(self) -> &'static str {
+    pub(crate) fn expected(self) -> &'static str {
         match self {
             Range::Positive => "> 0 and finite",
             Range::NonNegative => ">= 0 and finite",
@@ -103,9 +103,12 @@ impl Range {
     }
 }
 
+/// A parameter's check: its field, its value, its range.
+pub(crate) type Check = (&'static str, f64, Range);
+
 /// The first of `checks` (field, value, its range) that is out of range.
-pub(crate) fn first_out_of_range<const N: usize>(
-    checks: [(&'static str, f64, Range); N],
+pub(crate) fn first_out_of_range(
+    checks: impl IntoIterator<Item = Check>,
 ) -> Result<(), OutOfRange> {
     match checks
         .into_iter()

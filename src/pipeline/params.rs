@@ -102,6 +102,183 @@ pub struct Params {
     pub ground: Ground,
 }
 
+/// One parameter as [`describe`] lists it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ParamInfo {
+    /// Its path in a parameter file (`corners.angle_degrees`); a
+    /// [`Distance`] is named by its default form (`distance.mean_edge_length`,
+    /// also given as `distance.absolute`).
+    pub name: &'static str,
+    /// Its default, as a parameter file writes it.
+    pub default: serde_json::Value,
+    /// The values it takes: the range [`Params::validate`] checks, or the
+    /// choices.
+    pub range: &'static str,
+    /// What it does.
+    pub doc: &'static str,
+}
+
+/// The parameters that are choices, not numbers checked against a range:
+/// their name and choices.
+const CHOICES: [(&str, &str); 5] = [
+    ("ground", "auto, lowest, none, or {\"at\": HEIGHT}"),
+    ("scaffold.extent", "local, box, vertices"),
+    ("scaffold.lines", "all, graph"),
+    ("selection.method", "auto, cut, program"),
+    ("selection.program_variables", "an integer >= 0"),
+];
+
+/// What each parameter does, in a line (the fields' documentation has more).
+const DOCS: [(&str, &str); 27] = [
+    (
+        "k_ring",
+        "size of the vertex neighbourhood for planarity and seed planes, in edges",
+    ),
+    (
+        "distance.mean_edge_length",
+        "largest distance of a face's vertices from a region's plane for the face to join it, in mean edge lengths (or `distance.absolute`, in model units)",
+    ),
+    (
+        "fit_angle_degrees",
+        "a region's plane is fitted to the faces whose normal was within this angle of the region's when they joined",
+    ),
+    (
+        "importance",
+        "least area of an important region, as a share of its building's surface: the detail knob",
+    ),
+    (
+        "merge_angle_degrees",
+        "refinement merges two regions only when their normals differ by less than this angle",
+    ),
+    (
+        "merge_fraction",
+        "refinement merges two regions only when at least this share of one's faces lies within the distance threshold of the other's plane",
+    ),
+    (
+        "coplanar.mean_edge_length",
+        "important regions get one supporting plane when one plane lies within this RMS distance of each (0: off)",
+    ),
+    (
+        "opposite_coplanar.mean_edge_length",
+        "the two sides of a slab too thin to model get one plane when it lies within this RMS distance of each (0: off)",
+    ),
+    (
+        "snap_angle_degrees",
+        "supporting planes within this angle of vertical or horizontal are snapped to it exactly (0: off)",
+    ),
+    (
+        "corners.tolerance.mean_edge_length",
+        "corner points within this distance are made one corner (0: off)",
+    ),
+    (
+        "corners.angle_degrees",
+        "normals within this angle of vertical, horizontal or an adjacent wall are regularised at corners",
+    ),
+    (
+        "regularity.parallel_degrees",
+        "normals within this angle of parallel are made exactly parallel (0: off)",
+    ),
+    (
+        "regularity.orthogonal_degrees",
+        "normals within this angle of orthogonal are made exactly orthogonal (0: off)",
+    ),
+    (
+        "regularity.symmetric_degrees",
+        "normals within this angle of symmetric are made exactly symmetric (0: off)",
+    ),
+    (
+        "closing.share",
+        "regions beside important ones that may close them, as a share of the importance threshold",
+    ),
+    (
+        "closing.cap_share",
+        "regions that may cap an important plane's opening (a chimney's top), as a share of the threshold",
+    ),
+    (
+        "scaffold.box_margin",
+        "how far the bounding box is enlarged on every side, relative to its diagonal",
+    ),
+    (
+        "scaffold.extent",
+        "how far lines reach: local (an adaptive partition), box (the whole box), vertices (the original's)",
+    ),
+    (
+        "scaffold.lines",
+        "which plane pairs make lines (box and vertices extents): all pairs, or the structure graph's",
+    ),
+    (
+        "scaffold.zone_margin",
+        "how far a plane's zone reaches beyond its regions' hull, in distance thresholds (local extent)",
+    ),
+    (
+        "selection.lambda_fitting",
+        "λ_f, weight of data fitting in the selection's energy",
+    ),
+    ("selection.lambda_coverage", "λ_c, weight of coverage"),
+    (
+        "selection.lambda_complexity",
+        "λ_m, weight of model complexity: higher drops small details",
+    ),
+    (
+        "selection.time_limit_seconds",
+        "wall-clock budget of the whole run, reading included",
+    ),
+    (
+        "selection.method",
+        "how faces are selected: the labelling, then CBC on small parts (auto); the labelling alone (cut); CBC on every part (program)",
+    ),
+    (
+        "selection.program_variables",
+        "with auto, the largest part (in variables) CBC is run on",
+    ),
+    (
+        "ground",
+        "the ground plane added to open meshes: at the terrain or the lowest z (auto), the lowest z, none, or a height",
+    ),
+];
+
+/// Every parameter with its default, its range and what it does, in
+/// parameter-file order: what `structura params` and Python's
+/// `structura.params()` list. Ranges come from the checks
+/// [`Params::validate`] runs, defaults from [`Params::default`].
+pub fn describe() -> Vec<ParamInfo> {
+    let defaults = Params::default();
+    let analysis = defaults.analysis();
+    let checks = analysis
+        .checks()
+        .into_iter()
+        .chain(defaults.closing.checks())
+        .chain(defaults.corners.checks())
+        .chain(defaults.regularity.checks())
+        .chain(defaults.scaffold.checks())
+        .chain(defaults.selection.checks());
+    let value = serde_json::to_value(&defaults).expect("parameters serialise");
+    let at = |name: &str| {
+        let pointer = format!("/{}", name.replace('.', "/"));
+        value.pointer(&pointer).cloned().unwrap_or_default()
+    };
+    let doc = |name: &str| {
+        DOCS.iter()
+            .find(|(n, _)| *n == name)
+            .map_or("", |(_, d)| *d)
+    };
+    let mut out: Vec<ParamInfo> = checks
+        .map(|(name, _, range)| ParamInfo {
+            name,
+            default: at(name),
+            range: range.expected(),
+            doc: doc(name),
+        })
+        .collect();
+    out.extend(CHOICES.iter().map(|&(name, range)| ParamInfo {
+        name,
+        default: at(name),
+        range,
+        doc: doc(name),
+    }));
+    out
+}
+
 impl Default for Params {
     /// The analysis' defaults are [`AnalysisParams::default`]'s, each
     /// later stage's its own struct's.
@@ -290,6 +467,80 @@ impl Params {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `describe` lists every field of a parameter file once, each with
+    /// what it does; each number's range is the one `validate` checks (a
+    /// value just outside it is refused naming the field, the default
+    /// passes); each choice parses.
+    #[test]
+    fn every_parameter_is_described_with_its_checked_range() {
+        fn leaves(prefix: &str, v: &serde_json::Value, out: &mut Vec<String>) {
+            match v {
+                serde_json::Value::Object(map) => {
+                    for (k, v) in map {
+                        let name = match prefix {
+                            "" => k.clone(),
+                            _ => format!("{prefix}.{k}"),
+                        };
+                        leaves(&name, v, out);
+                    }
+                }
+                _ => out.push(prefix.to_string()),
+            }
+        }
+        let mut expected = Vec::new();
+        leaves(
+            "",
+            &serde_json::to_value(Params::default()).unwrap(),
+            &mut expected,
+        );
+        expected.sort();
+        let described = describe();
+        let mut names: Vec<String> = described.iter().map(|p| p.name.to_string()).collect();
+        names.sort();
+        assert_eq!(names, expected);
+        for p in &described {
+            assert!(!p.doc.is_empty(), "{}", p.name);
+            assert!(!p.default.is_null(), "{}", p.name);
+            let outside = match p.range {
+                "> 0 and finite" | ">= 1" | "in (0, 1]" | "in (0, 90]" => 0.0,
+                ">= 0 and finite" => -1.0,
+                "in (0, 1)" => 1.0,
+                "in [0, 1]" => 1.5,
+                "in [0, 45)" => 45.0,
+                _ => continue,
+            };
+            let mut value = serde_json::to_value(Params::default()).unwrap();
+            *value
+                .pointer_mut(&format!("/{}", p.name.replace('.', "/")))
+                .unwrap() = match p.default.is_u64() {
+                true => serde_json::json!(outside as u64),
+                false => serde_json::json!(outside),
+            };
+            let params: Params = serde_json::from_value(value).unwrap();
+            match params.validate() {
+                Err(ParamsError::OutOfRange { name, .. }) => assert_eq!(name, p.name),
+                other => panic!("{} = {outside}: {other:?}", p.name),
+            }
+        }
+        Params::default().validate().unwrap();
+        for (name, choices) in [
+            ("ground", &["auto", "lowest", "none"][..]),
+            ("scaffold.extent", &["local", "box", "vertices"]),
+            ("scaffold.lines", &["all", "graph"]),
+            ("selection.method", &["auto", "cut", "program"]),
+        ] {
+            let listed = described.iter().find(|p| p.name == name).unwrap();
+            for choice in choices {
+                assert!(listed.range.contains(choice), "{name}: {choice}");
+                let mut value = serde_json::to_value(Params::default()).unwrap();
+                *value
+                    .pointer_mut(&format!("/{}", name.replace('.', "/")))
+                    .unwrap() = serde_json::json!(choice);
+                serde_json::from_value::<Params>(value).unwrap();
+            }
+        }
+    }
 
     #[test]
     fn defaults_are_the_thesis_values_and_valid() {

@@ -68,7 +68,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::exact::{self, ExactPlane, ExactPoint, Line, Number, triple_point};
 use crate::geometry::vector::{cross, dot, norm};
-use crate::geometry::{Distance, OutOfRange, Range, first_out_of_range};
+use crate::geometry::{Check, Distance, OutOfRange, Range, first_out_of_range};
 use crate::planes::PlaneId;
 use crate::planes::grid::{coincides, grid, through};
 use crate::planes::regularity::{RegularityFigures, RegularityParams, regularise};
@@ -101,18 +101,23 @@ impl CornerParams {
     /// # Errors
     /// The first field out of range.
     pub fn validate(&self) -> Result<(), OutOfRange> {
+        first_out_of_range(self.checks())
+    }
+
+    /// Each checked field with its value and range.
+    pub(crate) fn checks(&self) -> Vec<Check> {
         let (name, tolerance) = self.tolerance.named([
             "corners.tolerance.mean_edge_length",
             "corners.tolerance.absolute",
         ]);
-        first_out_of_range([
+        vec![
             (name, tolerance, Range::NonNegative),
             (
                 "corners.angle_degrees",
                 self.angle_degrees,
                 Range::SmallAngle,
             ),
-        ])
+        ]
     }
 }
 

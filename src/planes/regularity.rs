@@ -41,7 +41,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::exact::{ExactPlane, Number};
-use crate::geometry::{OutOfRange, Range, first_out_of_range};
+use crate::geometry::{Check, OutOfRange, Range, first_out_of_range};
 use crate::planes::grid::{coincides, grid, through};
 
 /// Which normal relations are made exact, each within its angle in
@@ -64,7 +64,12 @@ impl RegularityParams {
     /// # Errors
     /// The first field out of range.
     pub fn validate(&self) -> Result<(), OutOfRange> {
-        first_out_of_range([
+        first_out_of_range(self.checks())
+    }
+
+    /// Each checked field with its value and range.
+    pub(crate) fn checks(&self) -> Vec<Check> {
+        vec![
             (
                 "regularity.parallel_degrees",
                 self.parallel_degrees,
@@ -80,7 +85,7 @@ impl RegularityParams {
                 self.symmetric_degrees,
                 Range::SmallAngle,
             ),
-        ])
+        ]
     }
 }
 

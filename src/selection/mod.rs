@@ -40,7 +40,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::candidates::arrangement::{CandidateId, Candidates};
 use crate::candidates::coverage::Coverage;
-use crate::geometry::{OutOfRange, Range, first_out_of_range};
+use crate::geometry::{Check, OutOfRange, Range, first_out_of_range};
 
 pub use brute::BruteForce;
 pub use cbc::CbcSolver;
@@ -94,7 +94,12 @@ impl SelectionParams {
     /// # Errors
     /// The first field out of range.
     pub fn validate(&self) -> Result<(), OutOfRange> {
-        first_out_of_range([
+        first_out_of_range(self.checks())
+    }
+
+    /// Each checked field with its value and range.
+    pub(crate) fn checks(&self) -> Vec<Check> {
+        vec![
             (
                 "selection.lambda_fitting",
                 self.lambda_fitting,
@@ -115,7 +120,7 @@ impl SelectionParams {
                 self.time_limit_seconds,
                 Range::Positive,
             ),
-        ])
+        ]
     }
 }
 

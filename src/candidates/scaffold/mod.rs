@@ -18,7 +18,7 @@ mod build;
 use serde::{Deserialize, Serialize};
 
 use crate::exact::{ExactPlane, ExactPoint, Line, Number};
-use crate::geometry::{OutOfRange, Range, first_out_of_range};
+use crate::geometry::{Check, OutOfRange, Range, first_out_of_range};
 
 pub(crate) use build::validate;
 pub use build::{build_scaffold, build_scaffold_within};
@@ -117,10 +117,15 @@ impl ScaffoldParams {
     /// # Errors
     /// The first field out of range.
     pub fn validate(&self) -> Result<(), OutOfRange> {
-        first_out_of_range([
+        first_out_of_range(self.checks())
+    }
+
+    /// Each checked field with its value and range.
+    pub(crate) fn checks(&self) -> Vec<Check> {
+        vec![
             ("scaffold.box_margin", self.box_margin, Range::Positive),
             ("scaffold.zone_margin", self.zone_margin, Range::NonNegative),
-        ])
+        ]
     }
 }
 
