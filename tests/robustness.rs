@@ -75,10 +75,11 @@ fn a_time_out_exits_with_5_and_writes_nothing() {
     let Some(input) = shared("real/easy3d-building.off") else {
         return;
     };
-    // The limit is the whole run's wall-clock budget: it passes in the first stage.
+    // The limit is the whole run's wall-clock budget, reading the input
+    // included: it passes before the first stage.
     let stderr = fails_writing_nothing(&input, &["--time-limit", "0.000001"], 5);
     assert!(
-        stderr.contains("time limit of 0.000001 s passed in segmentation"),
+        stderr.contains("time limit of 0.000001 s passed in reading the input"),
         "{stderr}"
     );
 }

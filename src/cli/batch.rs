@@ -135,9 +135,6 @@ fn outputs(args: &BatchArgs) -> Result<(Output, PathBuf), String> {
             PathBuf::from(name)
         }
     };
-    if report.exists() && !args.resume && !args.force {
-        return Err(BatchError::ReportExists { path: report }.to_string());
-    }
     let mut destinations = vec![("report (--report)", report.as_path())];
     if let Output::File(file) | Output::Seq(file) = &output {
         destinations.insert(0, ("output (-o)", file.as_path()));
@@ -154,6 +151,9 @@ fn outputs(args: &BatchArgs) -> Result<(Output, PathBuf), String> {
         .chain(args.footprints.as_deref())
         .collect();
     structura::mesh::check_destinations(&inputs, &destinations).map_err(|e| e.to_string())?;
+    if report.exists() && !args.resume && !args.force {
+        return Err(BatchError::ReportExists { path: report }.to_string());
+    }
     if !(args.footprint_margin >= 0.0 && args.footprint_margin.is_finite()) {
         return Err(format!(
             "--footprint-margin must be finite and at least 0, not {}",

@@ -527,14 +527,6 @@ pub fn carried_over(jobs: &[Job]) -> Result<Carried, String> {
         .filter(|j| matches!(j.source, Source::Building(..)))
         .map(|j| &j.header)
         .collect();
-    let common = |pick: &dyn Fn(&Header) -> Option<String>| {
-        let first = headers.first().and_then(|h| pick(h));
-        headers
-            .iter()
-            .all(|h| pick(h) == first)
-            .then_some(first)
-            .flatten()
-    };
     let named: std::collections::BTreeSet<&str> = headers
         .iter()
         .filter_map(|h| h.reference_system.as_deref())
@@ -545,8 +537,10 @@ pub fn carried_over(jobs: &[Job]) -> Result<Carried, String> {
         .map(ReferenceSystem::of_file)
         .transpose()
         .map_err(|e| format!("the input's referenceSystem: {e}"))?;
-    let transform = common(&|h| h.transform.map(|t| format!("{t:?}")))
-        .and_then(|_| headers.first().and_then(|h| h.transform));
+    let transform = headers
+        .first()
+        .and_then(|h| h.transform)
+        .filter(|t| headers.iter().all(|h| h.transform == Some(*t)));
     let attributes = jobs
         .iter()
         .filter_map(|j| Some((j.id.clone(), j.attributes()?.clone())))
@@ -996,7 +990,7 @@ fn open_report(
     let mut outcomes: Vec<Option<Outcome>> = vec![None; jobs.len()];
     let exists = path.exists();
     let file = if options.resume && exists {
-        let (file, lines) = reopen_report(path)?;
+        let (mut file, lines, whole) = reopen_report(path)?;
         let index: HashMap<&str, usize> = jobs
             .iter()
             .enumerate()
@@ -1024,6 +1018,7 @@ fn open_report(
                 lines: changed,
             });
         }
+        cut_report(path, &mut file, whole)?;
         // Models of an input that changed since, and lines without a
         // model, are run again.
         for (i, line) in last.into_iter().enumerate() {
@@ -1282,9 +1277,10 @@ impl Stream<'_> {
     }
 }
 
-/// Opens the report for appending after its last whole line (a line cut
-/// by a kill is dropped) and reads the lines before it.
-fn reopen_report(path: &Path) -> Result<(std::fs::File, Vec<ReportLine>), BatchError> {
+/// Opens the report and reads its whole lines (a last line cut by a kill
+/// is left out), and where they end ([`cut_report`] drops the rest once
+/// resuming is accepted).
+fn reopen_report(path: &Path) -> Result<(std::fs::File, Vec<ReportLine>, u64), BatchError> {
     let report_error = |message: String| BatchError::Report {
         path: path.to_path_buf(),
         message,
@@ -1311,10 +1307,18 @@ fn reopen_report(path: &Path) -> Result<(std::fs::File, Vec<ReportLine>), BatchE
         })?;
         lines.push(parsed);
     }
-    file.set_len(whole as u64)
+    Ok((file, lines, whole as u64))
+}
+
+/// Cuts the report after its last whole line (a line cut by a kill) and
+/// places the file at its end, to append.
+fn cut_report(path: &Path, file: &mut std::fs::File, whole: u64) -> Result<(), BatchError> {
+    file.set_len(whole)
         .and_then(|()| file.seek(std::io::SeekFrom::End(0)).map(drop))
-        .map_err(|e| report_error(format!("cannot append: {e}")))?;
-    Ok((file, lines))
+        .map_err(|e| BatchError::Report {
+            path: path.to_path_buf(),
+            message: format!("cannot append: {e}"),
+        })
 }
 
 /// Where the models go.
