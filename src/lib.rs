@@ -53,7 +53,7 @@
 //! does:
 //!
 //! ```
-//! use structura::assembly::cityjson::write_cityjson_to;
+//! use structura::assembly::cityjson::{Carried, write_cityjson_to};
 //! use structura::mesh::{Format, PlyEncoding, write_mesh_to};
 //! use structura::pipeline::params::Params;
 //! use structura::synth::{Kind, SynthParams, generate};
@@ -71,7 +71,8 @@
 //! let mut obj = Vec::new();
 //! write_mesh_to(&mut obj, &polygons, Format::Obj, PlyEncoding::Ascii)?;
 //! let mut city = Vec::new();
-//! write_cityjson_to(&mut city, &result.scaffold, &result.assembled, "house", None)?;
+//! let carried = Carried::default(); // no reference system, attributes or lineage
+//! write_cityjson_to(&mut city, &result.scaffold, &result.assembled, "house", &carried)?;
 //! let doc: serde_json::Value = serde_json::from_slice(&city)?;
 //! assert_eq!(doc["CityObjects"]["house"]["type"], "Building");
 //! # Ok::<(), Box<dyn std::error::Error>>(())

@@ -7,11 +7,17 @@
 //! a solid's shell must be connected (ISO 19107, as val3dity checks), and
 //! CityJSON allows no `MultiSolid` for a building.
 //!
-//! The coordinate reference system, when known, is written as
-//! `metadata.referenceSystem`, an OGC URL ([`ReferenceSystem`]); when it is
-//! not, there is no `metadata` (the schema does not allow a null one).
+//! What a file carries besides the models is a [`Carried`]: the
+//! coordinate reference system, when known, as `metadata.referenceSystem`,
+//! an OGC URL ([`ReferenceSystem`]); the lineage (the tool and its
+//! parameters) as `metadata["+structura"]`; each building's attributes;
+//! and, when given, the transform to write on. With neither a reference
+//! system nor a lineage there is no `metadata` (the schema does not allow
+//! a null one). A CityJSONSeq stream is [`seq_header`] and a [`feature`]
+//! per building.
 //!
-//! Vertices are stored as integers through a `transform`: `translate` is
+//! Vertices are stored as integers through a `transform`: unless one is
+//! carried, `translate` is
 //! the model's lowest corner and `scale` is [`CITYJSON_SCALE`] (1 mm for
 //! models in metres) on every axis, or for a model under 10 m across a
 //! finer power of ten with 10,000 steps across it ([`grid_scale`]), so

@@ -24,12 +24,16 @@
 //!
 //! ```no_run
 //! use std::path::Path;
-//! use structura::tools::batch::{BatchOptions, Split, jobs, run_batch, write_output, Output};
+//! use structura::tools::batch::{
+//!     BatchOptions, Output, ReportLine, Split, carried_over, jobs, run_batch, write_output,
+//! };
 //!
 //! let jobs = jobs(Path::new("tile.city.json"), &Split::Auto)?;
 //! let options = BatchOptions::new("tile.report.jsonl".into());
-//! let outcomes = run_batch(&jobs, &options, &|_line| {})?;
-//! let written = write_output(&Output::File("model.city.json".into()), &jobs, &outcomes, None, None)?;
+//! let outcomes = run_batch(&jobs, &options, &|_: &ReportLine| {})?;
+//! // The tile's reference system and attributes, carried over.
+//! let carried = carried_over(&jobs).expect("a readable reference system");
+//! let written = write_output(&Output::File("model.city.json".into()), &jobs, &outcomes, &carried, None)?;
 //! assert_eq!(written.len(), jobs.len());
 //! # Ok::<(), structura::tools::batch::BatchError>(())
 //! ```
