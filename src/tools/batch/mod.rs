@@ -1109,7 +1109,7 @@ const STREAM_WINDOW: usize = 16;
 
 /// [`run_batch`] and [`write_output`] in one pass for a CityJSONSeq
 /// output ([`Output::Seq`] or [`Output::Stdout`]): the jobs run in
-/// windows of [`STREAM_WINDOW`] per thread in input order, and each
+/// windows of 16 per thread (`STREAM_WINDOW`) in input order, and each
 /// window's models are certified as written (each feature read back with
 /// the header, on the pool) and written in input order as it ends, so the stream does
 /// not depend on the number of threads and only one window's models are
