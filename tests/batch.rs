@@ -1085,6 +1085,12 @@ fn simplify_keeps_a_buildings_id_attributes_and_reference_system() {
             .unwrap()
             .contains("lod_input")
     );
+    // --keep-transform of a mesh, which has none: refused before any work.
+    let kept = dir.path().join("kept.city.json");
+    let run = structura(&["simplify", &unit_cube, "-o", s(&kept), "--keep-transform"]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("has no transform"));
+    assert!(!kept.exists());
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     let source = json_lines(&input);

@@ -410,6 +410,42 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
         }
         Err(e) => return fail(EXIT_BAD_INPUT, &e),
     };
+    // What the output carries, checked before any work: a CityJSON
+    // building keeps its id and attributes, the file its
+    // reference system (and with --keep-transform its transform); a mesh's
+    // model is named by the output's stem.
+    let id = loaded.building.clone().unwrap_or_else(|| {
+        let stem = args
+            .output
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        stem.trim_end_matches(".city").to_string()
+    });
+    let reference_system = match (&args.crs, &loaded.header.reference_system) {
+        (Some(crs), _) => Some(crs.clone()),
+        (None, Some(text)) if cityjson => match ReferenceSystem::of_file(text) {
+            Ok(crs) => Some(crs),
+            Err(e) => {
+                let message = format!("{}: the input's referenceSystem: {e}", args.input.display());
+                return fail(EXIT_BAD_INPUT, &message);
+            }
+        },
+        (None, _) => None,
+    };
+    if args.keep_transform && loaded.header.transform.is_none() {
+        let message = format!(
+            "{}: --keep-transform, but the input has no transform",
+            args.input.display()
+        );
+        return fail(EXIT_USAGE, &message);
+    }
+    let carried = Carried {
+        reference_system,
+        transform: loaded.header.transform.filter(|_| args.keep_transform),
+        attributes: [(id.clone(), loaded.attributes.clone())].into(),
+        lineage: Some(params.lineage()),
+    };
     if !loaded.repairs.is_empty() && !args.quiet {
         eprintln!(
             "warning: {}: building '{}' repaired: {}",
@@ -475,41 +511,6 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
     // Corners that rounding puts on one point are welded first, and
     // polygons that rounding bent are split when the file needs it.
     let to_file = |p| args.up.z_to_up(p);
-    // A CityJSON building keeps its id and attributes, the file its
-    // reference system (and with --keep-transform its transform); a mesh's
-    // model is named by the output's stem.
-    let id = loaded.building.clone().unwrap_or_else(|| {
-        let stem = args
-            .output
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        stem.trim_end_matches(".city").to_string()
-    });
-    let reference_system = match (&args.crs, &loaded.header.reference_system) {
-        (Some(crs), _) => Some(crs.clone()),
-        (None, Some(text)) => match ReferenceSystem::of_file(text) {
-            Ok(crs) => Some(crs),
-            Err(e) => {
-                let message = format!("{}: the input's referenceSystem: {e}", args.input.display());
-                return fail(EXIT_BAD_INPUT, &message);
-            }
-        },
-        (None, None) => None,
-    };
-    if args.keep_transform && loaded.header.transform.is_none() {
-        let message = format!(
-            "{}: --keep-transform, but the input has no transform",
-            args.input.display()
-        );
-        return fail(EXIT_USAGE, &message);
-    }
-    let carried = Carried {
-        reference_system,
-        transform: loaded.header.transform.filter(|_| args.keep_transform),
-        attributes: [(id.clone(), loaded.attributes.clone())].into(),
-        lineage: Some(params.lineage()),
-    };
     let file = if cityjson {
         let mut bytes = Vec::new();
         write_cityjson_to(
@@ -582,7 +583,7 @@ pub fn run(args: SimplifyArgs) -> ExitCode {
     // A certificate is topological: the file must also lie where the model
     // does (mesh files in the input's frame, CityJSON z-up).
     let step = match carried.transform {
-        Some(t) => t.scale.into_iter().fold(0.0, f64::max),
+        Some(t) => t.step(),
         None => written::grid_of(result.mesh.positions.iter().copied()),
     };
     if let Some(why) = written::misplaced(

@@ -139,6 +139,14 @@ pub struct Transform {
     pub translate: Point3,
 }
 
+impl Transform {
+    /// The grid's step: the largest scale (how far rounding to the grid
+    /// may move a corner, per axis).
+    pub fn step(&self) -> f64 {
+        self.scale.into_iter().fold(0.0, f64::max)
+    }
+}
+
 /// What a file says of all its buildings: its reference system and
 /// transform (the header's, for CityJSONSeq).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -161,11 +169,7 @@ pub fn read_cityjson(
     path: &Path,
     planarity_tolerance: f64,
 ) -> Result<Vec<CityBuilding>, CityJsonError> {
-    let bytes = std::fs::read(path).map_err(|e| CityJsonError::Invalid {
-        path: path.to_path_buf(),
-        message: format!("cannot read the file: {e}"),
-    })?;
-    read_cityjson_bytes(path, &bytes, planarity_tolerance)
+    read_cityjson_within(path, planarity_tolerance, None, None).map(|r| r.buildings)
 }
 
 /// As [`read_cityjson`], from the file's bytes; `path` names the file in

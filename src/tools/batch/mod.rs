@@ -1254,7 +1254,7 @@ impl Stream<'_> {
         let line =
             crate::assembly::cityjson::feature(id, model, transform, self.carried).to_string();
         let bytes = format!("{header}\n{line}\n");
-        let step = transform.scale.into_iter().fold(0.0, f64::max);
+        let step = transform.step();
         let building = [(id.to_string(), model.clone())];
         let path = Path::new("feature.city.jsonl");
         match written_defects(path, bytes.as_bytes(), &building, step)?.first() {
@@ -1438,7 +1438,7 @@ pub fn write_models(
             let (bytes, step) = match seq {
                 true => {
                     let first = buildings.first().map(|(_, m)| m);
-                    let step = carried.stream_transform(first).scale;
+                    let step = carried.stream_transform(first).step();
                     (
                         crate::assembly::cityjson::seq_bytes(&buildings, carried),
                         step,
@@ -1446,14 +1446,13 @@ pub fn write_models(
                 }
                 false => {
                     let models = buildings.iter().map(|(_, m)| m);
-                    let step = carried.transform_for(models).scale;
+                    let step = carried.transform_for(models).step();
                     (
                         crate::assembly::cityjson::buildings_bytes(&buildings, carried),
                         step,
                     )
                 }
             };
-            let step = step.into_iter().fold(0.0, f64::max);
             broken.extend(written_defects(&path, &bytes, &buildings, step)?);
             written.push((path, bytes));
         }
